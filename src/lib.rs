@@ -1,0 +1,4 @@
+#![doc = "rodchain"]
+pub mod math;
+pub mod rod;
+pub mod solve;

@@ -1,0 +1,20 @@
+//! The rod and its discretisation into principal-axes elements [CZ18 §2–3].
+//!
+//! | symbol | identifier |
+//! |---|---|
+//! | E, G, ρ | [`Material::youngs_modulus`], [`Material::shear_modulus`], [`Material::density`] |
+//! | A, I_xx, I_yy, I_zz | [`Section::area`], [`Section::ixx`], [`Section::iyy`], [`Section::izz`] |
+//! | C_i (segment compliance, eq. 7) | [`compliance::segment_compliance`] |
+//! | {P}, t_i, c_i (eqs. 3–6) | [`compliance::PrincipalAxes`] |
+//! | n, δ = l/n | [`Chain::segments`], [`Chain::segment_length`] |
+//! | θ (joint coordinates) | `q` in [`Chain::forward`] |
+//! | ξ′_k (current joint twists, eq. 16) | [`Kinematics::columns`] |
+
+pub mod chain;
+pub mod compliance;
+pub mod model;
+pub mod section;
+
+pub use chain::{Chain, Kinematics};
+pub use model::{BlockKind, ElementModel};
+pub use section::{Material, Rod, Section};

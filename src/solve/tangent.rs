@@ -1,0 +1,148 @@
+//! The joint residual τ(θ) and the Newton matrix K = ∂τ/∂θ = K_θ + K_J + K_F [CZ18 eq. 17]
+//! in the block semiseparable form that makes one Newton iteration O(N) [design §6].
+//!
+//! For joints k, j in blocks b(k), b(j) (a block is one element's rotation or its strains):
+//! - b(j) < b(k): K[k][j] = (ad_{ξ′_k}ᵀ F^d_k + G_kᵀ ω′_k)ᵀ ξ′_j, with F^d the dead part of
+//!   the joint wrench and G the dead-force gradient of [`LoadState::dead_gradient`]
+//!   (K_J of eq. 18 plus the dead-load K_F; the follower part of K_J cancels against K_F);
+//! - b(j) > b(k): K[k][j] = −(ad_{ξ′_k}ᵀ F^f)ᵀ ξ′_j + ω′_kᵀ G_j ξ′_j (follower and dead K_F);
+//! - b(j) = b(k): a dense block that also holds −∂(J_l(φ)ᵀ μ)/∂φ for a spherical joint.
+//!
+//! So K = D + tril(P Ξᵀ) + triu(R Hᵀ) with block generators of rank 6 and 9.
+
+use nalgebra::{DVector, Matrix3, Matrix6x3, SMatrix, Vector3, Vector6};
+
+use super::loads::LoadState;
+use crate::math::se3::{ad_mul, ad_t_mul, split};
+use crate::math::so3;
+use crate::rod::chain::Kinematics;
+use crate::rod::model::BlockKind;
+
+/// τ = K_θ θ − [ξ′_kᵀ F_k]_k, the joints' unbalanced torques (eq. 12, summed over the chain).
+pub fn joint_residual(stiffness: &DVector<f64>, q: &DVector<f64>, kin: &Kinematics, loads: &LoadState) -> DVector<f64> {
+    let mut tau = stiffness.component_mul(q);
+    for block in &kin.blocks {
+        let f = loads.joint_wrench(block.element);
+        for i in 0..block.dim() {
+            tau[block.start + i] -= kin.columns[block.start + i].dot(&f);
+        }
+    }
+    tau
+}
+
+/// The generators of one block row and column of K (unused columns, for blocks of fewer
+/// than three coordinates, are zero, with 1 on the diagonal).
+#[derive(Clone, Debug)]
+pub struct BlockTangent {
+    /// Index of the block's first coordinate.
+    pub start: usize,
+    /// Number of coordinates (1 to 3).
+    pub dim: usize,
+    /// The diagonal block K[b][b].
+    pub diag: Matrix3<f64>,
+    /// ξ′ of the block's joints (the column generator of the lower part).
+    pub cols: Matrix6x3<f64>,
+    /// P_b, the row generator of the lower part: K[b][j] = P_bᵀ ξ′_j.
+    pub lower_row: Matrix6x3<f64>,
+    /// R_b, the row generator of the upper part: K[b][j] = R_bᵀ H_j.
+    pub upper_row: SMatrix<f64, 9, 3>,
+    /// H_b = [ξ′_b; G ξ′_b], the column generator of the upper part.
+    pub upper_col: SMatrix<f64, 9, 3>,
+}
+
+/// K = ∂τ/∂θ in generator form.
+#[derive(Clone, Debug)]
+pub struct Tangent {
+    /// One entry per block, in chain order.
+    pub blocks: Vec<BlockTangent>,
+    /// N, the number of coordinates.
+    pub size: usize,
+}
+
+impl Tangent {
+    /// Assembles the generators at the kinematics `kin` under `loads`.
+    pub fn new(stiffness: &DVector<f64>, kin: &Kinematics, loads: &LoadState) -> Self {
+        let follower = loads.follower;
+        let blocks = kin
+            .blocks
+            .iter()
+            .map(|block| {
+                let e = block.element;
+                let f_total = loads.joint_wrench(e);
+                let f_dead = f_total - follower;
+                let g = &loads.dead_gradient[e];
+                let dim = block.dim();
+                let mut t = BlockTangent {
+                    start: block.start,
+                    dim,
+                    diag: Matrix3::identity(),
+                    cols: Matrix6x3::zeros(),
+                    lower_row: Matrix6x3::zeros(),
+                    upper_row: SMatrix::zeros(),
+                    upper_col: SMatrix::zeros(),
+                };
+                for i in 0..dim {
+                    let xi = kin.columns[block.start + i];
+                    let (w, _) = split(&xi);
+                    t.cols.set_column(i, &xi);
+                    t.lower_row.set_column(i, &(ad_t_mul(&xi, &f_dead) + g.transpose() * w));
+                    let mut r = SMatrix::<f64, 9, 1>::zeros();
+                    r.fixed_rows_mut::<6>(0).copy_from(&(-ad_t_mul(&xi, &follower)));
+                    r.fixed_rows_mut::<3>(6).copy_from(&w);
+                    t.upper_row.set_column(i, &r);
+                    let mut h = SMatrix::<f64, 9, 1>::zeros();
+                    h.fixed_rows_mut::<6>(0).copy_from(&xi);
+                    h.fixed_rows_mut::<3>(6).copy_from(&(g * xi));
+                    t.upper_col.set_column(i, &h);
+                }
+                for i in 0..dim {
+                    let xi = kin.columns[block.start + i];
+                    let (w, _) = split(&xi);
+                    for j in 0..dim {
+                        let xj = kin.columns[block.start + j];
+                        // follower K_F and dead K_F inside the block
+                        t.diag[(i, j)] = ad_mul(&xj, &xi).dot(&follower) + w.dot(&(g * xj));
+                    }
+                    t.diag[(i, i)] += stiffness[block.start + i];
+                }
+                if block.kind == BlockKind::Spherical {
+                    // K_J inside a spherical joint: −∂(J_l(φ)ᵀ μ)/∂φ, μ = R_Gᵀ (m − p_G × f).
+                    let frame = &kin.joint_frames[e];
+                    let (m, f) = split(&f_total);
+                    let mu = frame.rotation.transpose() * (m - frame.position.cross(&f));
+                    t.diag -= so3::left_jacobian_t_derivative(&kin.rotation_vectors[e], &mu);
+                }
+                t
+            })
+            .collect();
+        Self { blocks, size: stiffness.len() }
+    }
+
+    /// K x, in O(N).
+    pub fn apply(&self, x: &DVector<f64>) -> DVector<f64> {
+        let mut y = DVector::zeros(self.size);
+        let mut s = Vector6::zeros();
+        for b in &self.blocks {
+            let xb = self.block_of(b, x);
+            let yb = b.diag * xb + b.lower_row.transpose() * s;
+            y.rows_mut(b.start, b.dim).copy_from(&yb.rows(0, b.dim));
+            s += b.cols * xb;
+        }
+        let mut t = SMatrix::<f64, 9, 1>::zeros();
+        for b in self.blocks.iter().rev() {
+            let xb = self.block_of(b, x);
+            let yb = b.upper_row.transpose() * t;
+            let mut rows = y.rows_mut(b.start, b.dim);
+            rows += yb.rows(0, b.dim);
+            t += b.upper_col * xb;
+        }
+        y
+    }
+
+    fn block_of(&self, b: &BlockTangent, x: &DVector<f64>) -> Vector3<f64> {
+        let mut xb = Vector3::zeros();
+        xb.rows_mut(0, b.dim).copy_from(&x.rows(b.start, b.dim));
+        xb
+    }
+}
+
