@@ -12,7 +12,11 @@ fn rod() -> Rod {
     Rod {
         length: 1.0,
         section: Section::general(3.0e-6, 1.1e-12, 0.8e-12, 1.5e-12),
-        material: Material { youngs_modulus: 56e9, shear_modulus: 21.5e9, density: 1900.0 },
+        material: Material {
+            youngs_modulus: 56e9,
+            shear_modulus: 21.5e9,
+            density: 1900.0,
+        },
     }
 }
 
@@ -51,7 +55,10 @@ fn random_case(seed: &[f64], model: ElementModel, n: usize) -> (Chain, Loads, DV
         tip_force: v(next(), next(), next()) * 0.05,
         tip_couple: v(next(), next(), next()) * 0.02,
         spatial_wrench: Vector6::new(next(), next(), next(), next(), next(), next()) * 0.03,
-        follower: Wrench::new(v(next(), next(), next()) * 0.02, v(next(), next(), next()) * 0.05),
+        follower: Wrench::new(
+            v(next(), next(), next()) * 0.02,
+            v(next(), next(), next()) * 0.05,
+        ),
         gravity: v(next(), next(), next()) * 9.81,
         mass_per_length: 0.02,
     };
@@ -62,18 +69,54 @@ fn tangents(chain: &Chain, loads: &Loads, q: &DVector<f64>) -> (DMatrix<f64>, Ta
     let (k, _) = chain.stiffness();
     let kin = chain.forward(q);
     let ls = LoadState::new(loads, &kin, chain.segment_length());
-    (dense_tangent(&k, &kin, loads, &ls), Tangent::new(&k, &kin, &ls))
+    (
+        dense_tangent(&k, &kin, loads, &ls),
+        Tangent::new(&k, &kin, &ls),
+    )
 }
 
 /// Each load kind alone, so that no term hides behind a larger one.
 fn single_load_kinds(all: &Loads) -> Vec<(&'static str, Loads)> {
-    let none = Loads { mass_per_length: all.mass_per_length, ..Loads::default() };
+    let none = Loads {
+        mass_per_length: all.mass_per_length,
+        ..Loads::default()
+    };
     vec![
-        ("tip force", Loads { tip_force: all.tip_force, ..none }),
-        ("tip couple", Loads { tip_couple: all.tip_couple, ..none }),
-        ("spatial wrench", Loads { spatial_wrench: all.spatial_wrench, ..none }),
-        ("follower", Loads { follower: all.follower, ..none }),
-        ("gravity", Loads { gravity: all.gravity, ..none }),
+        (
+            "tip force",
+            Loads {
+                tip_force: all.tip_force,
+                ..none
+            },
+        ),
+        (
+            "tip couple",
+            Loads {
+                tip_couple: all.tip_couple,
+                ..none
+            },
+        ),
+        (
+            "spatial wrench",
+            Loads {
+                spatial_wrench: all.spatial_wrench,
+                ..none
+            },
+        ),
+        (
+            "follower",
+            Loads {
+                follower: all.follower,
+                ..none
+            },
+        ),
+        (
+            "gravity",
+            Loads {
+                gravity: all.gravity,
+                ..none
+            },
+        ),
         ("all", *all),
     ]
 }
@@ -84,7 +127,9 @@ fn single_load_kinds(all: &Loads) -> Vec<(&'static str, Loads)> {
 /// |K_load| ~ 1e-2: the tolerance 2e-6 relative to max|K − K_θ| is 100× above both.
 #[test]
 fn dense_tangent_is_the_derivative_of_the_residual_for_every_model_and_load() {
-    let seed = [0.3, -0.7, 0.45, 0.12, -0.33, 0.81, -0.52, 0.27, 0.66, -0.18, 0.94, -0.41, 0.05];
+    let seed = [
+        0.3, -0.7, 0.45, 0.12, -0.33, 0.81, -0.52, 0.27, 0.66, -0.18, 0.94, -0.41, 0.05,
+    ];
     for model in MODELS {
         let (chain, all, q) = random_case(&seed, model, 4);
         for (kind, loads) in single_load_kinds(&all) {
@@ -98,14 +143,18 @@ fn dense_tangent_is_the_derivative_of_the_residual_for_every_model_and_load() {
                 qp[j] += h;
                 let mut qm = q.clone();
                 qm[j] -= h;
-                let col = (residual(&chain, &loads, &qp) - residual(&chain, &loads, &qm)) / (2.0 * h);
+                let col =
+                    (residual(&chain, &loads, &qp) - residual(&chain, &loads, &qm)) / (2.0 * h);
                 fd.set_column(j, &col);
             }
             let k_load = &k_dense - DMatrix::from_diagonal(&stiffness);
             // A planar chain under a couple has K = K_θ exactly: compare at the 1e-2 scale then.
             let scale = k_load.amax().max(1e-2);
             let err = (&fd - &k_dense).amax() / scale;
-            assert!(err < 2e-6, "{model}/{kind}: dense K differs from ∂τ/∂θ by {err:e} of max|K − K_θ| = {scale:e}");
+            assert!(
+                err < 2e-6,
+                "{model}/{kind}: dense K differs from ∂τ/∂θ by {err:e} of max|K − K_θ| = {scale:e}"
+            );
         }
     }
 }

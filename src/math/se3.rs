@@ -77,7 +77,10 @@ pub fn stack(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6<f64> {
 pub fn exp(xi: &Twist) -> Isometry3<f64> {
     let r = so3::exp(&xi.angular);
     let p = so3::left_jacobian(&xi.angular) * xi.linear;
-    Isometry3::from_parts(Translation3::from(p), UnitQuaternion::from_rotation_matrix(&r))
+    Isometry3::from_parts(
+        Translation3::from(p),
+        UnitQuaternion::from_rotation_matrix(&r),
+    )
 }
 
 /// log(g)∨ = [φ; J_l⁻¹(φ) p] with φ = log(R), |φ| ≤ π; the inverse of [`exp`] there.

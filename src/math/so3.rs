@@ -23,7 +23,11 @@ pub fn hat(phi: &Vector3<f64>) -> Matrix3<f64> {
 
 /// The vector of a skew-symmetric matrix (inverse of [`hat`]); uses the skew part of `m`.
 pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
-    Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]) * 0.5
+    Vector3::new(
+        m[(2, 1)] - m[(1, 2)],
+        m[(0, 2)] - m[(2, 0)],
+        m[(1, 0)] - m[(0, 1)],
+    ) * 0.5
 }
 
 /// Sums Σ_k (−1)^k θ^{2k} / (2k + offset)! for k = 0..12.
@@ -115,7 +119,8 @@ pub fn left_jacobian_inv(phi: &Vector3<f64>) -> Matrix3<f64> {
     let theta = phi.norm();
     let d = if theta < 0.1 {
         let t2 = theta * theta;
-        1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)))
+        1.0 / 12.0
+            + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)))
     } else {
         let half = 0.5 * theta;
         (1.0 - half / half.tan()) / (theta * theta)
@@ -137,6 +142,7 @@ pub fn left_jacobian_t_derivative(phi: &Vector3<f64>, mu: &Vector3<f64>) -> Matr
     let pxm = phi.cross(mu);
     let ppm = phi.cross(&pxm);
     hat(mu) * b - pxm * phi.transpose() * db
-        + (Matrix3::identity() * phi.dot(mu) + phi * mu.transpose() - mu * phi.transpose() * 2.0) * c
+        + (Matrix3::identity() * phi.dot(mu) + phi * mu.transpose() - mu * phi.transpose() * 2.0)
+            * c
         + ppm * phi.transpose() * dc
 }

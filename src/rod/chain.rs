@@ -3,7 +3,9 @@
 //!
 //! All poses and twists here are in the base frame B (the rod starts at B's origin).
 
-use nalgebra::{DVector, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{
+    DVector, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3, Vector6,
+};
 
 use super::model::{BlockKind, ElementModel};
 use super::section::Rod;
@@ -81,7 +83,12 @@ pub struct Kinematics {
 impl Chain {
     /// A chain of `segments` elements over the rod's full length.
     pub fn new(rod: Rod, model: ElementModel, segments: usize) -> Self {
-        Self { rod, model, segments, length: rod.length }
+        Self {
+            rod,
+            model,
+            segments,
+            length: rod.length,
+        }
     }
 
     /// δ = l/n [m].
@@ -100,7 +107,11 @@ impl Chain {
         let mut start = 0;
         for element in 0..self.segments {
             for &kind in self.model.blocks() {
-                out.push(Block { start, kind, element });
+                out.push(Block {
+                    start,
+                    kind,
+                    element,
+                });
                 start += kind.dim();
             }
         }
@@ -118,7 +129,11 @@ impl Chain {
         let delta = self.segment_length();
         let dl = 1.0 / self.segments as f64; // ∂δ/∂l
         let rod = &self.rod;
-        let rot = [rod.bending_stiffness_x(), rod.bending_stiffness_y(), rod.torsional_stiffness()];
+        let rot = [
+            rod.bending_stiffness_x(),
+            rod.bending_stiffness_y(),
+            rod.torsional_stiffness(),
+        ];
         let ks = rod.shear_stiffness();
         for block in self.blocks() {
             let mut set = |i: usize, value: f64, d_ddelta: f64| {
@@ -169,7 +184,10 @@ impl Chain {
         for element in 0..n {
             shape.push(p);
             p += r * half;
-            joint_frames.push(Frame { rotation: r, position: p });
+            joint_frames.push(Frame {
+                rotation: r,
+                position: p,
+            });
             let mut phi = Vector3::zeros();
             while let Some(block) = block_iter.next_if(|b| b.element == element) {
                 let s = block.start;
@@ -210,7 +228,10 @@ impl Chain {
             blocks,
             joint_frames,
             rotation_vectors,
-            tip: Frame { rotation: r, position: p },
+            tip: Frame {
+                rotation: r,
+                position: p,
+            },
             shape,
         }
     }

@@ -5,7 +5,9 @@
 //! about the origin and in the axes of one frame; under a change of frame g it transforms
 //! by congruence, C′ = Ad_g C Ad_gᵀ (eq. 2).
 
-use nalgebra::{Isometry3, Matrix3, Matrix6, SymmetricEigen, Translation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{
+    Isometry3, Matrix3, Matrix6, SymmetricEigen, Translation3, UnitQuaternion, Vector3, Vector6,
+};
 use thiserror::Error;
 
 use super::section::Rod;
@@ -20,7 +22,11 @@ pub fn segment_compliance(rod: &Rod, delta: f64, shear: bool) -> Matrix6<f64> {
     let (eix, eiy) = (rod.bending_stiffness_x(), rod.bending_stiffness_y());
     let gj = rod.torsional_stiffness();
     let ea = rod.axial_stiffness();
-    let s = if shear { delta / rod.shear_stiffness() } else { 0.0 };
+    let s = if shear {
+        delta / rod.shear_stiffness()
+    } else {
+        0.0
+    };
     let d2 = delta * delta;
     let mut c = Matrix6::zeros();
     c[(0, 0)] = delta / eix;
@@ -47,13 +53,17 @@ pub enum DecompositionError {
         asymmetry: f64,
     },
     /// The rotational block A is singular or indefinite, so no centre of compliance exists.
-    #[error("rotational compliance A is not positive definite (smallest eigenvalue {min_eigenvalue:e})")]
+    #[error(
+        "rotational compliance A is not positive definite (smallest eigenvalue {min_eigenvalue:e})"
+    )]
     RotationalNotPositive {
         /// The smallest eigenvalue of A.
         min_eigenvalue: f64,
     },
     /// The reduced translational block is indefinite, so C is not PSD.
-    #[error("reduced translational compliance is indefinite (smallest eigenvalue {min_eigenvalue:e})")]
+    #[error(
+        "reduced translational compliance is indefinite (smallest eigenvalue {min_eigenvalue:e})"
+    )]
     TranslationalIndefinite {
         /// The smallest eigenvalue of the reduced D.
         min_eigenvalue: f64,
@@ -114,11 +124,15 @@ impl PrincipalAxes {
         let (rotation, a_diag) = principal_rotation(&a);
         let min_a = a_diag.min();
         if min_a <= 0.0 {
-            return Err(DecompositionError::RotationalNotPositive { min_eigenvalue: min_a });
+            return Err(DecompositionError::RotationalNotPositive {
+                min_eigenvalue: min_a,
+            });
         }
         let rot = Isometry3::from_parts(
             Translation3::identity(),
-            UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(rotation)),
+            UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(
+                rotation,
+            )),
         );
         let c1 = adjoint(&rot) * c * adjoint(&rot).transpose();
         let a1: Matrix3<f64> = c1.fixed_view::<3, 3>(0, 0).into();
@@ -137,13 +151,21 @@ impl PrincipalAxes {
         let (u, lambda) = principal_rotation(&dr);
         let min_d = lambda.min();
         if min_d < -1e-12 * scale {
-            return Err(DecompositionError::TranslationalIndefinite { min_eigenvalue: min_d });
+            return Err(DecompositionError::TranslationalIndefinite {
+                min_eigenvalue: min_d,
+            });
         }
-        let mut joints = [PrincipalJoint { twist: Vector6::zeros(), compliance: 0.0 }; 6];
+        let mut joints = [PrincipalJoint {
+            twist: Vector6::zeros(),
+            compliance: 0.0,
+        }; 6];
         for i in 0..3 {
             let e = Vector3::ith(i, 1.0);
             let b: Vector3<f64> = br.column(i).into();
-            joints[i] = PrincipalJoint { twist: crate::math::se3::stack(&e, &b), compliance: ap[(i, i)] };
+            joints[i] = PrincipalJoint {
+                twist: crate::math::se3::stack(&e, &b),
+                compliance: ap[(i, i)],
+            };
             // rows of `u` are the eigenvectors of D_r
             let uj: Vector3<f64> = u.row(i).transpose();
             joints[i + 3] = PrincipalJoint {
@@ -151,12 +173,18 @@ impl PrincipalAxes {
                 compliance: lambda[i].max(0.0),
             };
         }
-        Ok(Self { principal_from_reference: g, joints })
+        Ok(Self {
+            principal_from_reference: g,
+            joints,
+        })
     }
 
     /// Σ c_i t_i t_iᵀ, the compliance in the principal frame (eq. 4).
     pub fn principal_compliance(&self) -> Matrix6<f64> {
-        self.joints.iter().map(|j| j.twist * j.twist.transpose() * j.compliance).sum()
+        self.joints
+            .iter()
+            .map(|j| j.twist * j.twist.transpose() * j.compliance)
+            .sum()
     }
 
     /// The compliance mapped back to the reference frame: Ad_g⁻¹ C_P Ad_g⁻ᵀ.

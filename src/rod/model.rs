@@ -81,9 +81,15 @@ impl ElementModel {
     }
     /// The model of a name given by [`ElementModel::name`].
     pub fn from_name(name: &str) -> Option<Self> {
-        [Self::Planar, Self::PlanarExtensible, Self::Thin, Self::ThinExtensible, Self::Full]
-            .into_iter()
-            .find(|m| m.name() == name)
+        [
+            Self::Planar,
+            Self::PlanarExtensible,
+            Self::Thin,
+            Self::ThinExtensible,
+            Self::Full,
+        ]
+        .into_iter()
+        .find(|m| m.name() == name)
     }
 }
 

@@ -31,7 +31,13 @@ impl Section {
     }
     /// A general section from its area, principal second moments and torsion constant (κ = 5/6).
     pub fn general(area: f64, ixx: f64, iyy: f64, izz: f64) -> Self {
-        Self { area, ixx, iyy, izz, shear_coefficient: 5.0 / 6.0 }
+        Self {
+            area,
+            ixx,
+            iyy,
+            izz,
+            shear_coefficient: 5.0 / 6.0,
+        }
     }
 }
 

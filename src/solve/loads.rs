@@ -42,7 +42,8 @@ impl Loads {
     /// Whether the loads derive from a potential for the given model (dead forces, weight,
     /// and couples only in a planar chain).
     pub fn is_conservative(&self, planar: bool) -> bool {
-        let couple_free = self.tip_couple == Vector3::zeros() && self.follower.moment == Vector3::zeros();
+        let couple_free =
+            self.tip_couple == Vector3::zeros() && self.follower.moment == Vector3::zeros();
         let follower_force_free = self.follower.force == Vector3::zeros();
         follower_force_free && (planar || couple_free)
     }
@@ -52,7 +53,8 @@ impl Loads {
 pub fn point_velocity_map(x: &Vector3<f64>) -> Matrix3x6<f64> {
     let mut m = Matrix3x6::zeros();
     m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-hat(x)));
-    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&Matrix3::identity());
+    m.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&Matrix3::identity());
     m
 }
 
@@ -95,7 +97,8 @@ impl LoadState {
             distal_weight[e] = acc;
             // Σ_{i>e} m ĝ Λ(c_i) = ĝ [−Ŝ_e, M_e I], S_e = Σ m c_i, M_e = Σ m.
             let mut g = Matrix3x6::zeros();
-            g.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-gh * hat(&first_moment)));
+            g.fixed_view_mut::<3, 3>(0, 0)
+                .copy_from(&(-gh * hat(&first_moment)));
             g.fixed_view_mut::<3, 3>(0, 3).copy_from(&(gh * mass));
             dead_gradient[e] += g;
             let c = kin.joint_frames[e].position;
@@ -103,7 +106,13 @@ impl LoadState {
             first_moment += c * element_mass;
             mass += element_mass;
         }
-        Self { tip: total, follower, distal_weight, dead_gradient, element_mass }
+        Self {
+            tip: total,
+            follower,
+            distal_weight,
+            dead_gradient,
+            element_mass,
+        }
     }
 
     /// F_e: the wrench on the joints of element e (tip loads plus the distal weight).
@@ -114,7 +123,10 @@ impl LoadState {
     /// The total weight of the chain as a spatial wrench about B's origin.
     pub fn total_weight(&self, kin: &Kinematics, gravity: &Vector3<f64>) -> Vector6<f64> {
         let w = gravity * self.element_mass;
-        kin.joint_frames.iter().map(|f| stack(&f.position.cross(&w), &w)).sum()
+        kin.joint_frames
+            .iter()
+            .map(|f| stack(&f.position.cross(&w), &w))
+            .sum()
     }
 }
 

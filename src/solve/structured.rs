@@ -32,10 +32,13 @@ impl Tangent {
         let mut u = OMatrix::<f64, U9, Dyn>::zeros(w);
         for (index, b) in self.blocks.iter().enumerate() {
             let pivot: Matrix3<f64> = b.diag - b.upper_row.transpose() * b.upper_col;
-            let inv = pivot.try_inverse().filter(|x| x.iter().all(|v| v.is_finite()));
+            let inv = pivot
+                .try_inverse()
+                .filter(|x| x.iter().all(|v| v.is_finite()));
             let inv = inv.ok_or(SingularMatrix { block: index })?;
             let mut r = OMatrix::<f64, U3, Dyn>::zeros(w);
-            r.view_mut((0, 0), (b.dim, m)).copy_from(&rhs.view((b.start, 0), (b.dim, m)));
+            r.view_mut((0, 0), (b.dim, m))
+                .copy_from(&rhs.view((b.start, 0), (b.dim, m)));
             r -= b.lower_row.transpose() * &s;
             r += b.upper_row.transpose() * &u;
             let mut tcols = r.columns_mut(m, 9);
@@ -48,11 +51,14 @@ impl Tangent {
         // (I − U_T) T = U_0
         let closing = nalgebra::SMatrix::<f64, 9, 9>::identity() - u.columns(m, 9);
         let lu = closing.lu();
-        let t = lu.solve(&u.columns(0, m).into_owned()).ok_or(SingularMatrix { block: usize::MAX })?;
+        let t = lu
+            .solve(&u.columns(0, m).into_owned())
+            .ok_or(SingularMatrix { block: usize::MAX })?;
         let mut out = DMatrix::zeros(self.size, m);
         for (b, x) in self.blocks.iter().zip(&coef) {
             let xb = x.columns(0, m) + x.columns(m, 9) * &t;
-            out.view_mut((b.start, 0), (b.dim, m)).copy_from(&xb.rows(0, b.dim));
+            out.view_mut((b.start, 0), (b.dim, m))
+                .copy_from(&xb.rows(0, b.dim));
         }
         if out.iter().all(|v| v.is_finite()) {
             Ok(out)

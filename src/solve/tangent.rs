@@ -19,7 +19,12 @@ use crate::rod::chain::Kinematics;
 use crate::rod::model::BlockKind;
 
 /// τ = K_θ θ − [ξ′_kᵀ F_k]_k, the joints' unbalanced torques (eq. 12, summed over the chain).
-pub fn joint_residual(stiffness: &DVector<f64>, q: &DVector<f64>, kin: &Kinematics, loads: &LoadState) -> DVector<f64> {
+pub fn joint_residual(
+    stiffness: &DVector<f64>,
+    q: &DVector<f64>,
+    kin: &Kinematics,
+    loads: &LoadState,
+) -> DVector<f64> {
     let mut tau = stiffness.component_mul(q);
     for block in &kin.blocks {
         let f = loads.joint_wrench(block.element);
@@ -85,9 +90,11 @@ impl Tangent {
                     let xi = kin.columns[block.start + i];
                     let (w, _) = split(&xi);
                     t.cols.set_column(i, &xi);
-                    t.lower_row.set_column(i, &(ad_t_mul(&xi, &f_dead) + g.transpose() * w));
+                    t.lower_row
+                        .set_column(i, &(ad_t_mul(&xi, &f_dead) + g.transpose() * w));
                     let mut r = SMatrix::<f64, 9, 1>::zeros();
-                    r.fixed_rows_mut::<6>(0).copy_from(&(-ad_t_mul(&xi, &follower)));
+                    r.fixed_rows_mut::<6>(0)
+                        .copy_from(&(-ad_t_mul(&xi, &follower)));
                     r.fixed_rows_mut::<3>(6).copy_from(&w);
                     t.upper_row.set_column(i, &r);
                     let mut h = SMatrix::<f64, 9, 1>::zeros();
@@ -115,7 +122,10 @@ impl Tangent {
                 t
             })
             .collect();
-        Self { blocks, size: stiffness.len() }
+        Self {
+            blocks,
+            size: stiffness.len(),
+        }
     }
 
     /// K x, in O(N).
@@ -145,4 +155,3 @@ impl Tangent {
         xb
     }
 }
-

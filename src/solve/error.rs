@@ -1,0 +1,58 @@
+//! Why a solve failed. Every variant carries the numbers that explain it.
+
+use thiserror::Error;
+
+use super::report::Solution;
+
+/// A failed solve. The caller's previous state is never modified by a failed solve.
+#[derive(Clone, Debug, Error)]
+pub enum SolveError {
+    /// The problem is not well posed (a field out of range).
+    #[error("invalid problem: {field}: {message}")]
+    Invalid {
+        /// The offending field.
+        field: &'static str,
+        /// What is wrong and what would be valid.
+        message: String,
+    },
+    /// The prescribed tip position is farther from the base than the rod reaches.
+    #[error("tip target unreachable: it is {distance:.6} m from the base, but the rod reaches at most {reach:.6} m")]
+    Unreachable {
+        /// |p_target − p_base| [m].
+        distance: f64,
+        /// The reach: the rod length (times 1 + the allowed axial strain for an extensible rod) [m].
+        reach: f64,
+    },
+    /// Newton's method with continuation did not converge.
+    #[error("did not converge: residual {residual:.3e} after {iterations} iterations, with {load_fraction:.4} of the load or target reached ({reason})")]
+    Diverged {
+        /// Newton iterations spent in all.
+        iterations: usize,
+        /// The last scaled residual.
+        residual: f64,
+        /// How far the continuation got (0 to 1).
+        load_fraction: f64,
+        /// What stopped it.
+        reason: String,
+    },
+    /// An equilibrium was found, but it is unstable and no stable one was found near it.
+    #[error("the equilibrium found is unstable (smallest reduced stiffness eigenvalue {min_eigenvalue:.3e}); no stable branch found nearby")]
+    Unstable {
+        /// The smallest eigenvalue of the (reduced) energy Hessian.
+        min_eigenvalue: f64,
+        /// The unstable equilibrium, for inspection.
+        solution: Box<Solution>,
+    },
+}
+
+impl SolveError {
+    /// The case format's status word for this error.
+    pub fn status(&self) -> &'static str {
+        match self {
+            SolveError::Invalid { .. } => "invalid",
+            SolveError::Unreachable { .. } => "unreachable",
+            SolveError::Diverged { .. } => "diverged",
+            SolveError::Unstable { .. } => "unstable",
+        }
+    }
+}

@@ -1,0 +1,56 @@
+//! Solver parameters.
+
+/// Which linear algebra computes the Newton step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum LinearSolver {
+    /// The O(N) block semiseparable solve [design §6] (default).
+    #[default]
+    Structured,
+    /// The dense O(N³) LU of the entry-by-entry Newton matrix (the paper's way; the oracle).
+    Dense,
+}
+
+/// Parameters of the damped Newton method with continuation. `Default` gives the values
+/// documented on each field.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolveParams {
+    /// Convergence threshold on the scaled residual's ∞-norm (joint torques over joint
+    /// stiffness [rad or strain], position errors over the rod length, rotation errors
+    /// [rad], guide force over EI/l²). Default 1e-10.
+    pub tolerance: f64,
+    /// Newton iterations allowed for one continuation step. Default 25.
+    pub max_iterations: usize,
+    /// The largest change of any rotation coordinate in one Newton step [rad]; longer
+    /// steps are scaled down. Default 0.5.
+    pub max_joint_step: f64,
+    /// The smallest continuation step before the solve gives up. Default 1e-4.
+    pub min_continuation_step: f64,
+    /// Whether to assess stability (a dense eigenvalue problem of size N). Default true.
+    pub assess_stability: bool,
+    /// Above this number of coordinates stability is not assessed. Default 1500.
+    pub max_stability_size: usize,
+    /// If the equilibrium found is unstable under conservative loads, look for a stable
+    /// one from perturbed starts along the unstable directions. Default true.
+    pub seek_stable_branch: bool,
+    /// The largest axial strain that a pose or pin target may ask of an extensible rod
+    /// before it is called unreachable. Default 0.01.
+    pub max_axial_strain: f64,
+    /// The linear solver. Default [`LinearSolver::Structured`].
+    pub linear_solver: LinearSolver,
+}
+
+impl Default for SolveParams {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-10,
+            max_iterations: 25,
+            max_joint_step: 0.5,
+            min_continuation_step: 1e-4,
+            assess_stability: true,
+            max_stability_size: 1500,
+            seek_stable_branch: true,
+            max_axial_strain: 0.01,
+            linear_solver: LinearSolver::Structured,
+        }
+    }
+}

@@ -1,0 +1,126 @@
+//! What to solve: a rod, its discretisation, its base pose, gravity and a tip condition.
+//!
+//! Everything a [`Problem`] holds is in the world frame W; the solver works in the base
+//! frame B internally (the rod is straight along B's +z when undeformed).
+
+use nalgebra::{Isometry3, Vector3};
+
+use crate::math::Wrench;
+use crate::rod::{ElementModel, Rod};
+
+/// Whose axes a tip load's components are fixed in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LoadFrame {
+    /// Fixed in the world frame: a dead load.
+    World,
+    /// Fixed in the tip frame T: a follower load.
+    Tip,
+}
+
+/// The condition at the rod's tip.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TipCondition {
+    /// A load applied at the tip point (the tip is otherwise free) [CZ18 §3.2].
+    Load {
+        /// The load: force [N] and moment about the tip point [N·m], components in `frame`.
+        wrench: Wrench,
+        /// Whether the components are fixed in W (dead) or in T (follower).
+        frame: LoadFrame,
+    },
+    /// The tip frame is clamped at this pose (world_from_tip) [CZ18 §3.3].
+    Pose(Isometry3<f64>),
+    /// The tip point is held at this world position, free to rotate (no tip moment).
+    Pin(Vector3<f64>),
+    /// A frictionless sliding guide [CZ18 §5]: at the guide the tip frame equals
+    /// `world_from_guide`, the force along the guide's z axis vanishes, and the effective
+    /// length l (base to guide, 0 < l ≤ `total_length`) is unknown.
+    Guide {
+        /// The guide's pose in W; the rod slides along its z axis.
+        world_from_guide: Isometry3<f64>,
+        /// L₀ [m], the rod's total length; the part beyond the guide stays straight.
+        total_length: f64,
+    },
+}
+
+impl TipCondition {
+    /// Whether the tip position is prescribed (pose, pin, guide).
+    pub fn holds_position(&self) -> bool {
+        !matches!(self, TipCondition::Load { .. })
+    }
+}
+
+/// One quasi-static rod problem.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Problem {
+    /// The rod; for a guide, `rod.length` is the starting guess for the effective length.
+    pub rod: Rod,
+    /// The element model.
+    pub model: ElementModel,
+    /// n, the number of elements (≥ 1).
+    pub segments: usize,
+    /// The base frame B in W (world_from_base).
+    pub world_from_base: Isometry3<f64>,
+    /// Gravitational acceleration in W [m/s²]; zero for none. Uses `rod.material.density`.
+    pub gravity: Vector3<f64>,
+    /// The tip condition.
+    pub tip: TipCondition,
+}
+
+impl Problem {
+    /// A problem with the base at the origin of W and no gravity.
+    pub fn new(rod: Rod, model: ElementModel, segments: usize, tip: TipCondition) -> Self {
+        Self {
+            rod,
+            model,
+            segments,
+            world_from_base: Isometry3::identity(),
+            gravity: Vector3::zeros(),
+            tip,
+        }
+    }
+
+    /// Whether every load and target stays in the base frame's x–z plane (deflection along
+    /// x, rotation about y), so that the planar models apply. `tol` is relative.
+    pub fn is_planar(&self, tol: f64) -> bool {
+        let b = self.world_from_base.inverse();
+        let small = |x: f64, scale: f64| x.abs() <= tol * scale.max(f64::MIN_POSITIVE);
+        let g = b.rotation * self.gravity;
+        if !small(g.y, g.norm()) {
+            return false;
+        }
+        let planar_pose = |pose: &Isometry3<f64>| {
+            let local = b * pose;
+            let r = local.rotation.to_rotation_matrix();
+            let axis_y = r.matrix().column(1).into_owned();
+            small(local.translation.vector.y, self.rod.length) && small(1.0 - axis_y.y, 1.0)
+        };
+        match &self.tip {
+            TipCondition::Load { wrench, frame } => {
+                let (f, m) = match frame {
+                    LoadFrame::World => (b.rotation * wrench.force, b.rotation * wrench.moment),
+                    LoadFrame::Tip => (wrench.force, wrench.moment),
+                };
+                small(f.y, f.norm()) && small(m.x, m.norm()) && small(m.z, m.norm())
+            }
+            TipCondition::Pose(pose) => planar_pose(pose),
+            TipCondition::Pin(p) => small((b * nalgebra::Point3::from(*p)).y, self.rod.length),
+            TipCondition::Guide {
+                world_from_guide, ..
+            } => planar_pose(world_from_guide),
+        }
+    }
+
+    /// The least element model the problem needs (the case format's `auto`): planar when
+    /// [`Problem::is_planar`], thin otherwise, with extension whenever the tip position is
+    /// held by a pose or pin (a guide has its free length instead) [design §3].
+    pub fn auto_model(&self) -> ElementModel {
+        let planar = self.is_planar(1e-12);
+        let extensible = matches!(self.tip, TipCondition::Pose(_) | TipCondition::Pin(_));
+        match (planar, extensible) {
+            (true, false) => ElementModel::Planar,
+            (true, true) => ElementModel::PlanarExtensible,
+            (false, false) => ElementModel::Thin,
+            (false, true) => ElementModel::ThinExtensible,
+        }
+    }
+}

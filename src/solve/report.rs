@@ -1,0 +1,77 @@
+//! What a solve returns: the state to warm-start from, the results in W, and a report.
+
+use nalgebra::{DVector, Isometry3, Point3, Vector6};
+
+use crate::math::Wrench;
+use crate::rod::Chain;
+
+/// The unknowns of a solve, enough to warm-start the next one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    /// θ, the joint coordinates (rotations [rad], strains).
+    pub q: DVector<f64>,
+    /// The constraint reaction on the tip as a spatial wrench in B about B's origin (pose,
+    /// guide), or [0; f] with f the pin force in B; zero for a load problem.
+    pub reaction: Vector6<f64>,
+    /// l [m], the effective length.
+    pub length: f64,
+}
+
+/// Whether the equilibrium is stable.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Stability {
+    /// The (reduced) energy Hessian is positive definite.
+    Stable {
+        /// Its smallest eigenvalue [N·m per unit coordinate²].
+        min_eigenvalue: f64,
+    },
+    /// The (reduced) energy Hessian has negative eigenvalues.
+    Unstable {
+        /// Its smallest eigenvalue.
+        min_eigenvalue: f64,
+        /// How many eigenvalues are negative.
+        negative: usize,
+    },
+    /// Not assessed, and why.
+    NotAssessed(&'static str),
+}
+
+/// How the solve went.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    /// Newton iterations in all (over all continuation steps).
+    pub iterations: usize,
+    /// Continuation steps taken (1 when the target was reached directly).
+    pub continuation_steps: usize,
+    /// The final scaled residual (∞-norm).
+    pub residual: f64,
+    /// The scaled residual at every iteration of the last continuation step.
+    pub residual_history: Vec<f64>,
+    /// Stability of the equilibrium.
+    pub stability: Stability,
+    /// Whether the result came from a perturbed start after the first equilibrium was unstable.
+    pub stable_branch_search: bool,
+}
+
+/// A converged equilibrium.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    /// The unknowns (for warm starts).
+    pub state: State,
+    /// The chain that was solved (model, n, effective length).
+    pub chain: Chain,
+    /// The tip frame in W (world_from_tip).
+    pub tip: Isometry3<f64>,
+    /// The wrench the outside applies to the rod at the tip: components in W, moment about the tip point.
+    pub tip_wrench: Wrench,
+    /// The wrench the support applies to the rod at the base: components in W, moment about the base point.
+    pub base_wrench: Wrench,
+    /// The rod's total weight as a wrench in W about the base point (zero without gravity).
+    pub weight: Wrench,
+    /// The centreline at the element boundaries in W, base first, tip last (n + 1 points).
+    pub shape: Vec<Point3<f64>>,
+    /// For a guide: the free end beyond it, the guide frame moved by L₀ − l along its z.
+    pub end: Option<Isometry3<f64>>,
+    /// How the solve went.
+    pub report: Report,
+}
