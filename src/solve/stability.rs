@@ -9,7 +9,7 @@
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
-use super::dense::dense_tangent;
+use super::tangent::Tangent;
 use super::loads::point_velocity_map;
 use super::params::SolveParams;
 use super::report::{Stability, State};
@@ -53,9 +53,26 @@ pub(crate) fn assess(system: &System, x: &State, params: &SolveParams) -> Assess
         Kind::Pose(_) | Kind::Pin(_) => Some(()),
     };
     let ev = system.eval(x, 1.0);
-    let k = dense_tangent(&ev.stiffness, &ev.kin, &ev.loads, &ev.load_state);
+    let k = Tangent::new(&ev.stiffness, &ev.kin, &ev.load_state).to_dense();
     let h = (&k + k.transpose()) * 0.5;
     let n = h.nrows();
+    // A positive definite H is positive definite on every subspace: Cholesky (N³/3) settles
+    // the common case; the smallest eigenvalue then comes from inverse iteration on H (for a
+    // held tip a lower bound of the reduced one).
+    if let Some(chol) = h.clone().cholesky() {
+        let mut v = DVector::from_element(n, 1.0 / (n as f64).sqrt());
+        let mut estimate = 0.0;
+        for _ in 0..30 {
+            let w = chol.solve(&v);
+            let norm = w.norm();
+            if !(norm.is_finite() && norm > 0.0) {
+                break;
+            }
+            estimate = 1.0 / norm;
+            v = w / norm;
+        }
+        return Assessment { stability: Stability::Stable { min_eigenvalue: estimate }, direction: None };
+    }
     let m = match (constraint, system.kind) {
         (Some(()), Kind::Pin(_)) => {
             let lam = point_velocity_map(&ev.kin.tip.position);

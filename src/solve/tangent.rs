@@ -10,7 +10,7 @@
 //!
 //! So K = D + tril(P Ξᵀ) + triu(R Hᵀ) with block generators of rank 6 and 9.
 
-use nalgebra::{DVector, Matrix3, Matrix6x3, SMatrix, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6x3, SMatrix, Vector3, Vector6};
 
 use super::loads::LoadState;
 use crate::math::se3::{ad_mul, ad_t_mul, split};
@@ -153,5 +153,24 @@ impl Tangent {
         let mut xb = Vector3::zeros();
         xb.rows_mut(0, b.dim).copy_from(&x.rows(b.start, b.dim));
         xb
+    }
+}
+
+impl Tangent {
+    /// The dense N×N matrix the generators describe, in O(N²) (for stability checks).
+    pub fn to_dense(&self) -> DMatrix<f64> {
+        let mut k = DMatrix::zeros(self.size, self.size);
+        for (bi, b) in self.blocks.iter().enumerate() {
+            for (bj, c) in self.blocks.iter().enumerate() {
+                let block = match bi.cmp(&bj) {
+                    std::cmp::Ordering::Greater => b.lower_row.transpose() * c.cols,
+                    std::cmp::Ordering::Less => b.upper_row.transpose() * c.upper_col,
+                    std::cmp::Ordering::Equal => b.diag,
+                };
+                k.view_mut((b.start, c.start), (b.dim, c.dim))
+                    .copy_from(&block.view((0, 0), (b.dim, c.dim)));
+            }
+        }
+        k
     }
 }
