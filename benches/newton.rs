@@ -1,1 +1,70 @@
-fn main() {}
+//! Cost of one Newton iteration: forward kinematics, joint residual, Newton matrix and the
+//! linear solve, for the O(N) structured path against the dense O(N³) oracle.
+//!
+//! `cargo bench --bench newton`; the README's table comes from `rodchain bench`, which runs
+//! the same kernels in one process and prints the ratios.
+
+use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+use nalgebra::{DMatrix, DVector, Vector3};
+use rodchain::rod::{Chain, ElementModel, Material, Rod, Section};
+use rodchain::solve::dense::{dense_solve, dense_tangent};
+use rodchain::solve::{joint_residual, LoadState, Loads, Tangent};
+
+fn setup(n: usize) -> (Chain, Loads, DVector<f64>) {
+    let rod = Rod {
+        length: 1.0,
+        section: Section::circle(1e-3),
+        material: Material { youngs_modulus: 56e9, shear_modulus: 21.5e9, density: 1900.0 },
+    };
+    let chain = Chain::new(rod, ElementModel::Thin, n);
+    let q = DVector::from_fn(chain.num_coordinates(), |i, _| 0.3 * ((i as f64) * 0.7).sin() / n as f64);
+    let loads = Loads {
+        tip_force: Vector3::new(0.1, 0.05, -0.02),
+        tip_couple: Vector3::new(0.0, 0.01, 0.002),
+        gravity: Vector3::new(0.0, 0.0, -9.81),
+        mass_per_length: rod.mass_per_length(),
+        ..Loads::default()
+    };
+    (chain, loads, q)
+}
+
+fn structured_iteration(chain: &Chain, loads: &Loads, q: &DVector<f64>) -> DMatrix<f64> {
+    let (k, _) = chain.stiffness();
+    let kin = chain.forward(q);
+    let ls = LoadState::new(loads, &kin, chain.segment_length());
+    let tau = joint_residual(&k, q, &kin, &ls);
+    let rhs = DMatrix::from_column_slice(tau.len(), 1, tau.as_slice());
+    Tangent::new(&k, &kin, &ls).solve(&rhs).unwrap_or(rhs)
+}
+
+fn dense_iteration(chain: &Chain, loads: &Loads, q: &DVector<f64>) -> DMatrix<f64> {
+    let (k, _) = chain.stiffness();
+    let kin = chain.forward(q);
+    let ls = LoadState::new(loads, &kin, chain.segment_length());
+    let tau = joint_residual(&k, q, &kin, &ls);
+    let rhs = DMatrix::from_column_slice(tau.len(), 1, tau.as_slice());
+    dense_solve(&dense_tangent(&k, &kin, loads, &ls), &rhs).unwrap_or(rhs)
+}
+
+fn newton_iteration(c: &mut Criterion) {
+    let mut group = c.benchmark_group("newton_iteration_structured");
+    for n in [25, 50, 100, 200, 400, 800, 1600] {
+        let (chain, loads, q) = setup(n);
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| structured_iteration(black_box(&chain), &loads, &q))
+        });
+    }
+    group.finish();
+    let mut group = c.benchmark_group("newton_iteration_dense");
+    group.sample_size(10);
+    for n in [25, 50, 100] {
+        let (chain, loads, q) = setup(n);
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| dense_iteration(black_box(&chain), &loads, &q))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, newton_iteration);
+criterion_main!(benches);

@@ -1,0 +1,288 @@
+//! The case file as written: plain serde structs, one per JSON object of the case format
+//! (`/work/shared/spec/case-format.md`), each with `deny_unknown_fields` so that a typo is
+//! an error. Nothing here checks ranges; [`super::validate`] does, naming the field.
+//!
+//! Conventions (from the spec): SI units; a vector is `[x, y, z]` with components in the
+//! world frame W; a rotation is row-major `[[r11, r12, r13], [r21, …], [r31, …]]` whose
+//! columns are the rotated frame's axes in W.
+
+use serde::Deserialize;
+
+use super::error::CaseError;
+
+/// A 3-vector `[x, y, z]`, components in W.
+pub type Vec3 = [f64; 3];
+/// A 3×3 rotation, row-major; its columns are the rotated frame's axes in W.
+pub type Rows3 = [[f64; 3]; 3];
+
+/// One rod problem: the whole case file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// A label, echoed nowhere; optional.
+    pub name: Option<String>,
+    /// The rod.
+    pub rod: RodInput,
+    /// n, the number of elements (1 to 100000). Absent: chosen for `tolerance`.
+    pub segments: Option<u64>,
+    /// The wanted tip-position accuracy as a fraction of `rod.length`, in (0, 1). Used only
+    /// without `segments`; with neither, 1e-4.
+    pub tolerance: Option<f64>,
+    /// The element model. Default `auto`.
+    #[serde(default)]
+    pub model: ModelChoice,
+    /// Gravitational acceleration in W [m/s²]. Default: none.
+    pub gravity: Option<Vec3>,
+    /// The base frame B in W. Default: identity.
+    pub base: Option<BaseInput>,
+    /// What holds or loads the tip: exactly one of `load`, `pose`, `pin`, `guide`.
+    pub tip: TipInput,
+}
+
+/// `rod`: length, section and material.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RodInput {
+    /// L [m] (for a guide: the starting guess for the effective length l).
+    pub length: f64,
+    /// The cross-section.
+    pub section: SectionInput,
+    /// E [Pa].
+    pub youngs_modulus: f64,
+    /// G [Pa].
+    pub shear_modulus: f64,
+    /// ρ [kg/m³]; default 0. Only used with `gravity`.
+    #[serde(default)]
+    pub density: f64,
+}
+
+/// `rod.section`: exactly one of `circle` or `general`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(try_from = "SectionFields")]
+pub enum SectionInput {
+    /// `{ "circle": { "radius": r } }`: a solid circle.
+    Circle(CircleInput),
+    /// `{ "general": { "area": A, "ixx": I_xx, "iyy": I_yy, "izz": J } }`.
+    General(GeneralInput),
+}
+
+/// `rod.section.circle`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CircleInput {
+    /// r [m].
+    pub radius: f64,
+}
+
+/// `rod.section.general`: principal properties about B's x and y axes.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeneralInput {
+    /// A [m²].
+    pub area: f64,
+    /// I_xx [m⁴], about B's x axis.
+    pub ixx: f64,
+    /// I_yy [m⁴], about B's y axis.
+    pub iyy: f64,
+    /// J [m⁴], the torsion constant about z.
+    pub izz: f64,
+}
+
+/// The section as the JSON object holds it, before "exactly one" is checked.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SectionFields {
+    circle: Option<CircleInput>,
+    general: Option<GeneralInput>,
+}
+
+impl TryFrom<SectionFields> for SectionInput {
+    type Error = String;
+    fn try_from(fields: SectionFields) -> Result<Self, String> {
+        match (fields.circle, fields.general) {
+            (Some(c), None) => Ok(SectionInput::Circle(c)),
+            (None, Some(g)) => Ok(SectionInput::General(g)),
+            (None, None) => Err("give one section: `circle` or `general`, got none".into()),
+            (Some(_), Some(_)) => {
+                Err("give one section: `circle` or `general`, got both".into())
+            }
+        }
+    }
+}
+
+/// `model`: which joints each element has.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelChoice {
+    /// The least model the case needs (default).
+    #[default]
+    Auto,
+    /// One revolute joint per element (base x–z plane).
+    Planar,
+    /// Planar plus extension (accepted because the solver's messages suggest it).
+    PlanarExtensible,
+    /// Bending ×2 plus torsion.
+    Thin,
+    /// Thin plus extension.
+    ThinExtensible,
+    /// Bending ×2, torsion, shear ×2, extension.
+    Full,
+}
+
+/// `base`: the base frame B in W (world_from_base).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaseInput {
+    /// B's origin in W [m]; default the origin.
+    #[serde(default)]
+    pub position: Vec3,
+    /// B's axes in W (columns), row-major; default identity.
+    pub rotation: Option<Rows3>,
+}
+
+/// `tip`: exactly one tip condition.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(try_from = "TipFields")]
+pub enum TipInput {
+    /// `load`: a load at the tip point; the tip is otherwise free.
+    Load(LoadInput),
+    /// `pose`: the tip frame clamped at a pose.
+    Pose(PoseInput),
+    /// `pin`: the tip point held, free to rotate.
+    Pin(PinInput),
+    /// `guide`: a frictionless sliding guide.
+    Guide(GuideInput),
+}
+
+/// `tip.load`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadInput {
+    /// f [N], components in `frame`; default zero.
+    #[serde(default)]
+    pub force: Vec3,
+    /// m [N·m] about the tip point, components in `frame`; default zero.
+    #[serde(default)]
+    pub moment: Vec3,
+    /// Whose axes the components are fixed in; default `world` (a dead load).
+    #[serde(default)]
+    pub frame: FrameChoice,
+}
+
+/// `tip.load.frame`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FrameChoice {
+    /// Components fixed in W: a dead load (default).
+    #[default]
+    World,
+    /// Components fixed in the tip frame T: a follower load.
+    Tip,
+}
+
+/// `tip.pose`: world_from_tip.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoseInput {
+    /// The tip point in W [m].
+    pub position: Vec3,
+    /// The tip axes in W (columns), row-major.
+    pub rotation: Rows3,
+}
+
+/// `tip.pin`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PinInput {
+    /// The tip point in W [m].
+    pub position: Vec3,
+}
+
+/// `tip.guide`: world_from_guide and the rod's total length.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GuideInput {
+    /// The guide point in W [m].
+    pub position: Vec3,
+    /// The guide axes in W (columns), row-major; the rod slides along the third column.
+    pub rotation: Rows3,
+    /// L₀ [m], the rod's total length.
+    pub total_length: f64,
+}
+
+/// The tip as the JSON object holds it, before "exactly one" is checked.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TipFields {
+    load: Option<LoadInput>,
+    pose: Option<PoseInput>,
+    pin: Option<PinInput>,
+    guide: Option<GuideInput>,
+}
+
+impl TryFrom<TipFields> for TipInput {
+    type Error = String;
+    fn try_from(f: TipFields) -> Result<Self, String> {
+        let given: Vec<&str> = [
+            ("load", f.load.is_some()),
+            ("pose", f.pose.is_some()),
+            ("pin", f.pin.is_some()),
+            ("guide", f.guide.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(name, present)| present.then_some(name))
+        .collect();
+        let tip = match (f.load, f.pose, f.pin, f.guide) {
+            (Some(l), None, None, None) => TipInput::Load(l),
+            (None, Some(p), None, None) => TipInput::Pose(p),
+            (None, None, Some(p), None) => TipInput::Pin(p),
+            (None, None, None, Some(g)) => TipInput::Guide(g),
+            _ => {
+                let got = if given.is_empty() {
+                    "none".to_string()
+                } else {
+                    given.join(" and ")
+                };
+                return Err(format!(
+                    "give exactly one tip condition: `load`, `pose`, `pin` or `guide`, got {got}"
+                ));
+            }
+        };
+        Ok(tip)
+    }
+}
+
+/// Parses a case from JSON text; `source` names where the text came from (a file name, or
+/// `<stdin>`) for the error message, which also gives serde_json's line and column and the
+/// JSON path of the offending value (`rod.lenght`).
+pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
+    serde_json::from_str(text).map_err(|error| {
+        let suffix = format!(" at line {} column {}", error.line(), error.column());
+        let full = error.to_string();
+        let message = full.strip_suffix(&suffix).unwrap_or(&full).to_string();
+        let offset = byte_offset(text, error.line(), error.column());
+        let path = super::json_path::path_at(&text[..offset], &message);
+        CaseError::Parse {
+            source_name: source.to_string(),
+            line: error.line(),
+            column: error.column(),
+            path,
+            message,
+        }
+    })
+}
+
+/// The byte offset of serde_json's (1-based line, column) in `text`, clamped to the text
+/// and moved back to a character boundary.
+fn byte_offset(text: &str, line: usize, column: usize) -> usize {
+    let line_start: usize = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum();
+    let mut offset = (line_start + column).min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    offset
+}

@@ -1,0 +1,295 @@
+//! From a parsed [`Case`] to a [`Problem`] and how to discretise it, checking every field
+//! before any solve. Each error names the JSON field (`rod.section.circle.radius`,
+//! `tip.pose.rotation`) and says what would be valid.
+//!
+//! | case field | solver |
+//! |---|---|
+//! | `rod.section.circle.radius` | [`Section::circle`] |
+//! | `rod.section.general` {area, ixx, iyy, izz} | [`Section::general`] |
+//! | `base` {position, rotation} | [`Problem::world_from_base`] |
+//! | `tip.load` {force, moment, frame} | [`TipCondition::Load`] |
+//! | `tip.pose`, `tip.pin`, `tip.guide` | [`TipCondition::Pose`], [`TipCondition::Pin`], [`TipCondition::Guide`] |
+//! | `model` | [`ElementModel`]; `auto` is [`Problem::auto_model`] |
+//! | `segments` / `tolerance` | [`Discretisation`] |
+
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+use super::error::CaseError;
+use super::input::{
+    BaseInput, Case, FrameChoice, ModelChoice, RodInput, Rows3, SectionInput, TipInput, Vec3,
+};
+use crate::math::Wrench;
+use crate::rod::{ElementModel, Material, Rod, Section};
+use crate::solve::{LoadFrame, Problem, TipCondition};
+
+/// The tolerance used when a case gives neither `segments` nor `tolerance`: the tip
+/// position to 1e-4 of the rod length.
+pub const DEFAULT_TOLERANCE: f64 = 1e-4;
+/// The largest `segments` a case may ask for.
+pub const MAX_SEGMENTS: u64 = 100_000;
+/// How far a given rotation may be from orthonormal with det +1: ‖RᵀR − I‖_F and |det R − 1|.
+pub const ROTATION_TOLERANCE: f64 = 1e-6;
+/// The relative tolerance of the planarity check for `model: "planar"` (as `auto` uses).
+pub const PLANAR_TOLERANCE: f64 = 1e-12;
+
+/// How the rod is cut into elements.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Discretisation {
+    /// `segments`: exactly this n.
+    Segments(usize),
+    /// `tolerance` (or the default): n chosen by [`crate::solve::solve_to_tolerance`].
+    Tolerance(f64),
+}
+
+/// A checked case, ready to solve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ValidCase {
+    /// The problem; its `segments` is the case's n, or 1 when n is to be chosen.
+    pub problem: Problem,
+    /// Fixed n or a tolerance.
+    pub discretisation: Discretisation,
+}
+
+/// Checks `case` and builds its problem. The model is resolved here (`auto` →
+/// [`Problem::auto_model`]); a held tip with an inextensible model is left for the solver
+/// to reject (its [`crate::solve::SolveError::Invalid`] names `model`).
+pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
+    let rod = rod(&case.rod)?;
+    let discretisation = discretisation(case)?;
+    let world_from_base = match &case.base {
+        None => Isometry3::identity(),
+        Some(base) => base_pose(base)?,
+    };
+    let gravity = match &case.gravity {
+        None => Vector3::zeros(),
+        Some(g) => vector("gravity", g)?,
+    };
+    let tip = tip(&case.tip, &rod)?;
+    let segments = match discretisation {
+        Discretisation::Segments(n) => n,
+        Discretisation::Tolerance(_) => 1,
+    };
+    let mut problem = Problem {
+        rod,
+        model: ElementModel::Thin,
+        segments,
+        world_from_base,
+        gravity,
+        tip,
+    };
+    problem.model = model(case.model, &problem)?;
+    Ok(ValidCase {
+        problem,
+        discretisation,
+    })
+}
+
+fn rod(input: &RodInput) -> Result<Rod, CaseError> {
+    let length = positive("rod.length", input.length, "m")?;
+    let youngs_modulus = positive("rod.youngs_modulus", input.youngs_modulus, "Pa")?;
+    let shear_modulus = positive("rod.shear_modulus", input.shear_modulus, "Pa")?;
+    if !(input.density.is_finite() && input.density >= 0.0) {
+        return Err(CaseError::invalid(
+            "rod.density",
+            format!(
+                "must be a non-negative finite number [kg/m³] (0 for a weightless rod), got {}",
+                input.density
+            ),
+        ));
+    }
+    let (field, section) = match &input.section {
+        SectionInput::Circle(c) => (
+            "rod.section.circle.radius",
+            Section::circle(positive("rod.section.circle.radius", c.radius, "m")?),
+        ),
+        SectionInput::General(g) => (
+            "rod.section.general",
+            Section::general(
+                positive("rod.section.general.area", g.area, "m²")?,
+                positive("rod.section.general.ixx", g.ixx, "m⁴")?,
+                positive("rod.section.general.iyy", g.iyy, "m⁴")?,
+                positive("rod.section.general.izz", g.izz, "m⁴")?,
+            ),
+        ),
+    };
+    // A radius like 1e100 passes `positive` but its r⁴ overflows (or 1e-90 underflows).
+    let derived = [section.area, section.ixx, section.iyy, section.izz];
+    if !derived.iter().all(|v| v.is_finite() && *v > 0.0) {
+        return Err(CaseError::invalid(
+            field,
+            format!(
+                "gives section properties that are not positive finite numbers (A = {}, I_xx = {}, I_yy = {}, J = {}); give values of a physical size",
+                section.area, section.ixx, section.iyy, section.izz
+            ),
+        ));
+    }
+    Ok(Rod {
+        length,
+        section,
+        material: Material {
+            youngs_modulus,
+            shear_modulus,
+            density: input.density,
+        },
+    })
+}
+
+fn discretisation(case: &Case) -> Result<Discretisation, CaseError> {
+    match (case.segments, case.tolerance) {
+        (Some(_), Some(_)) => Err(CaseError::invalid(
+            "tolerance",
+            "give one of `segments` (a fixed number of elements) or `tolerance` (n chosen for it), not both",
+        )),
+        (Some(n), None) => {
+            if !(1..=MAX_SEGMENTS).contains(&n) {
+                return Err(CaseError::invalid(
+                    "segments",
+                    format!("must be an integer from 1 to {MAX_SEGMENTS}, got {n}"),
+                ));
+            }
+            // n ≤ 100000 fits any usize.
+            Ok(Discretisation::Segments(n as usize))
+        }
+        (None, Some(tol)) => {
+            if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
+                return Err(CaseError::invalid(
+                    "tolerance",
+                    format!(
+                        "must be a fraction of the rod length strictly between 0 and 1 (for example 1e-4), got {tol}"
+                    ),
+                ));
+            }
+            Ok(Discretisation::Tolerance(tol))
+        }
+        (None, None) => Ok(Discretisation::Tolerance(DEFAULT_TOLERANCE)),
+    }
+}
+
+fn tip(input: &TipInput, rod: &Rod) -> Result<TipCondition, CaseError> {
+    Ok(match input {
+        TipInput::Load(load) => TipCondition::Load {
+            wrench: Wrench::new(
+                vector("tip.load.moment", &load.moment)?,
+                vector("tip.load.force", &load.force)?,
+            ),
+            frame: match load.frame {
+                FrameChoice::World => LoadFrame::World,
+                FrameChoice::Tip => LoadFrame::Tip,
+            },
+        },
+        TipInput::Pose(pose) => TipCondition::Pose(isometry(
+            "tip.pose",
+            &pose.position,
+            &pose.rotation,
+        )?),
+        TipInput::Pin(pin) => TipCondition::Pin(vector("tip.pin.position", &pin.position)?),
+        TipInput::Guide(guide) => {
+            let total_length = positive("tip.guide.total_length", guide.total_length, "m")?;
+            if rod.length > total_length {
+                return Err(CaseError::invalid(
+                    "rod.length",
+                    format!(
+                        "for a guide, rod.length is the starting guess for the effective length l (base to guide) and must not exceed tip.guide.total_length = {total_length} m, got {} m",
+                        rod.length
+                    ),
+                ));
+            }
+            TipCondition::Guide {
+                world_from_guide: isometry("tip.guide", &guide.position, &guide.rotation)?,
+                total_length,
+            }
+        }
+    })
+}
+
+fn model(choice: ModelChoice, problem: &Problem) -> Result<ElementModel, CaseError> {
+    let model = match choice {
+        ModelChoice::Auto => return Ok(problem.auto_model()),
+        ModelChoice::Planar => ElementModel::Planar,
+        ModelChoice::PlanarExtensible => ElementModel::PlanarExtensible,
+        ModelChoice::Thin => ElementModel::Thin,
+        ModelChoice::ThinExtensible => ElementModel::ThinExtensible,
+        ModelChoice::Full => ElementModel::Full,
+    };
+    if model.is_planar() && !problem.is_planar(PLANAR_TOLERANCE) {
+        return Err(CaseError::invalid(
+            "model",
+            format!(
+                "`{model}` keeps the rod in the base frame's x–z plane (deflection along x, rotation about y), but this case's load, target or gravity leaves that plane; use `thin`, `full` or `auto`"
+            ),
+        ));
+    }
+    Ok(model)
+}
+
+fn base_pose(base: &BaseInput) -> Result<Isometry3<f64>, CaseError> {
+    const IDENTITY: Rows3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    isometry(
+        "base",
+        &base.position,
+        base.rotation.as_ref().unwrap_or(&IDENTITY),
+    )
+}
+
+/// The pose `{field}.position`, `{field}.rotation` as an isometry (world_from_frame).
+fn isometry(field: &str, position: &Vec3, rows: &Rows3) -> Result<Isometry3<f64>, CaseError> {
+    let p = vector(&format!("{field}.position"), position)?;
+    let r = rotation(&format!("{field}.rotation"), rows)?;
+    Ok(Isometry3::from_parts(Translation3::from(p), r))
+}
+
+/// A rotation from its row-major rows, checked to be orthonormal with det +1 within
+/// [`ROTATION_TOLERANCE`], then projected onto SO(3) (R = UVᵀ of its SVD) so that the
+/// solver sees an exact rotation.
+fn rotation(field: &str, rows: &Rows3) -> Result<UnitQuaternion<f64>, CaseError> {
+    let m = Matrix3::from_fn(|i, j| rows[i][j]);
+    let expected = "must be a rotation matrix: 3 rows of 3 numbers, row-major, whose columns are the frame's axes in W (orthonormal, determinant +1";
+    if !m.iter().all(|x| x.is_finite()) {
+        return Err(CaseError::invalid(
+            field,
+            format!("{expected}); it has a non-finite entry"),
+        ));
+    }
+    let orthonormality = (m.transpose() * m - Matrix3::identity()).norm();
+    let det = m.determinant();
+    if orthonormality > ROTATION_TOLERANCE || (det - 1.0).abs() > ROTATION_TOLERANCE {
+        return Err(CaseError::invalid(
+            field,
+            format!(
+                "{expected}, each within {ROTATION_TOLERANCE:e}); got ‖RᵀR − I‖ = {orthonormality:.3e}, det R = {det:.6}"
+            ),
+        ));
+    }
+    let svd = m.svd(true, true);
+    match (svd.u, svd.v_t) {
+        (Some(u), Some(v_t)) => Ok(UnitQuaternion::from_rotation_matrix(
+            &Rotation3::from_matrix_unchecked(u * v_t),
+        )),
+        _ => Err(CaseError::invalid(
+            field,
+            format!("{expected}); its singular value decomposition failed"),
+        )),
+    }
+}
+
+fn vector(field: &str, v: &Vec3) -> Result<Vector3<f64>, CaseError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(Vector3::from(*v))
+    } else {
+        Err(CaseError::invalid(
+            field,
+            format!("must be 3 finite numbers, got {v:?}"),
+        ))
+    }
+}
+
+fn positive(field: &str, value: f64, unit: &str) -> Result<f64, CaseError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(CaseError::invalid(
+            field,
+            format!("must be a positive finite number [{unit}], got {value}"),
+        ))
+    }
+}
