@@ -1,4 +1,10 @@
-#![doc = "rodchain"]
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs, unreachable_pub)]
+#![warn(clippy::print_stdout, clippy::allow_attributes_without_reason)]
+
 pub mod math;
 pub mod rod;
 pub mod solve;
+
+#[cfg(feature = "cli")]
+pub mod case;

@@ -52,6 +52,13 @@ pub struct Frame {
 }
 
 impl Frame {
+    /// A distance between two frames: |p_a − p_b|/`length` plus the angle of R_aᵀR_b [rad].
+    pub fn distance(&self, other: &Frame, length: f64) -> f64 {
+        let r = self.rotation.transpose() * other.rotation;
+        let cos = ((r.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
+        (self.position - other.position).norm() / length + cos.acos()
+    }
+
     /// The frame as an isometry (base_from_frame).
     pub fn isometry(&self) -> Isometry3<f64> {
         Isometry3::from_parts(

@@ -90,6 +90,9 @@ fn newton(
 /// prediction through the last two equilibria.
 ///
 /// A held tip starts with λ = 1/8, where its continuation spring is 7× softer than the rod.
+/// A step whose equilibrium lies farther from the prediction than
+/// [`SolveParams::max_continuation_jump`] is retried with a smaller step: Newton may have
+/// jumped to another branch (an inclined compressive load has several).
 fn continuation(
     system: &System,
     params: &SolveParams,
@@ -112,7 +115,19 @@ fn continuation(
             }
             _ => x.clone(),
         };
+        let predicted = system.tip_of(&start);
         match newton(system, target, start, params) {
+            Ok(c)
+                if step > 1.0 / 64.0
+                    && system
+                        .tip_of(&c.state)
+                        .distance(&predicted, system.rod.length)
+                        > params.max_continuation_jump =>
+            {
+                // converged, but far from the prediction: perhaps on another branch
+                *total += c.iterations;
+                step *= 0.25;
+            }
             Ok(c) => {
                 *total += c.iterations;
                 steps += 1;

@@ -25,6 +25,11 @@ pub struct SolveParams {
     pub max_joint_step: f64,
     /// The smallest continuation step before the solve gives up. Default 1e-4.
     pub min_continuation_step: f64,
+    /// In continuation, an equilibrium farther than this from the predicted one (tip
+    /// distance over L plus tip rotation [rad], see `Frame::distance`) is refused and the
+    /// step shortened, so that the solve follows the branch that grows from the unloaded
+    /// rod. Default 0.3.
+    pub max_continuation_jump: f64,
     /// Whether to assess stability (a dense eigenvalue problem of size N). Default true.
     pub assess_stability: bool,
     /// Above this number of coordinates stability is not assessed. Default 1500.
@@ -46,6 +51,7 @@ impl Default for SolveParams {
             max_iterations: 25,
             max_joint_step: 0.5,
             min_continuation_step: 1e-4,
+            max_continuation_jump: 0.3,
             assess_stability: true,
             max_stability_size: 1500,
             seek_stable_branch: true,

@@ -40,7 +40,16 @@ pub fn solve_to_tolerance(
             message: format!("must be a positive fraction of the length, got {tolerance}"),
         });
     }
-    let at = |segments: usize| solve(&Problem { segments, ..*problem }, params, None);
+    let at = |segments: usize| {
+        solve(
+            &Problem {
+                segments,
+                ..*problem
+            },
+            params,
+            None,
+        )
+    };
     let (n1, n2) = (COARSE_SEGMENTS, 2 * COARSE_SEGMENTS);
     let coarse = at(n1)?;
     let fine = at(n2)?;
@@ -59,5 +68,12 @@ pub fn solve_to_tolerance(
     let segments = (wanted as usize).clamp(n2, MAX_SEGMENTS);
     let estimated_error = e2 * (n2 as f64 / segments as f64).powi(2);
     let solution = if segments == n2 { fine } else { at(segments)? };
-    Ok((solution, Resolution { segments, estimated_error, tolerance }))
+    Ok((
+        solution,
+        Resolution {
+            segments,
+            estimated_error,
+            tolerance,
+        },
+    ))
 }

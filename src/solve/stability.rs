@@ -9,16 +9,16 @@
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
-use super::tangent::Tangent;
 use super::loads::point_velocity_map;
 use super::params::SolveParams;
 use super::report::{Stability, State};
 use super::system::{Kind, System};
+use super::tangent::Tangent;
 
 /// A stability verdict and, when unstable, the most unstable direction in θ.
 pub(crate) struct Assessment {
-    pub stability: Stability,
-    pub direction: Option<DVector<f64>>,
+    pub(crate) stability: Stability,
+    pub(crate) direction: Option<DVector<f64>>,
 }
 
 fn not_assessed(reason: &'static str) -> Assessment {
@@ -71,7 +71,12 @@ pub(crate) fn assess(system: &System, x: &State, params: &SolveParams) -> Assess
             estimate = 1.0 / norm;
             v = w / norm;
         }
-        return Assessment { stability: Stability::Stable { min_eigenvalue: estimate }, direction: None };
+        return Assessment {
+            stability: Stability::Stable {
+                min_eigenvalue: estimate,
+            },
+            direction: None,
+        };
     }
     let m = match (constraint, system.kind) {
         (Some(()), Kind::Pin(_)) => {

@@ -57,7 +57,12 @@ impl Tangent {
         if !closing.is_invertible() {
             return Err(SingularMatrix { block: usize::MAX });
         }
-        Ok(Factored { tangent: self, pivots, coupling, closing })
+        Ok(Factored {
+            tangent: self,
+            pivots,
+            coupling,
+            closing,
+        })
     }
 
     /// Solves K X = R for X (N × m) in O(N).
@@ -79,12 +84,16 @@ impl Factored<'_> {
                 for k in 0..b.dim {
                     r[k] = rhs[(b.start + k, col)];
                 }
-                let a = self.pivots[i] * (r - b.lower_row.transpose() * s0 + b.upper_row.transpose() * u0);
+                let a = self.pivots[i]
+                    * (r - b.lower_row.transpose() * s0 + b.upper_row.transpose() * u0);
                 s0 += b.cols * a;
                 u0 += b.upper_col * a;
                 alpha[i] = a;
             }
-            let total = self.closing.solve(&u0).ok_or(SingularMatrix { block: usize::MAX })?;
+            let total = self
+                .closing
+                .solve(&u0)
+                .ok_or(SingularMatrix { block: usize::MAX })?;
             for (i, b) in t.blocks.iter().enumerate() {
                 let x = alpha[i] + self.coupling[i] * total;
                 for k in 0..b.dim {

@@ -27,8 +27,8 @@ use crate::rod::{BlockKind, Chain, ElementModel, Rod};
 /// A target pose in B, as rotation and position.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Target {
-    pub rotation: Matrix3<f64>,
-    pub position: Vector3<f64>,
+    pub(crate) rotation: Matrix3<f64>,
+    pub(crate) position: Vector3<f64>,
 }
 
 /// What holds the tip, in B.
@@ -47,13 +47,13 @@ pub(crate) enum Kind {
 /// One problem in B, ready for Newton's method.
 #[derive(Clone, Debug)]
 pub(crate) struct System {
-    pub rod: Rod,
-    pub model: ElementModel,
-    pub segments: usize,
+    pub(crate) rod: Rod,
+    pub(crate) model: ElementModel,
+    pub(crate) segments: usize,
     /// Tip loads (load problems) and gravity, in B, at full strength.
-    pub loads: Loads,
-    pub kind: Kind,
-    pub solver: LinearSolver,
+    pub(crate) loads: Loads,
+    pub(crate) kind: Kind,
+    pub(crate) solver: LinearSolver,
 }
 
 /// The components of a spatial twist or wrench [ω; v] that a chain can move: all six, or
@@ -68,24 +68,24 @@ pub(crate) fn active_components(model: ElementModel) -> &'static [usize] {
 
 /// The system evaluated at one x.
 pub(crate) struct Eval {
-    pub chain: Chain,
-    pub kin: Kinematics,
-    pub stiffness: DVector<f64>,
-    pub stiffness_dl: DVector<f64>,
-    pub loads: Loads,
-    pub load_state: LoadState,
-    pub tau: DVector<f64>,
+    pub(crate) chain: Chain,
+    pub(crate) kin: Kinematics,
+    pub(crate) stiffness: DVector<f64>,
+    pub(crate) stiffness_dl: DVector<f64>,
+    pub(crate) loads: Loads,
+    pub(crate) load_state: LoadState,
+    pub(crate) tau: DVector<f64>,
     /// Constraint residuals (pose error, position error, guide force), unscaled.
-    pub constraint: DVector<f64>,
+    pub(crate) constraint: DVector<f64>,
     /// The scaled residual (see `SolveParams::tolerance`).
-    pub scaled: DVector<f64>,
+    pub(crate) scaled: DVector<f64>,
     /// ‖scaled‖∞.
-    pub norm: f64,
+    pub(crate) norm: f64,
 }
 
 impl Eval {
     /// ½‖scaled‖², the line-search merit.
-    pub fn merit(&self) -> f64 {
+    pub(crate) fn merit(&self) -> f64 {
         0.5 * self.scaled.norm_squared()
     }
 }
@@ -103,7 +103,7 @@ fn pose_error(tip: &Frame, target: &Target) -> Vector6<f64> {
 
 impl System {
     /// The chain at effective length l.
-    pub fn chain(&self, length: f64) -> Chain {
+    pub(crate) fn chain(&self, length: f64) -> Chain {
         Chain {
             rod: self.rod,
             model: self.model,
@@ -112,8 +112,13 @@ impl System {
         }
     }
 
+    /// The tip frame of a state.
+    pub(crate) fn tip_of(&self, x: &State) -> Frame {
+        self.chain(x.length).forward(&x.q).tip
+    }
+
     /// The straight, unloaded start.
-    pub fn cold_start(&self) -> State {
+    pub(crate) fn cold_start(&self) -> State {
         let chain = self.chain(self.rod.length);
         State {
             q: DVector::zeros(chain.num_coordinates()),
@@ -144,7 +149,7 @@ impl System {
     /// exact constraint; below, the equilibrium path is that of a rod pulled towards the
     /// target by a spring, which exists all the way (a plain interpolation of the target can
     /// leave the rod's workspace and ask it to stretch).
-    pub fn spring(&self, lambda: f64) -> Vector6<f64> {
+    pub(crate) fn spring(&self, lambda: f64) -> Vector6<f64> {
         if lambda >= 1.0 {
             return Vector6::zeros();
         }
@@ -157,7 +162,7 @@ impl System {
 
     /// Evaluates r(x) at continuation parameter λ (loads and gravity scaled by λ, a held
     /// tip tied to its target through [`System::spring`]).
-    pub fn eval(&self, x: &State, lambda: f64) -> Eval {
+    pub(crate) fn eval(&self, x: &State, lambda: f64) -> Eval {
         let chain = self.chain(x.length);
         let (stiffness, stiffness_dl) = chain.stiffness();
         let kin = chain.forward(&x.q);
@@ -252,7 +257,7 @@ impl System {
     }
 
     /// The Newton step δx at `ev` (the full step; the caller damps it).
-    pub fn step(&self, x: &State, ev: &Eval, lambda: f64) -> Result<State, SingularMatrix> {
+    pub(crate) fn step(&self, x: &State, ev: &Eval, lambda: f64) -> Result<State, SingularMatrix> {
         let spring = self.spring(lambda);
         let n = x.q.len();
         match self.kind {
@@ -404,7 +409,7 @@ impl System {
 
     /// The step scaled so that no rotation coordinate moves more than `max_rot` and no
     /// strain more than 1e-2, and the length by at most 20 %.
-    pub fn step_cap(&self, x: &State, dx: &State, max_rot: f64) -> f64 {
+    pub(crate) fn step_cap(&self, x: &State, dx: &State, max_rot: f64) -> f64 {
         let chain = self.chain(x.length);
         let mut scale: f64 = 1.0;
         for b in chain.blocks() {
