@@ -1,0 +1,248 @@
+//! Solver behaviour: statics against Kirchhoff shooting with gravity, the dense oracle path,
+//! warm starts, unreachable targets, failures that leave no NaN, and buckling.
+
+#[path = "reference/mod.rs"]
+mod reference;
+
+mod common;
+
+use std::f64::consts::PI;
+
+use common::{dead, paper_rod, planar_angle, solved};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rodchain::rod::ElementModel;
+use rodchain::solve::{
+    solve, LinearSolver, Problem, SolveError, SolveParams, Stability, TipCondition,
+};
+
+/// A spatial cantilever under its weight (gravity along −x, q = ρAg ≈ 0.06 N/m, qL³/EI ≈ 1.3)
+/// and a 3D tip load, against the multiple-shooting Kirchhoff solution with the same
+/// distributed load: tip and base reaction agree to the discretisation error (c/n²).
+#[test]
+fn weight_and_tip_load_match_kirchhoff_shooting_in_tip_and_base_reaction() {
+    let rod = paper_rod(1.0, 1900.0);
+    let ei = rod.bending_stiffness_y();
+    let g = Vector3::new(-9.81, 0.0, 0.0);
+    let f = Vector3::new(0.5, 1.0, -0.2) * ei;
+    let m = Vector3::new(0.1, 0.0, 0.3) * ei;
+    let mut problem = Problem::new(rod, ElementModel::Thin, 100, dead(f, m));
+    problem.gravity = g;
+    let s = solve(&problem, &SolveParams::default(), None).expect("solves");
+    let krod =
+        reference::kirchhoff::Rod::isotropic(1.0, ei, rod.torsional_stiffness()).expect("rod");
+    let exact = reference::kirchhoff::solve_load(&krod, &f, &m, &(g * rod.mass_per_length()))
+        .expect("shooting");
+    let tip_err = (s.tip.translation.vector - exact.tip_position).norm();
+    assert!(tip_err < 2e-4, "tip error {tip_err:e}·L");
+    let scale_f = f.norm() + rod.mass_per_length() * 9.81;
+    let base_f = (s.base_wrench.force - exact.base_force).norm() / scale_f;
+    let base_m = (s.base_wrench.moment - exact.base_moment).norm() / (scale_f * rod.length);
+    // the base force is exact (statics: it is −(f + total weight)); the moment carries the
+    // centreline's discretisation error times the forces
+    assert!(base_f < 1e-12, "base force error {base_f:e}");
+    assert!(base_m < 5e-4, "base moment error {base_m:e}");
+    // statics of the output: base + tip moved to the base + weight = 0
+    let p = s.tip.translation.vector;
+    let total_f = s.base_wrench.force + s.tip_wrench.force + s.weight.force;
+    let total_m =
+        s.base_wrench.moment + s.tip_wrench.moment + p.cross(&s.tip_wrench.force) + s.weight.moment;
+    assert!(
+        total_f.norm() < 1e-9 * scale_f && total_m.norm() < 1e-9 * scale_f,
+        "unbalanced {total_f:?} {total_m:?}"
+    );
+}
+
+#[test]
+fn dense_oracle_path_gives_the_same_equilibrium() {
+    let rod = paper_rod(1.0, 1900.0);
+    let ei = rod.bending_stiffness_y();
+    let tip = dead(
+        Vector3::new(2.0, 1.0, 0.0) * ei,
+        Vector3::new(0.0, 0.0, 0.5) * ei,
+    );
+    let mut problem = Problem::new(rod, ElementModel::Full, 12, tip);
+    problem.gravity = Vector3::new(0.0, -9.81, 0.0);
+    let fast = solve(&problem, &SolveParams::default(), None).expect("structured");
+    let params = SolveParams {
+        linear_solver: LinearSolver::Dense,
+        ..SolveParams::default()
+    };
+    let dense = solve(&problem, &params, None).expect("dense");
+    let dq = (&fast.state.q - &dense.state.q).amax() / fast.state.q.amax();
+    assert!(dq < 1e-9, "joint coordinates differ by {dq:e} (relative)");
+}
+
+#[test]
+fn warm_start_after_a_small_boundary_move_converges_in_at_most_3_iterations() {
+    let rod = paper_rod(1.0, 0.0);
+    let ei = rod.bending_stiffness_y();
+    let params = SolveParams::default();
+    // load
+    let problem = Problem::new(
+        rod,
+        ElementModel::Thin,
+        50,
+        dead(Vector3::new(10.0 * ei, 0.0, 0.0), Vector3::zeros()),
+    );
+    let s = solve(&problem, &params, None).expect("load");
+    let moved = Problem {
+        tip: dead(Vector3::new(10.1 * ei, 0.2 * ei, 0.0), Vector3::zeros()),
+        ..problem
+    };
+    let w = solve(&moved, &params, Some(&s.state)).expect("warm load");
+    assert!(
+        w.report.iterations <= 3,
+        "load: {} iterations",
+        w.report.iterations
+    );
+    // pose: move the clamp by 1 mm and turn it by 1 mrad
+    let pose_problem = Problem::new(
+        rod,
+        ElementModel::ThinExtensible,
+        50,
+        TipCondition::Pose(s.tip),
+    );
+    let p = solve(&pose_problem, &params, None).expect("pose");
+    let nudge = Isometry3::from_parts(
+        Translation3::new(1e-3, -1e-3, 5e-4),
+        UnitQuaternion::from_scaled_axis(Vector3::new(1e-3, 0.0, 5e-4)),
+    );
+    let moved = Problem {
+        tip: TipCondition::Pose(nudge * s.tip),
+        ..pose_problem
+    };
+    let w = solve(&moved, &params, Some(&p.state)).expect("warm pose");
+    assert!(
+        w.report.iterations <= 3,
+        "pose: {} iterations",
+        w.report.iterations
+    );
+    // guide: move the guide by 0.1 mm
+    let short = paper_rod(0.1, 0.0);
+    let guide = |x: f64| TipCondition::Guide {
+        world_from_guide: Isometry3::from_parts(
+            Translation3::new(x, 0.0, 0.075),
+            UnitQuaternion::identity(),
+        ),
+        total_length: 0.115,
+    };
+    let g = solve(
+        &Problem::new(short, ElementModel::Planar, 50, guide(0.03)),
+        &params,
+        None,
+    )
+    .expect("guide");
+    let w = solve(
+        &Problem::new(short, ElementModel::Planar, 50, guide(0.0301)),
+        &params,
+        Some(&g.state),
+    )
+    .expect("warm guide");
+    assert!(
+        w.report.iterations <= 3,
+        "guide: {} iterations",
+        w.report.iterations
+    );
+}
+
+#[test]
+fn pin_beyond_the_rods_reach_is_unreachable_with_the_distance() {
+    let rod = paper_rod(1.0, 0.0);
+    let problem = Problem::new(
+        rod,
+        ElementModel::ThinExtensible,
+        20,
+        TipCondition::Pin(Vector3::new(0.9, 0.0, 1.2)),
+    );
+    match solve(&problem, &SolveParams::default(), None) {
+        Err(SolveError::Unreachable { distance, reach }) => {
+            assert!(
+                (distance - 1.5).abs() < 1e-12 && reach < 1.02,
+                "distance {distance}, reach {reach}"
+            );
+        }
+        other => panic!("expected Unreachable, got {other:?}"),
+    }
+}
+
+#[test]
+fn inextensible_model_with_a_held_tip_is_rejected_naming_the_model() {
+    let rod = paper_rod(1.0, 0.0);
+    let problem = Problem::new(
+        rod,
+        ElementModel::Thin,
+        20,
+        TipCondition::Pin(Vector3::new(0.3, 0.0, 0.9)),
+    );
+    match solve(&problem, &SolveParams::default(), None) {
+        Err(SolveError::Invalid { field, .. }) => assert_eq!(field, "model"),
+        other => panic!("expected Invalid(model), got {other:?}"),
+    }
+}
+
+#[test]
+fn a_solve_that_cannot_converge_reports_diverged_with_a_finite_residual() {
+    let rod = paper_rod(1.0, 0.0);
+    let ei = rod.bending_stiffness_y();
+    let problem = Problem::new(
+        rod,
+        ElementModel::Thin,
+        30,
+        dead(Vector3::new(40.0 * ei, 0.0, 0.0), Vector3::zeros()),
+    );
+    let params = SolveParams {
+        max_iterations: 2,
+        min_continuation_step: 0.3,
+        ..SolveParams::default()
+    };
+    match solve(&problem, &params, None) {
+        Err(SolveError::Diverged {
+            residual,
+            iterations,
+            load_fraction,
+            ..
+        }) => {
+            assert!(
+                residual.is_finite() && iterations > 0 && load_fraction < 1.0,
+                "{residual} {iterations} {load_fraction}"
+            );
+        }
+        other => panic!("expected Diverged, got {other:?}"),
+    }
+}
+
+/// A column under an axial dead load 1.3× the Euler load π²EI/4L²: the straight rod is an
+/// unstable equilibrium; the solver reports it and finds the buckled, stable one, whose tip
+/// angle θ₀ solves √α = K(sin(θ₀/2)) (the elastica of a buckled cantilever column).
+#[test]
+fn compressed_column_above_euler_load_buckles_to_the_stable_elastica() {
+    let rod = paper_rod(1.0, 0.0);
+    let ei = rod.bending_stiffness_y();
+    let alpha = 1.3 * PI * PI / 4.0;
+    let s = solved(
+        rod,
+        ElementModel::Planar,
+        80,
+        dead(Vector3::new(0.0, 0.0, -alpha * ei), Vector3::zeros()),
+    );
+    assert!(
+        s.report.stable_branch_search,
+        "the straight equilibrium was not flagged unstable"
+    );
+    assert!(
+        matches!(s.report.stability, Stability::Stable { .. }),
+        "{:?}",
+        s.report.stability
+    );
+    let theta = planar_angle(&s.tip).abs();
+    let k_of = |t: f64| {
+        let k = (0.5 * t).sin();
+        reference::elliptic::complete_agm((1.0 - k * k).sqrt()).0
+    };
+    let exact = reference::brent(|t| k_of(t) - alpha.sqrt(), 1e-6, PI - 1e-6, 1e-14, "column")
+        .expect("root");
+    assert!(
+        (theta - exact).abs() < 2e-3,
+        "buckled tip angle {theta} vs elastica {exact}"
+    );
+}
