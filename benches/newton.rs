@@ -14,10 +14,16 @@ fn setup(n: usize) -> (Chain, Loads, DVector<f64>) {
     let rod = Rod {
         length: 1.0,
         section: Section::circle(1e-3),
-        material: Material { youngs_modulus: 56e9, shear_modulus: 21.5e9, density: 1900.0 },
+        material: Material {
+            youngs_modulus: 56e9,
+            shear_modulus: 21.5e9,
+            density: 1900.0,
+        },
     };
     let chain = Chain::new(rod, ElementModel::Thin, n);
-    let q = DVector::from_fn(chain.num_coordinates(), |i, _| 0.3 * ((i as f64) * 0.7).sin() / n as f64);
+    let q = DVector::from_fn(chain.num_coordinates(), |i, _| {
+        0.3 * ((i as f64) * 0.7).sin() / n as f64
+    });
     let loads = Loads {
         tip_force: Vector3::new(0.1, 0.05, -0.02),
         tip_couple: Vector3::new(0.0, 0.01, 0.002),

@@ -4,10 +4,6 @@
 //! `cargo run --release --example convergence`
 
 #[path = "../tests/reference/mod.rs"]
-#[allow(
-    dead_code,
-    reason = "the example uses only part of the reference module"
-)]
 mod reference;
 
 use std::time::Instant;

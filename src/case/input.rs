@@ -1,12 +1,13 @@
 //! The case file as written: plain serde structs, one per JSON object of the case format
 //! (`/work/shared/spec/case-format.md`), each with `deny_unknown_fields` so that a typo is
-//! an error. Nothing here checks ranges; [`super::validate`] does, naming the field.
+//! an error. Nothing here checks ranges; [`validate`](super::validate::validate) does, naming the field.
 //!
 //! Conventions (from the spec): SI units; a vector is `[x, y, z]` with components in the
 //! world frame W; a rotation is row-major `[[r11, r12, r13], [r21, …], [r31, …]]` whose
 //! columns are the rotated frame's axes in W.
 
 use serde::Deserialize;
+use serde_json::error::Category;
 
 use super::error::CaseError;
 
@@ -31,7 +32,7 @@ pub struct Case {
     /// The element model. Default `auto`.
     #[serde(default)]
     pub model: ModelChoice,
-    /// Gravitational acceleration in W [m/s²]. Default: none.
+    /// Gravitational acceleration in W \[m/s²\]. Default: none.
     pub gravity: Option<Vec3>,
     /// The base frame B in W. Default: identity.
     pub base: Option<BaseInput>,
@@ -43,15 +44,15 @@ pub struct Case {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RodInput {
-    /// L [m] (for a guide: the starting guess for the effective length l).
+    /// L \[m\] (for a guide: the starting guess for the effective length l).
     pub length: f64,
     /// The cross-section.
     pub section: SectionInput,
-    /// E [Pa].
+    /// E \[Pa\].
     pub youngs_modulus: f64,
-    /// G [Pa].
+    /// G \[Pa\].
     pub shear_modulus: f64,
-    /// ρ [kg/m³]; default 0. Only used with `gravity`.
+    /// ρ \[kg/m³\]; default 0. Only used with `gravity`.
     #[serde(default)]
     pub density: f64,
 }
@@ -70,7 +71,7 @@ pub enum SectionInput {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CircleInput {
-    /// r [m].
+    /// r \[m\].
     pub radius: f64,
 }
 
@@ -78,15 +79,18 @@ pub struct CircleInput {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GeneralInput {
-    /// A [m²].
+    /// A \[m²\].
     pub area: f64,
-    /// I_xx [m⁴], about B's x axis.
+    /// I_xx \[m⁴\], about B's x axis.
     pub ixx: f64,
-    /// I_yy [m⁴], about B's y axis.
+    /// I_yy \[m⁴\], about B's y axis.
     pub iyy: f64,
-    /// J [m⁴], the torsion constant about z.
+    /// J \[m⁴\], the torsion constant about z.
     pub izz: f64,
 }
+
+// serde positions a `try_from` error at the end of the whole case, so it names its field.
+const SECTION_ONE_OF: &str = "`rod.section` must be exactly one of `circle` or `general`";
 
 /// The section as the JSON object holds it, before "exactly one" is checked.
 #[derive(Deserialize)]
@@ -102,10 +106,8 @@ impl TryFrom<SectionFields> for SectionInput {
         match (fields.circle, fields.general) {
             (Some(c), None) => Ok(SectionInput::Circle(c)),
             (None, Some(g)) => Ok(SectionInput::General(g)),
-            (None, None) => Err("give one section: `circle` or `general`, got none".into()),
-            (Some(_), Some(_)) => {
-                Err("give one section: `circle` or `general`, got both".into())
-            }
+            (None, None) => Err(SECTION_ONE_OF.to_string() + ", got none"),
+            (Some(_), Some(_)) => Err(SECTION_ONE_OF.to_string() + ", got both"),
         }
     }
 }
@@ -133,7 +135,7 @@ pub enum ModelChoice {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BaseInput {
-    /// B's origin in W [m]; default the origin.
+    /// B's origin in W \[m\]; default the origin.
     #[serde(default)]
     pub position: Vec3,
     /// B's axes in W (columns), row-major; default identity.
@@ -158,10 +160,10 @@ pub enum TipInput {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LoadInput {
-    /// f [N], components in `frame`; default zero.
+    /// f \[N\], components in `frame`; default zero.
     #[serde(default)]
     pub force: Vec3,
-    /// m [N·m] about the tip point, components in `frame`; default zero.
+    /// m \[N·m\] about the tip point, components in `frame`; default zero.
     #[serde(default)]
     pub moment: Vec3,
     /// Whose axes the components are fixed in; default `world` (a dead load).
@@ -184,7 +186,7 @@ pub enum FrameChoice {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseInput {
-    /// The tip point in W [m].
+    /// The tip point in W \[m\].
     pub position: Vec3,
     /// The tip axes in W (columns), row-major.
     pub rotation: Rows3,
@@ -194,7 +196,7 @@ pub struct PoseInput {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PinInput {
-    /// The tip point in W [m].
+    /// The tip point in W \[m\].
     pub position: Vec3,
 }
 
@@ -202,11 +204,11 @@ pub struct PinInput {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GuideInput {
-    /// The guide point in W [m].
+    /// The guide point in W \[m\].
     pub position: Vec3,
     /// The guide axes in W (columns), row-major; the rod slides along the third column.
     pub rotation: Rows3,
-    /// L₀ [m], the rod's total length.
+    /// L₀ \[m\], the rod's total length.
     pub total_length: f64,
 }
 
@@ -243,8 +245,9 @@ impl TryFrom<TipFields> for TipInput {
                 } else {
                     given.join(" and ")
                 };
+                // serde positions this error at the end of the case, so it names its field.
                 return Err(format!(
-                    "give exactly one tip condition: `load`, `pose`, `pin` or `guide`, got {got}"
+                    "`tip` must be exactly one of `load`, `pose`, `pin` or `guide`, got {got}"
                 ));
             }
         };
@@ -259,9 +262,16 @@ pub fn parse(text: &str, source: &str) -> Result<Case, CaseError> {
     serde_json::from_str(text).map_err(|error| {
         let suffix = format!(" at line {} column {}", error.line(), error.column());
         let full = error.to_string();
-        let message = full.strip_suffix(&suffix).unwrap_or(&full).to_string();
+        let message = full.strip_suffix(&suffix).unwrap_or(&full);
         let offset = byte_offset(text, error.line(), error.column());
-        let path = super::json_path::path_at(&text[..offset], &message);
+        let (mut path, mut message) = super::json_path::path_at(&text[..offset], message);
+        if message.starts_with(&format!("`{path}` ")) {
+            path.clear(); // the message names its field already
+        }
+        if error.classify() == Category::Syntax {
+            message +=
+                " (a case is strict JSON: no comments, no trailing commas, no NaN or Infinity)";
+        }
         CaseError::Parse {
             source_name: source.to_string(),
             line: error.line(),

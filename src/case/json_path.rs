@@ -16,18 +16,18 @@ enum Open {
     Array(usize),
 }
 
-/// The path of the value being read at the end of `prefix`. `message` is serde_json's
-/// message without its position: a `missing field` names a field of the enclosing object,
-/// and an `invalid length` is about the array itself, not its last element.
-pub(crate) fn path_at(prefix: &str, message: &str) -> String {
+/// The path of the value being read at the end of `prefix`, and serde_json's `message`
+/// (without its position) reworded where it would mislead.
+///
+/// serde_json reports a missing field or a short array after closing its object or array,
+/// so the path already names the container. A long array is reported as "trailing
+/// characters" at its extra element; every array of the case format has 3 elements.
+pub(crate) fn path_at(prefix: &str, message: &str) -> (String, String) {
     let mut stack = scan(prefix);
-    if message.starts_with("missing field") {
-        if let Some(Open::Object(key)) = stack.last_mut() {
-            *key = None;
-        }
-    }
-    if message.starts_with("invalid length") && matches!(stack.last(), Some(Open::Array(_))) {
+    let mut message = message.to_string();
+    if message == "trailing characters" && matches!(stack.last(), Some(Open::Array(_))) {
         stack.pop();
+        message = "too many elements, expected an array of length 3".into();
     }
     let mut path = String::new();
     for open in &stack {
@@ -42,7 +42,7 @@ pub(crate) fn path_at(prefix: &str, message: &str) -> String {
             Open::Array(index) => path.push_str(&format!("[{index}]")),
         }
     }
-    path
+    (path, message)
 }
 
 /// The containers open at the end of `prefix`, outermost first.
@@ -99,28 +99,46 @@ fn read_string(chars: &mut std::str::Chars<'_>) -> String {
 mod tests {
     use super::path_at;
 
+    fn path(prefix: &str) -> String {
+        path_at(prefix, "invalid type").0
+    }
+
     #[test]
     fn path_names_the_key_being_read_inside_nested_objects() {
         let prefix = r#"{"rod": {"length": 1, "section": {"circle": {"radius": "a""#;
-        assert_eq!(path_at(prefix, "invalid type"), "rod.section.circle.radius");
+        assert_eq!(path(prefix), "rod.section.circle.radius");
     }
 
     #[test]
-    fn path_counts_array_elements_and_drops_them_for_a_length_error() {
-        let prefix = r#"{"tip": {"pose": {"rotation": [[1, 0, 0], [0, 1"#;
-        assert_eq!(path_at(prefix, "invalid type"), "tip.pose.rotation[1]");
-        assert_eq!(path_at(prefix, "invalid length 2"), "tip.pose.rotation");
+    fn path_counts_array_elements_and_names_a_closed_array() {
+        assert_eq!(
+            path(r#"{"tip": {"pose": {"rotation": [[1, 0, 0], [0, 1"#),
+            "tip.pose.rotation[1][1]"
+        );
+        assert_eq!(
+            path(r#"{"tip": {"pose": {"rotation": [[1, 0, 0], [0, 1, 0]]"#),
+            "tip.pose.rotation"
+        );
     }
 
     #[test]
-    fn a_missing_field_is_named_by_its_enclosing_object() {
-        let prefix = r#"{"rod": {"length": 1, "density": 0"#;
-        assert_eq!(path_at(prefix, "missing field `section`"), "rod");
+    fn a_closed_object_is_named_by_its_key_for_a_missing_field() {
+        assert_eq!(path(r#"{"rod": {"length": 1, "density": 0}"#), "rod");
+        assert_eq!(path(r#"{"rod": {"length": 1}}"#), "");
+    }
+
+    #[test]
+    fn a_long_array_is_named_without_its_extra_index() {
+        let (path, message) = path_at(r#"{"gravity": [0, 0, 1, "#, "trailing characters");
+        assert_eq!(path, "gravity");
+        assert!(message.contains("length 3"), "{message}");
     }
 
     #[test]
     fn keys_after_a_comma_and_escaped_quotes_are_tracked() {
-        let prefix = r#"{"name": "a \"b\" , {", "rod": {"lenght""#;
-        assert_eq!(path_at(prefix, "unknown field `lenght`"), "rod.lenght");
+        assert_eq!(
+            path(r#"{"name": "a \"b\" , {", "rod": {"lenght""#),
+            "rod.lenght"
+        );
     }
 }

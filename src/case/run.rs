@@ -23,7 +23,7 @@ pub struct Outcome {
     /// The equilibrium, or why there is none. A non-finite equilibrium is
     /// [`SolveError::Diverged`].
     pub result: Result<Solved, SolveError>,
-    /// Wall time of the solve alone (not reading, parsing or writing) [s].
+    /// Wall time of the solve alone (not reading, parsing or writing) \[s\].
     pub solve_seconds: f64,
 }
 

@@ -118,7 +118,7 @@ fn rod(input: &RodInput) -> Result<Rod, CaseError> {
         return Err(CaseError::invalid(
             field,
             format!(
-                "gives section properties that are not positive finite numbers (A = {}, I_xx = {}, I_yy = {}, J = {}); give values of a physical size",
+                "gives section properties that are not positive finite numbers (A = {:e}, I_xx = {:e}, I_yy = {:e}, J = {:e}); give values of a physical size",
                 section.area, section.ixx, section.iyy, section.izz
             ),
         ));
@@ -177,11 +177,9 @@ fn tip(input: &TipInput, rod: &Rod) -> Result<TipCondition, CaseError> {
                 FrameChoice::Tip => LoadFrame::Tip,
             },
         },
-        TipInput::Pose(pose) => TipCondition::Pose(isometry(
-            "tip.pose",
-            &pose.position,
-            &pose.rotation,
-        )?),
+        TipInput::Pose(pose) => {
+            TipCondition::Pose(isometry("tip.pose", &pose.position, &pose.rotation)?)
+        }
         TipInput::Pin(pin) => TipCondition::Pin(vector("tip.pin.position", &pin.position)?),
         TipInput::Guide(guide) => {
             let total_length = positive("tip.guide.total_length", guide.total_length, "m")?;

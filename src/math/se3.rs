@@ -4,29 +4,29 @@ use nalgebra::{Isometry3, Matrix3, Matrix6, Translation3, UnitQuaternion, Vector
 
 use super::so3;
 
-/// A twist ξ = [ω; v] ∈ se(3), angular part first.
+/// A twist ξ = \[ω; v\] ∈ se(3), angular part first.
 ///
 /// As a spatial velocity of a body, ω is its angular velocity and v the velocity of the body
 /// point that is momentarily at the origin of the frame the twist is expressed in (so a
 /// rotation about a point q has v = q × ω). `as_vector` packs it as `[ω; v]`.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Twist {
-    /// ω [rad/s or rad], angular part.
+    /// ω \[rad/s or rad\], angular part.
     pub angular: Vector3<f64>,
-    /// v [m/s or m], linear part: the motion of the point at the frame's origin.
+    /// v \[m/s or m\], linear part: the motion of the point at the frame's origin.
     pub linear: Vector3<f64>,
 }
 
-/// A wrench F = [m; f], moment first.
+/// A wrench F = \[m; f\], moment first.
 ///
 /// f is the force; m is the moment about the origin of the frame the wrench is expressed in
 /// (so a force f acting at a point p contributes m = p × f). Twists and wrenches expressed
 /// in the same frame pair to the power ξᵀF = ω·m + v·f.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Wrench {
-    /// m [N·m], the moment about the frame's origin.
+    /// m \[N·m\], the moment about the frame's origin.
     pub moment: Vector3<f64>,
-    /// f [N], the force.
+    /// f \[N\], the force.
     pub force: Vector3<f64>,
 }
 
@@ -83,41 +83,41 @@ pub fn exp(xi: &Twist) -> Isometry3<f64> {
     )
 }
 
-/// log(g)∨ = [φ; J_l⁻¹(φ) p] with φ = log(R), |φ| ≤ π; the inverse of [`exp`] there.
+/// log(g)∨ = \[φ; J_l⁻¹(φ) p\] with φ = log(R), |φ| ≤ π; the inverse of [`exp`] there.
 pub fn log(g: &Isometry3<f64>) -> Twist {
     let phi = g.rotation.scaled_axis();
     Twist::new(phi, so3::left_jacobian_inv(&phi) * g.translation.vector)
 }
 
-/// Ad_g = [[R, 0], [p̂R, R]]: maps twists from g's moving frame to its reference frame.
+/// Ad_g = [\[R, 0\], \[p̂R, R\]]: maps twists from g's moving frame to its reference frame.
 pub fn adjoint(g: &Isometry3<f64>) -> Matrix6<f64> {
     let r = g.rotation.to_rotation_matrix().into_inner();
     let pr = so3::hat(&g.translation.vector) * r;
     blocks(&r, &Matrix3::zeros(), &pr, &r)
 }
 
-/// Ad_g⁻ᵀ = [[R, p̂R], [0, R]]: maps wrenches from g's moving frame to its reference frame.
+/// Ad_g⁻ᵀ = [\[R, p̂R\], \[0, R\]]: maps wrenches from g's moving frame to its reference frame.
 pub fn coadjoint_inv_t(g: &Isometry3<f64>) -> Matrix6<f64> {
     let r = g.rotation.to_rotation_matrix().into_inner();
     let pr = so3::hat(&g.translation.vector) * r;
     blocks(&r, &pr, &Matrix3::zeros(), &r)
 }
 
-/// ad_ξ = [[ω̂, 0], [v̂, ω̂]] (the paper's Z_ξ): ad_ξ η is the Lie bracket [ξ, η].
+/// ad_ξ = [\[ω̂, 0\], \[v̂, ω̂\]] (the paper's Z_ξ): ad_ξ η is the Lie bracket \[ξ, η\].
 pub fn ad(xi: &Vector6<f64>) -> Matrix6<f64> {
     let w = so3::hat(&xi.fixed_rows::<3>(0).into());
     let v = so3::hat(&xi.fixed_rows::<3>(3).into());
     blocks(&w, &Matrix3::zeros(), &v, &w)
 }
 
-/// ad_ξ η without forming the matrix: [ω × ω₂; v × ω₂ + ω × v₂].
+/// ad_ξ η without forming the matrix: \[ω × ω₂; v × ω₂ + ω × v₂\].
 pub fn ad_mul(xi: &Vector6<f64>, eta: &Vector6<f64>) -> Vector6<f64> {
     let (w, v) = split(xi);
     let (w2, v2) = split(eta);
     stack(&w.cross(&w2), &(v.cross(&w2) + w.cross(&v2)))
 }
 
-/// ad_ξᵀ F without forming the matrix: [−ω×m − v×f; −ω×f] for F = [m; f].
+/// ad_ξᵀ F without forming the matrix: \[−ω×m − v×f; −ω×f\] for F = \[m; f\].
 pub fn ad_t_mul(xi: &Vector6<f64>, wrench: &Vector6<f64>) -> Vector6<f64> {
     let (w, v) = split(xi);
     let (m, f) = split(wrench);

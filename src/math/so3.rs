@@ -6,10 +6,10 @@
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-/// Below this angle [rad] the coefficient functions use their Taylor series.
+/// Below this angle \[rad\] the coefficient functions use their Taylor series.
 ///
-/// With 12 series terms the truncation error at θ = 1 is below 1e-25; above it the closed
-/// forms lose at most ~1e-15 relative to cancellation.
+/// With ten series terms the truncation error at θ = 1 is below 1e-19 relative; above it
+/// the closed forms lose at most ~1e-15 relative to cancellation.
 pub const SERIES_THRESHOLD: f64 = 1.0;
 
 /// φ̂: the skew-symmetric matrix with φ̂ a = φ × a.
@@ -30,17 +30,56 @@ pub fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
     ) * 0.5
 }
 
-/// Sums Σ_k (−1)^k θ^{2k} / (2k + offset)! for k = 0..12.
-fn alternating_series(theta_sq: f64, offset: u32) -> f64 {
-    let mut term = 1.0 / (1..=offset).map(f64::from).product::<f64>();
-    let mut sum = term;
-    for k in 1..12u32 {
-        let a = f64::from(2 * k + offset - 1);
-        let b = f64::from(2 * k + offset);
-        term *= -theta_sq / (a * b);
-        sum += term;
+/// Terms kept in the series (truncation below 1e-19 for θ < 1).
+const TERMS: usize = 10;
+
+/// 1/m! for m = 0..2·TERMS + 4, computed at compile time.
+const fn inverse_factorials() -> [f64; 2 * TERMS + 5] {
+    let mut out = [1.0; 2 * TERMS + 5];
+    let mut m = 1;
+    while m < out.len() {
+        out[m] = out[m - 1] / m as f64;
+        m += 1;
     }
-    sum
+    out
+}
+
+const INV_FACT: [f64; 2 * TERMS + 5] = inverse_factorials();
+
+/// Coefficients of Σ_k (−1)^k θ^{2k}/(2k + offset)!, a polynomial in θ².
+const fn rodrigues_series(offset: usize) -> [f64; TERMS] {
+    let mut c = [0.0; TERMS];
+    let mut k = 0;
+    while k < TERMS {
+        let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+        c[k] = sign * INV_FACT[2 * k + offset];
+        k += 1;
+    }
+    c
+}
+
+/// Coefficients of (A − 2B)/θ² (`offset` 1, `scale` 2) or (B − 3C)/θ² (2, 3) as
+/// polynomials in θ²: Σ_{k≥1} (−1)^k θ^{2k−2} \[1/(2k+o)! − s/(2k+o+1)!\].
+const fn derivative_series(offset: usize, scale: f64) -> [f64; TERMS] {
+    let mut c = [0.0; TERMS];
+    let mut k = 1;
+    while k <= TERMS {
+        let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+        c[k - 1] = sign * (INV_FACT[2 * k + offset] - scale * INV_FACT[2 * k + offset + 1]);
+        k += 1;
+    }
+    c
+}
+
+const SERIES_A: [f64; TERMS] = rodrigues_series(1);
+const SERIES_B: [f64; TERMS] = rodrigues_series(2);
+const SERIES_C: [f64; TERMS] = rodrigues_series(3);
+const SERIES_DB: [f64; TERMS] = derivative_series(1, 2.0);
+const SERIES_DC: [f64; TERMS] = derivative_series(2, 3.0);
+
+/// Horner evaluation of Σ c_k x^k.
+fn horner(c: &[f64; TERMS], x: f64) -> f64 {
+    c.iter().rev().fold(0.0, |acc, ck| acc * x + ck)
 }
 
 /// The Rodrigues coefficients (A, B, C) = (sin θ/θ, (1 − cos θ)/θ², (θ − sin θ)/θ³).
@@ -48,9 +87,9 @@ pub fn rodrigues_coefficients(theta: f64) -> (f64, f64, f64) {
     if theta < SERIES_THRESHOLD {
         let t2 = theta * theta;
         (
-            alternating_series(t2, 1),
-            alternating_series(t2, 2),
-            alternating_series(t2, 3),
+            horner(&SERIES_A, t2),
+            horner(&SERIES_B, t2),
+            horner(&SERIES_C, t2),
         )
     } else {
         let (s, c) = theta.sin_cos();
@@ -63,25 +102,8 @@ pub fn rodrigues_coefficients(theta: f64) -> (f64, f64, f64) {
 /// Rodrigues coefficients divided by θ (series below [`SERIES_THRESHOLD`]).
 pub fn rodrigues_derivative_coefficients(theta: f64) -> (f64, f64) {
     if theta < SERIES_THRESHOLD {
-        // (A − 2B)/θ² = Σ_{k≥1} (−1)^k θ^{2k−2} [1/(2k+1)! − 2/(2k+2)!], likewise (B − 3C)/θ².
         let t2 = theta * theta;
-        let (mut db, mut dc) = (0.0, 0.0);
-        let mut pow = 1.0; // θ^{2k−2}
-        let mut sign = -1.0;
-        let mut fact = 1.0; // (2k+1)! running, starting at 3! for k = 1
-        for k in 1..13u32 {
-            let f1 = {
-                fact *= f64::from(2 * k) * f64::from(2 * k + 1);
-                fact
-            }; // (2k+1)!
-            let f2 = f1 * f64::from(2 * k + 2);
-            let f3 = f2 * f64::from(2 * k + 3);
-            db += sign * pow * (1.0 / f1 - 2.0 / f2);
-            dc += sign * pow * (1.0 / f2 - 3.0 / f3);
-            pow *= t2;
-            sign = -sign;
-        }
-        (db, dc)
+        (horner(&SERIES_DB, t2), horner(&SERIES_DC, t2))
     } else {
         let (a, b, c) = rodrigues_coefficients(theta);
         let t2 = theta * theta;
@@ -112,6 +134,17 @@ pub fn left_jacobian(phi: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::identity() + h * b + h * h * c
 }
 
+/// exp(φ̂) and J_l(φ) together, sharing the Rodrigues coefficients.
+pub fn exp_and_left_jacobian(phi: &Vector3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
+    let (a, b, c) = rodrigues_coefficients(phi.norm());
+    let h = hat(phi);
+    let h2 = h * h;
+    (
+        Matrix3::identity() + h * a + h2 * b,
+        Matrix3::identity() + h * b + h2 * c,
+    )
+}
+
 /// The inverse left Jacobian J_l⁻¹(φ) = I − ½ φ̂ + D φ̂², D = (1 − (θ/2) cot(θ/2))/θ².
 ///
 /// Series for θ < 0.1 (five terms, truncation < 1e-19); singular at θ = 2π.
@@ -132,7 +165,7 @@ pub fn left_jacobian_inv(phi: &Vector3<f64>) -> Matrix3<f64> {
 /// ∂(J_l(φ)ᵀ μ)/∂φ, the 3×3 derivative of the transposed left Jacobian applied to a fixed μ.
 ///
 /// With J_lᵀ μ = μ − B φ×μ + C φ×(φ×μ):
-/// ∂/∂φ = B μ̂ − (φ×μ)(B′/θ)φᵀ + C[(φ·μ)I + φμᵀ − 2μφᵀ] + (φ×(φ×μ))(C′/θ)φᵀ.
+/// ∂/∂φ = B μ̂ − (φ×μ)(B′/θ)φᵀ + C\[(φ·μ)I + φμᵀ − 2μφᵀ\] + (φ×(φ×μ))(C′/θ)φᵀ.
 /// This is the diagonal block that a spherical joint in exponential coordinates adds to the
 /// Newton matrix (design §3).
 pub fn left_jacobian_t_derivative(phi: &Vector3<f64>, mu: &Vector3<f64>) -> Matrix3<f64> {

@@ -1,5 +1,5 @@
 //! The chain: n elements along the base frame's +z, its product-of-exponentials forward
-//! kinematics and spatial Jacobian [CZ18 §3.1, eqs. 14–16].
+//! kinematics and spatial Jacobian \[CZ18 §3.1, eqs. 14–16\].
 //!
 //! All poses and twists here are in the base frame B (the rod starts at B's origin).
 
@@ -20,7 +20,7 @@ pub struct Chain {
     pub model: ElementModel,
     /// n, the number of elements.
     pub segments: usize,
-    /// l [m], the length the elements cover (equals `rod.length` except for a guide).
+    /// l \[m\], the length the elements cover (equals `rod.length` except for a guide).
     pub length: f64,
 }
 
@@ -47,12 +47,12 @@ impl Block {
 pub struct Frame {
     /// Columns are the frame's axes in the base frame.
     pub rotation: Matrix3<f64>,
-    /// The frame's origin in the base frame [m].
+    /// The frame's origin in the base frame \[m\].
     pub position: Vector3<f64>,
 }
 
 impl Frame {
-    /// A distance between two frames: |p_a − p_b|/`length` plus the angle of R_aᵀR_b [rad].
+    /// A distance between two frames: |p_a − p_b|/`length` plus the angle of R_aᵀR_b \[rad\].
     pub fn distance(&self, other: &Frame, length: f64) -> f64 {
         let r = self.rotation.transpose() * other.rotation;
         let cos = ((r.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
@@ -98,7 +98,7 @@ impl Chain {
         }
     }
 
-    /// δ = l/n [m].
+    /// δ = l/n \[m\].
     pub fn segment_length(&self) -> f64 {
         self.length / self.segments as f64
     }
@@ -208,12 +208,13 @@ impl Chain {
                     BlockKind::Spherical => {
                         phi = Vector3::new(q[s], q[s + 1], q[s + 2]);
                         // ω′_c = R_G J_l(φ) e_c; v′_c = p_G × ω′_c.
-                        let w = r * so3::left_jacobian(&phi);
+                        let (rot, jl) = so3::exp_and_left_jacobian(&phi);
+                        let w = r * jl;
                         for c in 0..3 {
                             let wc = w.column(c).into_owned();
                             columns[s + c] = crate::math::se3::stack(&wc, &p.cross(&wc));
                         }
-                        r *= so3::exp(&phi).into_inner();
+                        r *= rot;
                     }
                     BlockKind::Prismatic(axes) => {
                         let mut u = Vector3::zeros();

@@ -1,7 +1,7 @@
-//! Segment compliance [CZ18 eq. 7] and the principal-axes decomposition of a spatial
-//! compliance matrix [CZ18 eqs. 3–6; Chen et al. 2015].
+//! Segment compliance \[CZ18 eq. 7\] and the principal-axes decomposition of a spatial
+//! compliance matrix \[CZ18 eqs. 3–6; Chen et al. 2015\].
 //!
-//! A compliance C maps a wrench F = [m; f] to a twist deformation X = [ω; v] = C F, both
+//! A compliance C maps a wrench F = \[m; f\] to a twist deformation X = \[ω; v\] = C F, both
 //! about the origin and in the axes of one frame; under a change of frame g it transforms
 //! by congruence, C′ = Ad_g C Ad_gᵀ (eq. 2).
 
@@ -14,7 +14,7 @@ use super::section::Rod;
 use crate::math::{adjoint, so3};
 
 /// The compliance at the distal end of a straight uniform segment of length δ, in the
-/// distal end frame (z along the segment) [CZ18 eq. 7].
+/// distal end frame (z along the segment) \[CZ18 eq. 7\].
 ///
 /// With `shear`, Timoshenko's δ/(κGA) is added to the two transverse translational
 /// compliances (design §3); without it the segment is Euler–Bernoulli.
@@ -74,9 +74,9 @@ pub enum DecompositionError {
 /// compliance c, so that the joint contributes c·t·tᵀ to C (eq. 4).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PrincipalJoint {
-    /// t_i = [e_i; b_i] (helical, i = 1..3) or [0; u_j] (prismatic, i = 4..6).
+    /// t_i = \[e_i; b_i\] (helical, i = 1..3) or \[0; u_j\] (prismatic, i = 4..6).
     pub twist: Vector6<f64>,
-    /// c_i: a_i [rad/(N·m)] for the helical joints, λ_j [m/N] for the prismatic ones.
+    /// c_i: a_i \[rad/(N·m)\] for the helical joints, λ_j \[m/N\] for the prismatic ones.
     pub compliance: f64,
 }
 
@@ -112,7 +112,7 @@ impl PrincipalAxes {
     ///
     /// Steps (eq. 3): (1) rotate by the eigenvectors of A so that A is diagonal; (2) move
     /// the reference point by p with p̂ = −skew(B A⁻¹), which makes B_r = B A⁻¹ + p̂
-    /// symmetric; (3) split C = [I; B_r] A [I, B_r] + [0; U] Λ [0, Uᵀ] with D_r = D − B_r A B_r
+    /// symmetric; (3) split C = \[I; B_r\] A \[I, B_r\] + \[0; U\] Λ \[0, Uᵀ\] with D_r = D − B_r A B_r
     /// = U Λ Uᵀ (eq. 4). Axes already aligned with the frame are kept as they are.
     pub fn decompose(c: &Matrix6<f64>) -> Result<Self, DecompositionError> {
         let scale = c.amax().max(f64::MIN_POSITIVE);

@@ -1,4 +1,4 @@
-//! The rod and its discretisation into principal-axes elements [CZ18 §2–3].
+//! The rod and its discretisation into principal-axes elements \[CZ18 §2–3\].
 //!
 //! | symbol | identifier |
 //! |---|---|

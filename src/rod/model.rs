@@ -27,9 +27,9 @@ pub enum ElementModel {
 /// The joint groups ("blocks") that an element contributes to the Newton matrix.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BlockKind {
-    /// A revolute joint about the element's y axis (one coordinate θ [rad]).
+    /// A revolute joint about the element's y axis (one coordinate θ \[rad\]).
     RevoluteY,
-    /// A spherical joint in exponential coordinates φ ∈ ℝ³ [rad].
+    /// A spherical joint in exponential coordinates φ ∈ ℝ³ \[rad\].
     Spherical,
     /// Prismatic joints along the listed axes of the rotated element frame (strains ε).
     Prismatic(&'static [usize]),

@@ -5,13 +5,13 @@ use std::f64::consts::PI;
 /// Cross-section properties in the section's principal axes (x, y; the rod runs along z).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Section {
-    /// A [m²], the area.
+    /// A \[m²\], the area.
     pub area: f64,
-    /// I_xx [m⁴], the second moment of area about x (bending about x, deflection along y).
+    /// I_xx \[m⁴\], the second moment of area about x (bending about x, deflection along y).
     pub ixx: f64,
-    /// I_yy [m⁴], the second moment of area about y (bending about y, deflection along x).
+    /// I_yy \[m⁴\], the second moment of area about y (bending about y, deflection along x).
     pub iyy: f64,
-    /// I_zz = J [m⁴], the torsion constant about z.
+    /// I_zz = J \[m⁴\], the torsion constant about z.
     pub izz: f64,
     /// κ, Timoshenko's shear coefficient (used only by models with shear joints).
     pub shear_coefficient: f64,
@@ -44,18 +44,18 @@ impl Section {
 /// An isotropic linear-elastic material.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Material {
-    /// E [Pa], Young's modulus.
+    /// E \[Pa\], Young's modulus.
     pub youngs_modulus: f64,
-    /// G [Pa], the shear modulus.
+    /// G \[Pa\], the shear modulus.
     pub shear_modulus: f64,
-    /// ρ [kg/m³], the density (only used with gravity).
+    /// ρ \[kg/m³\], the density (only used with gravity).
     pub density: f64,
 }
 
 /// A straight uniform rod: length, section and material.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rod {
-    /// L [m], the undeformed length (for a guide: the total length beyond which nothing is elastic).
+    /// L \[m\], the undeformed length (for a guide: the total length beyond which nothing is elastic).
     pub length: f64,
     /// The cross-section.
     pub section: Section,
@@ -64,27 +64,27 @@ pub struct Rod {
 }
 
 impl Rod {
-    /// E·I_xx [N·m²].
+    /// E·I_xx \[N·m²\].
     pub fn bending_stiffness_x(&self) -> f64 {
         self.material.youngs_modulus * self.section.ixx
     }
-    /// E·I_yy [N·m²].
+    /// E·I_yy \[N·m²\].
     pub fn bending_stiffness_y(&self) -> f64 {
         self.material.youngs_modulus * self.section.iyy
     }
-    /// G·J [N·m²].
+    /// G·J \[N·m²\].
     pub fn torsional_stiffness(&self) -> f64 {
         self.material.shear_modulus * self.section.izz
     }
-    /// E·A [N].
+    /// E·A \[N\].
     pub fn axial_stiffness(&self) -> f64 {
         self.material.youngs_modulus * self.section.area
     }
-    /// κ·G·A [N].
+    /// κ·G·A \[N\].
     pub fn shear_stiffness(&self) -> f64 {
         self.section.shear_coefficient * self.material.shear_modulus * self.section.area
     }
-    /// ρ·A [kg/m], the mass per unit length.
+    /// ρ·A \[kg/m\], the mass per unit length.
     pub fn mass_per_length(&self) -> f64 {
         self.material.density * self.section.area
     }

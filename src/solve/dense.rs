@@ -1,10 +1,10 @@
 //! The plain dense Newton matrix, entry by entry, as in the paper (O(N²) to build, O(N³)
-//! to factor): the test oracle and the benchmark baseline for [`Tangent`].
+//! to factor): the test oracle and the benchmark baseline for [`Tangent`](super::Tangent).
 //!
-//! K[k][j] = K_θ δ_kj − (∂ξ′_k/∂θ_j)ᵀ F_k − ξ′_kᵀ ∂F_k/∂θ_j  [CZ18 eqs. 17, 18, 28–31], with
+//! K\[k\]\[j\] = K_θ δ_kj − (∂ξ′_k/∂θ_j)ᵀ F_k − ξ′_kᵀ ∂F_k/∂θ_j  \[CZ18 eqs. 17, 18, 28–31\], with
 //! ∂ξ′_k/∂θ_j = ad_{ξ′_j} ξ′_k for j before k (appendix A), the spherical joint's own
 //! derivative of J_l(φ), and ∂F_k/∂θ_j summed over each point force (x, w) that loads k and
-//! that j moves: [(Λ(x) ξ′_j) × w; 0], plus −ad_{ξ′_j}ᵀ F^f for the follower wrench.
+//! that j moves: \[(Λ(x) ξ′_j) × w; 0\], plus −ad_{ξ′_j}ᵀ F^f for the follower wrench.
 
 use nalgebra::{DMatrix, Vector3};
 

@@ -18,9 +18,9 @@ pub enum SolveError {
     /// The prescribed tip position is farther from the base than the rod reaches.
     #[error("tip target unreachable: it is {distance:.6} m from the base, but the rod reaches at most {reach:.6} m")]
     Unreachable {
-        /// |p_target − p_base| [m].
+        /// |p_target − p_base| \[m\].
         distance: f64,
-        /// The reach: the rod length (times 1 + the allowed axial strain for an extensible rod) [m].
+        /// The reach: the rod length (times 1 + the allowed axial strain for an extensible rod) \[m\].
         reach: f64,
     },
     /// Newton's method with continuation did not converge.

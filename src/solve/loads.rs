@@ -1,4 +1,4 @@
-//! External loads on the chain and the wrenches they put on each joint [design §5].
+//! External loads on the chain and the wrenches they put on each joint \[design §5\].
 //!
 //! Every load is held in the base frame B. Each joint k carries the wrench F_k of all loads
 //! distal to it, as a spatial wrench about B's origin: τ_k = K_θ θ_k − ξ′_kᵀ F_k.
@@ -12,18 +12,18 @@ use crate::rod::chain::{Frame, Kinematics};
 /// The loads of one problem, in the base frame B.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Loads {
-    /// A dead force at the moving tip point [N], components fixed in B.
+    /// A dead force at the moving tip point \[N\], components fixed in B.
     pub tip_force: Vector3<f64>,
-    /// A dead couple at the tip [N·m], components fixed in B.
+    /// A dead couple at the tip \[N·m\], components fixed in B.
     pub tip_couple: Vector3<f64>,
     /// A constant spatial wrench on the tip body, about B's origin (the unknown reaction
     /// of a clamped or guided tip).
     pub spatial_wrench: Vector6<f64>,
     /// A follower wrench, components fixed in the tip frame T, moment about the tip point.
     pub follower: Wrench,
-    /// The gravitational acceleration in B [m/s²] (zero: no weight).
+    /// The gravitational acceleration in B \[m/s²\] (zero: no weight).
     pub gravity: Vector3<f64>,
-    /// ρA [kg/m], mass per unit length of the rod.
+    /// ρA \[kg/m\], mass per unit length of the rod.
     pub mass_per_length: f64,
 }
 
@@ -49,7 +49,7 @@ impl Loads {
     }
 }
 
-/// Λ(x) = [−x̂, I]: the velocity of the point x per unit twist, ẋ = Λ(x) ξ.
+/// Λ(x) = \[−x̂, I\]: the velocity of the point x per unit twist, ẋ = Λ(x) ξ.
 pub fn point_velocity_map(x: &Vector3<f64>) -> Matrix3x6<f64> {
     let mut m = Matrix3x6::zeros();
     m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-hat(x)));
@@ -65,12 +65,12 @@ pub struct LoadState {
     pub tip: Vector6<f64>,
     /// The follower part of `tip`: Ad_g⁻ᵀ F_T.
     pub follower: Vector6<f64>,
-    /// Per element e: Σ_{i>e} [c_i × w_i; w_i], the weight distal to element e's joints.
+    /// Per element e: Σ_{i>e} \[c_i × w_i; w_i\], the weight distal to element e's joints.
     pub distal_weight: Vec<Vector6<f64>>,
     /// Per element e: G_e = f̂ Λ(p) + Σ_{i>e} ŵ_i Λ(c_i) (3×6), so that
-    /// ∂F_k/∂θ_j = [G ξ′_j; 0] for the dead point forces that joint j moves.
+    /// ∂F_k/∂θ_j = \[G ξ′_j; 0\] for the dead point forces that joint j moves.
     pub dead_gradient: Vec<Matrix3x6<f64>>,
-    /// m_e = ρAδ [kg], the mass of one element.
+    /// m_e = ρAδ \[kg\], the mass of one element.
     pub element_mass: f64,
 }
 

@@ -1,4 +1,4 @@
-//! Equilibrium of the chain under loads and tip conditions [CZ18 §3.2–3.3, §5; design §5–7].
+//! Equilibrium of the chain under loads and tip conditions \[CZ18 §3.2–3.3, §5; design §5–7\].
 //!
 //! | symbol | identifier |
 //! |---|---|

@@ -1,5 +1,5 @@
 //! Damped Newton iterations with a merit-function line search, wrapped in adaptive
-//! continuation of the load or target [design §7]; the public entry point [`solve`].
+//! continuation of the load or target \[design §7\]; the public entry point [`solve`].
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3, Vector6};
 

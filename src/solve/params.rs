@@ -3,7 +3,7 @@
 /// Which linear algebra computes the Newton step.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum LinearSolver {
-    /// The O(N) block semiseparable solve [design §6] (default).
+    /// The O(N) block semiseparable solve \[design §6\] (default).
     #[default]
     Structured,
     /// The dense O(N³) LU of the entry-by-entry Newton matrix (the paper's way; the oracle).
@@ -15,18 +15,18 @@ pub enum LinearSolver {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolveParams {
     /// Convergence threshold on the scaled residual's ∞-norm (joint torques over joint
-    /// stiffness [rad or strain], position errors over the rod length, rotation errors
-    /// [rad], guide force over EI/l²). Default 1e-10.
+    /// stiffness \[rad or strain\], position errors over the rod length, rotation errors
+    /// \[rad\], guide force over EI/l²). Default 1e-10.
     pub tolerance: f64,
     /// Newton iterations allowed for one continuation step. Default 25.
     pub max_iterations: usize,
-    /// The largest change of any rotation coordinate in one Newton step [rad]; longer
+    /// The largest change of any rotation coordinate in one Newton step \[rad\]; longer
     /// steps are scaled down. Default 0.5.
     pub max_joint_step: f64,
     /// The smallest continuation step before the solve gives up. Default 1e-4.
     pub min_continuation_step: f64,
     /// In continuation, an equilibrium farther than this from the predicted one (tip
-    /// distance over L plus tip rotation [rad], see `Frame::distance`) is refused and the
+    /// distance over L plus tip rotation \[rad\], see `Frame::distance`) is refused and the
     /// step shortened, so that the solve follows the branch that grows from the unloaded
     /// rod. Default 0.3.
     pub max_continuation_jump: f64,

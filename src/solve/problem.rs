@@ -20,24 +20,24 @@ pub enum LoadFrame {
 /// The condition at the rod's tip.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum TipCondition {
-    /// A load applied at the tip point (the tip is otherwise free) [CZ18 §3.2].
+    /// A load applied at the tip point (the tip is otherwise free) \[CZ18 §3.2\].
     Load {
-        /// The load: force [N] and moment about the tip point [N·m], components in `frame`.
+        /// The load: force \[N\] and moment about the tip point \[N·m\], components in `frame`.
         wrench: Wrench,
         /// Whether the components are fixed in W (dead) or in T (follower).
         frame: LoadFrame,
     },
-    /// The tip frame is clamped at this pose (world_from_tip) [CZ18 §3.3].
+    /// The tip frame is clamped at this pose (world_from_tip) \[CZ18 §3.3\].
     Pose(Isometry3<f64>),
     /// The tip point is held at this world position, free to rotate (no tip moment).
     Pin(Vector3<f64>),
-    /// A frictionless sliding guide [CZ18 §5]: at the guide the tip frame equals
+    /// A frictionless sliding guide \[CZ18 §5\]: at the guide the tip frame equals
     /// `world_from_guide`, the force along the guide's z axis vanishes, and the effective
     /// length l (base to guide, 0 < l ≤ `total_length`) is unknown.
     Guide {
         /// The guide's pose in W; the rod slides along its z axis.
         world_from_guide: Isometry3<f64>,
-        /// L₀ [m], the rod's total length; the part beyond the guide stays straight.
+        /// L₀ \[m\], the rod's total length; the part beyond the guide stays straight.
         total_length: f64,
     },
 }
@@ -60,7 +60,7 @@ pub struct Problem {
     pub segments: usize,
     /// The base frame B in W (world_from_base).
     pub world_from_base: Isometry3<f64>,
-    /// Gravitational acceleration in W [m/s²]; zero for none. Uses `rod.material.density`.
+    /// Gravitational acceleration in W \[m/s²\]; zero for none. Uses `rod.material.density`.
     pub gravity: Vector3<f64>,
     /// The tip condition.
     pub tip: TipCondition,
@@ -112,7 +112,7 @@ impl Problem {
 
     /// The least element model the problem needs (the case format's `auto`): planar when
     /// [`Problem::is_planar`], thin otherwise, with extension whenever the tip position is
-    /// held by a pose or pin (a guide has its free length instead) [design §3].
+    /// held by a pose or pin (a guide has its free length instead) \[design §3\].
     pub fn auto_model(&self) -> ElementModel {
         let planar = self.is_planar(1e-12);
         let extensible = matches!(self.tip, TipCondition::Pose(_) | TipCondition::Pin(_));

@@ -8,12 +8,12 @@ use crate::rod::Chain;
 /// The unknowns of a solve, enough to warm-start the next one.
 #[derive(Clone, Debug, PartialEq)]
 pub struct State {
-    /// θ, the joint coordinates (rotations [rad], strains).
+    /// θ, the joint coordinates (rotations \[rad\], strains).
     pub q: DVector<f64>,
     /// The constraint reaction on the tip as a spatial wrench in B about B's origin (pose,
-    /// guide), or [0; f] with f the pin force in B; zero for a load problem.
+    /// guide), or \[0; f\] with f the pin force in B; zero for a load problem.
     pub reaction: Vector6<f64>,
-    /// l [m], the effective length.
+    /// l \[m\], the effective length.
     pub length: f64,
 }
 
@@ -22,7 +22,7 @@ pub struct State {
 pub enum Stability {
     /// The (reduced) energy Hessian is positive definite.
     Stable {
-        /// Its smallest eigenvalue [N·m per unit coordinate²].
+        /// Its smallest eigenvalue \[N·m per unit coordinate²\].
         min_eigenvalue: f64,
     },
     /// The (reduced) energy Hessian has negative eigenvalues.

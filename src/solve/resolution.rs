@@ -1,4 +1,4 @@
-//! Choosing n from a requested accuracy [design §8].
+//! Choosing n from a requested accuracy \[design §8\].
 //!
 //! The chain is a second-order discretisation: the centreline error falls as C/n². Two
 //! coarse solves at n₁ and n₂ = 2n₁ estimate it by Richardson's rule, e(n₂) ≈ |x(n₁) − x(n₂)|/3

@@ -1,4 +1,4 @@
-//! Stability of an equilibrium under conservative loads [design §7]: the energy Hessian,
+//! Stability of an equilibrium under conservative loads \[design §7\]: the energy Hessian,
 //! reduced to the constraints' tangent space, must be positive definite.
 //!
 //! For a dead tip force and weight, K = ∂τ/∂θ is the Hessian of the potential energy. For
@@ -12,7 +12,7 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use super::loads::point_velocity_map;
 use super::params::SolveParams;
 use super::report::{Stability, State};
-use super::system::{Kind, System};
+use super::system::{active_components, Kind, System};
 use super::tangent::Tangent;
 
 /// A stability verdict and, when unstable, the most unstable direction in θ.
@@ -81,11 +81,17 @@ pub(crate) fn assess(system: &System, x: &State, params: &SolveParams) -> Assess
     let m = match (constraint, system.kind) {
         (Some(()), Kind::Pin(_)) => {
             let lam = point_velocity_map(&ev.kin.tip.position);
-            let a = DMatrix::from_fn(3, n, |i, j| (lam * ev.kin.columns[j])[i]);
+            let rows: &[usize] = if system.model.is_planar() {
+                &[0, 2]
+            } else {
+                &[0, 1, 2]
+            };
+            let a = DMatrix::from_fn(rows.len(), n, |i, j| (lam * ev.kin.columns[j])[rows[i]]);
             reduce(&h, &a)
         }
         (Some(()), _) => {
-            let a = DMatrix::from_fn(6, n, |i, j| ev.kin.columns[j][i]);
+            let rows = active_components(system.model);
+            let a = DMatrix::from_fn(rows.len(), n, |i, j| ev.kin.columns[j][rows[i]]);
             reduce(&h, &a)
         }
         _ => Some(h),

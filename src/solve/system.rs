@@ -1,15 +1,15 @@
 //! The four equilibrium problems as residuals r(x) and Newton steps, in the base frame B
-//! [CZ18 eqs. 19–27; design §5–6].
+//! \[CZ18 eqs. 19–27; design §5–6\].
 //!
 //! | problem | unknowns x | residual r(x) |
 //! |---|---|---|
 //! | load | θ | τ = K_θ θ − Jᵀ F(θ) |
 //! | pose | θ, F | τ, e = log(g g_t⁻¹)∨ |
-//! | pin | θ, f | τ (F = [p × f; f]), p − p_t |
+//! | pin | θ, f | τ (F = \[p × f; f\]), p − p_t |
 //! | guide | θ, F, l | τ, e, z_gᵀ f |
 //!
 //! The spatial pose error e has Jacobian J + O(|e|), so Newton stays quadratic (design §5).
-//! Each step eliminates δθ with Y = K⁻¹[Jᵀ … τ] (one O(N) solve with a few right-hand sides)
+//! Each step eliminates δθ with Y = K⁻¹\[Jᵀ … τ\] (one O(N) solve with a few right-hand sides)
 //! and solves a 3×3, 6×6 or 7×7 system for the reaction and length.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix3x6, Vector3, Vector6};
@@ -56,7 +56,7 @@ pub(crate) struct System {
     pub(crate) solver: LinearSolver,
 }
 
-/// The components of a spatial twist or wrench [ω; v] that a chain can move: all six, or
+/// The components of a spatial twist or wrench \[ω; v\] that a chain can move: all six, or
 /// (ω_y, v_x, v_z) for a planar chain.
 pub(crate) fn active_components(model: ElementModel) -> &'static [usize] {
     if model.is_planar() {
@@ -363,7 +363,7 @@ impl System {
     }
 
     /// The bordered step for K δθ − Aᵀ δλ = −τ, A δθ + C δλ = −e (C diagonal, the
-    /// continuation spring): with Y = K⁻¹[Aᵀ | τ], δλ = (A Y_A + C)⁻¹ (A Y_τ − e) and
+    /// continuation spring): with Y = K⁻¹\[Aᵀ | τ\], δλ = (A Y_A + C)⁻¹ (A Y_τ − e) and
     /// δθ = Y_A δλ − Y_τ.
     fn bordered_step(
         &self,
@@ -389,8 +389,8 @@ impl System {
     }
 
     /// ∂τ/∂l: the chain at length l is the l-scaled copy of the unit chain, so ω′ is fixed,
-    /// v′ ∝ l, the weights' moments ∝ l² and their forces ∝ l [CZ18 appendix B, eq. 33]:
-    /// ∂τ_k/∂l = ∂k_k/∂l θ_k − v′_k·f_k/l − ξ′_kᵀ[2 M_w/l; f_w/l].
+    /// v′ ∝ l, the weights' moments ∝ l² and their forces ∝ l \[CZ18 appendix B, eq. 33\]:
+    /// ∂τ_k/∂l = ∂k_k/∂l θ_k − v′_k·f_k/l − ξ′_kᵀ\[2 M_w/l; f_w/l\].
     fn length_derivative(&self, x: &State, ev: &Eval) -> DVector<f64> {
         let l = x.length;
         let mut out = ev.stiffness_dl.component_mul(&x.q);

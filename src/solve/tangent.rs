@@ -1,11 +1,11 @@
-//! The joint residual τ(θ) and the Newton matrix K = ∂τ/∂θ = K_θ + K_J + K_F [CZ18 eq. 17]
-//! in the block semiseparable form that makes one Newton iteration O(N) [design §6].
+//! The joint residual τ(θ) and the Newton matrix K = ∂τ/∂θ = K_θ + K_J + K_F \[CZ18 eq. 17\]
+//! in the block semiseparable form that makes one Newton iteration O(N) \[design §6\].
 //!
 //! For joints k, j in blocks b(k), b(j) (a block is one element's rotation or its strains):
-//! - b(j) < b(k): K[k][j] = (ad_{ξ′_k}ᵀ F^d_k + G_kᵀ ω′_k)ᵀ ξ′_j, with F^d the dead part of
+//! - b(j) < b(k): K\[k\]\[j\] = (ad_{ξ′_k}ᵀ F^d_k + G_kᵀ ω′_k)ᵀ ξ′_j, with F^d the dead part of
 //!   the joint wrench and G the dead-force gradient of [`LoadState::dead_gradient`]
 //!   (K_J of eq. 18 plus the dead-load K_F; the follower part of K_J cancels against K_F);
-//! - b(j) > b(k): K[k][j] = −(ad_{ξ′_k}ᵀ F^f)ᵀ ξ′_j + ω′_kᵀ G_j ξ′_j (follower and dead K_F);
+//! - b(j) > b(k): K\[k\]\[j\] = −(ad_{ξ′_k}ᵀ F^f)ᵀ ξ′_j + ω′_kᵀ G_j ξ′_j (follower and dead K_F);
 //! - b(j) = b(k): a dense block that also holds −∂(J_l(φ)ᵀ μ)/∂φ for a spherical joint.
 //!
 //! So K = D + tril(P Ξᵀ) + triu(R Hᵀ) with block generators of rank 6 and 9.
@@ -18,7 +18,7 @@ use crate::math::so3;
 use crate::rod::chain::Kinematics;
 use crate::rod::model::BlockKind;
 
-/// τ = K_θ θ − [ξ′_kᵀ F_k]_k, the joints' unbalanced torques (eq. 12, summed over the chain).
+/// τ = K_θ θ − \[ξ′_kᵀ F_k\]_k, the joints' unbalanced torques (eq. 12, summed over the chain).
 pub fn joint_residual(
     stiffness: &DVector<f64>,
     q: &DVector<f64>,
@@ -43,15 +43,15 @@ pub struct BlockTangent {
     pub start: usize,
     /// Number of coordinates (1 to 3).
     pub dim: usize,
-    /// The diagonal block K[b][b].
+    /// The diagonal block K\[b\]\[b\].
     pub diag: Matrix3<f64>,
     /// ξ′ of the block's joints (the column generator of the lower part).
     pub cols: Matrix6x3<f64>,
-    /// P_b, the row generator of the lower part: K[b][j] = P_bᵀ ξ′_j.
+    /// P_b, the row generator of the lower part: K\[b\]\[j\] = P_bᵀ ξ′_j.
     pub lower_row: Matrix6x3<f64>,
-    /// R_b, the row generator of the upper part: K[b][j] = R_bᵀ H_j.
+    /// R_b, the row generator of the upper part: K\[b\]\[j\] = R_bᵀ H_j.
     pub upper_row: SMatrix<f64, 9, 3>,
-    /// H_b = [ξ′_b; G ξ′_b], the column generator of the upper part.
+    /// H_b = \[ξ′_b; G ξ′_b\], the column generator of the upper part.
     pub upper_col: SMatrix<f64, 9, 3>,
 }
 
@@ -62,12 +62,15 @@ pub struct Tangent {
     pub blocks: Vec<BlockTangent>,
     /// N, the number of coordinates.
     pub size: usize,
+    /// Which parts of the upper generators are non-zero: (follower rows 0–5, dead rows 6–8).
+    pub upper_parts: (bool, bool),
 }
 
 impl Tangent {
     /// Assembles the generators at the kinematics `kin` under `loads`.
     pub fn new(stiffness: &DVector<f64>, kin: &Kinematics, loads: &LoadState) -> Self {
         let follower = loads.follower;
+        let follower_active = follower.iter().any(|v| *v != 0.0);
         let blocks = kin
             .blocks
             .iter()
@@ -86,29 +89,39 @@ impl Tangent {
                     upper_row: SMatrix::zeros(),
                     upper_col: SMatrix::zeros(),
                 };
-                for i in 0..dim {
+                let mut gx = [Vector3::zeros(); 3];
+                for (i, gxi) in gx.iter_mut().enumerate().take(dim) {
                     let xi = kin.columns[block.start + i];
                     let (w, _) = split(&xi);
+                    *gxi = g * xi;
                     t.cols.set_column(i, &xi);
-                    t.lower_row
-                        .set_column(i, &(ad_t_mul(&xi, &f_dead) + g.transpose() * w));
+                    let mut lower = g.transpose() * w;
                     let mut r = SMatrix::<f64, 9, 1>::zeros();
-                    r.fixed_rows_mut::<6>(0)
-                        .copy_from(&(-ad_t_mul(&xi, &follower)));
+                    if follower_active {
+                        lower += ad_t_mul(&xi, &f_dead);
+                        r.fixed_rows_mut::<6>(0)
+                            .copy_from(&(-ad_t_mul(&xi, &follower)));
+                    } else {
+                        lower += ad_t_mul(&xi, &f_total);
+                    }
+                    t.lower_row.set_column(i, &lower);
                     r.fixed_rows_mut::<3>(6).copy_from(&w);
                     t.upper_row.set_column(i, &r);
                     let mut h = SMatrix::<f64, 9, 1>::zeros();
                     h.fixed_rows_mut::<6>(0).copy_from(&xi);
-                    h.fixed_rows_mut::<3>(6).copy_from(&(g * xi));
+                    h.fixed_rows_mut::<3>(6).copy_from(gxi);
                     t.upper_col.set_column(i, &h);
                 }
+                // follower and dead K_F inside the block: (ad_{ξ′_j} ξ′_i)ᵀ F^f + ω′_iᵀ G ξ′_j
                 for i in 0..dim {
                     let xi = kin.columns[block.start + i];
                     let (w, _) = split(&xi);
-                    for j in 0..dim {
-                        let xj = kin.columns[block.start + j];
-                        // follower K_F and dead K_F inside the block
-                        t.diag[(i, j)] = ad_mul(&xj, &xi).dot(&follower) + w.dot(&(g * xj));
+                    for (j, gxj) in gx.iter().enumerate().take(dim) {
+                        let mut kij = w.dot(gxj);
+                        if follower_active {
+                            kij += ad_mul(&kin.columns[block.start + j], &xi).dot(&follower);
+                        }
+                        t.diag[(i, j)] = kij;
                     }
                     t.diag[(i, i)] += stiffness[block.start + i];
                 }
@@ -122,9 +135,14 @@ impl Tangent {
                 t
             })
             .collect();
+        let dead = loads
+            .dead_gradient
+            .iter()
+            .any(|g| g.iter().any(|v| *v != 0.0));
         Self {
             blocks,
             size: stiffness.len(),
+            upper_parts: (follower_active, dead),
         }
     }
 

@@ -1,0 +1,202 @@
+//! The case format's output: one JSON object per run (`/work/shared/spec/case-format.md`).
+//!
+//! Every field is in W and SI. Fields beyond the spec's (allowed as new optional fields):
+//! `message` (with every non-converged status), `stability` (always with a solution) and
+//! `estimated_error` (when n was chosen from `tolerance`; with neither `segments` nor
+//! `tolerance` the tolerance is [`super::validate::DEFAULT_TOLERANCE`] = 1e-4). No number
+//! is ever NaN or infinite: [`super::run::solve_case`] turns such a result into `diverged`,
+//! and a non-finite residual of a failure is left out.
+
+use nalgebra::Isometry3;
+use serde::Serialize;
+
+use super::run::{Outcome, Solved};
+use crate::math::Wrench;
+use crate::solve::{Solution, SolveError, Stability};
+
+/// A 3×3 rotation, row-major: its columns are the frame's axes in W.
+pub type RotationRows = [[f64; 3]; 3];
+
+/// The output object. Absent fields are left out, not printed as null.
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct CaseOutput {
+    /// `converged`, `invalid`, `unreachable`, `diverged` or `unstable`.
+    pub status: &'static str,
+    /// What went wrong, for every status but `converged`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub message: Option<String>,
+    /// Newton iterations in all, when known.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<usize>,
+    /// The final scaled residual (∞-norm), when known and finite.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub residual: Option<f64>,
+    /// n, the number of elements solved with.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub segments: Option<usize>,
+    /// The element model used (`ElementModel::name`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub model: Option<&'static str>,
+    /// The tip frame T in W.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tip: Option<PoseOutput>,
+    /// The wrench the outside applies to the rod at the tip, moment about the tip point.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tip_wrench: Option<WrenchOutput>,
+    /// The wrench the support applies to the rod at the base, moment about the base point.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub base_wrench: Option<WrenchOutput>,
+    /// Guide only: l \[m\], the length from the base to the guide.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub effective_length: Option<f64>,
+    /// Guide only: the free end beyond the guide (the guide pose moved by L₀ − l along its z).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub end: Option<PoseOutput>,
+    /// The centreline at the element boundaries in W \[m\], base first (n + 1 points).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shape: Option<Vec<[f64; 3]>>,
+    /// When n was chosen from a tolerance: the estimated centreline error as a fraction of
+    /// the length.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub estimated_error: Option<f64>,
+    /// Stability of the equilibrium.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stability: Option<StabilityOutput>,
+    /// Wall time of the solve alone \[s\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub solve_seconds: Option<f64>,
+}
+
+/// A pose in W.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct PoseOutput {
+    /// The frame's origin in W \[m\].
+    pub position: [f64; 3],
+    /// The frame's axes in W as columns, row-major.
+    pub rotation: RotationRows,
+}
+
+/// A wrench: components in W, moment about the end point it acts at.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct WrenchOutput {
+    /// f \[N\].
+    pub force: [f64; 3],
+    /// m \[N·m\].
+    pub moment: [f64; 3],
+}
+
+/// Whether the equilibrium is stable (the smallest eigenvalue of the reduced energy Hessian).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct StabilityOutput {
+    /// Whether stability was assessed (it is not for large n or non-conservative loads).
+    pub assessed: bool,
+    /// Whether the equilibrium is stable; null when not assessed.
+    pub stable: Option<bool>,
+    /// The smallest eigenvalue; null when not assessed.
+    pub min_eigenvalue: Option<f64>,
+}
+
+impl CaseOutput {
+    /// `{"status": "invalid", "message": …}`: the case was rejected before any solve.
+    pub fn invalid(message: String) -> Self {
+        Self {
+            status: "invalid",
+            message: Some(message),
+            ..Self::default()
+        }
+    }
+
+    /// The output of a solve: the solution when converged; otherwise the status, message,
+    /// and what the error knows (iterations, residual; the whole unstable solution).
+    pub fn of(outcome: &Outcome) -> Self {
+        let seconds = Some(outcome.solve_seconds);
+        match &outcome.result {
+            Ok(Solved {
+                solution,
+                resolution,
+            }) => Self {
+                status: "converged",
+                estimated_error: resolution.as_ref().map(|r| r.estimated_error),
+                solve_seconds: seconds,
+                ..Self::solution(solution)
+            },
+            Err(error) => {
+                let base = match error {
+                    SolveError::Unstable { solution, .. } => Self::solution(solution),
+                    SolveError::Diverged {
+                        iterations,
+                        residual,
+                        ..
+                    } => Self {
+                        iterations: Some(*iterations),
+                        residual: Some(*residual).filter(|r| r.is_finite()),
+                        ..Self::default()
+                    },
+                    SolveError::Invalid { .. } | SolveError::Unreachable { .. } => Self::default(),
+                };
+                Self {
+                    status: error.status(),
+                    message: Some(error.to_string()),
+                    // An invalid problem was rejected before any solve.
+                    solve_seconds: seconds.filter(|_| !matches!(error, SolveError::Invalid { .. })),
+                    ..base
+                }
+            }
+        }
+    }
+
+    /// The fields of a solution (status left empty).
+    fn solution(solution: &Solution) -> Self {
+        let report = &solution.report;
+        let guide = solution.end.is_some();
+        Self {
+            iterations: Some(report.iterations),
+            residual: Some(report.residual),
+            segments: Some(solution.chain.segments),
+            model: Some(solution.chain.model.name()),
+            tip: Some(pose(&solution.tip)),
+            tip_wrench: Some(wrench(&solution.tip_wrench)),
+            base_wrench: Some(wrench(&solution.base_wrench)),
+            effective_length: guide.then_some(solution.state.length),
+            end: solution.end.as_ref().map(pose),
+            shape: Some(solution.shape.iter().map(|p| p.coords.into()).collect()),
+            stability: Some(stability(&report.stability)),
+            ..Self::default()
+        }
+    }
+}
+
+fn pose(pose: &Isometry3<f64>) -> PoseOutput {
+    let r = pose.rotation.to_rotation_matrix().into_inner();
+    PoseOutput {
+        position: pose.translation.vector.into(),
+        rotation: [0, 1, 2].map(|i| [r[(i, 0)], r[(i, 1)], r[(i, 2)]]),
+    }
+}
+
+fn wrench(w: &Wrench) -> WrenchOutput {
+    WrenchOutput {
+        force: w.force.into(),
+        moment: w.moment.into(),
+    }
+}
+
+fn stability(s: &Stability) -> StabilityOutput {
+    match s {
+        Stability::Stable { min_eigenvalue } => StabilityOutput {
+            assessed: true,
+            stable: Some(true),
+            min_eigenvalue: Some(*min_eigenvalue),
+        },
+        Stability::Unstable { min_eigenvalue, .. } => StabilityOutput {
+            assessed: true,
+            stable: Some(false),
+            min_eigenvalue: Some(*min_eigenvalue),
+        },
+        Stability::NotAssessed(_) => StabilityOutput {
+            assessed: false,
+            stable: None,
+            min_eigenvalue: None,
+        },
+    }
+}
