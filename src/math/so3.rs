@@ -9,7 +9,8 @@ use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 /// Below this angle \[rad\] the coefficient functions use their Taylor series.
 ///
 /// With ten series terms the truncation error at θ = 1 is below 1e-19 relative; above it
-/// the closed forms lose at most ~1e-15 relative to cancellation.
+/// the closed forms lose at most ~4e-15 relative to cancellation (the derivative
+/// coefficient (B − 3C)/θ² at θ = 1; A, B, C lose ~1e-15).
 pub const SERIES_THRESHOLD: f64 = 1.0;
 
 /// φ̂: the skew-symmetric matrix with φ̂ a = φ × a.
