@@ -246,3 +246,97 @@ fn compressed_column_above_euler_load_buckles_to_the_stable_elastica() {
         "buckled tip angle {theta} vs elastica {exact}"
     );
 }
+
+/// The tip stiffness is the derivative of the tip wrench with respect to the target:
+/// central differences over a 1e-6 rad / 1e-6 m move (truncation ~1e-12·|K''|, solver
+/// tolerance 1e-10 relative on the wrench → 1e-10/1e-6 = 1e-4 of |K|: tested at 1e-3).
+#[test]
+fn tip_stiffness_is_the_derivative_of_the_tip_wrench_for_clamp_pin_and_guide() {
+    let rod = paper_rod(0.1, 0.0);
+    let params = SolveParams {
+        tip_stiffness: true,
+        tolerance: 1e-13,
+        ..SolveParams::default()
+    };
+    let base_pose = Isometry3::from_parts(
+        Translation3::new(0.02, 0.005, 0.085),
+        UnitQuaternion::from_scaled_axis(Vector3::new(0.1, 0.3, 0.05)),
+    );
+    let guide_pose = Isometry3::from_parts(
+        Translation3::new(0.03, 0.0, 0.075),
+        UnitQuaternion::identity(),
+    );
+    let cases: Vec<(
+        &str,
+        ElementModel,
+        Box<dyn Fn(&Isometry3<f64>) -> TipCondition>,
+        Isometry3<f64>,
+    )> = vec![
+        (
+            "clamp",
+            ElementModel::ThinExtensible,
+            Box::new(|g: &Isometry3<f64>| TipCondition::Pose(*g)),
+            base_pose,
+        ),
+        (
+            "pin",
+            ElementModel::ThinExtensible,
+            Box::new(|g: &Isometry3<f64>| TipCondition::Pin(g.translation.vector)),
+            base_pose,
+        ),
+        (
+            "guide",
+            ElementModel::Thin,
+            Box::new(|g: &Isometry3<f64>| TipCondition::Guide {
+                world_from_guide: *g,
+                total_length: 0.115,
+            }),
+            guide_pose,
+        ),
+    ];
+    for (name, model, tip, pose) in cases {
+        let at = |g: &Isometry3<f64>, warm: Option<&rodchain::solve::State>| {
+            solve(&Problem::new(rod, model, 30, tip(g)), &params, warm)
+                .unwrap_or_else(|e| panic!("{name}: {e}"))
+        };
+        let s0 = at(&pose, None);
+        let k = s0
+            .tip_stiffness
+            .unwrap_or_else(|| panic!("{name}: no stiffness"));
+        let h = 1e-6;
+        let wrench = |s: &rodchain::solve::Solution| {
+            nalgebra::Vector6::new(
+                s.tip_wrench.moment.x,
+                s.tip_wrench.moment.y,
+                s.tip_wrench.moment.z,
+                s.tip_wrench.force.x,
+                s.tip_wrench.force.y,
+                s.tip_wrench.force.z,
+            )
+        };
+        for axis in 0..6 {
+            let mv = |sign: f64| {
+                let mut d = nalgebra::Vector6::zeros();
+                d[axis] = sign * h;
+                let rot = UnitQuaternion::from_scaled_axis(Vector3::new(d[0], d[1], d[2]));
+                let p = pose.translation.vector;
+                // rotate about the tip point, then translate (W axes)
+                Isometry3::from_parts(
+                    Translation3::from(p + Vector3::new(d[3], d[4], d[5])),
+                    rot * pose.rotation,
+                )
+            };
+            let plus = at(&mv(1.0), Some(&s0.state));
+            let minus = at(&mv(-1.0), Some(&s0.state));
+            let fd = (wrench(&plus) - wrench(&minus)) / (2.0 * h);
+            let col: nalgebra::Vector6<f64> = k.column(axis).into_owned();
+            let err = (fd - col).amax() / k.amax();
+            assert!(
+                err < 1e-3,
+                "{name}, axis {axis}: stiffness column {:?} vs central difference {:?} ({err:e})",
+                col.as_slice(),
+                fd.as_slice()
+            );
+        }
+    }
+}

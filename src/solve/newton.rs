@@ -402,6 +402,11 @@ fn finish(
             }
         }
     }
+    let stiffness = if params.tip_stiffness {
+        system.tip_stiffness(&converged.state)
+    } else {
+        None
+    };
     let solution = express(
         problem,
         system,
@@ -410,6 +415,7 @@ fn finish(
         total,
         assessment.stability.clone(),
         searched,
+        stiffness,
     );
     if !solution.is_finite() {
         return Err(SolveError::Diverged {
@@ -437,6 +443,7 @@ fn express(
     total: usize,
     stability: Stability,
     searched: bool,
+    stiffness: Option<nalgebra::Matrix6<f64>>,
 ) -> Solution {
     let wb = problem.world_from_base;
     let x = &converged.state;
@@ -490,6 +497,7 @@ fn express(
         weight: to_world(&weight_b),
         shape: ev.kin.shape.iter().map(|s| wb * Point3::from(*s)).collect(),
         end,
+        tip_stiffness: stiffness.map(|k| stiffness_at_tip(&k, &p, &force_b, &wb)),
         report: Report {
             iterations: total,
             continuation_steps: steps,
@@ -513,4 +521,30 @@ impl Solution {
             && v(&self.base_wrench.moment)
             && self.shape.iter().all(|p| v(&p.coords))
     }
+}
+
+/// K_s (spatial, about B's origin, B axes) → K at the tip point p in W axes:
+/// ξ_s = A ξ_p, A = [[I, 0], [p̂, I]] (v_s = δp − δθ × p); F_s = B F_p, B = [[I, p̂], [0, I]]; K_p = B⁻¹ K_s A
+/// plus the moving reference point's δm = −δp × f = f̂ δp; then rotated by
+/// blockdiag(R_WB, R_WB).
+fn stiffness_at_tip(
+    k: &nalgebra::Matrix6<f64>,
+    p: &Vector3<f64>,
+    force: &Vector3<f64>,
+    wb: &Isometry3<f64>,
+) -> nalgebra::Matrix6<f64> {
+    use crate::math::so3::hat;
+    let mut a = nalgebra::Matrix6::identity();
+    a.fixed_view_mut::<3, 3>(3, 0).copy_from(&hat(p));
+    let mut b_inv = nalgebra::Matrix6::identity();
+    b_inv.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-hat(p)));
+    let mut geometric = nalgebra::Matrix6::zeros();
+    geometric
+        .fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&hat(force));
+    let r = wb.rotation.to_rotation_matrix().into_inner();
+    let mut rot = nalgebra::Matrix6::zeros();
+    rot.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+    rot.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
+    rot * (b_inv * k * a + geometric) * rot.transpose()
 }

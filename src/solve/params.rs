@@ -40,6 +40,9 @@ pub struct SolveParams {
     /// The largest axial strain that a pose or pin target may ask of an extensible rod
     /// before it is called unreachable. Default 0.01.
     pub max_axial_strain: f64,
+    /// Whether to compute [`Solution::tip_stiffness`](super::Solution::tip_stiffness)
+    /// (one more factorisation). Default false.
+    pub tip_stiffness: bool,
     /// The linear solver. Default [`LinearSolver::Structured`].
     pub linear_solver: LinearSolver,
 }
@@ -57,6 +60,7 @@ impl Default for SolveParams {
             seek_stable_branch: true,
             max_axial_strain: 0.01,
             linear_solver: LinearSolver::Structured,
+            tip_stiffness: false,
         }
     }
 }

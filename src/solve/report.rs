@@ -1,6 +1,6 @@
 //! What a solve returns: the state to warm-start from, the results in W, and a report.
 
-use nalgebra::{DVector, Isometry3, Point3, Vector6};
+use nalgebra::{DVector, Isometry3, Matrix6, Point3, Vector6};
 
 use crate::math::Wrench;
 use crate::rod::Chain;
@@ -72,6 +72,12 @@ pub struct Solution {
     pub shape: Vec<Point3<f64>>,
     /// For a guide: the free end beyond it, the guide frame moved by L₀ − l along its z.
     pub end: Option<Isometry3<f64>>,
+    /// The tangent stiffness of a held tip (when `SolveParams::tip_stiffness` is set):
+    /// δW = K δx, with δx = [δθ; δp] a small rotation and displacement of the tip frame's
+    /// target (W axes, at the tip point) and δW = [δm; δf] the change of the wrench the
+    /// outside applies to the rod (W axes, moment about the tip point). Symmetric positive
+    /// semidefinite at a stable equilibrium; zero along directions the tip is free in.
+    pub tip_stiffness: Option<Matrix6<f64>>,
     /// How the solve went.
     pub report: Report,
 }
