@@ -407,16 +407,15 @@ fn finish(
     } else {
         None
     };
-    let solution = express(
-        problem,
-        system,
-        converged,
-        steps,
-        total,
-        assessment.stability.clone(),
-        searched,
-        stiffness,
-    );
+    let report = Report {
+        iterations: total,
+        continuation_steps: steps,
+        residual: converged.residual,
+        residual_history: converged.history,
+        stability: assessment.stability.clone(),
+        stable_branch_search: searched,
+    };
+    let solution = express(problem, system, &converged.state, report, stiffness);
     if !solution.is_finite() {
         return Err(SolveError::Diverged {
             iterations: total,
@@ -438,15 +437,11 @@ fn finish(
 fn express(
     problem: &Problem,
     system: &System,
-    converged: Converged,
-    steps: usize,
-    total: usize,
-    stability: Stability,
-    searched: bool,
+    x: &State,
+    report: Report,
     stiffness: Option<nalgebra::Matrix6<f64>>,
 ) -> Solution {
     let wb = problem.world_from_base;
-    let x = &converged.state;
     let ev = system.eval(x, 1.0);
     let tip_b = ev.kin.tip;
     let p = tip_b.position;
@@ -498,14 +493,7 @@ fn express(
         shape: ev.kin.shape.iter().map(|s| wb * Point3::from(*s)).collect(),
         end,
         tip_stiffness: stiffness.map(|k| stiffness_at_tip(&k, &p, &force_b, &wb)),
-        report: Report {
-            iterations: total,
-            continuation_steps: steps,
-            residual: converged.residual,
-            residual_history: converged.history,
-            stability,
-            stable_branch_search: searched,
-        },
+        report,
     }
 }
 
