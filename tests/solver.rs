@@ -247,6 +247,9 @@ fn compressed_column_above_euler_load_buckles_to_the_stable_elastica() {
     );
 }
 
+/// A tip condition at a given target pose.
+type TipOf = Box<dyn Fn(&Isometry3<f64>) -> TipCondition>;
+
 /// The tip stiffness is the derivative of the tip wrench with respect to the target:
 /// central differences over a 1e-6 rad / 1e-6 m move (truncation ~1e-12·|K''|, solver
 /// tolerance 1e-10 relative on the wrench → 1e-10/1e-6 = 1e-4 of |K|: tested at 1e-3).
@@ -266,12 +269,7 @@ fn tip_stiffness_is_the_derivative_of_the_tip_wrench_for_clamp_pin_and_guide() {
         Translation3::new(0.03, 0.0, 0.075),
         UnitQuaternion::identity(),
     );
-    let cases: Vec<(
-        &str,
-        ElementModel,
-        Box<dyn Fn(&Isometry3<f64>) -> TipCondition>,
-        Isometry3<f64>,
-    )> = vec![
+    let cases: Vec<(&str, ElementModel, TipOf, Isometry3<f64>)> = vec![
         (
             "clamp",
             ElementModel::ThinExtensible,
