@@ -65,7 +65,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ),
         total_length: 0.115,
     };
-    println!("| n | cantilever α = 10 (planar): tip error / L | time [ms] | 1.5-turn helix (thin): tip error / L | time [ms] | guide (planar): l error / l | time [ms] |");
+    println!("| n | cantilever α = 10 (planar): tip error / L | time (ms) | 1.5-turn helix (thin): tip error / L | time (ms) | guide (planar): l error / l | time (ms) |");
     println!("|---:|---:|---:|---:|---:|---:|---:|");
     for n in [10, 20, 40, 50, 80, 160] {
         let (tc, sc) = timed(&Problem::new(
