@@ -8,3 +8,5 @@ pub mod solve;
 
 #[cfg(feature = "cli")]
 pub mod case;
+#[cfg(feature = "rapier")]
+pub mod rapier;

@@ -1,0 +1,162 @@
+//! A rod link: its description (plain data) and its state between steps.
+
+use nalgebra::Isometry3;
+use rapier3d::prelude::{ImpulseJointHandle, RigidBodyHandle};
+use thiserror::Error;
+
+use crate::math::Wrench;
+use crate::rod::{ElementModel, Rod};
+use crate::solve::{LoadFrame, Solution, SolveError, State};
+
+/// A frame fixed on a rigid body: `body_from_frame` is its pose in the body's local frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Attachment {
+    /// The body.
+    pub body: RigidBodyHandle,
+    /// The frame in the body's local coordinates.
+    pub body_from_frame: Isometry3<f64>,
+}
+
+/// What holds the rod's tip.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LinkTip {
+    /// A free end carrying a load (force, and moment about the tip point).
+    Free {
+        /// The load on the rod's tip.
+        load: Wrench,
+        /// Whose axes the load's components are fixed in.
+        frame: LoadFrame,
+    },
+    /// The tip frame is clamped to this frame.
+    Clamp(Attachment),
+    /// The tip point is pinned at this frame's origin (free to rotate).
+    Pin(Attachment),
+    /// The rod slides without friction through a guide at this frame, along its z axis.
+    Guide {
+        /// The guide frame on its body.
+        guide: Attachment,
+        /// L₀ [m], the rod's total length.
+        total_length: f64,
+        /// A body carried at the rod's free end beyond the guide (set kinematically each
+        /// step to the end's pose), e.g. an end-effector.
+        carried: Option<RigidBodyHandle>,
+    },
+}
+
+impl LinkTip {
+    /// The tip body, if the tip is held by one.
+    pub fn body(&self) -> Option<RigidBodyHandle> {
+        match self {
+            LinkTip::Free { .. } => None,
+            LinkTip::Clamp(a) | LinkTip::Pin(a) | LinkTip::Guide { guide: a, .. } => Some(a.body),
+        }
+    }
+}
+
+/// How n is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RodResolution {
+    /// A fixed number of elements.
+    Segments(usize),
+    /// n chosen once, at insertion, for this centreline tolerance (fraction of the length).
+    Tolerance(f64),
+}
+
+/// How the rod's wrench reaches the bodies.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Coupling {
+    /// The end wrenches are applied as user forces, held for the whole step. Stable only
+    /// for soft rods: k·dt²/m < 4 with one substep, and never with several without damping.
+    Explicit,
+    /// The end wrenches are applied explicitly and the rod's tangent stiffness is carried
+    /// implicitly by a joint-motor spring between the two bodies, re-anchored at the
+    /// current poses every step (linearly implicit). Default.
+    #[default]
+    Implicit,
+}
+
+/// Everything that defines a rod link (plain data; see [`crate::rapier::Rods::insert`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RodLinkDesc {
+    /// A name to find the link by.
+    pub name: String,
+    /// The rod; for a guide, `rod.length` is the starting guess for the effective length.
+    pub rod: Rod,
+    /// The element model; `None` picks the least the boundary conditions need.
+    pub model: Option<ElementModel>,
+    /// n, or a tolerance to choose it from. Default: 50 elements.
+    pub resolution: RodResolution,
+    /// Whether the rod carries its own weight (world gravity, `rod.material.density`).
+    pub weight: bool,
+    /// The rod's base frame on the base body (the rod runs along its +z).
+    pub base: Attachment,
+    /// The tip condition.
+    pub tip: LinkTip,
+    /// How the wrench reaches the bodies. Default [`Coupling::Implicit`].
+    pub coupling: Coupling,
+}
+
+/// Why a link could not be inserted.
+#[derive(Clone, Debug, Error)]
+pub enum LinkError {
+    /// A body handle does not exist in the world.
+    #[error("rod link `{link}`: the {end} body does not exist in the world")]
+    MissingBody {
+        /// The link's name.
+        link: String,
+        /// "base" or "tip".
+        end: &'static str,
+    },
+    /// The name is already taken.
+    #[error("rod link `{0}`: a link of this name already exists")]
+    DuplicateName(String),
+    /// The initial solve failed (choosing n from a tolerance solves the rod once).
+    #[error("rod link `{link}`: {source}")]
+    Solve {
+        /// The link's name.
+        link: String,
+        /// The solver's error.
+        source: SolveError,
+    },
+}
+
+/// A rod link in a world: its description, resolved discretisation and last state.
+#[derive(Clone, Debug)]
+pub struct RodLink {
+    /// The description it was inserted with.
+    pub desc: RodLinkDesc,
+    /// The element model in use.
+    pub model: ElementModel,
+    /// n in use.
+    pub segments: usize,
+    /// The last converged solution (shape, end wrenches, effective length, report).
+    pub solution: Option<Solution>,
+    /// The error of the last solve, if it failed (the last good solution is kept).
+    pub last_error: Option<SolveError>,
+    /// Solves that failed in a row.
+    pub failures: usize,
+    /// Wall time of the last solve [s].
+    pub solve_seconds: f64,
+    pub(crate) warm: Option<State>,
+    pub(crate) spring: Vec<ImpulseJointHandle>,
+}
+
+impl RodLink {
+    /// The wrench the rod applies to its base body at the base point (W axes, moment about
+    /// the base point), from the last good solution.
+    pub fn base_reaction(&self) -> Option<Wrench> {
+        self.solution
+            .as_ref()
+            .map(|s| Wrench::new(-s.base_wrench.moment, -s.base_wrench.force))
+    }
+    /// The wrench the rod applies to its tip body at the tip point (W axes).
+    pub fn tip_reaction(&self) -> Option<Wrench> {
+        self.solution
+            .as_ref()
+            .map(|s| Wrench::new(-s.tip_wrench.moment, -s.tip_wrench.force))
+    }
+    /// The effective length l (base to guide) for a guide, else the rod length.
+    pub fn effective_length(&self) -> Option<f64> {
+        self.solution.as_ref().map(|s| s.state.length)
+    }
+}
