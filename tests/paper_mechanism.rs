@@ -1,0 +1,80 @@
+//! The paper's compliant parallel manipulator (CZ18 §5) in a rapier world: over
+//! q1 ∈ [0, 0.8] the rods' effective length and the end-effector agree with the fixed–guided
+//! closed form, the guide carries no force along its axis, and the actuator torque read from
+//! rapier is the virtual-work torque of the rod reactions.
+
+#[path = "reference/mod.rs"]
+mod reference;
+
+#[path = "common/manipulator.rs"]
+mod manipulator;
+
+use manipulator::{build, rod, H0, L0, R0};
+use nalgebra::Vector3;
+
+const Q1: [f64; 9] = [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8];
+
+#[test]
+fn manipulator_matches_fixed_guided_closed_form_and_virtual_work_over_q1() {
+    let mut m = build(50);
+    let ei = rod().bending_stiffness_y();
+    for target in Q1 {
+        m.set_q1(target);
+        let steps = m.settle(900);
+        let q1 = m.q1();
+        // the ideal guide point for the q1 rapier reached, relative to the clamp
+        let (x, z) = (R0 * q1.sin(), H0 - R0 * (1.0 - q1.cos()));
+        let mut virtual_work = 0.0;
+        for (i, h) in m.rod_handles.clone().into_iter().enumerate() {
+            let link = m.rods.get(h).expect("rod");
+            let s = link.solution.as_ref().unwrap_or_else(|| {
+                panic!(
+                    "q1 = {target}: rod {i} never converged: {:?}",
+                    link.last_error
+                )
+            });
+            assert!(
+                link.last_error.is_none(),
+                "q1 = {target}: rod {i}: {:?}",
+                link.last_error
+            );
+            let l = s.state.length;
+            if x.abs() < 1e-12 {
+                assert!((l - H0).abs() < 1e-6, "q1 = 0: straight rod length {l}");
+            } else {
+                let exact = reference::guided::fixed_guided_through(ei, x, z).expect("closed form");
+                // 1e-4 m asked; the chain's n = 50 error is ~7e-5·l ≈ 6e-6 m, the platform's
+                // tilt under the rods' load ~1e-4 rad·0.035 m
+                assert!(
+                    (l - exact.effective_length).abs() < 1e-4,
+                    "q1 = {target}: l = {l}, closed form {} ({steps} steps)",
+                    exact.effective_length
+                );
+                if i == 0 {
+                    let want = Vector3::new(x, 0.0, z + (L0 - exact.effective_length));
+                    let got = m.end_effector();
+                    assert!(
+                        (got - want).norm() < 1e-4,
+                        "q1 = {target}: end-effector {got:?}, closed form {want:?}"
+                    );
+                }
+            }
+            // the force along the guide axis vanishes (relative to the lateral force)
+            let axis = m.guide(i).rotation * Vector3::z();
+            let f = s.tip_wrench.force;
+            let along = f.dot(&axis).abs();
+            let lateral = (f - axis * f.dot(&axis)).norm();
+            assert!(along <= 1e-6 * lateral.max(1e-9), "q1 = {target}: rod {i}: force along the guide {along:e} N against lateral {lateral:e} N");
+            // the motor must hold the guide force's generalised force F·∂p/∂q1
+            let dp = Vector3::new(R0 * q1.cos(), 0.0, -R0 * q1.sin());
+            virtual_work += f.dot(&dp);
+        }
+        let torque = m.actuator_torque();
+        if virtual_work.abs() > 1e-6 {
+            let rel = (torque - virtual_work).abs() / virtual_work.abs();
+            assert!(rel < 0.01, "q1 = {target}: actuator torque {torque} N·m, virtual work {virtual_work} N·m ({rel:e})");
+        } else {
+            assert!(torque.abs() < 1e-3, "q1 = 0: actuator torque {torque}");
+        }
+    }
+}
