@@ -3,6 +3,9 @@
 #[path = "../tests/common/manipulator.rs"]
 mod manipulator;
 
+#[path = "../tests/reference/mod.rs"]
+mod reference;
+
 use std::time::Instant;
 
 use manipulator::{build, H0, L0, R0};
@@ -71,9 +74,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let link = m.rods.get(m.rod_handles[0]).ok_or("rod missing")?;
         let s = link.solution.as_ref().ok_or("the rod has not converged")?;
         let ee = m.end_effector();
+        let q1 = m.q1();
+        let (x, z) = (R0 * q1.sin(), H0 - R0 * (1.0 - q1.cos()));
+        let closed_form = if x > 1e-12 {
+            reference::guided::fixed_guided_through(manipulator::rod().bending_stiffness_y(), x, z).map(|g| g.effective_length).unwrap_or(f64::NAN)
+        } else {
+            z
+        };
         println!(
-            "{{\"q1\":{:.9},\"effective_length\":{:.9},\"end_effector\":{},\"guide_force\":{},\"guide_moment\":{},\"actuator_torque\":{:.9},\"step_seconds\":{:.3e},\"steps\":{steps}}}",
-            m.q1(),
+            "{{\"q1\":{:.9},\"effective_length\":{:.9},\"closed_form_length\":{closed_form:.9},\"end_effector\":{},\"guide_force\":{},\"guide_moment\":{},\"actuator_torque\":{:.9},\"step_seconds\":{:.3e},\"steps\":{steps}}}",
+            q1,
             s.state.length,
             vec3(&ee),
             vec3(&s.tip_wrench.force),

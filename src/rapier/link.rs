@@ -35,7 +35,7 @@ pub enum LinkTip {
     Guide {
         /// The guide frame on its body.
         guide: Attachment,
-        /// L₀ [m], the rod's total length.
+        /// L₀ \[m\], the rod's total length.
         total_length: f64,
         /// A body carried at the rod's free end beyond the guide (set kinematically each
         /// step to the end's pose), e.g. an end-effector.
@@ -135,7 +135,7 @@ pub struct RodLink {
     pub last_error: Option<SolveError>,
     /// Solves that failed in a row.
     pub failures: usize,
-    /// Wall time of the last solve [s].
+    /// Wall time of the last solve \[s\].
     pub solve_seconds: f64,
     pub(crate) warm: Option<State>,
     pub(crate) spring: Vec<ImpulseJointHandle>,

@@ -25,7 +25,7 @@ pub struct StepReport {
     pub failed: usize,
     /// The most Newton iterations any rod took.
     pub max_iterations: usize,
-    /// Wall time of all solves [s].
+    /// Wall time of all solves \[s\].
     pub solve_seconds: f64,
 }
 

@@ -1,5 +1,5 @@
 //! The implicit part of the coupling: joint-motor springs between a rod's base and tip
-//! bodies that carry the rod's tangent stiffness [design §9].
+//! bodies that carry the rod's tangent stiffness \[design §9\].
 //!
 //! Each step the rod's end wrench W(g_n) is applied explicitly and the block-diagonal part
 //! of its linearisation, −K_d (g − g_n), implicitly, by ForceBased position motors (target 0)
@@ -33,7 +33,7 @@ pub(crate) struct AxisSprings {
 }
 
 /// The rotational and translational springs of a tip stiffness K (W axes, reference point
-/// `tip`) moved to the point `com`: K_c = Aᵀ K A, A = [[I, 0], [r̂, I]], r = com − tip.
+/// `tip`) moved to the point `com`: K_c = Aᵀ K A, A = [\[I, 0\], \[r̂, I\]], r = com − tip.
 pub(crate) fn com_springs(
     k: &Matrix6<f64>,
     tip: &Vector3<f64>,
