@@ -108,8 +108,10 @@ impl Rods {
         Self::default()
     }
 
-    /// Inserts a rod link: checks the bodies, resolves the model (the least the tip needs
-    /// when `desc.model` is `None`) and n (solving once when it comes from a tolerance).
+    /// Inserts a rod link: checks the bodies, resolves the model and n (solving once when n
+    /// comes from a tolerance). With `desc.model` `None` the model is the least a spatial rod
+    /// with this tip needs: thin (free end, guide) or thin-extensible (clamp, pin, whose
+    /// straight state would be singular without extension).
     ///
     /// Bodies the rod touches are kept awake. If the world has never been stepped, it is
     /// stepped once with dt = 0 so that the bodies' mass properties (and centres of mass,
@@ -159,7 +161,12 @@ impl Rods {
         }
         let probe = problem_of(world, &desc, crate::rod::ElementModel::Thin, 1)
             .ok_or_else(|| missing("base"))?;
-        let model = desc.model.unwrap_or_else(|| probe.auto_model());
+        // a scene moves: a rod that starts in a plane need not stay in it, so the default is
+        // spatial; planar models are for mechanisms known to be planar (say so in `model`)
+        let model = desc.model.unwrap_or(match desc.tip {
+            LinkTip::Clamp(_) | LinkTip::Pin(_) => crate::rod::ElementModel::ThinExtensible,
+            LinkTip::Free { .. } | LinkTip::Guide { .. } => crate::rod::ElementModel::Thin,
+        });
         let (segments, solution) = match desc.resolution {
             RodResolution::Segments(n) => (n, None),
             RodResolution::Tolerance(tol) => {
