@@ -77,7 +77,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let q1 = m.q1();
         let (x, z) = (R0 * q1.sin(), H0 - R0 * (1.0 - q1.cos()));
         let closed_form = if x > 1e-12 {
-            reference::guided::fixed_guided_through(manipulator::rod().bending_stiffness_y(), x, z).map(|g| g.effective_length).unwrap_or(f64::NAN)
+            reference::guided::fixed_guided_through(manipulator::rod().bending_stiffness_y(), x, z)
+                .map(|g| g.effective_length)
+                .unwrap_or(f64::NAN)
         } else {
             z
         };

@@ -8,5 +8,7 @@ pub mod solve;
 
 #[cfg(feature = "cli")]
 pub mod case;
+#[cfg(feature = "ecs")]
+pub mod ecs;
 #[cfg(feature = "rapier")]
 pub mod rapier;
