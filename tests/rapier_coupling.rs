@@ -40,3 +40,80 @@ fn explicit_coupling_of_the_same_rod_blows_up() {
         "explicit coupling stayed bounded: {o:?} (then the envelope in the README is wrong)"
     );
 }
+
+/// A tip body carried out of the rod's reach: the solve fails as unreachable, the link keeps
+/// its last good solution (so no NaN reaches the bodies) and reports the error; once the body
+/// is back within reach the next step solves again.
+#[test]
+fn failed_solve_keeps_the_last_good_state_reports_and_recovers() {
+    use nalgebra::{Isometry3, Translation3};
+    use rapier3d::prelude::*;
+    use rodchain::rapier::convert::na_to_pose;
+    use rodchain::rapier::{Attachment, LinkTip, RodLinkDesc, RodResolution, Rods};
+    use rodchain::solve::SolveError;
+    let rod = stiff_rod::rod();
+    let mut world = PhysicsWorld {
+        gravity: Vector::ZERO,
+        ..PhysicsWorld::default()
+    };
+    let wall = world.insert_body(RigidBodyBuilder::fixed());
+    let at = |x: f64| na_to_pose(&(stiff_rod::base() * Translation3::new(0.0, x, rod.length)));
+    let holder = world.insert_body(RigidBodyBuilder::kinematic_position_based().pose(at(0.0)));
+    let mut rods = Rods::new();
+    let desc = RodLinkDesc {
+        name: "rod".into(),
+        rod,
+        model: None,
+        resolution: RodResolution::Segments(20),
+        weight: false,
+        base: Attachment {
+            body: wall,
+            body_from_frame: stiff_rod::base(),
+        },
+        tip: LinkTip::Clamp(Attachment {
+            body: holder,
+            body_from_frame: Isometry3::identity(),
+        }),
+        coupling: Coupling::Explicit,
+    };
+    let h = rods.insert(&mut world, desc).expect("rod");
+    let step_to = |world: &mut PhysicsWorld, rods: &mut Rods, x: f64| {
+        world.bodies[holder].set_next_kinematic_position(at(x));
+        world.step();
+        rods.update(world)
+    };
+    let ok = step_to(&mut world, &mut rods, 0.01);
+    assert_eq!(
+        (ok.solved, ok.failed),
+        (1, 0),
+        "the first move should solve"
+    );
+    let good = rods
+        .get(h)
+        .and_then(|l| l.solution.clone())
+        .expect("a solution");
+    let bad = step_to(&mut world, &mut rods, 0.5);
+    assert_eq!(
+        (bad.solved, bad.failed),
+        (0, 1),
+        "a target 0.5 m off should fail"
+    );
+    let link = rods.get(h).expect("link");
+    assert!(
+        matches!(link.last_error, Some(SolveError::Unreachable { .. })),
+        "{:?}",
+        link.last_error
+    );
+    let kept = link.solution.as_ref().expect("kept solution");
+    assert_eq!(kept.state, good.state, "the failed solve changed the state");
+    assert!(kept.is_finite());
+    let back = step_to(&mut world, &mut rods, 0.01);
+    assert_eq!(
+        (back.solved, back.failed),
+        (1, 0),
+        "back within reach, the solve should succeed"
+    );
+    assert!(rods
+        .get(h)
+        .is_some_and(|l| l.last_error.is_none() && l.failures == 0));
+}
