@@ -12,3 +12,5 @@ pub mod case;
 pub mod ecs;
 #[cfg(feature = "rapier")]
 pub mod rapier;
+#[cfg(feature = "urdf")]
+pub mod urdf;

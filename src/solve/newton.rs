@@ -501,7 +501,9 @@ impl Solution {
     /// Whether every number of the solution is finite.
     pub fn is_finite(&self) -> bool {
         let v = |x: &Vector3<f64>| x.iter().all(|c| c.is_finite());
-        let pose = |p: &Isometry3<f64>| v(&p.translation.vector) && p.rotation.coords.iter().all(|c| c.is_finite());
+        let pose = |p: &Isometry3<f64>| {
+            v(&p.translation.vector) && p.rotation.coords.iter().all(|c| c.is_finite())
+        };
         self.state.q.iter().all(|c| c.is_finite())
             && self.state.length.is_finite()
             && self.state.reaction.iter().all(|c| c.is_finite())
@@ -512,7 +514,9 @@ impl Solution {
             && v(&self.base_wrench.force)
             && v(&self.base_wrench.moment)
             && self.shape.iter().all(|p| v(&p.coords))
-            && self.tip_stiffness.is_none_or(|k| k.iter().all(|c| c.is_finite()))
+            && self
+                .tip_stiffness
+                .is_none_or(|k| k.iter().all(|c| c.is_finite()))
             && self.report.residual.is_finite()
     }
 }

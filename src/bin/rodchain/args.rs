@@ -21,6 +21,13 @@ pub(crate) enum Command {
     /// Exit codes: 0 converged, 2 invalid input, 3 unreachable, 4 diverged, 5 unstable,
     /// 1 internal error (for example stdout not writable).
     Solve(SolveArgs),
+    /// Step a URDF robot with flexible links (the rodchain extension) in a rapier world and
+    /// print one record per printed step.
+    ///
+    /// Exit codes: 0 the run ended (a rod that fails to solve is reported in its records),
+    /// 2 invalid input (the URDF file, or a --target), 1 the output could not be written.
+    #[cfg(feature = "urdf")]
+    Simulate(SimulateArgs),
 }
 
 /// `rodchain solve`.
@@ -31,4 +38,100 @@ pub(crate) struct SolveArgs {
     /// Indent the output JSON.
     #[arg(long)]
     pub(crate) pretty: bool,
+}
+
+/// The record formats of `rodchain simulate`.
+#[cfg(feature = "urdf")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum Format {
+    /// One header line, then one comma-separated line per record.
+    Csv,
+    /// One JSON object per line.
+    Jsonl,
+}
+
+/// `rodchain simulate`.
+#[cfg(feature = "urdf")]
+#[derive(Debug, Args)]
+pub(crate) struct SimulateArgs {
+    /// The URDF file (with `<rodchain:flexible>` links).
+    pub(crate) file: PathBuf,
+    /// Steps to take.
+    #[arg(long, default_value_t = 600)]
+    pub(crate) steps: usize,
+    /// The time step dt (s).
+    #[arg(long, default_value_t = 1.0 / 60.0, value_parser = parse_positive)]
+    pub(crate) dt: f64,
+    /// Substeps per step (rapier's num_solver_iterations). The default is high because the
+    /// rods' reactions on light links need it for converged impulse joints (docs/urdf-extension.md).
+    #[arg(long, default_value_t = 32, value_parser = clap::value_parser!(u64).range(1..))]
+    pub(crate) substeps: u64,
+    /// Gauss–Seidel sweeps per substep (rapier's num_internal_pgs_iterations).
+    #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
+    pub(crate) pgs: u64,
+    /// Gravity in the world frame (m/s²), as gx,gy,gz.
+    #[arg(long, default_value = "0,0,-9.81", value_parser = parse_gravity, allow_hyphen_values = true)]
+    pub(crate) gravity: [f64; 3],
+    /// A motor target, as joint=value (rad or m; rad/s or m/s for a velocity motor);
+    /// repeatable.
+    #[arg(long = "target", value_parser = parse_target)]
+    pub(crate) targets: Vec<(String, f64)>,
+    /// The record format.
+    #[arg(long, value_enum, default_value_t = Format::Jsonl)]
+    pub(crate) format: Format,
+    /// Print every N-th step (the last step is always printed).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    pub(crate) every: u64,
+    /// Write the records to this file instead of stdout.
+    #[arg(long)]
+    pub(crate) output: Option<PathBuf>,
+    /// Show a progress bar on stderr (also shown when stderr is a terminal and there are
+    /// more than 1000 steps).
+    #[arg(long)]
+    pub(crate) progress: bool,
+}
+
+/// A positive finite number.
+#[cfg(feature = "urdf")]
+fn parse_positive(text: &str) -> Result<f64, String> {
+    text.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .ok_or_else(|| format!("expected a positive number, got `{text}`"))
+}
+
+/// `gx,gy,gz` as three finite numbers.
+#[cfg(feature = "urdf")]
+fn parse_gravity(text: &str) -> Result<[f64; 3], String> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|s| {
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("`{}` is not a finite number", s.trim()))
+        })
+        .collect::<Result<_, _>>()?;
+    <[f64; 3]>::try_from(values)
+        .map_err(|v| format!("expected three numbers gx,gy,gz, got {}", v.len()))
+}
+
+/// `joint=value`.
+#[cfg(feature = "urdf")]
+fn parse_target(text: &str) -> Result<(String, f64), String> {
+    let (joint, value) = text
+        .split_once('=')
+        .ok_or_else(|| format!("expected joint=value, got `{text}`"))?;
+    let value: f64 = value
+        .trim()
+        .parse()
+        .ok()
+        .filter(|v: &f64| v.is_finite())
+        .ok_or_else(|| format!("`{}` is not a finite number", value.trim()))?;
+    if joint.trim().is_empty() {
+        return Err(format!("expected joint=value, got `{text}`"));
+    }
+    Ok((joint.trim().to_string(), value))
 }

@@ -1,9 +1,12 @@
-//! `rodchain`: the command line program of the case format (`rodchain solve CASE.json`).
+//! `rodchain`: the command line program of the case format (`rodchain solve CASE.json`)
+//! and of URDF robots with flexible links (`rodchain simulate ROBOT.urdf`).
 //!
-//! stdout carries exactly one JSON object (the result, or `{"status": …, "message": …}`);
-//! a failure's message goes to stderr as well.
+//! `solve`: stdout carries exactly one JSON object (the result, or `{"status": …,
+//! "message": …}`); a failure's message goes to stderr as well.
 
 mod args;
+#[cfg(feature = "urdf")]
+mod simulate;
 
 use std::io::{Read, Write};
 use std::process::ExitCode;
@@ -38,7 +41,15 @@ fn exit_code(failure: Option<&Failure>) -> u8 {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let Command::Solve(args) = &cli.command;
+    match &cli.command {
+        Command::Solve(args) => solve(args),
+        #[cfg(feature = "urdf")]
+        Command::Simulate(args) => simulate::run(args),
+    }
+}
+
+/// `rodchain solve`.
+fn solve(args: &SolveArgs) -> ExitCode {
     let (output, failure) = run_solve(args);
     let failure = match write_output(&output, args.pretty) {
         Ok(()) => failure,

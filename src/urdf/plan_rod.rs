@@ -1,0 +1,265 @@
+//! One `<rodchain:flexible>` checked against the robot: the rod, its base frame on the rigid
+//! link it is clamped to, and its tip.
+
+use std::collections::HashSet;
+
+use nalgebra::Translation3;
+use rapier3d_urdf::urdf_rs::{Geometry, JointType, Link, Robot};
+use roxmltree::Document;
+
+use super::error::UrdfError;
+use super::extension::{urdf_site, FlexibleLink, TipKind};
+use super::plan::{RodPlan, TipPlan};
+use super::plan_joints::joint_type_name;
+use super::tree::Tree;
+use crate::math::Wrench;
+use crate::rod::{Material, Rod, Section};
+use crate::solve::LoadFrame;
+
+/// What a rod is checked against.
+pub(crate) struct RodContext<'a, 'input> {
+    pub(crate) robot: &'a Robot,
+    pub(crate) tree: &'a Tree,
+    pub(crate) flexible: &'a HashSet<&'a str>,
+    pub(crate) doc: &'a Document<'input>,
+    pub(crate) file: &'a str,
+}
+
+/// A checked rod, and the links it turns into an orphan (its child) or a carried body.
+pub(crate) struct PlannedRod {
+    pub(crate) rod: RodPlan,
+    pub(crate) orphan: Option<String>,
+    pub(crate) carried: Option<String>,
+}
+
+/// Checks `f`: its link exists; its parent joint is `fixed` from a rigid link (whose origin
+/// is the rod's base frame); its length and section (attributes or `<cylinder>`); at most
+/// one child joint; its tip's links. `carried` lists links other rods already carry.
+pub(crate) fn rod_plan(
+    f: &FlexibleLink,
+    cx: &RodContext<'_, '_>,
+    carried: &[String],
+) -> Result<PlannedRod, UrdfError> {
+    let err = |attribute: Option<&str>, message: String| UrdfError::Invalid {
+        file: cx.file.to_string(),
+        site: f.site.clone(),
+        attribute: attribute.map(str::to_string),
+        message,
+    };
+    let line_of = |tag: &str, name: &str| urdf_site(cx.doc, tag, name).line;
+    let Some(link) = cx.robot.links.iter().find(|l| l.name == f.link) else {
+        return Err(err(
+            Some("link"),
+            format!("no <link name=\"{}\"> in the robot", f.link),
+        ));
+    };
+    let Some(&pj) = cx.tree.parent_joint.get(&f.link) else {
+        return Err(err(None, format!("link `{}` has no parent joint; give it a `fixed` joint from the rigid link its base is clamped to (the joint origin is the rod's base frame)", f.link)));
+    };
+    let parent = &cx.robot.joints[pj];
+    if parent.joint_type != JointType::Fixed {
+        return Err(err(None, format!(
+            "the parent joint of link `{}`, <joint name=\"{}\"> at line {}, is `{}`; a flexible link's parent joint must be `fixed` (its origin is the rod's base frame)",
+            f.link, parent.name, line_of("joint", &parent.name), joint_type_name(&parent.joint_type)
+        )));
+    }
+    let base_link = parent.parent.link.as_str();
+    if cx.flexible.contains(base_link) {
+        return Err(err(None, format!("link `{}` is clamped to `{base_link}`, which is flexible too; a rod's base must be a rigid link", f.link)));
+    }
+    let rod = rod_of(f, link, line_of("link", &f.link), &err)?;
+    let children: Vec<&str> = cx
+        .robot
+        .joints
+        .iter()
+        .filter(|j| j.parent.link == f.link)
+        .map(|j| j.child.link.as_str())
+        .collect();
+    if children.len() > 1 {
+        return Err(err(None, format!("link `{}` has {} child joints; a flexible link may have at most one (its child is held by the rod's tip)", f.link, children.len())));
+    }
+    let orphan = children.first().copied();
+    if let Some(child) = orphan {
+        if cx.flexible.contains(child) {
+            return Err(err(None, format!("the child of link `{}`, `{child}`, is flexible too; a rod's tip must hold a rigid link", f.link)));
+        }
+    }
+    let tip = tip_plan(f, &rod, orphan, cx.tree, &err)?;
+    let carried_link = check_tip(f, &tip, base_link, cx, carried)?;
+    Ok(PlannedRod {
+        rod: RodPlan {
+            name: f.link.clone(),
+            site: f.site.clone(),
+            rod,
+            model: f.model,
+            resolution: f.resolution,
+            weight: f.weight,
+            coupling: f.coupling,
+            base_link: base_link.to_string(),
+            link_from_base: cx.tree.root_from_link[base_link].inverse()
+                * cx.tree.root_from_link[&f.link],
+            tip,
+        },
+        orphan: orphan.map(str::to_string),
+        carried: carried_link,
+    })
+}
+
+/// The rod of `f`: `length` or the `<cylinder length>`, `<rodchain:section>` or a circle of
+/// the `<cylinder radius>` (the first cylinder of the link's `<collision>`, then `<visual>`).
+fn rod_of(
+    f: &FlexibleLink,
+    link: &Link,
+    line: u32,
+    err: &dyn Fn(Option<&str>, String) -> UrdfError,
+) -> Result<Rod, UrdfError> {
+    let cylinder = link
+        .collision
+        .iter()
+        .map(|c| &c.geometry)
+        .chain(link.visual.iter().map(|v| &v.geometry))
+        .find_map(|g| match g {
+            Geometry::Cylinder { radius, length } => Some((*radius, *length)),
+            _ => None,
+        });
+    let length = match (f.length, cylinder) {
+        (Some(l), _) => l,
+        (None, Some((_, l))) if l > 0.0 && l.is_finite() => l,
+        (None, Some((_, l))) => return Err(err(Some("length"), format!("the <cylinder> of link `{}` has length {l}; give a positive `length`", f.link))),
+        (None, None) => return Err(err(Some("length"), format!("link `{}` (line {line}) has no <cylinder> in its <collision> or <visual> to take the length from; give `length` (m)", f.link))),
+    };
+    let section = match (f.section, cylinder) {
+        (Some(s), _) => s,
+        (None, Some((r, _))) if r > 0.0 && r.is_finite() => Section::circle(r),
+        _ => return Err(err(None, format!("link `{}` (line {line}) has no <cylinder> with a positive radius in its <collision> or <visual>; give <rodchain:section radius=\"…\"/> (or area, ixx, iyy, izz)", f.link))),
+    };
+    Ok(Rod {
+        length,
+        section,
+        material: Material {
+            youngs_modulus: f.youngs_modulus,
+            shear_modulus: f.shear_modulus,
+            density: f.density,
+        },
+    })
+}
+
+/// Checks the tip's links: the holder exists, is rigid and is not the base link; a carried
+/// link exists, is not flexible nor carried twice, and hangs from a floating or fixed joint.
+/// The carried link, if any.
+fn check_tip(
+    f: &FlexibleLink,
+    tip: &TipPlan,
+    base_link: &str,
+    cx: &RodContext<'_, '_>,
+    carried: &[String],
+) -> Result<Option<String>, UrdfError> {
+    let Some((tip_link, _)) = tip.held() else {
+        return Ok(None);
+    };
+    let exists = |name: &str| cx.robot.links.iter().any(|l| l.name == name);
+    let tip_err = |attribute: &str, message: String| UrdfError::Invalid {
+        file: cx.file.to_string(),
+        site: f
+            .tip
+            .as_ref()
+            .map_or_else(|| f.site.clone(), |t| t.site.clone()),
+        attribute: Some(attribute.to_string()),
+        message,
+    };
+    if !exists(tip_link) {
+        return Err(tip_err(
+            "link",
+            format!("no <link name=\"{tip_link}\"> in the robot"),
+        ));
+    }
+    if cx.flexible.contains(tip_link) {
+        return Err(tip_err(
+            "link",
+            format!("link `{tip_link}` is flexible; a rod's tip must be held by a rigid link"),
+        ));
+    }
+    if tip_link == base_link {
+        return Err(tip_err("link", format!("link `{tip_link}` is the rod's base link; a rod cannot hold its tip on the body its base is clamped to")));
+    }
+    let TipPlan::Guide {
+        carried: Some(c), ..
+    } = tip
+    else {
+        return Ok(None);
+    };
+    let reason = if !exists(c) {
+        Some(format!("no <link name=\"{c}\"> in the robot"))
+    } else if cx.flexible.contains(c.as_str()) || carried.contains(c) {
+        Some(format!(
+            "link `{c}` is flexible or already carried by another rod"
+        ))
+    } else {
+        cx.tree
+            .parent_joint
+            .get(c)
+            .map(|&j| &cx.robot.joints[j])
+            .filter(|j| !matches!(j.joint_type, JointType::Floating | JointType::Fixed))
+            .map(|j| {
+                format!("the parent joint of link `{c}`, `{}`, is `{}`; a carried link must hang from a `floating` (or `fixed`) joint, which the loader removes", j.name, joint_type_name(&j.joint_type))
+            })
+    };
+    match reason {
+        Some(reason) => Err(tip_err("carried", reason)),
+        None => Ok(Some(c.clone())),
+    }
+}
+
+/// The tip of `f`: its `<rodchain:tip>`, or by default a clamp to the link's child (at the
+/// rod's straight tip, so that the rod is unstressed at load), or a free, unloaded end.
+fn tip_plan(
+    f: &FlexibleLink,
+    rod: &Rod,
+    child: Option<&str>,
+    tree: &Tree,
+    err: &dyn Fn(Option<&str>, String) -> UrdfError,
+) -> Result<TipPlan, UrdfError> {
+    let Some(tip) = &f.tip else {
+        return Ok(match child {
+            Some(c) => {
+                // child_from_tip = child_from_rod · rod_from_tip, rod_from_tip = translation L along z
+                let rod_from_child =
+                    tree.root_from_link[&f.link].inverse() * tree.root_from_link[c];
+                TipPlan::Clamp {
+                    link: c.to_string(),
+                    link_from_frame: rod_from_child.inverse()
+                        * Translation3::new(0.0, 0.0, rod.length),
+                }
+            }
+            None => TipPlan::Free {
+                load: Wrench::default(),
+                frame: LoadFrame::World,
+            },
+        });
+    };
+    let link = || {
+        tip.link
+            .clone()
+            .ok_or_else(|| err(Some("link"), "the tip needs a link".into()))
+    };
+    Ok(match tip.kind {
+        TipKind::Free => TipPlan::Free {
+            load: tip.load,
+            frame: tip.load_frame,
+        },
+        TipKind::Clamp => TipPlan::Clamp {
+            link: link()?,
+            link_from_frame: tip.link_from_frame,
+        },
+        TipKind::Pin => TipPlan::Pin {
+            link: link()?,
+            link_from_frame: tip.link_from_frame,
+        },
+        TipKind::Guide => TipPlan::Guide {
+            link: link()?,
+            link_from_frame: tip.link_from_frame,
+            total_length: tip.total_length.unwrap_or(rod.length),
+            carried: tip.carried.clone(),
+        },
+    })
+}

@@ -1,0 +1,160 @@
+//! What a load hands back: every link, joint, rod and motor by name, and the joint readouts.
+
+use std::collections::HashMap;
+
+use nalgebra::Vector3;
+use rapier3d::prelude::{ImpulseJointHandle, JointAxis, PhysicsWorld, RigidBodyHandle};
+
+use super::error::UrdfError;
+use super::extension::MotorKind;
+use crate::rapier::convert::pose_to_na;
+use crate::rapier::RodHandle;
+
+/// The one coordinate of a revolute, continuous or prismatic joint, in the rapier joint
+/// frame rapier3d-urdf builds: its x axis is the URDF `<axis>` (the minimal rotation taking
+/// x to the axis, on both bodies), so the coordinate is AngX or LinX.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointDof {
+    /// The angle (rad) of the child about the axis, right-handed, 0 at load.
+    Revolute,
+    /// The child's displacement (m) along the axis, 0 at load.
+    Prismatic,
+}
+
+impl JointDof {
+    /// The rapier joint axis of the coordinate.
+    pub fn axis(&self) -> JointAxis {
+        match self {
+            JointDof::Revolute => JointAxis::AngX,
+            JointDof::Prismatic => JointAxis::LinX,
+        }
+    }
+}
+
+/// A loaded robot: the rapier handles of everything in the file, by URDF name.
+///
+/// Joints are impulse joints between the parent link (body 1) and the child link (body 2).
+#[derive(Clone, Debug, Default)]
+pub struct UrdfScene {
+    /// Every rigid link that became a body. Flexible links are rods, not bodies; a link
+    /// without `<inertial>`, `<visual>` or `<collision>` that rapier3d-urdf merged away
+    /// (`squeeze_empty_fixed_links`) is absent.
+    pub links: HashMap<String, RigidBodyHandle>,
+    /// Every URDF joint between rigid links and every `<rodchain:loop_joint>`. A joint
+    /// rapier3d-urdf merged into another (around an empty link) names the joint that
+    /// replaced it. The joints of flexible links and carried links are removed.
+    pub joints: HashMap<String, ImpulseJointHandle>,
+    /// Every flexible link's rod, by the link's name.
+    pub rods: HashMap<String, RodHandle>,
+    /// Every joint with a `<rodchain:motor>`.
+    pub motors: HashMap<String, ImpulseJointHandle>,
+    /// The coordinate of every revolute, continuous or prismatic joint.
+    pub joint_dofs: HashMap<String, JointDof>,
+    /// The mechanism's plane normal in the world when the rigid mechanism is planar (see
+    /// `docs/urdf-extension.md`), else `None`.
+    pub planar_axis: Option<Vector3<f64>>,
+    pub(crate) motor_kinds: HashMap<String, MotorKind>,
+}
+
+impl UrdfScene {
+    /// The names of the motorised joints, sorted.
+    pub fn motor_names(&self) -> Vec<&str> {
+        let mut names: Vec<&str> = self.motors.keys().map(String::as_str).collect();
+        names.sort_unstable();
+        names
+    }
+
+    /// Sets the target of a joint's motor: a position (rad or m) for a position motor, a
+    /// velocity (rad/s or m/s) for a velocity motor; stiffness and damping are kept. Wakes
+    /// the joint's bodies.
+    pub fn set_joint_target(
+        &self,
+        world: &mut PhysicsWorld,
+        name: &str,
+        target: f64,
+    ) -> Result<(), UrdfError> {
+        let joint_error = |message: String| UrdfError::Joint {
+            joint: name.to_string(),
+            message,
+        };
+        let (Some(&handle), Some(kind), Some(dof)) = (
+            self.motors.get(name),
+            self.motor_kinds.get(name),
+            self.joint_dofs.get(name),
+        ) else {
+            let known = if self.joints.contains_key(name) {
+                "has no <rodchain:motor>"
+            } else {
+                "is not a joint of the robot"
+            };
+            return Err(joint_error(format!(
+                "{known}; the motorised joints are {}",
+                super::attributes::list_all(&self.motor_names())
+            )));
+        };
+        if !target.is_finite() {
+            return Err(joint_error(format!(
+                "the target must be a finite number, got {target}"
+            )));
+        }
+        let joint = world
+            .impulse_joints
+            .get_mut(handle, true)
+            .ok_or_else(|| joint_error("is no longer in the world".into()))?;
+        let axis = dof.axis();
+        let motor = joint.data.motors[axis as usize];
+        match kind {
+            MotorKind::Position => {
+                joint
+                    .data
+                    .set_motor_position(axis, target as f32, motor.stiffness, motor.damping);
+            }
+            MotorKind::Velocity => {
+                joint
+                    .data
+                    .set_motor_velocity(axis, target as f32, motor.damping);
+            }
+        }
+        Ok(())
+    }
+
+    /// The joint's coordinate (see [`JointDof`]): the relative pose of the joint frames on
+    /// the two bodies, formed in f64 from the bodies' f32 poses. The angle is
+    /// 2·atan2(q_x, q_w) of the relative rotation q (with q_w ≥ 0), accurate near 0 and
+    /// ±π alike, unlike an acos of the quaternion's scalar part (6.9e-4 rad of noise in
+    /// f32). `None` if the joint has no single coordinate or is gone.
+    pub fn joint_position(&self, world: &PhysicsWorld, name: &str) -> Option<f64> {
+        let dof = self.joint_dofs.get(name)?;
+        let joint = world.impulse_joints.get(*self.joints.get(name)?)?;
+        let b1 = world.bodies.get(joint.body1())?;
+        let b2 = world.bodies.get(joint.body2())?;
+        let world_from_frame1 = pose_to_na(b1.position()) * pose_to_na(&joint.data.local_frame1);
+        let world_from_frame2 = pose_to_na(b2.position()) * pose_to_na(&joint.data.local_frame2);
+        let frame1_from_frame2 = world_from_frame1.inverse() * world_from_frame2;
+        Some(match dof {
+            JointDof::Revolute => {
+                let q = frame1_from_frame2.rotation.into_inner();
+                let sign = if q.w < 0.0 { -1.0 } else { 1.0 };
+                2.0 * (sign * q.i).atan2(sign * q.w)
+            }
+            JointDof::Prismatic => frame1_from_frame2.translation.vector.x,
+        })
+    }
+
+    /// The torque (N·m, revolute) or force (N, prismatic) the joint's motor applied to the
+    /// child link (body 2) about or along the joint axis in the last step, positive in the
+    /// axis's direction: −J·n/dt, with J the motor impulse of the last substep (rapier
+    /// applies +J to body 1 and −J to body 2) and n = `num_solver_iterations` substeps of
+    /// dt. A body's `additional_solver_iterations` is not accounted for. `None` for a joint
+    /// without a motor, or when dt = 0.
+    pub fn joint_motor_torque(&self, world: &PhysicsWorld, name: &str) -> Option<f64> {
+        let dof = self.joint_dofs.get(name)?;
+        let joint = world.impulse_joints.get(*self.motors.get(name)?)?;
+        let params = &world.integration_parameters;
+        if params.dt <= 0.0 {
+            return None;
+        }
+        let impulse = f64::from(joint.data.motors[dof.axis() as usize].impulse);
+        Some(-impulse * params.num_solver_iterations as f64 / f64::from(params.dt))
+    }
+}

@@ -1,0 +1,137 @@
+//! `rodchain simulate`, run as the built binary.
+
+use std::process::Command;
+
+use serde_json::Value;
+
+use super::*;
+
+/// Runs `rodchain simulate` with `args`; the exit code, stdout and stderr.
+fn simulate(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_rodchain"))
+        .arg("simulate")
+        .args(args)
+        .output()
+        .expect("the rodchain binary runs");
+    (
+        out.status.code().expect("an exit code"),
+        String::from_utf8(out.stdout).expect("UTF-8"),
+        String::from_utf8(out.stderr).expect("UTF-8"),
+    )
+}
+
+/// One second of the manipulator driven to q1 = 0.3. At q1 = 0.3 the guide is
+/// x = r0 sin q1 = 0.022 m off its clamp and z = h0 − r0 (1 − cos q1) = 0.0767 m above it,
+/// so l ≈ 0.08 m. At 32 substeps × 8 sweeps rapier's impulse joints hold the parallelogram
+/// under the rods' ~24 N guide forces (the default 8 × 4 does not: the platform tilts by
+/// 0.02 rad and the motor torque is 26 % low, measured; see docs/urdf-extension.md).
+#[test]
+fn simulate_drives_the_manipulator_to_its_q1_target_with_both_rods_converged() {
+    let file = urdf("planar_manipulator.urdf");
+    let file = file.to_str().expect("a UTF-8 path");
+    let args = [
+        "--steps",
+        "60",
+        "--target",
+        "q1=0.3",
+        "--substeps",
+        "32",
+        "--pgs",
+        "8",
+    ];
+    let (code, stdout, stderr) = simulate(&[&[file][..], &args].concat());
+    assert_eq!(code, 0, "{stderr}");
+    let records: Vec<Value> = stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON ({e}): {l}")))
+        .collect();
+    assert_eq!(records.len(), 60);
+    for r in &records {
+        for rod in r["rods"].as_array().expect("rods") {
+            assert_eq!(rod["status"], "converged", "{rod}");
+            let l = rod["effective_length"].as_f64().expect("a length");
+            assert!((0.07..0.09).contains(&l), "effective length {l}");
+        }
+    }
+    let last = &records[59];
+    let joint = |name: &str, field: &str| {
+        last["joints"]
+            .as_array()
+            .and_then(|j| j.iter().find(|j| j["name"] == name))
+            .and_then(|j| j[field].as_f64())
+            .unwrap_or_else(|| panic!("{name}.{field} in {last}"))
+    };
+    let q1 = joint("q1", "position");
+    assert!((q1 - 0.3).abs() < 2e-3, "q1 = {q1}");
+    // Virtual work: the platform translates with velocity r0 (cos q1, 0, −sin q1) per unit
+    // q̇1, the cranks' centres (m_c = 0.05 kg at d = 0.0375 m) with d times that, so
+    // τ1 = −r0 Σ f·t − (m_p r0 + 2 m_c d) g·t, f the rods' forces on the platform
+    // (−tip_force), t = (cos q1, 0, −sin q1), g = (0, 0, −9.81). Measured: 1.3e-4 relative.
+    let t = Vector3::new(q1.cos(), 0.0, -q1.sin());
+    let mut want = -(0.1 * 0.075 + 2.0 * 0.05 * 0.0375) * Vector3::new(0.0, 0.0, -9.81).dot(&t);
+    for rod in last["rods"].as_array().expect("rods") {
+        let f: Vec<f64> = rod["tip_force"]
+            .as_array()
+            .expect("a force")
+            .iter()
+            .filter_map(Value::as_f64)
+            .collect();
+        want -= 0.075 * -Vector3::new(f[0], f[1], f[2]).dot(&t);
+    }
+    let torque = joint("q1", "torque");
+    assert!(
+        (torque - want).abs() < 1e-3 * want,
+        "motor {torque}, virtual work {want}"
+    );
+    assert!(
+        torque > 1.0,
+        "the rods push the platform back towards q1 = 0"
+    );
+}
+
+#[test]
+fn simulate_writes_csv_rows_of_the_header_width() {
+    let file = urdf("cantilever_arm.urdf");
+    let (code, stdout, stderr) = simulate(&[
+        file.to_str().expect("UTF-8"),
+        "--steps",
+        "10",
+        "--every",
+        "4",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let lines: Vec<&str> = stdout.lines().collect();
+    // the header, then steps 4, 8 and the last (10)
+    assert_eq!(lines.len(), 4, "{stdout}");
+    let width = lines[0].split(',').count();
+    for l in &lines[1..] {
+        assert_eq!(l.split(',').count(), width, "{l}");
+    }
+    assert!(lines[3].starts_with("10,"), "{}", lines[3]);
+}
+
+#[test]
+fn simulate_exits_2_naming_the_file_for_a_bad_urdf_or_target() {
+    let dir = std::env::temp_dir().join(format!("rodchain-urdf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let bad = dir.join("negative.urdf");
+    let flexible = r#"<rodchain:flexible link="rod" youngs_modulus="-5" shear_modulus="80e9" weight="false"/>"#;
+    std::fs::write(&bad, arm_urdf(flexible, "fixed", CYLINDER)).expect("writable");
+    let (code, stdout, stderr) = simulate(&[bad.to_str().expect("UTF-8")]);
+    assert_eq!(code, 2);
+    assert!(stdout.is_empty());
+    assert!(
+        stderr.contains("negative.urdf:11:") && stderr.contains("youngs_modulus"),
+        "{stderr}"
+    );
+    let file = urdf("cantilever_arm.urdf");
+    let (code, _, stderr) = simulate(&[file.to_str().expect("UTF-8"), "--target", "elbow=1"]);
+    assert_eq!(code, 2);
+    assert!(
+        stderr.contains("joint `elbow`") && stderr.contains("`shoulder`"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
