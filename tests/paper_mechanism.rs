@@ -78,3 +78,80 @@ fn manipulator_matches_fixed_guided_closed_form_and_virtual_work_over_q1() {
         }
     }
 }
+
+/// The same mechanism loaded from the shipped `urdf/planar_manipulator.urdf` (impulse joints,
+/// the parallelogram closed by a `rodchain:loop_joint`, 32 substeps × 8 sweeps): the rods'
+/// effective length and free end agree with the fixed–guided closed form at the guide
+/// position rapier reached (the loop's joints are compliant, so the reference follows the
+/// actual guide), the guide carries no axial force, and the q1 motor torque read from rapier
+/// equals the virtual-work torque of the rod reactions within 1 %.
+#[test]
+fn shipped_urdf_manipulator_matches_closed_form_and_virtual_work() {
+    use rapier3d::prelude::{PhysicsWorld, Vector};
+    use rodchain::rapier::Rods;
+    use rodchain::urdf::{load, UrdfLoadOptions};
+    let mut world = PhysicsWorld {
+        gravity: Vector::ZERO,
+        ..PhysicsWorld::default()
+    };
+    world.integration_parameters.num_solver_iterations = 32;
+    world.integration_parameters.num_internal_pgs_iterations = 8;
+    let mut rods = Rods::new();
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/planar_manipulator.urdf");
+    let scene = load(&path, &mut world, &mut rods, &UrdfLoadOptions::default())
+        .expect("the shipped URDF loads");
+    let ei = rod().bending_stiffness_y();
+    for target in [0.2, 0.5, 0.8] {
+        scene
+            .set_joint_target(&mut world, "q1", target)
+            .expect("q1 motor");
+        for _ in 0..180 {
+            rods.step(&mut world);
+        }
+        let q1 = scene.joint_position(&world, "q1").expect("q1");
+        let torque = scene.joint_motor_torque(&world, "q1").expect("q1 torque");
+        let mut virtual_work = 0.0;
+        for (name, y) in manipulator::RODS {
+            let link = rods.by_name(name).expect("rod");
+            assert!(
+                link.last_error.is_none(),
+                "q1 = {target}: {name}: {:?}",
+                link.last_error
+            );
+            let s = link.solution.as_ref().expect("solution");
+            let guide = s.tip;
+            let (x, z) = (guide.translation.x, guide.translation.z);
+            assert!(
+                (guide.translation.y - y).abs() < 1e-6,
+                "{name}: guide off its plane"
+            );
+            let exact = reference::guided::fixed_guided_through(ei, x, z).expect("closed form");
+            let l = s.state.length;
+            // the guide's tilt (~1e-4 rad at these settings) is outside the closed form
+            assert!(
+                (l - exact.effective_length).abs() < 1e-4,
+                "q1 = {target}: {name}: l = {l}, closed form {}",
+                exact.effective_length
+            );
+            // the free end lies along the guide's actual axis (the loop tilts the platform by
+            // up to 5e-3 rad under the rods' 95 N at q1 = 0.8, which moves the end 1.6e-4 m)
+            let axis = guide.rotation * nalgebra::Vector3::z();
+            let end = s.end.expect("guide end").translation.vector;
+            let want = guide.translation.vector + axis * (L0 - exact.effective_length);
+            assert!(
+                (end - want).norm() < 1e-4,
+                "q1 = {target}: {name}: end {end:?}, closed form {want:?}"
+            );
+            let f = s.tip_wrench.force;
+            let lateral = (f - axis * f.dot(&axis)).norm();
+            assert!(
+                f.dot(&axis).abs() <= 1e-6 * lateral,
+                "q1 = {target}: {name}: axial guide force"
+            );
+            virtual_work += f.dot(&nalgebra::Vector3::new(R0 * q1.cos(), 0.0, -R0 * q1.sin()));
+        }
+        let rel = (torque.abs() - virtual_work.abs()).abs() / virtual_work.abs();
+        assert!(rel < 0.01, "q1 = {target}: motor torque {torque} N·m against virtual work {virtual_work} N·m ({rel:e})");
+    }
+}
