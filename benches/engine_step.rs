@@ -7,36 +7,23 @@
 #[path = "../tests/common/manipulator.rs"]
 mod manipulator;
 
+#[path = "../tests/common/stiff_rod.rs"]
+mod stiff_rod;
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Isometry3, Translation3};
 use rapier3d::prelude::*;
 use rodchain::rapier::convert::na_to_pose;
 use rodchain::rapier::{Attachment, Coupling, LinkTip, RodLinkDesc, RodResolution, Rods};
-use rodchain::rod::{Material, Rod, Section};
 
 fn cantilever() -> (PhysicsWorld, Rods) {
-    let rod = Rod {
-        length: 0.1,
-        section: Section::circle(2e-3),
-        material: Material {
-            youngs_modulus: 200e9,
-            shear_modulus: 80e9,
-            density: 7850.0,
-        },
-    };
+    let rod = stiff_rod::rod();
     let mut world = PhysicsWorld {
         gravity: Vector::new(0.0, 0.0, -9.81),
         ..PhysicsWorld::default()
     };
     let wall = world.insert_body(RigidBodyBuilder::fixed());
-    let base = Isometry3::from_parts(
-        Translation3::new(-0.1, 0.0, 0.0),
-        nalgebra::UnitQuaternion::from_scaled_axis(nalgebra::Vector3::new(
-            0.0,
-            std::f64::consts::FRAC_PI_2,
-            0.0,
-        )),
-    );
+    let base = stiff_rod::base();
     let tip = base * Translation3::new(0.0, 0.0, rod.length);
     let (ball, _) = world.insert(
         RigidBodyBuilder::dynamic()
