@@ -208,3 +208,148 @@ fn principal_rotation(s: &Matrix3<f64>) -> (Matrix3<f64>, Vector3<f64>) {
     }
     (q, eig.eigenvalues)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rod::section::{Material, Section};
+    use nalgebra::{Matrix6, Rotation3};
+
+    fn rod(section: Section) -> Rod {
+        Rod {
+            length: 1.0,
+            section,
+            material: Material {
+                youngs_modulus: 56e9,
+                shear_modulus: 21.5e9,
+                density: 0.0,
+            },
+        }
+    }
+
+    fn rel(a: &Matrix6<f64>, b: &Matrix6<f64>) -> f64 {
+        (a - b).amax() / b.amax()
+    }
+
+    /// Mapping the decomposed joints back reproduces eq. (7) at the segment's end, to rounding
+    /// (entries span δ/EA ~ 1e-7 to δ³/3EI ~ 1e-6 relative to the largest: 1e-12 is ~1e4 ε).
+    #[test]
+    fn decomposed_segment_reproduces_eq_7_at_its_end() {
+        for section in [
+            Section::circle(1e-3),
+            Section::general(3e-6, 1.1e-12, 0.8e-12, 1.5e-12),
+        ] {
+            for shear in [false, true] {
+                let r = rod(section);
+                let delta = 0.02;
+                let c = segment_compliance(&r, delta, shear);
+                let p = PrincipalAxes::decompose(&c).expect("PSD");
+                let err = rel(&p.reference_compliance(), &c);
+                assert!(err < 1e-12, "shear {shear}: reconstruction error {err:e}");
+            }
+        }
+    }
+
+    /// The principal frame of a uniform segment is its mid-point, axes unrotated; there the
+    /// compliance is diagonal: δ/EI_xx, δ/EI_yy, δ/GJ and δ³/12EI_yy (x), δ³/12EI_xx (y), δ/EA (z),
+    /// plus δ/κGA on x and y with shear — not the δ³/3EI of the paper's eqs. (8)–(9).
+    #[test]
+    fn principal_frame_is_the_mid_point_with_twelfth_compliances() {
+        let r = rod(Section::general(3e-6, 1.1e-12, 0.8e-12, 1.5e-12));
+        let delta = 0.02;
+        for shear in [false, true] {
+            let p = PrincipalAxes::decompose(&segment_compliance(&r, delta, shear)).expect("PSD");
+            let g = p.principal_from_reference;
+            assert!(
+                (g.translation.vector - Vector3::new(0.0, 0.0, delta / 2.0)).norm() < 1e-15,
+                "{g:?}"
+            );
+            assert!(g.rotation.angle() < 1e-12, "rotated principal frame {g:?}");
+            let s = if shear {
+                delta / r.shear_stiffness()
+            } else {
+                0.0
+            };
+            let (eix, eiy) = (r.bending_stiffness_x(), r.bending_stiffness_y());
+            let want = [
+                delta / eix,
+                delta / eiy,
+                delta / r.torsional_stiffness(),
+                delta.powi(3) / (12.0 * eiy) + s,
+                delta.powi(3) / (12.0 * eix) + s,
+                delta / r.axial_stiffness(),
+            ];
+            for (i, j) in p.joints.iter().enumerate() {
+                assert!(
+                    (j.compliance - want[i]).abs() < 1e-12 * want[i],
+                    "joint {i}: {} vs {}",
+                    j.compliance,
+                    want[i]
+                );
+                assert!(
+                    j.pitch().abs() < 1e-15 && j.position().norm() < 1e-15,
+                    "joint {i} is not a pure rotation/translation"
+                );
+            }
+            // the prismatic joints run along x, y, z
+            for (i, j) in p.joints[3..].iter().enumerate() {
+                let u: Vector3<f64> = j.twist.fixed_rows::<3>(3).into();
+                assert!(
+                    (u.abs() - Vector3::ith(i, 1.0)).norm() < 1e-12,
+                    "prismatic joint {i} along {u:?}"
+                );
+            }
+        }
+    }
+
+    /// A general SPD compliance, given in a rotated and displaced frame: the decomposition
+    /// rebuilds it, and in {P} the rotational block is diagonal and the coupling symmetric
+    /// (the defining properties of eq. (3)).
+    #[test]
+    fn general_compliance_decomposes_into_diagonal_a_and_symmetric_coupling() {
+        // a measured-looking compliance: SPD with every coupling present (M Mᵀ + 0.1 I)
+        let m = Matrix6::from_fn(|i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.4);
+        let base = m * m.transpose() + Matrix6::identity() * 0.1;
+        let g = Isometry3::from_parts(
+            Translation3::new(0.01, -0.02, 0.03),
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_scaled_axis(Vector3::new(
+                0.3, -0.2, 0.5,
+            ))),
+        );
+        let c = adjoint(&g) * base * adjoint(&g).transpose();
+        let p = PrincipalAxes::decompose(&c).expect("PSD");
+        assert!(rel(&p.reference_compliance(), &c) < 1e-11, "reconstruction");
+        let cp = adjoint(&p.principal_from_reference)
+            * c
+            * adjoint(&p.principal_from_reference).transpose();
+        let a: Matrix3<f64> = cp.fixed_view::<3, 3>(0, 0).into();
+        let off = a[(0, 1)].abs().max(a[(0, 2)].abs()).max(a[(1, 2)].abs());
+        assert!(off < 1e-10 * a.amax(), "A not diagonal in P: {a:e}");
+        let b: Matrix3<f64> = cp.fixed_view::<3, 3>(3, 0).into();
+        let br = b * Matrix3::from_diagonal(&a.diagonal().map(|x| 1.0 / x));
+        assert!(
+            br.amax() > 1e-3,
+            "the test case has no coupling to symmetrise"
+        );
+        assert!(
+            (br - br.transpose()).amax() < 1e-10 * br.amax(),
+            "B A⁻¹ not symmetric: {br:e}"
+        );
+    }
+
+    #[test]
+    fn asymmetric_or_indefinite_compliance_is_refused() {
+        let mut c = segment_compliance(&rod(Section::circle(1e-3)), 0.02, false);
+        c[(0, 4)] *= 2.0;
+        assert!(matches!(
+            PrincipalAxes::decompose(&c),
+            Err(DecompositionError::NotSymmetric { .. })
+        ));
+        let mut c = segment_compliance(&rod(Section::circle(1e-3)), 0.02, false);
+        c[(0, 0)] = -1.0;
+        assert!(matches!(
+            PrincipalAxes::decompose(&c),
+            Err(DecompositionError::RotationalNotPositive { .. })
+        ));
+    }
+}
