@@ -8,16 +8,19 @@
 
 pub mod dense;
 pub mod error;
+mod express;
 pub mod loads;
 pub mod newton;
 pub mod params;
 pub mod problem;
 pub mod report;
 pub mod resolution;
+mod setup;
 mod stability;
 pub mod structured;
 mod system;
 pub mod tangent;
+mod tip_stiffness;
 
 pub use error::SolveError;
 pub use loads::{LoadState, Loads};
