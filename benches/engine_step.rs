@@ -11,10 +11,10 @@ mod manipulator;
 mod stiff_rod;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use nalgebra::{Isometry3, Translation3};
+use nalgebra::Translation3;
 use rapier3d::prelude::*;
 use rodchain::rapier::convert::na_to_pose;
-use rodchain::rapier::{Attachment, Coupling, LinkTip, RodLinkDesc, RodResolution, Rods};
+use rodchain::rapier::{Coupling, Rods};
 
 fn cantilever() -> (PhysicsWorld, Rods) {
     let rod = stiff_rod::rod();
@@ -32,22 +32,7 @@ fn cantilever() -> (PhysicsWorld, Rods) {
         ColliderBuilder::ball(0.01).mass(0.1),
     );
     let mut rods = Rods::new();
-    let desc = RodLinkDesc {
-        name: "rod".into(),
-        rod,
-        model: None,
-        resolution: RodResolution::Segments(50),
-        weight: false,
-        base: Attachment {
-            body: wall,
-            body_from_frame: base,
-        },
-        tip: LinkTip::Clamp(Attachment {
-            body: ball,
-            body_from_frame: Isometry3::identity(),
-        }),
-        coupling: Coupling::Implicit,
-    };
+    let desc = stiff_rod::clamp_desc(wall, ball, 50, Coupling::Implicit);
     rods.insert(&mut world, desc).expect("rod");
     for _ in 0..120 {
         rods.step(&mut world);

@@ -46,10 +46,10 @@ fn explicit_coupling_of_the_same_rod_blows_up() {
 /// is back within reach the next step solves again.
 #[test]
 fn failed_solve_keeps_the_last_good_state_reports_and_recovers() {
-    use nalgebra::{Isometry3, Translation3};
+    use nalgebra::Translation3;
     use rapier3d::prelude::*;
     use rodchain::rapier::convert::na_to_pose;
-    use rodchain::rapier::{Attachment, LinkTip, RodLinkDesc, RodResolution, Rods};
+    use rodchain::rapier::Rods;
     use rodchain::solve::SolveError;
     let rod = stiff_rod::rod();
     let mut world = PhysicsWorld {
@@ -60,22 +60,7 @@ fn failed_solve_keeps_the_last_good_state_reports_and_recovers() {
     let at = |x: f64| na_to_pose(&(stiff_rod::base() * Translation3::new(0.0, x, rod.length)));
     let holder = world.insert_body(RigidBodyBuilder::kinematic_position_based().pose(at(0.0)));
     let mut rods = Rods::new();
-    let desc = RodLinkDesc {
-        name: "rod".into(),
-        rod,
-        model: None,
-        resolution: RodResolution::Segments(20),
-        weight: false,
-        base: Attachment {
-            body: wall,
-            body_from_frame: stiff_rod::base(),
-        },
-        tip: LinkTip::Clamp(Attachment {
-            body: holder,
-            body_from_frame: Isometry3::identity(),
-        }),
-        coupling: Coupling::Explicit,
-    };
+    let desc = stiff_rod::clamp_desc(wall, holder, 20, Coupling::Explicit);
     let h = rods.insert(&mut world, desc).expect("rod");
     let step_to = |world: &mut PhysicsWorld, rods: &mut Rods, x: f64| {
         world.bodies[holder].set_next_kinematic_position(at(x));

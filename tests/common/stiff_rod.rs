@@ -32,6 +32,31 @@ pub fn base() -> Isometry3<f64> {
     )
 }
 
+/// The steel rod from `wall` (fixed, at [`base`]) clamped to the origin of `tip`, n elements.
+pub fn clamp_desc(
+    wall: RigidBodyHandle,
+    tip: RigidBodyHandle,
+    segments: usize,
+    coupling: Coupling,
+) -> RodLinkDesc {
+    RodLinkDesc {
+        name: "rod".into(),
+        rod: rod(),
+        model: None,
+        resolution: RodResolution::Segments(segments),
+        weight: false,
+        base: Attachment {
+            body: wall,
+            body_from_frame: base(),
+        },
+        tip: LinkTip::Clamp(Attachment {
+            body: tip,
+            body_from_frame: Isometry3::identity(),
+        }),
+        coupling,
+    }
+}
+
 /// How a run went.
 #[derive(Clone, Debug)]
 pub struct Outcome {
@@ -68,22 +93,7 @@ pub fn run(mass: f64, coupling: Coupling, substeps: usize, steps: usize) -> Outc
         ColliderBuilder::ball(radius as f32).density(density as f32),
     );
     let mut rods = Rods::new();
-    let desc = RodLinkDesc {
-        name: "rod".into(),
-        rod,
-        model: None,
-        resolution: RodResolution::Segments(20),
-        weight: false,
-        base: Attachment {
-            body: wall,
-            body_from_frame: base(),
-        },
-        tip: LinkTip::Clamp(Attachment {
-            body: ball,
-            body_from_frame: Isometry3::identity(),
-        }),
-        coupling,
-    };
+    let desc = clamp_desc(wall, ball, 20, coupling);
     let handle = rods.insert(&mut world, desc).expect("rod link");
     let model = rods
         .get(handle)
