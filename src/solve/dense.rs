@@ -77,14 +77,10 @@ pub fn dense_tangent(
 
 /// Solves K X = R by dense LU with partial pivoting.
 pub fn dense_solve(k: &DMatrix<f64>, rhs: &DMatrix<f64>) -> Result<DMatrix<f64>, SingularMatrix> {
-    let x = k
-        .clone()
-        .lu()
-        .solve(rhs)
-        .ok_or(SingularMatrix { block: 0 })?;
+    let x = k.clone().lu().solve(rhs).ok_or(SingularMatrix::Block(0))?;
     if x.iter().all(|v| v.is_finite()) {
         Ok(x)
     } else {
-        Err(SingularMatrix { block: 0 })
+        Err(SingularMatrix::Block(0))
     }
 }

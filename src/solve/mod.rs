@@ -6,11 +6,14 @@
 //! | K = K_θ + K_J + K_F (eq. 17) | [`Tangent`] (O(N)), [`dense::dense_tangent`] (oracle) |
 //! | F (tip wrench), f (pin force), l (effective length) | [`State::reaction`], [`State::length`] |
 
+mod boundary;
+mod continuation;
 pub mod dense;
+mod driver;
 pub mod error;
 mod express;
 pub mod loads;
-pub mod newton;
+mod newton;
 pub mod params;
 pub mod problem;
 pub mod report;
@@ -22,9 +25,9 @@ mod system;
 pub mod tangent;
 mod tip_stiffness;
 
+pub use driver::solve;
 pub use error::SolveError;
 pub use loads::{LoadState, Loads};
-pub use newton::solve;
 pub use params::{LinearSolver, SolveParams};
 pub use problem::{LoadFrame, Problem, TipCondition};
 pub use report::{Report, Solution, Stability, State};

@@ -14,12 +14,28 @@ pub enum LinearSolver {
 /// documented on each field.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolveParams {
-    /// Convergence threshold on the scaled residual's ∞-norm (joint torques over joint
+    /// Convergence threshold on every row of the scaled residual (joint torques over joint
     /// stiffness \[rad or strain\], position errors over the rod length, rotation errors
-    /// \[rad\], guide force over EI/l²). Default 1e-10.
+    /// \[rad\], guide force over EI/l²), above that row's rounding floor: a row converges
+    /// when |r_i| ≤ tolerance + ε_i, ε_i a bound on the rounding error of evaluating it
+    /// (see `docs/solver.md`). Default 1e-10.
     pub tolerance: f64,
     /// Newton iterations allowed for one continuation step. Default 25.
     pub max_iterations: usize,
+    /// Newton iterations allowed for a whole solve (every continuation step, the warm path,
+    /// the fall-back from the straight rod and the stable-branch search together); past
+    /// it the solve stops with [`SolveError::Diverged`](super::SolveError::Diverged) and
+    /// says so. Default 1000.
+    pub max_total_iterations: usize,
+    /// Of those, the iterations a warm start may spend (straight for the target, then along
+    /// the boundaries between the warm state's problem and this one) before the solve falls
+    /// back to continuation from the straight rod. Default 100.
+    pub max_warm_iterations: usize,
+    /// When the Newton step falls below the rounding of the state (no further iteration
+    /// can change it) the iteration has reached the attainable accuracy: it is accepted as
+    /// converged if the scaled residual is at most this, else reported as singular.
+    /// Default 1e-7.
+    pub stall_tolerance: f64,
     /// The largest change of any rotation coordinate in one Newton step \[rad\]; longer
     /// steps are scaled down. Default 0.5.
     pub max_joint_step: f64,
@@ -52,6 +68,9 @@ impl Default for SolveParams {
         Self {
             tolerance: 1e-10,
             max_iterations: 25,
+            max_total_iterations: 1000,
+            max_warm_iterations: 100,
+            stall_tolerance: 1e-7,
             max_joint_step: 0.5,
             min_continuation_step: 1e-4,
             max_continuation_jump: 0.3,

@@ -2,6 +2,7 @@
 
 use nalgebra::{DVector, Isometry3, Matrix6, Point3, Vector6};
 
+use super::boundary::Boundary;
 use crate::math::Wrench;
 use crate::rod::Chain;
 
@@ -15,6 +16,9 @@ pub struct State {
     pub reaction: Vector6<f64>,
     /// l \[m\], the effective length.
     pub length: f64,
+    /// The boundary (tip condition, loads, gravity in B) this state is an equilibrium of, so
+    /// that a warm start can follow the way from it to the next problem's.
+    pub(crate) boundary: Option<Boundary>,
 }
 
 /// Whether the equilibrium is stable.

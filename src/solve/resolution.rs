@@ -5,8 +5,8 @@
 //! (the shape compared at the n₁ + 1 points the two chains share, and for a guide the
 //! effective length too), and n = ⌈1.2 · n₂ √(e(n₂)/tol)⌉ meets the tolerance.
 
+use super::driver::solve;
 use super::error::SolveError;
-use super::newton::solve;
 use super::params::SolveParams;
 use super::problem::Problem;
 use super::report::Solution;

@@ -16,6 +16,21 @@ fn target_of(pose: &Isometry3<f64>) -> Target {
     }
 }
 
+/// A target as a planar chain can reach it: the tip axis z turned about y by the angle of
+/// its x–z projection, θ = atan2(z_x, z_z), and the position in the x–z plane. A planar
+/// problem's targets are already so (the case format checks it); in an engine, bodies held
+/// in a plane by their joints drift out of it by rounding, and the spatial pose error of
+/// such a target would mix the ignored out-of-plane parts into the in-plane rows (the
+/// Newton iteration then converges only linearly).
+fn planar_target(t: &Target) -> Target {
+    let angle = t.rotation[(0, 2)].atan2(t.rotation[(2, 2)]);
+    let (s, c) = angle.sin_cos();
+    Target {
+        rotation: nalgebra::Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+        position: Vector3::new(t.position.x, 0.0, t.position.z),
+    }
+}
+
 /// Checks the problem's fields and puts it in the base frame.
 pub(crate) fn system_of(problem: &Problem, params: &SolveParams) -> Result<System, SolveError> {
     let invalid =
@@ -85,6 +100,13 @@ pub(crate) fn system_of(problem: &Problem, params: &SolveParams) -> Result<Syste
             ),
         );
     }
+    let in_plane = |t: Target| {
+        if problem.model.is_planar() {
+            planar_target(&t)
+        } else {
+            t
+        }
+    };
     let kind = match &problem.tip {
         TipCondition::Load { wrench, frame } => {
             match frame {
@@ -97,12 +119,15 @@ pub(crate) fn system_of(problem: &Problem, params: &SolveParams) -> Result<Syste
             Kind::Load
         }
         TipCondition::Pose(pose) => {
-            let t = target_of(&(base_from_world * pose));
+            let t = in_plane(target_of(&(base_from_world * pose)));
             check_reach(&t.position, reach(problem.model.is_extensible()))?;
             Kind::Pose(t)
         }
         TipCondition::Pin(p) => {
-            let local = base_from_world * Point3::from(*p);
+            let mut local = base_from_world * Point3::from(*p);
+            if problem.model.is_planar() {
+                local.y = 0.0;
+            }
             check_reach(&local.coords, reach(problem.model.is_extensible()))?;
             Kind::Pin(local.coords)
         }
@@ -116,7 +141,7 @@ pub(crate) fn system_of(problem: &Problem, params: &SolveParams) -> Result<Syste
                     format!("must be a positive finite number, got {total_length}"),
                 );
             }
-            let t = target_of(&(base_from_world * world_from_guide));
+            let t = in_plane(target_of(&(base_from_world * world_from_guide)));
             check_reach(&t.position, *total_length)?;
             Kind::Guide(t, *total_length)
         }

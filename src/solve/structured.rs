@@ -17,12 +17,20 @@ use thiserror::Error;
 
 use super::tangent::Tangent;
 
-/// The Newton matrix (or a block of it) could not be inverted.
-#[derive(Clone, Copy, Debug, Error, PartialEq)]
-#[error("the Newton matrix is singular at block {block} (the chain is at a bifurcation or the problem is under-constrained)")]
-pub struct SingularMatrix {
-    /// The block whose pivot failed, or `usize::MAX` for the closing 9×9 system.
-    pub block: usize,
+/// The Newton matrix (or a part of it) could not be inverted: the chain is at a bifurcation
+/// or a limit point, or the problem is under-constrained there.
+#[derive(Clone, Copy, Debug, Error, PartialEq, Eq)]
+pub enum SingularMatrix {
+    /// The pivot of one joint block of the O(N) sweep (or of the dense LU) failed.
+    #[error("the Newton matrix is singular at joint block {0} (a bifurcation or limit point of the equilibrium path)")]
+    Block(usize),
+    /// The small closing system of the O(N) sweep is singular.
+    #[error("the Newton matrix is singular (its closing low-rank system has no inverse: a bifurcation or limit point of the equilibrium path)")]
+    Closing,
+    /// The tip compliance seen by the constraint (pose, pin or guide) is singular: the chain
+    /// cannot move its tip in some held direction (an inextensible chain held along its axis).
+    #[error("the chain cannot move its tip in a held direction here (its tip compliance is singular), so the constraint force along it is indeterminate")]
+    Constraint,
 }
 
 /// The factored form of K (independent of the right-hand side).
@@ -72,7 +80,7 @@ impl<const R: usize> Rank<R> {
             let inv = pivot
                 .try_inverse()
                 .filter(|x| x.iter().all(|v| v.is_finite()))
-                .ok_or(SingularMatrix { block: index })?;
+                .ok_or(SingularMatrix::Block(index))?;
             // B_b = P⁻¹(−P_bᵀ S₁ − R_bᵀ(I − U₁))
             let bb = inv * (-(b.lower_row.transpose() * s1) - ur.transpose() * (eye - u1));
             s1 += b.cols * bb;
@@ -84,7 +92,7 @@ impl<const R: usize> Rank<R> {
         }
         let closing = DMatrix::from_fn(R, R, |i, j| eye[(i, j)] - u1[(i, j)]).lu();
         if R > 0 && !closing.is_invertible() {
-            return Err(SingularMatrix { block: usize::MAX });
+            return Err(SingularMatrix::Closing);
         }
         out.closing = closing;
         Ok(out)
@@ -114,7 +122,7 @@ impl<const R: usize> Rank<R> {
                 let t = self
                     .closing
                     .solve(&DVector::from_column_slice(u0.as_slice()))
-                    .ok_or(SingularMatrix { block: usize::MAX })?;
+                    .ok_or(SingularMatrix::Closing)?;
                 SVector::<f64, R>::from_column_slice(t.as_slice())
             } else {
                 SVector::<f64, R>::zeros()
@@ -166,7 +174,7 @@ impl Factored<'_> {
         if out.iter().all(|v| v.is_finite()) {
             Ok(out)
         } else {
-            Err(SingularMatrix { block: usize::MAX })
+            Err(SingularMatrix::Closing)
         }
     }
 }

@@ -81,12 +81,57 @@ pub(crate) struct Eval {
     pub(crate) scaled: DVector<f64>,
     /// ‖scaled‖∞.
     pub(crate) norm: f64,
+    /// Per row of `scaled`: the rounding error its evaluation can carry (see
+    /// [`rounding_floor`]); Newton cannot drive a row below it.
+    pub(crate) floor: DVector<f64>,
+}
+
+/// The safety factor on the rounding-error bounds of the residual rows: the rows are sums of
+/// O(n) products, whose errors grow like √n·ε in practice and n·ε at worst.
+fn floor_factor(elements: usize) -> f64 {
+    16.0 * (1.0 + (elements as f64).sqrt())
+}
+
+/// A bound on the rounding error of a joint row τ_i/k_i = θ_i − ξ′_iᵀF_i/k_i, computed from
+/// the magnitudes that enter it: ε·(|k_i θ_i| + Σ_j |ξ′_ij||F_ij|)/k_i times
+/// [`floor_factor`]. A stiff axial element (k = EA/δ ~ 1e8 N) under a large moment about B's
+/// origin has a floor far above 1e-16, and a fixed threshold below it would never be met.
+fn rounding_floor(
+    stiffness: &DVector<f64>,
+    q: &DVector<f64>,
+    kin: &Kinematics,
+    load_state: &LoadState,
+    elements: usize,
+) -> DVector<f64> {
+    let c = floor_factor(elements) * f64::EPSILON;
+    let mut floor = DVector::zeros(q.len());
+    for block in &kin.blocks {
+        let f = load_state.joint_wrench(block.element).abs();
+        for i in 0..block.dim() {
+            let j = block.start + i;
+            let k = stiffness[j];
+            let magnitude = (k * q[j]).abs() + kin.columns[j].abs().dot(&f);
+            floor[j] = c * magnitude / k;
+        }
+    }
+    floor
 }
 
 impl Eval {
     /// ½‖scaled‖², the line-search merit.
     pub(crate) fn merit(&self) -> f64 {
         0.5 * self.scaled.norm_squared()
+    }
+
+    /// Whether every row is within `tolerance` of zero, above its rounding floor:
+    /// |r_i| ≤ tolerance + floor_i.
+    pub(crate) fn converged(&self, tolerance: f64) -> bool {
+        self.norm.is_finite()
+            && self
+                .scaled
+                .iter()
+                .zip(self.floor.iter())
+                .all(|(r, f)| r.abs() <= tolerance + f)
     }
 }
 
@@ -112,9 +157,23 @@ impl System {
         }
     }
 
-    /// The tip frame of a state.
-    pub(crate) fn tip_of(&self, x: &State) -> Frame {
-        self.chain(x.length).forward(&x.q).tip
+    /// How far apart two configurations are: the largest distance between corresponding
+    /// centreline points over the rod length, plus the angle between the tip frames \[rad\]
+    /// (see `Frame::distance`). A held tip does not move between branches, its shape does.
+    pub(crate) fn configuration_distance(&self, a: &State, b: &State) -> f64 {
+        let (ka, kb) = (
+            self.chain(a.length).forward(&a.q),
+            self.chain(b.length).forward(&b.q),
+        );
+        let shape = ka
+            .shape
+            .iter()
+            .zip(&kb.shape)
+            .map(|(p, q)| (p - q).norm())
+            .fold(0.0, f64::max)
+            / self.rod.length;
+        shape + ka.tip.distance(&kb.tip, self.rod.length)
+            - (ka.tip.position - kb.tip.position).norm() / self.rod.length
     }
 
     /// The straight, unloaded start.
@@ -124,6 +183,7 @@ impl System {
             q: DVector::zeros(chain.num_coordinates()),
             reaction: Vector6::zeros(),
             length: self.rod.length,
+            boundary: None,
         }
     }
 
@@ -229,6 +289,24 @@ impl System {
         } else {
             f64::INFINITY
         };
+        let mut floor = DVector::zeros(scaled.len());
+        floor.rows_mut(0, tau.len()).copy_from(&rounding_floor(
+            &stiffness,
+            &x.q,
+            &kin,
+            &load_state,
+            self.segments,
+        ));
+        let c = floor_factor(self.segments) * f64::EPSILON;
+        for i in base..scaled.len() {
+            // pose and pin errors are O(1) rotations and positions over l; the guide's force
+            // row scales |f| by l²/EI
+            floor[i] = c * (1.0 + kin.tip.position.norm() / l);
+        }
+        if let Kind::Guide(..) = self.kind {
+            let f = x.reaction.fixed_rows::<3>(3).norm();
+            floor[base + 6] = c * f * l * l / self.reference_bending();
+        }
         Eval {
             chain,
             kin,
@@ -240,6 +318,7 @@ impl System {
             constraint,
             scaled,
             norm,
+            floor,
         }
     }
 
@@ -268,6 +347,7 @@ impl System {
                     q: -y.column(0),
                     reaction: Vector6::zeros(),
                     length: 0.0,
+                    boundary: None,
                 })
             }
             Kind::Pose(_) => {
@@ -287,6 +367,7 @@ impl System {
                     q: dq,
                     reaction,
                     length: 0.0,
+                    boundary: None,
                 })
             }
             Kind::Pin(_) => {
@@ -310,6 +391,7 @@ impl System {
                     q: dq,
                     reaction,
                     length: 0.0,
+                    boundary: None,
                 })
             }
             Kind::Guide(t, _) => {
@@ -342,10 +424,7 @@ impl System {
                     }
                 }
                 b[a] = -ev.constraint[6];
-                let sol = mat
-                    .lu()
-                    .solve(&b)
-                    .ok_or(SingularMatrix { block: usize::MAX })?;
+                let sol = mat.lu().solve(&b).ok_or(SingularMatrix::Constraint)?;
                 let df = sol.rows(0, a);
                 let dl = sol[a];
                 let dq = y.columns(0, a) * df - y.column(a) * dl - y.column(a + 1);
@@ -357,6 +436,7 @@ impl System {
                     q: dq,
                     reaction,
                     length: dl,
+                    boundary: None,
                 })
             }
         }
@@ -380,10 +460,7 @@ impl System {
         let ay = at.transpose() * &y;
         let s = ay.columns(0, a) + DMatrix::from_diagonal(spring);
         let rhs_small = ay.column(a) - e;
-        let dl = s
-            .lu()
-            .solve(&rhs_small)
-            .ok_or(SingularMatrix { block: usize::MAX })?;
+        let dl = s.lu().solve(&rhs_small).ok_or(SingularMatrix::Constraint)?;
         let dq = y.columns(0, a) * &dl - y.column(a);
         Ok((dl, dq))
     }
@@ -437,5 +514,6 @@ pub(crate) fn advance(x: &State, dx: &State, alpha: f64) -> State {
         q: &x.q + &dx.q * alpha,
         reaction: x.reaction + dx.reaction * alpha,
         length: x.length + dx.length * alpha,
+        boundary: x.boundary,
     }
 }

@@ -1,0 +1,150 @@
+//! The two ways to an equilibrium \[design §7\]: from a warm start along the boundaries
+//! between the one it was solved under and the wanted one, and from the straight rod by
+//! continuation in the load (or in a stiffening spring that pulls a held tip to its target).
+//!
+//! Both step λ from 0 to 1 adaptively: a step is doubled after an easy success (≤ 6 Newton
+//! iterations) and divided by four after a failure; each starts from the secant prediction
+//! through the last two equilibria; and an equilibrium that lies farther from its prediction
+//! than [`SolveParams::max_continuation_jump`] is refused and the step shortened, because
+//! Newton may have jumped to another branch (an inclined compressive load has several).
+
+use super::newton::{newton, Budget, Converged, Failure};
+use super::params::SolveParams;
+use super::report::State;
+use super::system::{advance, Kind, System};
+
+/// Where a continuation stopped short.
+#[derive(Clone, Debug)]
+pub(crate) struct Stopped {
+    /// The last failure.
+    pub(crate) failure: Failure,
+    /// How far λ got (0 to 1).
+    pub(crate) reached: f64,
+}
+
+/// a − b (the boundary is a's).
+fn difference(a: &State, b: &State) -> State {
+    State {
+        q: &a.q - &b.q,
+        reaction: a.reaction - b.reaction,
+        length: a.length - b.length,
+        boundary: a.boundary,
+    }
+}
+
+/// One continuation from `start` (an equilibrium at λ = 0) to λ = 1, where `at(λ)` gives
+/// the system and the λ at which Newton evaluates it. Returns the last equilibrium and the
+/// number of steps taken.
+fn follow<'a>(
+    start: State,
+    first_step: f64,
+    at: impl Fn(f64) -> (std::borrow::Cow<'a, System>, f64),
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<(Converged, usize), Stopped> {
+    let mut x = start;
+    let mut previous: Option<(f64, State)> = None;
+    let (mut lambda, mut step, mut steps) = (0.0_f64, first_step, 0usize);
+    let mut last = None;
+    while lambda < 1.0 {
+        let target = (lambda + step).min(1.0);
+        let guess = match &previous {
+            Some((lp, xp)) if lambda > *lp => {
+                advance(&x, &difference(&x, xp), (target - lambda) / (lambda - lp))
+            }
+            _ => x.clone(),
+        };
+        let (system, newton_lambda) = at(target);
+        match newton(&system, newton_lambda, guess.clone(), params, budget) {
+            Ok(c)
+                if step > 1.0 / 64.0
+                    && system.configuration_distance(&c.state, &guess)
+                        > params.max_continuation_jump =>
+            {
+                // converged, but far from the prediction: perhaps on another branch
+                step *= 0.25;
+            }
+            Ok(c) => {
+                steps += 1;
+                if c.iterations <= 6 {
+                    step *= 2.0;
+                }
+                previous = Some((lambda, x));
+                lambda = target;
+                x = c.state.clone();
+                last = Some(c);
+            }
+            Err(failure) => {
+                step *= 0.25;
+                if failure.budget || step < params.min_continuation_step {
+                    return Err(Stopped {
+                        failure,
+                        reached: lambda,
+                    });
+                }
+            }
+        }
+    }
+    last.map(|c| (c, steps)).ok_or_else(|| Stopped {
+        failure: Failure {
+            residual: f64::MAX,
+            reason: "no continuation step was taken".into(),
+            budget: false,
+        },
+        reached: 0.0,
+    })
+}
+
+/// From the straight, unloaded rod: λ scales the loads and gravity; a held tip starts
+/// tied to its target by a spring 7× softer than the rod (λ = 1/8), which stiffens to the
+/// exact constraint at λ = 1 (see [`System::spring`]).
+pub(crate) fn from_straight(
+    system: &System,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<(Converged, usize), Stopped> {
+    let first = if matches!(system.kind, Kind::Load) {
+        1.0
+    } else {
+        0.125
+    };
+    follow(
+        system.cold_start(),
+        first,
+        |lambda| (std::borrow::Cow::Borrowed(system), lambda),
+        params,
+        budget,
+    )
+}
+
+/// From a warm start: straight for the target first (one continuation step of λ = 1,
+/// the plain warm Newton), then, if that fails, along the boundaries between the one
+/// `warm` was solved under and `system`'s (see `solve::boundary`). A warm start without a
+/// boundary of the same kind gets the plain warm Newton only.
+pub(crate) fn from_warm(
+    system: &System,
+    warm: &State,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<(Converged, usize), Stopped> {
+    let wanted = system.boundary();
+    let solved = warm.boundary.filter(|b| b.towards(&wanted, 1.0).is_some());
+    let Some(solved) = solved else {
+        return newton(system, 1.0, warm.clone(), params, budget)
+            .map(|c| (c, 1))
+            .map_err(|failure| Stopped {
+                failure,
+                reached: 0.0,
+            });
+    };
+    follow(
+        warm.clone(),
+        1.0,
+        |lambda| match solved.towards(&wanted, lambda) {
+            Some(b) if lambda < 1.0 => (std::borrow::Cow::Owned(system.with_boundary(&b)), 1.0),
+            _ => (std::borrow::Cow::Borrowed(system), 1.0),
+        },
+        params,
+        budget,
+    )
+}

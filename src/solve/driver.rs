@@ -1,0 +1,150 @@
+//! The public entry point [`solve`]: the problem into the base frame, the way to an
+//! equilibrium (warm, then from the straight rod), stability, and the results in W.
+
+use super::continuation::{from_straight, from_warm, Stopped};
+use super::error::SolveError;
+use super::express::express;
+use super::newton::{newton, Budget, Converged};
+use super::params::SolveParams;
+use super::problem::Problem;
+use super::report::{Report, Solution, Stability};
+use super::setup::system_of;
+use super::stability::{assess, Assessment};
+use super::system::{Kind, System};
+
+fn diverged(stopped: Stopped, budget: &Budget) -> SolveError {
+    SolveError::Diverged {
+        iterations: budget.used,
+        residual: stopped.failure.residual,
+        load_fraction: stopped.reached,
+        reason: stopped.failure.reason,
+    }
+}
+
+/// Solves one equilibrium problem.
+///
+/// With `warm` (a previous [`State`](super::State) of a problem of the same model and n),
+/// Newton starts there and goes straight for the target; if that fails it follows the
+/// boundaries between the problem `warm` solved and this one (at most
+/// [`SolveParams::max_warm_iterations`] Newton iterations in all), and only then falls back
+/// to continuation from the straight rod. All together spend at most
+/// [`SolveParams::max_total_iterations`]. A failed solve returns an error and changes
+/// nothing.
+///
+/// ```
+/// use rodchain::math::Wrench;
+/// use rodchain::rod::{ElementModel, Material, Rod, Section};
+/// use rodchain::solve::{solve, LoadFrame, Problem, SolveParams, TipCondition};
+/// use nalgebra::Vector3;
+///
+/// let rod = Rod {
+///     length: 1.0,
+///     section: Section::circle(1e-3),
+///     material: Material { youngs_modulus: 56e9, shear_modulus: 21.5e9, density: 0.0 },
+/// };
+/// let ei = rod.bending_stiffness_y();
+/// let load = 1e-3 * ei; // α = PL²/EI = 1e-3: the linear regime
+/// let tip = TipCondition::Load {
+///     wrench: Wrench::new(Vector3::zeros(), Vector3::new(load, 0.0, 0.0)),
+///     frame: LoadFrame::World,
+/// };
+/// let solution = solve(&Problem::new(rod, ElementModel::Planar, 50, tip), &SolveParams::default(), None).unwrap();
+/// let expected = load / (3.0 * ei); // δ = PL³/3EI
+/// assert!((solution.tip.translation.x - expected).abs() < 1e-3 * expected);
+/// ```
+pub fn solve(
+    problem: &Problem,
+    params: &SolveParams,
+    warm: Option<&super::State>,
+) -> Result<Solution, SolveError> {
+    let system = system_of(problem, params)?;
+    let mut budget = Budget::new(params.max_total_iterations);
+    let n = system.chain(system.rod.length).num_coordinates();
+    let warm_result = warm.filter(|w| w.q.len() == n && w.length > 0.0).map(|w| {
+        let limit = params.max_warm_iterations.min(params.max_total_iterations);
+        let mut warm_budget = Budget::new(limit);
+        let result = from_warm(&system, w, params, &mut warm_budget);
+        budget.used += warm_budget.used;
+        result
+    });
+    let (converged, steps) = match warm_result {
+        Some(Ok(found)) => found,
+        _ => from_straight(&system, params, &mut budget).map_err(|s| diverged(s, &budget))?,
+    };
+    finish(problem, &system, params, converged, steps, &mut budget)
+}
+
+/// Checks the converged state, assesses stability (seeking a stable branch if asked) and
+/// expresses the results in W.
+fn finish(
+    problem: &Problem,
+    system: &System,
+    params: &SolveParams,
+    mut converged: Converged,
+    steps: usize,
+    budget: &mut Budget,
+) -> Result<Solution, SolveError> {
+    if let Kind::Guide(t, total_length) = system.kind {
+        let l = converged.state.length;
+        if l > total_length * (1.0 + 1e-12) || l <= 0.0 {
+            return Err(SolveError::Unreachable {
+                distance: t.position.norm(),
+                reach: total_length,
+            });
+        }
+    }
+    let mut assessment = assess(system, &converged.state, params);
+    let mut searched = false;
+    if let (Stability::Unstable { .. }, Some(direction)) =
+        (&assessment.stability, assessment.direction.clone())
+    {
+        if params.seek_stable_branch {
+            searched = true;
+            let scale = direction.amax().max(f64::MIN_POSITIVE);
+            'search: for amplitude in [0.05, 0.2, 0.6] {
+                for sign in [1.0, -1.0] {
+                    let mut start = converged.state.clone();
+                    start.q += &direction * (sign * amplitude / scale);
+                    if let Ok(c) = newton(system, 1.0, start, params, budget) {
+                        let a: Assessment = assess(system, &c.state, params);
+                        if matches!(a.stability, Stability::Stable { .. }) {
+                            converged = c;
+                            assessment = a;
+                            break 'search;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    converged.state.boundary = Some(system.boundary());
+    let stiffness = if params.tip_stiffness {
+        system.tip_stiffness(&converged.state)
+    } else {
+        None
+    };
+    let report = Report {
+        iterations: budget.used,
+        continuation_steps: steps,
+        residual: converged.residual,
+        residual_history: converged.history,
+        stability: assessment.stability.clone(),
+        stable_branch_search: searched,
+    };
+    let solution = express(problem, system, &converged.state, report, stiffness);
+    if !solution.is_finite() {
+        return Err(SolveError::Diverged {
+            iterations: budget.used,
+            residual: f64::MAX,
+            load_fraction: 1.0,
+            reason: "the result is not finite".into(),
+        });
+    }
+    match assessment.stability {
+        Stability::Unstable { min_eigenvalue, .. } => Err(SolveError::Unstable {
+            min_eigenvalue,
+            solution: Box::new(solution),
+        }),
+        _ => Ok(solution),
+    }
+}
