@@ -273,9 +273,12 @@ fn a_flexible_links_child_becomes_a_dynamic_body_clamped_at_the_rods_straight_en
         "tip frame",
     );
     assert!(clamp.rotation.angle_to(&straight_end.rotation) < 1e-6);
+    // the arm is planar, but the payload is held by the rod alone: nothing keeps it in the
+    // plane (a planar rod would leave it free to turn and drift out of it), so `auto` is
+    // spatial
     assert_eq!(
         rods.by_name("rod").map(|l| l.model),
-        Some(ElementModel::PlanarExtensible)
+        Some(ElementModel::ThinExtensible)
     );
     let arm_from_end = arm.inverse() * straight_end;
     for _ in 0..90 {

@@ -9,6 +9,8 @@
 pub mod convert;
 mod link;
 mod rods;
+
+pub mod split;
 mod spring;
 
 pub use link::{Attachment, Coupling, LinkError, LinkTip, RodLink, RodLinkDesc, RodResolution};

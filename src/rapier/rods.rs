@@ -38,12 +38,21 @@ pub struct StepReport {
 pub struct Rods {
     links: Vec<RodLink>,
     names: HashMap<String, RodHandle>,
-    /// Solver parameters for every rod (stability assessment is off by default here).
+    /// Solver parameters for every rod (stability assessment is off by default here, and
+    /// an extensible rod may be stretched by up to 10 % before it is called unreachable;
+    /// `max_total_iterations` and `max_warm_iterations` are set from the budgets below).
     pub params: SolveParams,
-    /// Damping ratio ζ of the implicit spring (relative to critical for the tip body's mass
-    /// or largest principal inertia). Default 0.1: a little structural damping so that
-    /// quasi-static scenes settle.
+    /// Damping ratio ζ of the implicit springs (relative to critical for the two bodies'
+    /// series mass or rotational inertia at the anchor). Default 0.1: a little structural
+    /// damping so that quasi-static scenes settle.
     pub damping_ratio: f64,
+    /// Newton iterations a rod may spend in one step (warm from its last state, along the
+    /// way from the last poses to the new ones). Past it the rod keeps its last good state
+    /// for this step, reports the failure, and recovers in the next. Default 25.
+    pub iteration_budget: usize,
+    /// Newton iterations a rod whose last step failed may spend on the next one (warm
+    /// again, then continuation from the straight rod). Default 400.
+    pub recovery_budget: usize,
 }
 
 impl Default for Rods {
@@ -53,9 +62,14 @@ impl Default for Rods {
             names: HashMap::new(),
             params: SolveParams {
                 assess_stability: false,
+                // a rod between moving bodies can be stretched for a step before the
+                // springs pull it back; its force is what pulls them back
+                max_axial_strain: 0.1,
                 ..SolveParams::default()
             },
             damping_ratio: 0.1,
+            iteration_budget: 25,
+            recovery_budget: 400,
         }
     }
 }
@@ -239,6 +253,12 @@ impl Rods {
                 continue;
             };
             let mut params = self.params;
+            params.max_warm_iterations = self.iteration_budget;
+            params.max_total_iterations = if link.failures == 0 {
+                self.iteration_budget
+            } else {
+                self.recovery_budget
+            };
             params.tip_stiffness =
                 link.desc.coupling == Coupling::Implicit && link.desc.tip.body().is_some();
             let start = Instant::now();
@@ -299,7 +319,9 @@ impl Rods {
                     b.set_next_kinematic_position(na_to_pose(&end));
                 }
             }
-            if link.desc.coupling == Coupling::Implicit {
+            // after a failed solve the springs keep their frames (and the bodies their last
+            // good wrench), so that they pull the bodies back towards the last good state
+            if link.desc.coupling == Coupling::Implicit && link.last_error.is_none() {
                 spring::update(world, link, self.damping_ratio);
             }
         }

@@ -1,94 +1,161 @@
 //! The implicit part of the coupling: joint-motor springs between a rod's base and tip
 //! bodies that carry the rod's tangent stiffness \[design §9\].
 //!
-//! Each step the rod's end wrench W(g_n) is applied explicitly and the block-diagonal part
-//! of its linearisation, −K_d (g − g_n), implicitly, by ForceBased position motors (target 0)
-//! on two generic joints re-anchored each step to coincide at the current poses: one with
-//! angular motors along the eigenvectors of the rotational block K_rr, one with linear motors
-//! along those of the translational block K_tt, both at the tip body's centre of mass, where
-//! rapier solves motor rows exactly (anchored elsewhere, its PGS rows couple through the
-//! body's inertia and do not converge in a step: measured in the notes and here).
-//! The coupling block K_rt stays explicit, lagged one step. The split converges as a
-//! fixed-point iteration when ρ(K_d⁻¹(K − K_d)) < 1, i.e. when the singular values of
-//! K_rr^{-1/2} K_rt K_tt^{-1/2} are below 1 — which holds whenever K is positive definite
-//! (for a cantilever tip, √(36/48) = 0.87). Directions the tip is free in (a pin's
-//! rotations, a guide's axis) get no motor: a zero-stiffness motor would lock the axis.
+//! Each step the rod's end wrenches W(g_n) are applied explicitly and a positive
+//! semidefinite majorant D ⪰ K of the linearisation, −D (g − g_n), implicitly, by
+//! ForceBased position motors on generic joints between the two bodies, re-anchored each
+//! step so that their frames coincide at the current poses (see `split` for why D ⪰ K
+//! makes the step stable for any mass and time step). Three facts about rapier, measured
+//! (`docs/coupling.md`), fix where and how the springs go:
+//!
+//! 1. **The anchor.** rapier solves a joint's motor rows one at a time (projected
+//!    Gauss–Seidel, no orthogonalisation for motors). Rows are independent, and each row's
+//!    implicit spring exact, only where linear and angular rows decouple in the bodies'
+//!    inverse mass: at the point c with Σ_b (c − com_b)^ I_b⁻¹ = 0. For a body held by a
+//!    fixed or kinematic base that is the body's centre of mass; for two free bodies of equal
+//!    inertia, the middle. Anchored 1 mm off it, a stiff steel rod on a 10 kg ball blew up.
+//!    A body that other joints also hold (a link of an arm) counts as immovable here: its
+//!    own inertia is not what its rows see.
+//! 2. **The axial spring turns with the rod.** A joint's linear motors act along axes fixed
+//!    in the first body. A rod's axial stiffness (EA/L, often 10⁶ N/m and more) along such
+//!    an axis lets its tip swing sideways at constant axial coordinate, which the real rod
+//!    can only do by stretching by 0.6·u²/L (the shortening of a bent cantilever or guided
+//!    beam under a lateral tip displacement u); the next step's explicit tension then
+//!    catapults the bodies. So the stiffest translational direction, when it is far stiffer
+//!    than the others and lies along the rod's chord, becomes a distance spring (rapier's
+//!    coupled linear axes) from a pivot R = chord/1.2 behind the anchor: its tip path has the
+//!    rod's own curvature 1/R to second order.
+//! 3. Directions the tip is free in (a pin's rotations, a guide's axis) get no motor: a
+//!    zero-stiffness motor would lock the axis.
 
-use nalgebra::{
-    Isometry3, Matrix3, Matrix6, SymmetricEigen, Translation3, UnitQuaternion, Vector3,
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use rapier3d::prelude::{
+    GenericJointBuilder, ImpulseJointHandle, JointAxesMask, JointAxis, MotorModel, PhysicsWorld,
+    RigidBody, RigidBodyHandle,
 };
-use rapier3d::prelude::{GenericJointBuilder, JointAxesMask, JointAxis, MotorModel, PhysicsWorld};
 
-use super::convert::{na_to_pose, pose_to_na, vector_to_na};
+use super::convert::{na_to_pose, pose_to_na, rotation_to_na, vector_to_na};
 use super::link::RodLink;
+use super::split::{split, Anchor};
 use crate::math::so3::hat;
 
-/// One spring joint: its frame in W and the stiffness along / about its three axes.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct AxisSprings {
-    /// The joint frame in W.
-    pub(crate) world_from_frame: Isometry3<f64>,
-    /// Stiffness along / about the frame's x, y, z; 0 = no motor.
-    pub(crate) stiffness: [f64; 3],
-}
+/// The `user_data` of the joints the rods insert, so that they are not taken for joints
+/// that hold a body.
+pub(crate) const SPRING_TAG: u128 = 0x726f_6463_6861_696e_5f73_7072_696e_6700;
 
-/// The rotational and translational springs of a tip stiffness K (W axes, reference point
-/// `tip`) moved to the point `com`: K_c = Aᵀ K A, A = [\[I, 0\], \[r̂, I\]], r = com − tip.
-pub(crate) fn com_springs(
-    k: &Matrix6<f64>,
-    tip: &Vector3<f64>,
-    com: &Vector3<f64>,
-) -> Option<(AxisSprings, AxisSprings)> {
-    let mut a = Matrix6::identity();
-    a.fixed_view_mut::<3, 3>(3, 0).copy_from(&hat(&(com - tip)));
-    let kc = a.transpose() * k * a;
-    let block = |offset: usize| -> AxisSprings {
-        let m: Matrix3<f64> = kc.fixed_view::<3, 3>(offset, offset).into();
-        // directions the rod never pushes along (zero rows: a guide's axis) stay free:
-        // project them out of both sides before symmetrising
-        let svd = m.svd(true, false);
-        let mut keep = Matrix3::identity();
-        if let Some(u) = svd.u {
-            let smax = svd.singular_values.max();
-            for i in 0..3 {
-                if svd.singular_values[i] <= 1e-9 * smax {
-                    let n = u.column(i).into_owned();
-                    keep -= n * n.transpose();
-                }
-            }
-        }
-        let m = keep * m * keep;
-        let eig = SymmetricEigen::new((m + m.transpose()) * 0.5);
-        let mut axes = eig.eigenvectors;
-        if axes.determinant() < 0.0 {
-            axes.column_mut(2).neg_mut();
-        }
-        let max = eig.eigenvalues.max();
-        let mut stiffness = [0.0; 3];
-        for (i, s) in stiffness.iter_mut().enumerate() {
-            let v = eig.eigenvalues[i];
-            *s = if v.is_finite() && v > 1e-6 * max {
-                v
-            } else {
-                0.0
-            };
-        }
-        let rotation =
-            UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(axes));
-        AxisSprings {
-            world_from_frame: Isometry3::from_parts(Translation3::from(*com), rotation),
-            stiffness,
-        }
-    };
-    kc.iter()
-        .all(|v| v.is_finite())
-        .then(|| (block(0), block(3)))
-}
+/// A translational stiffness this many times the next one is the rod's axial direction.
+const AXIAL_DOMINANCE: f64 = 10.0;
 
 const ANGULAR: [JointAxis; 3] = [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ];
 const LINEAR: [JointAxis; 3] = [JointAxis::LinX, JointAxis::LinY, JointAxis::LinZ];
 
-/// Creates or re-anchors a link's two springs from its last solution's tip stiffness.
+/// A body's world inverse inertia tensor as the spring rows see it: zero for a fixed or
+/// kinematic body and for one that joints other than the rods' springs also hold.
+fn row_inverse_inertia(
+    world: &PhysicsWorld,
+    handle: RigidBodyHandle,
+    b: &RigidBody,
+) -> Matrix3<f64> {
+    let held = world
+        .impulse_joints
+        .attached_joints(handle)
+        .any(|(_, _, _, j)| j.data.user_data != SPRING_TAG)
+        || world.multibody_joints.rigid_body_link(handle).is_some();
+    if !b.is_dynamic() || held {
+        return Matrix3::zeros();
+    }
+    let local = b
+        .mass_properties()
+        .local_mprops
+        .reconstruct_inverse_inertia_matrix();
+    let m = Matrix3::from_column_slice(&local.to_cols_array().map(f64::from));
+    let r = rotation_to_na(*b.rotation())
+        .to_rotation_matrix()
+        .into_inner();
+    r * m * r.transpose()
+}
+
+/// The point c where the spring rows decouple in the bodies' inverse mass,
+/// Σ_b (c − com_b)^ I_b⁻¹ = 0 (least squares; point 1 of the module docs), or the tip
+/// body's centre of mass when neither body moves freely; and whether one does.
+fn anchor_point(
+    world: &PhysicsWorld,
+    handles: [RigidBodyHandle; 2],
+    bodies: [&RigidBody; 2],
+) -> (Vector3<f64>, bool) {
+    let mut p = Matrix3::zeros();
+    let mut q = Matrix3::zeros();
+    for (h, b) in handles.into_iter().zip(bodies) {
+        let inv = row_inverse_inertia(world, h, b);
+        p += inv;
+        q += hat(&vector_to_na(b.center_of_mass())) * inv;
+    }
+    let fallback = (vector_to_na(bodies[1].center_of_mass()), false);
+    let mut g = nalgebra::SMatrix::<f64, 9, 3>::zeros();
+    for k in 0..3 {
+        let column = hat(&Vector3::ith(k, 1.0)) * p;
+        g.column_mut(k).copy_from_slice(column.as_slice());
+    }
+    let rhs = nalgebra::SVector::<f64, 9>::from_column_slice(q.as_slice());
+    let svd = nalgebra::SVD::new(g, true, true);
+    let max = svd.singular_values.max();
+    if !(max > 0.0 && max.is_finite()) {
+        return fallback;
+    }
+    svd.solve(&rhs, 1e-9 * max)
+        .ok()
+        .map(|c| c.into_owned())
+        .filter(|c| c.iter().all(|v| v.is_finite()))
+        .map_or(fallback, |c| (c, true))
+}
+
+/// The effective mass and rotational inertia of the two bodies in series at `anchor` (a
+/// fixed or kinematic body counts as infinitely heavy), for the springs' damping.
+fn series_mass(bodies: [&RigidBody; 2], anchor: &Vector3<f64>) -> (f64, f64) {
+    let one = |b: &RigidBody| {
+        if !b.is_dynamic() {
+            return (f64::INFINITY, f64::INFINITY);
+        }
+        let m = f64::from(b.mass());
+        let i = f64::from(
+            b.mass_properties()
+                .local_mprops
+                .principal_inertia()
+                .max_element(),
+        );
+        (
+            m,
+            i + m * (vector_to_na(b.center_of_mass()) - anchor).norm_squared(),
+        )
+    };
+    let series = |a: f64, b: f64| {
+        let v = if a.is_infinite() {
+            b
+        } else if b.is_infinite() {
+            a
+        } else {
+            a * b / (a + b)
+        };
+        if v.is_finite() && v > 0.0 {
+            v
+        } else {
+            f64::MIN_POSITIVE
+        }
+    };
+    let (a, b) = (one(bodies[0]), one(bodies[1]));
+    (series(a.0, b.0), series(a.1, b.1))
+}
+
+fn frame_at(point: &Vector3<f64>, axes: &Matrix3<f64>) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::from(*point),
+        UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(*axes)),
+    )
+}
+
+/// Creates or re-anchors a link's springs from its last solution's tip stiffness. Called
+/// only after a successful solve: after a failed one the springs keep their frames, so
+/// that they pull the bodies back towards the last good configuration.
 pub(crate) fn update(world: &mut PhysicsWorld, link: &mut RodLink, damping_ratio: f64) {
     let (Some(solution), Some(tip_body)) = (&link.solution, link.desc.tip.body()) else {
         return;
@@ -100,149 +167,118 @@ pub(crate) fn update(world: &mut PhysicsWorld, link: &mut RodLink, damping_ratio
     let (Some(b1), Some(b2)) = (world.bodies.get(base_body), world.bodies.get(tip_body)) else {
         return;
     };
-    let com = vector_to_na(b2.center_of_mass());
-    let Some((angular, linear)) = com_springs(&k, &solution.tip.translation.vector, &com) else {
+    let tip = solution.tip.translation.vector;
+    let (anchor, free) = anchor_point(world, [base_body, tip_body], [b1, b2]);
+    let Some(split) = split(&k, &tip, Anchor::At(anchor), free) else {
         return;
     };
+    let (mass, inertia) = series_mass([b1, b2], &split.anchor);
     let (pose1, pose2) = (pose_to_na(b1.position()), pose_to_na(b2.position()));
-    let mass = f64::from(b2.mass()).max(f64::MIN_POSITIVE);
-    let inertia = f64::from(
-        b2.mass_properties()
-            .local_mprops
-            .principal_inertia()
-            .max_element(),
-    )
-    .max(f64::MIN_POSITIVE);
-    while link.spring.len() < 2 {
-        let joint = GenericJointBuilder::new(JointAxesMask::empty()).build();
+    let mut linear = split.linear;
+    // point 2: the axial direction as a distance spring from a pivot behind the anchor
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|a, b| linear[*b].total_cmp(&linear[*a]));
+    let chord = tip - solution.shape.first().map_or(tip, |p| p.coords);
+    let mut axial = None;
+    let n = split.linear_axes.column(order[0]).into_owned();
+    if linear[order[0]] > AXIAL_DOMINANCE * linear[order[1]]
+        && chord.norm() > 0.0
+        && n.dot(&chord).abs() > 0.9 * chord.norm()
+    {
+        let n = if n.dot(&chord) < 0.0 { -n } else { n };
+        let radius = chord.norm() / 1.2;
+        axial = Some((split.anchor - n * radius, radius, linear[order[0]]));
+        linear[order[0]] = 0.0;
+    }
+    while link.spring.len() < 3 {
+        let mut joint = GenericJointBuilder::new(JointAxesMask::empty()).build();
+        joint.user_data = SPRING_TAG;
         link.spring.push(
             world
                 .impulse_joints
                 .insert(base_body, tip_body, joint, true),
         );
     }
-    for (index, (springs, axes, m)) in [(angular, ANGULAR, inertia), (linear, LINEAR, mass)]
-        .into_iter()
-        .enumerate()
-    {
-        let Some(joint) = world.impulse_joints.get_mut(link.spring[index], true) else {
+    let set = |world: &mut PhysicsWorld,
+               h: ImpulseJointHandle,
+               f1: Isometry3<f64>,
+               f2: Isometry3<f64>| {
+        let Some(joint) = world.impulse_joints.get_mut(h, true) else {
+            return false;
+        };
+        joint
+            .data
+            .set_local_frame1(na_to_pose(&(pose1.inverse() * f1)));
+        joint
+            .data
+            .set_local_frame2(na_to_pose(&(pose2.inverse() * f2)));
+        true
+    };
+    let rows = [
+        (
+            link.spring[0],
+            ANGULAR,
+            split.angular_axes,
+            split.angular,
+            inertia,
+        ),
+        (link.spring[1], LINEAR, split.linear_axes, linear, mass),
+    ];
+    for (handle, axes, frame_axes, stiffness, m) in rows {
+        let frame = frame_at(&split.anchor, &frame_axes);
+        if !set(world, handle, frame, frame) {
+            continue;
+        }
+        let Some(joint) = world.impulse_joints.get_mut(handle, true) else {
             continue;
         };
-        let data = &mut joint.data;
-        data.set_local_frame1(na_to_pose(&(pose1.inverse() * springs.world_from_frame)));
-        data.set_local_frame2(na_to_pose(&(pose2.inverse() * springs.world_from_frame)));
         for (i, axis) in axes.iter().enumerate() {
-            let k = springs.stiffness[i];
-            if k > 0.0 {
-                let c = 2.0 * damping_ratio * (k * m).sqrt();
-                data.set_motor_model(*axis, MotorModel::ForceBased);
-                data.set_motor_position(*axis, 0.0, k as f32, c as f32);
-            } else {
-                data.motor_axes.remove((*axis).into());
+            set_motor(
+                &mut joint.data,
+                *axis,
+                0.0,
+                stiffness[i],
+                2.0 * damping_ratio * (stiffness[i] * m).sqrt(),
+            );
+        }
+    }
+    let handle = link.spring[2];
+    match axial {
+        Some((pivot, radius, k)) => {
+            let identity = Matrix3::identity();
+            set(
+                world,
+                handle,
+                frame_at(&pivot, &identity),
+                frame_at(&split.anchor, &identity),
+            );
+            if let Some(joint) = world.impulse_joints.get_mut(handle, true) {
+                joint.data.coupled_axes = JointAxesMask::LIN_AXES;
+                let c = 2.0 * damping_ratio * (k * mass).sqrt();
+                set_motor(&mut joint.data, JointAxis::LinX, radius, k, c);
+            }
+        }
+        None => {
+            if let Some(joint) = world.impulse_joints.get_mut(handle, true) {
+                joint.data.motor_axes.remove(JointAxesMask::LIN_X);
             }
         }
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::rod::{ElementModel, Material, Rod, Section};
-    use crate::solve::{solve, Problem, SolveParams, TipCondition};
-
-    /// At the tip of a straight clamped rod the blocks are the beam's: 4EI/L and GJ/L
-    /// (rotations), 12EI/L³ and EA/L (translations), to the chain's O(1/n²).
-    #[test]
-    fn straight_clamped_rod_springs_at_the_tip_have_beam_stiffnesses() {
-        let rod = Rod {
-            length: 0.1,
-            section: Section::circle(2e-3),
-            material: Material {
-                youngs_modulus: 200e9,
-                shear_modulus: 80e9,
-                density: 0.0,
-            },
-        };
-        let tip = Isometry3::translation(0.0, 0.0, rod.length);
-        let params = SolveParams {
-            tip_stiffness: true,
-            ..SolveParams::default()
-        };
-        let s = solve(
-            &Problem::new(
-                rod,
-                ElementModel::ThinExtensible,
-                40,
-                TipCondition::Pose(tip),
-            ),
-            &params,
-            None,
-        )
-        .unwrap();
-        let p = s.tip.translation.vector;
-        let (ang, lin) = com_springs(&s.tip_stiffness.unwrap(), &p, &p).unwrap();
-        let (l, ei) = (rod.length, rod.bending_stiffness_x());
-        let mut got_a = ang.stiffness;
-        got_a.sort_by(f64::total_cmp);
-        let mut got_l = lin.stiffness;
-        got_l.sort_by(f64::total_cmp);
-        let mut want_a = [4.0 * ei / l, 4.0 * ei / l, rod.torsional_stiffness() / l];
-        want_a.sort_by(f64::total_cmp);
-        let want_l = [
-            12.0 * ei / l.powi(3),
-            12.0 * ei / l.powi(3),
-            rod.axial_stiffness() / l,
-        ];
-        for i in 0..3 {
-            // the chain's tip compliance differs from the beam's by O(1/n²) ≈ 1e-3 at n = 40
-            assert!(
-                (got_a[i] - want_a[i]).abs() < 2e-2 * want_a[i],
-                "rotation {i}: {got_a:?} vs {want_a:?}"
-            );
-            assert!(
-                (got_l[i] - want_l[i]).abs() < 2e-2 * want_l[i],
-                "translation {i}: {got_l:?} vs {want_l:?}"
-            );
-        }
-    }
-
-    /// A guide leaves the rod free along its axis (the force along it is always zero, though
-    /// moving the guide along it changes the lateral force): no linear motor there.
-    #[test]
-    fn guide_springs_leave_the_guide_axis_free() {
-        let rod = Rod {
-            length: 0.08,
-            section: Section::circle(1e-3),
-            material: Material {
-                youngs_modulus: 56e9,
-                shear_modulus: 21.5e9,
-                density: 0.0,
-            },
-        };
-        let guide = Isometry3::translation(0.02, 0.0, 0.078);
-        let params = SolveParams {
-            tip_stiffness: true,
-            ..SolveParams::default()
-        };
-        let tip = TipCondition::Guide {
-            world_from_guide: guide,
-            total_length: 0.115,
-        };
-        let s = solve(
-            &Problem::new(rod, ElementModel::Thin, 30, tip),
-            &params,
-            None,
-        )
-        .unwrap();
-        let p = s.tip.translation.vector;
-        let (_, lin) = com_springs(&s.tip_stiffness.unwrap(), &p, &p).unwrap();
-        let r = lin.world_from_frame.rotation.to_rotation_matrix();
-        let free: Vec<usize> = (0..3).filter(|&i| lin.stiffness[i] == 0.0).collect();
-        assert_eq!(free.len(), 1, "{:?}", lin.stiffness);
-        let axis = r.matrix().column(free[0]).into_owned();
-        assert!(
-            axis.z.abs() > 1.0 - 1e-9,
-            "free axis {axis:?} is not the guide's z"
-        );
+/// A ForceBased position motor of stiffness k and damping c about or along `axis`, or no
+/// motor at all when k is not positive (a zero-stiffness motor would lock the axis).
+fn set_motor(
+    data: &mut rapier3d::prelude::GenericJoint,
+    axis: JointAxis,
+    target: f64,
+    k: f64,
+    c: f64,
+) {
+    if k > 0.0 && k.is_finite() {
+        data.set_motor_model(axis, MotorModel::ForceBased);
+        data.set_motor_position(axis, target as f32, k as f32, c as f32);
+    } else {
+        data.motor_axes.remove(axis.into());
     }
 }

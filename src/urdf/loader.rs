@@ -290,12 +290,18 @@ pub fn insert(
     // 3. loop joints; 4. motors; 5. rods
     insert_loop_joints(world, &plan, &options.world_from_root, &mut scene);
     apply_motors(world, &plan, &mut scene);
-    insert_rods(world, rods, &plan, &options.world_from_root, &mut scene).map_err(
-        |(rod, source)| UrdfError::Rod {
-            file: file.clone(),
-            rod,
-            source,
-        },
-    )?;
+    insert_rods(
+        world,
+        rods,
+        &plan,
+        &options.world_from_root,
+        options.fixed_root,
+        &mut scene,
+    )
+    .map_err(|(rod, source)| UrdfError::Rod {
+        file: file.clone(),
+        rod,
+        source,
+    })?;
     Ok(scene)
 }

@@ -97,6 +97,9 @@ pub(crate) struct Plan {
     pub(crate) carried: Vec<String>,
     /// The mechanism's plane normal (root frame) when it is planar.
     pub(crate) planar_axis: Option<Vector3<f64>>,
+    /// Rigid links that no chain of joints (URDF or loop) ties to a root of the robot: they
+    /// are held only by rods (a payload at a flexible link's end, and its own children).
+    pub(crate) held_by_rods_only: HashSet<String>,
 }
 
 impl Plan {
@@ -185,7 +188,9 @@ pub(crate) fn plan(
             LoopJointKind::Spherical => Freedom::Several,
         });
     }
+    let held_by_rods_only = held_by_rods_only(&rigid, &loops, &tree.roots);
     Ok(Plan {
+        held_by_rods_only,
         planar_axis: planar_axis(&freedoms),
         rigid,
         tree,
@@ -195,4 +200,34 @@ pub(crate) fn plan(
         orphans,
         carried,
     })
+}
+
+/// The links of `rigid` that are not connected, through its joints and the loop joints, to a
+/// root of the full robot (`roots`).
+fn held_by_rods_only(rigid: &Robot, loops: &[LoopJoint], roots: &[String]) -> HashSet<String> {
+    let edges: Vec<(&str, &str)> = rigid
+        .joints
+        .iter()
+        .map(|j| (j.parent.link.as_str(), j.child.link.as_str()))
+        .chain(loops.iter().map(|l| (l.parent.as_str(), l.child.as_str())))
+        .collect();
+    let mut reached: HashSet<&str> = roots.iter().map(String::as_str).collect();
+    loop {
+        let before = reached.len();
+        for (a, b) in &edges {
+            if reached.contains(a) || reached.contains(b) {
+                reached.insert(a);
+                reached.insert(b);
+            }
+        }
+        if reached.len() == before {
+            break;
+        }
+    }
+    rigid
+        .links
+        .iter()
+        .filter(|l| !reached.contains(l.name.as_str()))
+        .map(|l| l.name.clone())
+        .collect()
 }

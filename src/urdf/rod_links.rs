@@ -18,6 +18,7 @@ pub(crate) fn insert_rods(
     rods: &mut Rods,
     plan: &Plan,
     world_from_root: &Isometry3<f64>,
+    fixed_root: bool,
     scene: &mut UrdfScene,
 ) -> Result<(), (String, LinkError)> {
     let world_from = |link: &str| plan.world_from(world_from_root, link);
@@ -94,9 +95,16 @@ pub(crate) fn insert_rods(
             gravity: if r.weight { gravity } else { Vector3::zeros() },
             tip: condition,
         };
+        // a body held only by rods is not kept in the plane by any joint, and a floating
+        // root lets the whole mechanism leave it
+        let in_plane = fixed_root
+            && std::iter::once(r.base_link.as_str())
+                .chain(r.tip.held().map(|(l, _)| l))
+                .all(|l| !plan.held_by_rods_only.contains(l));
+        let planar_axis = scene.planar_axis.filter(|_| in_plane);
         let model = r
             .model
-            .unwrap_or_else(|| auto_model(&problem, scene.planar_axis.as_ref()));
+            .unwrap_or_else(|| auto_model(&problem, planar_axis.as_ref()));
         let desc = RodLinkDesc {
             name: r.name.clone(),
             rod,
@@ -115,10 +123,11 @@ pub(crate) fn insert_rods(
     Ok(())
 }
 
-/// `model="auto"`: planar models when the rigid mechanism is planar about a, the rod's
-/// base y axis is parallel to a and the rod's problem at load is planar (its tip in the
-/// base's x–z plane, loads and weight in it), so that it stays planar as the mechanism
-/// moves; the spatial models otherwise. Extensible when the tip position is held (clamp,
+/// `model="auto"`: planar models when the rigid mechanism is planar about a (with a fixed
+/// root, and both the rod's base and tip links tied to the root by joints, not held by
+/// rods alone), the rod's base y axis is parallel to a and the rod's problem at load is
+/// planar (its tip in the base's x–z plane, loads and weight in it), so that it stays
+/// planar as the mechanism moves; the spatial models otherwise. Extensible when the tip position is held (clamp,
 /// pin), as [`Problem::auto_model`] chooses. The choice is made here, once, so that a
 /// spatial mechanism that happens to be planar at load does not get a planar rod.
 fn auto_model(problem: &Problem, planar_axis: Option<&Vector3<f64>>) -> ElementModel {
