@@ -86,6 +86,7 @@ pub(crate) fn rod_plan(
     }
     let tip = tip_plan(f, &rod, orphan, cx.tree, &err)?;
     let carried_link = check_tip(f, &tip, base_link, cx, carried)?;
+    check_holds(f, &rod, &tip, orphan, cx)?;
     Ok(PlannedRod {
         rod: RodPlan {
             name: f.link.clone(),
@@ -209,6 +210,75 @@ fn check_tip(
         None => Ok(Some(c.clone())),
     }
 }
+
+/// What a rod can hold, checked before anything is built: a child of the flexible link is
+/// held by the tip (else it would hang from nothing); an inextensible model does not hold a
+/// tip position between two bodies (its stiffness along the rod is infinite, which no spring
+/// carries); a held tip (clamp, pin) lies within the rod's reach at load, and a guide within
+/// its total length.
+fn check_holds(
+    f: &FlexibleLink,
+    rod: &Rod,
+    tip: &TipPlan,
+    child: Option<&str>,
+    cx: &RodContext<'_, '_>,
+) -> Result<(), UrdfError> {
+    let site = f
+        .tip
+        .as_ref()
+        .map_or_else(|| f.site.clone(), |t| t.site.clone());
+    let err = |site: &super::error::XmlSite, attribute: &str, message: String| UrdfError::Invalid {
+        file: cx.file.to_string(),
+        site: site.clone(),
+        attribute: Some(attribute.to_string()),
+        message,
+    };
+    if let Some(child) = child {
+        let held = tip.held().map(|(l, _)| l);
+        if held != Some(child) {
+            let what = match held {
+                Some(l) => format!("holds `{l}` instead"),
+                None => "is free".to_string(),
+            };
+            let attribute = if held.is_some() { "link" } else { "type" };
+            return Err(err(&site, attribute, format!("link `{}` has a child, `{child}`, but its tip {what}: the child would hang from nothing. Hold it (type=\"clamp\" link=\"{child}\", the default without a <rodchain:tip>) or remove its joint", f.link)));
+        }
+    }
+    let model_inextensible = f.model.is_some_and(|m| !m.is_extensible());
+    if model_inextensible && matches!(tip, TipPlan::Clamp { .. } | TipPlan::Pin { .. }) {
+        let model = f.model.map_or("", |m| m.name());
+        return Err(err(&f.site, "model", format!("the `{model}` model cannot stretch: with its tip position held by another body its stiffness along the rod is infinite, which the engine's springs cannot carry; use an extensible model (`thin-extensible`, `planar-extensible`, `full`) or `auto`")));
+    }
+    let Some((link, link_from_frame)) = tip.held() else {
+        return Ok(());
+    };
+    let root_from_base = cx.tree.root_from_link[&f.link];
+    let Some(root_from_link) = cx.tree.root_from_link.get(link) else {
+        return Ok(());
+    };
+    let distance = ((root_from_base.inverse() * root_from_link * link_from_frame)
+        .translation
+        .vector)
+        .norm();
+    let (reach, attribute, what) = match tip {
+        TipPlan::Guide { total_length, .. } => {
+            (*total_length, "total_length", "the rod's total length")
+        }
+        _ => (
+            rod.length * (1.0 + LOAD_STRAIN),
+            "xyz",
+            "the rod's length (+1 %)",
+        ),
+    };
+    if distance > reach {
+        return Err(err(&site, attribute, format!("the tip frame on `{link}` is {distance:.6} m from the rod's base at load, beyond {what}, {reach:.6} m: the rod cannot reach it")));
+    }
+    Ok(())
+}
+
+/// The axial strain a held tip may ask of the rod at load (as `SolveParams::max_axial_strain`
+/// by default).
+const LOAD_STRAIN: f64 = 0.01;
 
 /// The tip of `f`: its `<rodchain:tip>`, or by default a clamp to the link's child (at the
 /// rod's straight tip, so that the rod is unstressed at load), or a free, unloaded end.

@@ -116,3 +116,59 @@ fn a_misspelt_attribute_and_a_motor_on_a_fixed_joint_are_rejected() {
         &["<rodchain:motor joint=\"end\">", "joins a flexible"],
     );
 }
+
+/// The arm's rod has a child (`payload`): a free tip would leave it hanging from nothing.
+#[test]
+fn a_free_tip_on_a_flexible_link_with_a_child_is_rejected() {
+    let flexible = r#"<rodchain:flexible link="rod" youngs_modulus="200e9" shear_modulus="80e9" weight="false">
+    <rodchain:tip type="free" force="0 0 -1"/>
+  </rodchain:flexible>"#;
+    rejection(
+        &arm_urdf(flexible, "fixed", CYLINDER),
+        &[
+            "<rodchain:tip",
+            "attribute `type`",
+            "has a child, `payload`",
+            "hang from nothing",
+        ],
+    );
+}
+
+/// An inextensible model cannot hold a clamped tip between two bodies.
+#[test]
+fn an_inextensible_model_holding_a_clamped_tip_is_rejected_at_load() {
+    for model in ["thin", "planar"] {
+        let flexible = format!(
+            r#"<rodchain:flexible link="rod" youngs_modulus="200e9" shear_modulus="80e9" weight="false" model="{model}"/>"#
+        );
+        rejection(
+            &arm_urdf(&flexible, "fixed", CYLINDER),
+            &[
+                "<rodchain:flexible link=\"rod\">",
+                "attribute `model`",
+                &format!("the `{model}` model cannot stretch"),
+                "thin-extensible",
+            ],
+        );
+    }
+}
+
+/// The rod is 0.15 m long; a clamp 0.3 m from its base is out of reach (checked at load,
+/// not found at the first step).
+#[test]
+fn a_tip_frame_beyond_the_rods_reach_is_rejected_at_load() {
+    let flexible = r#"<rodchain:flexible link="rod" youngs_modulus="200e9" shear_modulus="80e9" weight="false">
+    <rodchain:tip type="clamp" link="payload" xyz="0 0 0.15"/>
+  </rodchain:flexible>"#;
+    let message = rejection(
+        &arm_urdf(flexible, "fixed", CYLINDER),
+        &["<rodchain:tip", "attribute `xyz`", "cannot reach it"],
+    );
+    // the payload sits at the rod's straight end, its z turned by 0.1 rad about x from the
+    // rod's: 0.15 further along it, the tip frame is |(0, −0.15 sin 0.1, 0.15 + 0.15 cos 0.1)|
+    // = 0.299625 m from the base, against a reach of 0.15 · 1.01 = 0.1515 m
+    assert!(
+        message.contains("0.299625 m") && message.contains("0.151500 m"),
+        "{message}"
+    );
+}
