@@ -135,10 +135,16 @@ pub struct RodLink {
     pub last_error: Option<SolveError>,
     /// Solves that failed in a row.
     pub failures: usize,
+    /// Solves that failed since insertion.
+    pub total_failures: usize,
     /// Wall time of the last solve \[s\].
     pub solve_seconds: f64,
     pub(crate) warm: Option<State>,
     pub(crate) spring: Vec<ImpulseJointHandle>,
+    /// base_from_tip at the last update, and the time step that followed it \[s\].
+    pub(crate) last_relative: Option<(Isometry3<f64>, f64)>,
+    /// base_from_tip at the last successful solve.
+    pub(crate) solved_relative: Option<Isometry3<f64>>,
 }
 
 impl RodLink {

@@ -12,6 +12,7 @@ mod rods;
 
 pub mod split;
 mod spring;
+mod substeps;
 
 pub use link::{Attachment, Coupling, LinkError, LinkTip, RodLink, RodLinkDesc, RodResolution};
 pub use rods::{RodHandle, Rods, StepReport};

@@ -9,6 +9,7 @@ use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
 use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
 use super::link::{Coupling, LinkError, LinkTip, RodLink, RodLinkDesc, RodResolution};
 use super::spring;
+use super::substeps;
 use crate::math::Wrench;
 use crate::solve::{solve, solve_to_tolerance, Problem, SolveParams, TipCondition};
 
@@ -19,14 +20,22 @@ pub struct RodHandle(pub usize);
 /// What one update did.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct StepReport {
-    /// Rods whose solve converged.
+    /// Rod solves that converged (over all substeps).
     pub solved: usize,
-    /// Rods whose solve failed (they kept their last good state).
+    /// Rod solves that failed (the rod kept its last good state).
     pub failed: usize,
     /// The most Newton iterations any rod took.
     pub max_iterations: usize,
     /// Wall time of all solves \[s\].
     pub solve_seconds: f64,
+    /// Substeps the step was divided into ([`Rods::step`]; 0 for [`Rods::update`] alone).
+    pub substeps: usize,
+    /// The time step of each world step made \[s\] (dt / `substeps`; 0 for [`Rods::update`]).
+    /// rapier's motor impulses are per substep of this step: see
+    /// `UrdfScene::joint_motor_effort`.
+    pub substep_dt: f64,
+    /// Wall time of the world steps \[s\].
+    pub world_seconds: f64,
 }
 
 /// The rod links of one rapier world.
@@ -47,12 +56,20 @@ pub struct Rods {
     /// damping so that quasi-static scenes settle.
     pub damping_ratio: f64,
     /// Newton iterations a rod may spend in one step (warm from its last state, along the
-    /// way from the last poses to the new ones). Past it the rod keeps its last good state
-    /// for this step, reports the failure, and recovers in the next. Default 25.
+    /// way from the last poses to the new ones), per `max_step_motion` its ends moved since
+    /// the last solve (a step that moved them 3 × `max_step_motion` gets 3 × the budget,
+    /// at most `recovery_budget`). Past it the rod keeps its last good state for this step,
+    /// reports the failure, and recovers in the next. Default 25.
     pub iteration_budget: usize,
     /// Newton iterations a rod whose last step failed may spend on the next one (warm
     /// again, then continuation from the straight rod). Default 400.
     pub recovery_budget: usize,
+    /// [`Rods::step`] subdivides a world step when some rod's two ends would move relative
+    /// to each other by more than this in it (relative displacement over the rod length
+    /// plus relative rotation \[rad\]; see `docs/coupling.md`). Default 0.05.
+    pub max_step_motion: f64,
+    /// The most substeps [`Rods::step`] divides a step into. Default 16.
+    pub max_substeps: usize,
 }
 
 impl Default for Rods {
@@ -70,6 +87,8 @@ impl Default for Rods {
             damping_ratio: 0.1,
             iteration_budget: 25,
             recovery_budget: 400,
+            max_step_motion: 0.05,
+            max_substeps: 16,
         }
     }
 }
@@ -204,9 +223,12 @@ impl Rods {
             solution,
             last_error: None,
             failures: 0,
+            total_failures: 0,
             solve_seconds: 0.0,
             warm,
             spring: Vec::new(),
+            last_relative: None,
+            solved_relative: None,
         });
         Ok(handle)
     }
@@ -246,18 +268,35 @@ impl Rods {
     /// the centre of mass); 4. re-anchor the implicit springs; 5. place carried bodies.
     pub fn update(&mut self, world: &mut PhysicsWorld) -> StepReport {
         let mut report = StepReport::default();
+        let dt = f64::from(world.integration_parameters.dt);
         for link in &mut self.links {
+            let relative = substeps::relative_pose(world, link);
+            link.last_relative = relative.map(|g| (g, dt));
             let Some(problem) = problem_of(world, &link.desc, link.model, link.segments) else {
                 link.failures += 1;
+                link.total_failures += 1;
                 report.failed += 1;
                 continue;
             };
-            let mut params = self.params;
-            params.max_warm_iterations = self.iteration_budget;
-            params.max_total_iterations = if link.failures == 0 {
-                self.iteration_budget
+            // the budget grows with how far the ends moved since the last solve: the warm
+            // path then takes several continuation steps, as a substepped world would
+            let moved = match (&link.solved_relative, &relative) {
+                (Some(a), Some(b)) => substeps::motion(a, b, link.desc.rod.length),
+                _ => 0.0,
+            };
+            let legs = if self.max_step_motion > 0.0 && moved.is_finite() {
+                ((moved / self.max_step_motion).ceil() as usize).max(1)
             } else {
-                self.recovery_budget
+                1
+            };
+            let budget =
+                (self.iteration_budget * legs).min(self.recovery_budget.max(self.iteration_budget));
+            let mut params = self.params;
+            params.max_warm_iterations = budget;
+            params.max_total_iterations = if link.failures == 0 {
+                budget
+            } else {
+                self.recovery_budget.max(budget)
             };
             params.tip_stiffness =
                 link.desc.coupling == Coupling::Implicit && link.desc.tip.body().is_some();
@@ -270,6 +309,7 @@ impl Rods {
                     report.solved += 1;
                     report.max_iterations = report.max_iterations.max(s.report.iterations);
                     link.warm = Some(s.state.clone());
+                    link.solved_relative = relative;
                     link.solution = Some(s);
                     link.last_error = None;
                     link.failures = 0;
@@ -277,6 +317,7 @@ impl Rods {
                 Err(e) => {
                     report.failed += 1;
                     link.failures += 1;
+                    link.total_failures += 1;
                     link.last_error = Some(e);
                 }
             }
@@ -328,10 +369,38 @@ impl Rods {
         report
     }
 
-    /// [`Rods::update`], then one world step.
+    /// [`Rods::update`], then one world step; or, when some rod's ends would move too far
+    /// relative to each other in one step (see [`Rods::max_step_motion`]), m substeps of
+    /// dt/m, each an update and a world step (the report's `substeps`). The world's dt is
+    /// restored afterwards. User forces on the bodies the rods touch are replaced at every
+    /// update: to add some, call [`Rods::update`], add them, and step the world yourself
+    /// (then without substeps).
     pub fn step(&mut self, world: &mut PhysicsWorld) -> StepReport {
-        let report = self.update(world);
-        world.step();
+        let m = substeps::substeps_needed(
+            world,
+            self.links.iter(),
+            self.max_step_motion,
+            self.max_substeps,
+        );
+        let dt = world.integration_parameters.dt;
+        let substep = dt / m as f32;
+        world.integration_parameters.dt = substep;
+        let mut report = StepReport {
+            substeps: m,
+            substep_dt: f64::from(substep),
+            ..StepReport::default()
+        };
+        for _ in 0..m {
+            let r = self.update(world);
+            let start = Instant::now();
+            world.step();
+            report.world_seconds += start.elapsed().as_secs_f64();
+            report.solved += r.solved;
+            report.failed += r.failed;
+            report.max_iterations = report.max_iterations.max(r.max_iterations);
+            report.solve_seconds += r.solve_seconds;
+        }
+        world.integration_parameters.dt = dt;
         report
     }
 }

@@ -118,6 +118,34 @@ impl UrdfScene {
         Ok(())
     }
 
+    /// The current target of a joint's motor: a position (rad or m) for a position motor, a
+    /// velocity (rad/s or m/s) for a velocity motor.
+    pub fn joint_target(&self, world: &PhysicsWorld, name: &str) -> Result<f64, UrdfError> {
+        let joint_error = |message: String| UrdfError::Joint {
+            joint: name.to_string(),
+            message,
+        };
+        let (Some(&handle), Some(kind), Some(dof)) = (
+            self.motors.get(name),
+            self.motor_kinds.get(name),
+            self.joint_dofs.get(name),
+        ) else {
+            return Err(joint_error(format!(
+                "has no <rodchain:motor>; the motorised joints are {}",
+                super::attributes::list_all(&self.motor_names())
+            )));
+        };
+        let joint = world
+            .impulse_joints
+            .get(handle)
+            .ok_or_else(|| joint_error("is no longer in the world".into()))?;
+        let motor = joint.data.motors[dof.axis() as usize];
+        Ok(f64::from(match kind {
+            MotorKind::Position => motor.target_pos,
+            MotorKind::Velocity => motor.target_vel,
+        }))
+    }
+
     /// The joint's coordinate (see [`JointDof`]): the relative pose of the joint frames on
     /// the two bodies, formed in f64 from the bodies' f32 poses. The angle is
     /// 2·atan2(q_x, q_w) of the relative rotation q (with q_w ≥ 0), accurate near 0 and
@@ -147,14 +175,39 @@ impl UrdfScene {
     /// applies +J to body 1 and −J to body 2) and n = `num_solver_iterations` substeps of
     /// dt. A body's `additional_solver_iterations` is not accounted for. `None` for a joint
     /// without a motor, or when dt = 0.
+    ///
+    /// This is the torque that acted in the step's last substep, whatever the convergence
+    /// of rapier's iterative solver. In a chain of motors it differs from the motor law
+    /// k·(target − q) − c·q̇ evaluated at the joint's state (rapier's joint rows have not
+    /// converged to it), so read the torque from here, not from the law; it is the step's
+    /// mean torque when the motion is steady over the step (a settled scene) and an
+    /// instantaneous value otherwise. After a [`Rods::step`](crate::rapier::Rods::step)
+    /// that divided the step into substeps, use [`UrdfScene::joint_motor_effort`] with the
+    /// report's `substep_dt`.
     pub fn joint_motor_torque(&self, world: &PhysicsWorld, name: &str) -> Option<f64> {
+        self.joint_motor_effort(world, name, f64::from(world.integration_parameters.dt))
+    }
+
+    /// [`UrdfScene::joint_motor_torque`] for a last world step of `step_dt` seconds (a
+    /// substep of [`Rods::step`](crate::rapier::Rods::step): its report's `substep_dt`).
+    pub fn joint_motor_effort(
+        &self,
+        world: &PhysicsWorld,
+        name: &str,
+        step_dt: f64,
+    ) -> Option<f64> {
         let dof = self.joint_dofs.get(name)?;
         let joint = world.impulse_joints.get(*self.motors.get(name)?)?;
-        let params = &world.integration_parameters;
-        if params.dt <= 0.0 {
+        if step_dt.is_nan() || step_dt <= 0.0 {
             return None;
         }
+        let substeps = world.integration_parameters.num_solver_iterations as f64;
         let impulse = f64::from(joint.data.motors[dof.axis() as usize].impulse);
-        Some(-impulse * params.num_solver_iterations as f64 / f64::from(params.dt))
+        Some(-impulse * substeps / step_dt)
+    }
+
+    /// Whether a joint is prismatic (its coordinate is a length, its motor effort a force).
+    pub fn is_prismatic(&self, name: &str) -> bool {
+        matches!(self.joint_dofs.get(name), Some(JointDof::Prismatic))
     }
 }

@@ -21,11 +21,13 @@ pub(crate) enum Command {
     /// Exit codes: 0 converged, 2 invalid input, 3 unreachable, 4 diverged, 5 unstable,
     /// 1 internal error (for example stdout not writable).
     Solve(SolveArgs),
-    /// Step a URDF robot with flexible links (the rodchain extension) in a rapier world and
-    /// print one record per printed step.
+    /// Step a URDF robot with flexible links (the rodchain extension) in a rapier world,
+    /// print one record per printed step and a summary of the run on stderr.
     ///
-    /// Exit codes: 0 the run ended (a rod that fails to solve is reported in its records),
-    /// 2 invalid input (the URDF file, or a --target), 1 the output could not be written.
+    /// Exit codes: 0 every rod's last solve converged (a rod that failed in some steps and
+    /// recovered is reported in its records and the summary), 4 some rod ended failed (or
+    /// failed at all, with --fail-fast), 2 invalid input (the URDF file, a --target or a
+    /// --ramp), 1 the output could not be written.
     #[cfg(feature = "urdf")]
     Simulate(SimulateArgs),
 }
@@ -76,6 +78,13 @@ pub(crate) struct SimulateArgs {
     /// repeatable.
     #[arg(long = "target", value_parser = parse_target)]
     pub(crate) targets: Vec<(String, f64)>,
+    /// A motor target that moves linearly, as joint=value@seconds (from the joint's target
+    /// at t = 0 to value at that time) or joint=value@start..end; repeatable (one per joint).
+    #[arg(long = "ramp", value_parser = crate::simulate::parse_ramp)]
+    pub(crate) ramps: Vec<crate::simulate::Ramp>,
+    /// Stop at the first step in which a rod fails to solve (exit code 4).
+    #[arg(long)]
+    pub(crate) fail_fast: bool,
     /// The record format.
     #[arg(long, value_enum, default_value_t = Format::Jsonl)]
     pub(crate) format: Format,
@@ -85,8 +94,8 @@ pub(crate) struct SimulateArgs {
     /// Write the records to this file instead of stdout.
     #[arg(long)]
     pub(crate) output: Option<PathBuf>,
-    /// Show a progress bar on stderr (also shown when stderr is a terminal and there are
-    /// more than 1000 steps).
+    /// Show progress on stderr: a bar on a terminal (also shown there without this flag when
+    /// there are more than 1000 steps), else a line every tenth of the run.
     #[arg(long)]
     pub(crate) progress: bool,
 }
