@@ -15,7 +15,13 @@ fn main() {
             (Coupling::Implicit, "implicit"),
         ] {
             for substeps in [1, 4] {
-                let o = stiff_rod::run(mass, coupling, substeps, 600);
+                let o = match stiff_rod::run_rod(rod, mass, 0.01, 0.0, coupling, substeps, 600) {
+                    Ok(o) => o,
+                    Err(e) => {
+                        println!("| {mass} | | | {name} | {substeps} | refused at insertion: {e} | | |");
+                        continue;
+                    }
+                };
                 let axial = rod.axial_stiffness() / rod.length / 3600.0 / o.mass;
                 let (err, rms) = if o.bounded {
                     (

@@ -4,7 +4,7 @@
 #[path = "common/stiff_rod.rs"]
 mod stiff_rod;
 
-use rodchain::rapier::Coupling;
+use rodchain::rapier::{Coupling, LinkError};
 
 /// A 10 g ball on a 0.1 m steel rod: k·dt²/m ≈ 210 laterally and 7e5 axially, far past the
 /// explicit limit of 4. The implicit springs keep it bounded; its mean position is within 1 %
@@ -32,12 +32,56 @@ fn stiff_rod_holds_a_light_ball_stably_and_settles_to_the_static_solution() {
     );
 }
 
+/// Explicit coupling of the same rod would have k·dt²/m = EA/L·dt²/m ≈ 7e5: refused at
+/// insertion (it blew up within a few steps when it was allowed).
 #[test]
-fn explicit_coupling_of_the_same_rod_blows_up() {
-    let o = stiff_rod::run(0.01, Coupling::Explicit, 4, 120);
+fn explicit_coupling_of_the_same_rod_is_refused_at_insertion() {
+    let refused = stiff_rod::run_rod(
+        stiff_rod::rod(),
+        0.01,
+        0.01,
+        0.0,
+        Coupling::Explicit,
+        4,
+        120,
+    );
+    let Err(LinkError::UnstableCoupling { ratio, .. }) = refused else {
+        panic!("explicit coupling of a stiff rod on 10 g was accepted: {refused:?}");
+    };
+    // EA/L = 200e9 · π (2e-3)² / 0.1 = 2.513e7 N/m on 10 g at dt = 1/60: 6.98e5
     assert!(
-        !o.bounded,
-        "explicit coupling stayed bounded: {o:?} (then the envelope in the README is wrong)"
+        (ratio - 6.98e5).abs() < 0.01 * 6.98e5,
+        "k·dt²/m = {ratio:e}"
+    );
+}
+
+/// A soft, thick rod on a heavy body is where explicit coupling is provably stable: a rubber
+/// rod (E = 2 MPa, r = 20 mm, 0.1 m) holding a 10 kg ball of 50 mm radius has
+/// k·dt²/m = EA/L·dt²/m = 0.70 axially and 4EI/L·dt²/I = 0.28 in rotation at dt = 1/60,
+/// below the bound of 1 (and the ball bends it: α = mgL²/EI = 3.9). It stays bounded and
+/// its mean position settles at the solver's static solution of the same dead load (the
+/// body damping does not move the equilibrium, only the way there).
+#[test]
+fn explicit_coupling_of_a_soft_rod_on_a_heavy_body_is_stable_and_settles() {
+    let soft = rodchain::rod::Rod {
+        length: 0.1,
+        section: rodchain::rod::Section::circle(0.02),
+        material: rodchain::rod::Material {
+            youngs_modulus: 2e6,
+            shear_modulus: 0.7e6,
+            density: 0.0,
+        },
+    };
+    // explicit coupling has no damping of its own: 5 /s of body damping (ζ ≈ 0.3 on the
+    // ball's ω = √(3EI/L³/m) = 8.7 rad/s) lets it settle within the run
+    let o =
+        stiff_rod::run_rod(soft, 10.0, 0.05, 5.0, Coupling::Explicit, 4, 1200).expect("accepted");
+    assert!(o.bounded, "explicit coupling blew up: {o:?}");
+    assert!(
+        o.mean_error < 0.01 * o.deflection,
+        "mean error {:e} m against static deflection {:e} m: {o:?}",
+        o.mean_error,
+        o.deflection
     );
 }
 

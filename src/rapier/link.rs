@@ -65,8 +65,11 @@ pub enum RodResolution {
 /// How the rod's wrench reaches the bodies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Coupling {
-    /// The end wrenches are applied as user forces, held for the whole step. Stable only
-    /// for soft rods: k·dt²/m < 4 with one substep, and never with several without damping.
+    /// The end wrenches are applied as user forces, held for the whole step, from the rod
+    /// solved at the bodies' poses predicted half a step ahead: stable for k·dt²/m < 4 and
+    /// accurate below 1, so [`Rods::insert`](super::Rods::insert) refuses it for a rod
+    /// whose k·dt²/m is 1 or more (soft rods on heavy bodies). Cheaper: no springs, no tip
+    /// stiffness.
     Explicit,
     /// The end wrenches are applied explicitly and the rod's tangent stiffness is carried
     /// implicitly by a joint-motor spring between the two bodies, re-anchored at the
@@ -110,6 +113,15 @@ pub enum LinkError {
     /// The name is already taken.
     #[error("rod link `{0}`: a link of this name already exists")]
     DuplicateName(String),
+    /// Explicit coupling would be unstable or inaccurate: the rod's stiffest direction on the
+    /// lightest body it moves has k·dt²/m ≥ 1 at the world's time step.
+    #[error("rod link `{link}`: explicit coupling is not stable here: k·dt²/m = {ratio:.3e} ≥ 1 for the rod's stiffest direction on the bodies it moves; use implicit coupling (the default), a heavier body or a smaller time step")]
+    UnstableCoupling {
+        /// The link's name.
+        link: String,
+        /// The largest k·dt²/m.
+        ratio: f64,
+    },
     /// The initial solve failed (choosing n from a tolerance solves the rod once).
     #[error("rod link `{link}`: {source}")]
     Solve {

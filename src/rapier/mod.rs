@@ -7,6 +7,7 @@
 //! steps the world.
 
 pub mod convert;
+mod explicit;
 mod link;
 mod rods;
 

@@ -7,7 +7,8 @@ use nalgebra::{Point3, Vector3};
 use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
 
 use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
-use super::link::{Coupling, LinkError, LinkTip, RodLink, RodLinkDesc, RodResolution};
+use super::explicit;
+use super::link::{Attachment, Coupling, LinkError, LinkTip, RodLink, RodLinkDesc, RodResolution};
 use super::spring;
 use super::substeps;
 use crate::math::Wrench;
@@ -100,7 +101,13 @@ fn problem_of(
     model: crate::rod::ElementModel,
     segments: usize,
 ) -> Option<Problem> {
-    let pose = |h: RigidBodyHandle| world.bodies.get(h).map(|b| pose_to_na(b.position()));
+    // an explicit link is solved at the poses half a step ahead (see `explicit`)
+    let pose = |h: RigidBodyHandle| {
+        world.bodies.get(h).map(|b| match link.coupling {
+            Coupling::Explicit => explicit::predicted_pose(world, b),
+            Coupling::Implicit => pose_to_na(b.position()),
+        })
+    };
     let world_from_base = pose(link.base.body)? * link.base.body_from_frame;
     let tip = match &link.tip {
         LinkTip::Free { load, frame } => TipCondition::Load {
@@ -183,6 +190,15 @@ impl Rods {
             world.integration_parameters.dt = 0.0;
             world.step();
             world.integration_parameters.dt = dt;
+        }
+        if desc.coupling == Coupling::Explicit {
+            let ratio = explicit::stiffness_ratio(world, &desc);
+            if ratio.is_nan() || ratio >= 1.0 {
+                return Err(LinkError::UnstableCoupling {
+                    link: desc.name.clone(),
+                    ratio,
+                });
+            }
         }
         for h in [Some(desc.base.body), desc.tip.body()]
             .into_iter()
@@ -336,20 +352,25 @@ impl Rods {
         }
         for link in &mut self.links {
             let Some(s) = &link.solution else { continue };
-            let base_point = s.shape.first().copied().unwrap_or_else(Point3::origin);
+            // each wrench acts at its attachment point where the body is now (an explicit
+            // link was solved at predicted poses: its moments are about the material points,
+            // which are here now)
+            let base_point = attachment_point(
+                world,
+                &link.desc.base,
+                s.shape.first().copied().unwrap_or_else(Point3::origin),
+            );
             add_wrench(
                 world,
                 link.desc.base.body,
                 &negate(&s.base_wrench),
                 &base_point,
             );
-            if let Some(tip) = link.desc.tip.body() {
-                add_wrench(
-                    world,
-                    tip,
-                    &negate(&s.tip_wrench),
-                    &Point3::from(s.tip.translation.vector),
-                );
+            if let LinkTip::Clamp(a) | LinkTip::Pin(a) | LinkTip::Guide { guide: a, .. } =
+                &link.desc.tip
+            {
+                let tip_point = attachment_point(world, a, Point3::from(s.tip.translation.vector));
+                add_wrench(world, a.body, &negate(&s.tip_wrench), &tip_point);
             }
             if let LinkTip::Guide {
                 carried: Some(body),
@@ -403,6 +424,17 @@ impl Rods {
         world.integration_parameters.dt = dt;
         report
     }
+}
+
+/// Where an attachment frame's origin is now (W), or `solved` if its body is gone.
+fn attachment_point(world: &PhysicsWorld, a: &Attachment, solved: Point3<f64>) -> Point3<f64> {
+    world.bodies.get(a.body).map_or(solved, |b| {
+        Point3::from(
+            (pose_to_na(b.position()) * a.body_from_frame)
+                .translation
+                .vector,
+        )
+    })
 }
 
 fn negate(w: &Wrench) -> Wrench {

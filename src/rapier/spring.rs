@@ -49,6 +49,16 @@ const AXIAL_DOMINANCE: f64 = 10.0;
 const ANGULAR: [JointAxis; 3] = [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ];
 const LINEAR: [JointAxis; 3] = [JointAxis::LinX, JointAxis::LinY, JointAxis::LinZ];
 
+/// Whether joints other than the rods' springs hold a body (an impulse joint, or a place in
+/// a multibody).
+pub(crate) fn held_by_joints(world: &PhysicsWorld, handle: RigidBodyHandle) -> bool {
+    world
+        .impulse_joints
+        .attached_joints(handle)
+        .any(|(_, _, _, j)| j.data.user_data != SPRING_TAG)
+        || world.multibody_joints.rigid_body_link(handle).is_some()
+}
+
 /// A body's world inverse inertia tensor as the spring rows see it: zero for a fixed or
 /// kinematic body and for one that joints other than the rods' springs also hold.
 fn row_inverse_inertia(
@@ -56,12 +66,7 @@ fn row_inverse_inertia(
     handle: RigidBodyHandle,
     b: &RigidBody,
 ) -> Matrix3<f64> {
-    let held = world
-        .impulse_joints
-        .attached_joints(handle)
-        .any(|(_, _, _, j)| j.data.user_data != SPRING_TAG)
-        || world.multibody_joints.rigid_body_link(handle).is_some();
-    if !b.is_dynamic() || held {
+    if !b.is_dynamic() || held_by_joints(world, handle) {
         return Matrix3::zeros();
     }
     let local = b

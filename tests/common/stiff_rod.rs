@@ -7,7 +7,9 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 use rodchain::math::Wrench;
 use rodchain::rapier::convert::{na_to_pose, pose_to_na};
-use rodchain::rapier::{Attachment, Coupling, LinkTip, RodLinkDesc, RodResolution, Rods};
+use rodchain::rapier::{
+    Attachment, Coupling, LinkError, LinkTip, RodLinkDesc, RodResolution, Rods,
+};
 use rodchain::rod::{ElementModel, Material, Rod, Section};
 use rodchain::solve::{solve, LoadFrame, Problem, SolveParams, TipCondition};
 
@@ -76,7 +78,20 @@ pub struct Outcome {
 
 /// Runs the scene for `steps` steps of 1/60 s with `substeps` rapier substeps.
 pub fn run(mass: f64, coupling: Coupling, substeps: usize, steps: usize) -> Outcome {
-    let rod = rod();
+    run_rod(rod(), mass, 0.01, 0.0, coupling, substeps, steps).expect("rod link")
+}
+
+/// [`run`] with another rod, a ball of another radius \[m\] and linear and angular body
+/// damping \[1/s\]; the insertion error if the link is refused.
+pub fn run_rod(
+    rod: Rod,
+    mass: f64,
+    radius: f64,
+    damping: f64,
+    coupling: Coupling,
+    substeps: usize,
+    steps: usize,
+) -> Result<Outcome, LinkError> {
     let mut world = PhysicsWorld {
         gravity: Vector::new(0.0, 0.0, -9.81),
         ..PhysicsWorld::default()
@@ -84,17 +99,21 @@ pub fn run(mass: f64, coupling: Coupling, substeps: usize, steps: usize) -> Outc
     world.integration_parameters.num_solver_iterations = substeps;
     let wall = world.insert_body(RigidBodyBuilder::fixed());
     let tip0 = base() * Translation3::new(0.0, 0.0, rod.length);
-    let radius = 0.01_f64;
     let density = mass / (4.0 / 3.0 * std::f64::consts::PI * radius.powi(3));
     let (ball, _) = world.insert(
         RigidBodyBuilder::dynamic()
             .pose(na_to_pose(&tip0))
+            .linear_damping(damping as f32)
+            .angular_damping(damping as f32)
             .can_sleep(false),
         ColliderBuilder::ball(radius as f32).density(density as f32),
     );
     let mut rods = Rods::new();
-    let desc = clamp_desc(wall, ball, 20, coupling);
-    let handle = rods.insert(&mut world, desc).expect("rod link");
+    let desc = RodLinkDesc {
+        rod,
+        ..clamp_desc(wall, ball, 20, coupling)
+    };
+    let handle = rods.insert(&mut world, desc)?;
     let model = rods
         .get(handle)
         .map_or(ElementModel::ThinExtensible, |l| l.model);
@@ -131,7 +150,7 @@ pub fn run(mass: f64, coupling: Coupling, substeps: usize, steps: usize) -> Outc
     let n = late.len().max(1) as f64;
     let mean = late.iter().sum::<Vector3<f64>>() / n;
     let rms = (late.iter().map(|p| (p - mean).norm_squared()).sum::<f64>() / n).sqrt();
-    Outcome {
+    Ok(Outcome {
         mass: m,
         lateral_a,
         bounded,
@@ -142,5 +161,5 @@ pub fn run(mass: f64, coupling: Coupling, substeps: usize, steps: usize) -> Outc
         },
         rms: if bounded { rms } else { f64::INFINITY },
         deflection: target.z.abs(),
-    }
+    })
 }
