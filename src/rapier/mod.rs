@@ -17,3 +17,9 @@ mod substeps;
 
 pub use link::{Attachment, Coupling, LinkError, LinkTip, RodLink, RodLinkDesc, RodResolution};
 pub use rods::{RodHandle, Rods, StepReport};
+
+/// Whether an impulse joint is one of the springs [`Rods`] inserts to carry a rod's
+/// stiffness (not a joint of the mechanism).
+pub fn is_rod_spring(joint: &rapier3d::prelude::ImpulseJoint) -> bool {
+    joint.data.user_data == spring::SPRING_TAG
+}

@@ -30,6 +30,7 @@ mod plan_joints;
 mod plan_rod;
 mod rod_links;
 pub mod scene;
+mod statics;
 mod tree;
 
 pub use error::{UrdfError, XmlSite};
