@@ -13,9 +13,11 @@
 //!    implicit spring exact, only where linear and angular rows decouple in the bodies'
 //!    inverse mass: at the point c with Σ_b (c − com_b)^ I_b⁻¹ = 0. For a body held by a
 //!    fixed or kinematic base that is the body's centre of mass; for two free bodies of equal
-//!    inertia, the middle. Anchored 1 mm off it, a stiff steel rod on a 10 kg ball blew up.
-//!    A body that other joints also hold (a link of an arm) counts as immovable here: its
-//!    own inertia is not what its rows see.
+//!    inertia, the middle. Anchored elsewhere (the rod's middle or base with a fixed base, the
+//!    tip between two free bodies), the springs blew up within 5 to 71 steps at rapier's
+//!    default 4 substeps × 1 sweep (`examples/coupling_anchor.rs`). A body that other joints
+//!    also hold (a link of an arm) counts as immovable here: its own inertia is not what its
+//!    rows see.
 //! 2. **The axial spring turns with the rod.** A joint's linear motors act along axes fixed
 //!    in the first body. A rod's axial stiffness (EA/L, often 10⁶ N/m and more) along such
 //!    an axis lets its tip swing sideways at constant axial coordinate, which the real rod
