@@ -15,6 +15,9 @@ use rapier3d::prelude::*;
 use rodchain::rapier::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
 use rodchain::rapier::split::{split, Anchor};
 
+/// Where the springs go, from the two bodies' centres of mass (A's, B's).
+type AnchorRule = fn(&Vector3<f64>, &Vector3<f64>) -> Vector3<f64>;
+
 /// A rod and the bodies at its ends.
 #[derive(Clone, Copy)]
 struct Setup {
@@ -71,13 +74,7 @@ fn tip_stiffness(s: &Setup) -> Matrix6<f64> {
 }
 
 /// "bounded" after 2000 steps, or the step at which the energy passed 10⁶ times its start.
-fn run(
-    setup: &Setup,
-    fixed_a: bool,
-    anchor: &dyn Fn(&Vector3<f64>, &Vector3<f64>) -> Vector3<f64>,
-    substeps: usize,
-    sweeps: usize,
-) -> String {
+fn run(setup: &Setup, fixed_a: bool, anchor: AnchorRule, substeps: usize, sweeps: usize) -> String {
     let k = tip_stiffness(setup);
     let l = setup.length;
     let mut w = PhysicsWorld {
@@ -203,7 +200,6 @@ fn run(
 }
 
 fn main() {
-    type AnchorRule = fn(&Vector3<f64>, &Vector3<f64>) -> Vector3<f64>;
     let anchors: [(&str, AnchorRule); 4] = [
         ("B's centre of mass (the tip)", |_, b| *b),
         ("1 mm inside the rod from B's centre of mass", |a, b| {
@@ -220,8 +216,8 @@ fn main() {
                 println!(
                     "| {} | {a_name} | {name} | {} | {} |",
                     setup.name,
-                    run(&setup, fixed, rule, 4, 1),
-                    run(&setup, fixed, rule, 32, 8)
+                    run(&setup, fixed, *rule, 4, 1),
+                    run(&setup, fixed, *rule, 32, 8)
                 );
             }
         }
