@@ -3,8 +3,7 @@
 //!
 //! `cargo run --release --example convergence`
 
-#[path = "../tests/reference/mod.rs"]
-mod reference;
+use rodchain_reference as reference;
 
 use std::time::Instant;
 

@@ -3,8 +3,7 @@
 #[path = "../tests/common/manipulator.rs"]
 mod manipulator;
 
-#[path = "../tests/reference/mod.rs"]
-mod reference;
+use rodchain_reference as reference;
 
 use std::time::Instant;
 

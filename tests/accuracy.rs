@@ -1,9 +1,9 @@
 //! Accuracy against independent references: the elliptic-integral elastica, the circle of
 //! a pure moment, the helix of a pure couple and the fixed–guided rod, each derived in
-//! `tests/reference/` without any of the solver's code; and the 1/n² convergence order.
+//! the `rodchain-reference` crate (`reference/`) without any of the solver's code; and the
+//! 1/n² convergence order.
 
-#[path = "reference/mod.rs"]
-mod reference;
+use rodchain_reference as reference;
 
 mod common;
 

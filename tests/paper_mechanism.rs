@@ -3,8 +3,7 @@
 //! closed form, the guide carries no force along its axis, and the actuator torque read from
 //! rapier is the virtual-work torque of the rod reactions.
 
-#[path = "reference/mod.rs"]
-mod reference;
+use rodchain_reference as reference;
 
 #[path = "common/manipulator.rs"]
 mod manipulator;

@@ -1,8 +1,7 @@
 //! Solver behaviour: statics against Kirchhoff shooting with gravity, the dense oracle path,
 //! warm starts, unreachable targets, failures that leave no NaN, and buckling.
 
-#[path = "reference/mod.rs"]
-mod reference;
+use rodchain_reference as reference;
 
 mod common;
 

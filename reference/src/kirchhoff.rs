@@ -28,12 +28,12 @@
 //! Shooting: multiple shooting over `S` segments (default 8) with unknown
 //! base force/moment and interior node states, Newton's method with a
 //! finite-difference Jacobian, and load continuation from the straight rod;
-//! see [`super::shooting`].  Default resolution: 2048 fine RK4 steps in total
+//! see [`crate::shooting`].  Default resolution: 2048 fine RK4 steps in total
 //! (extrapolated with 1024), giving tip errors of ~1e-14 L for the planar
 //! elastica up to `α = 100` and for the 1.5-turn helix (measured in the
 //! self-check).
 
-use super::{rotation_vector, RefResult, ReferenceError};
+use crate::{rotation_vector, RefResult, ReferenceError};
 use nalgebra::{Quaternion, Rotation3, SVector, UnitQuaternion, Vector3, Vector4, Vector6};
 
 type State = SVector<f64, 16>;
@@ -280,7 +280,7 @@ pub fn shoot(
     guess
         .fixed_rows_mut::<3>(3)
         .copy_from(&(linear_guess.1 * (l / e)));
-    super::shooting::solve(rod, q_dist, guess, residual, opts)
+    crate::shooting::solve(rod, q_dist, guess, residual, opts)
 }
 
 /// Dead tip force `tip_force`, dead tip moment `tip_moment` (about the tip

@@ -43,8 +43,8 @@
 //! keep full relative precision, and `√α = F(γ₀)` is solved by Brent's method
 //! on `σ ∈ [−300, 300]` (supports `√α` up to about 300).
 
-use super::elliptic::{carlson_rd, carlson_rf_minus_one, legendre_fe_from_parts};
-use super::{brent, RefResult, ReferenceError};
+use crate::elliptic::{carlson_rd, carlson_rf_minus_one, legendre_fe_from_parts};
+use crate::{brent, RefResult, ReferenceError};
 use nalgebra::Vector3;
 
 /// Tip of a planar (x–z) cantilever.

@@ -1,14 +1,10 @@
-//! Independent reference solutions for quasi-static elastic rods.
+//! Independent reference solutions for quasi-static elastic rods, for testing and
+//! benchmarking the `rodchain` solver.
 //!
-//! This module tree deliberately does **not** depend on the `rodchain` crate:
-//! it uses only `std` and `nalgebra`, so that the solver's integration tests can
-//! compare against results that share no code with the solver.  Include it from
-//! an integration test with
-//!
-//! ```ignore
-//! #[path = "reference/mod.rs"]
-//! mod reference;
-//! ```
+//! This crate deliberately does **not** depend on `rodchain`: it uses only `std` and
+//! `nalgebra`, so that the solver's tests and its `bench` command compare against results
+//! that share no code with the solver. Its own unit tests check every reference against a
+//! different method (`cargo test -p rodchain-reference`).
 //!
 //! # Conventions (shared by every sub-module)
 //!
@@ -37,7 +33,8 @@
 //!   the multiple-shooting Newton engine in [`shooting`].
 //! * [`guided`] – planar fixed–guided rod by antisymmetry.
 //! * [`helix`] – exact helical solution for a tip couple on an isotropic rod.
-#![allow(dead_code)]
+
+#![warn(missing_docs)]
 
 pub mod elastica;
 pub mod elliptic;
@@ -45,6 +42,9 @@ pub mod guided;
 pub mod helix;
 pub mod kirchhoff;
 pub mod shooting;
+
+#[cfg(test)]
+mod selfcheck;
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 use std::fmt;

@@ -19,8 +19,8 @@
 //!
 //! Linear limit: `P = 12 EI d/l³`, `M = −6 EI d/l²`.
 
-use super::elastica::cantilever_tip_force;
-use super::{brent, RefResult, ReferenceError};
+use crate::elastica::cantilever_tip_force;
+use crate::{brent, RefResult, ReferenceError};
 
 /// Solution of the fixed–guided problem (signs for `d > 0`; mirrored for `d < 0`).
 #[derive(Debug, Clone, Copy, PartialEq)]

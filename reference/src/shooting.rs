@@ -1,4 +1,4 @@
-//! Multiple-shooting Newton solver behind [`super::kirchhoff::shoot`].
+//! Multiple-shooting Newton solver behind [`crate::kirchhoff::shoot`].
 //!
 //! The rod is split into `S` equal segments.  Unknowns (all dimensionless,
 //! lengths over `L`, forces over `EI/L²`, moments over `EI/L`):
@@ -21,11 +21,11 @@
 //! Richardson-extrapolated grid with the coarse Jacobian (linear convergence
 //! with a contraction factor of the order of the coarse discretisation error).
 
-use super::kirchhoff::{
+use crate::kirchhoff::{
     integrate_segment, integrate_segment_extrapolated, KirchhoffSolution, Residual, Rod, RodState,
     ShootOptions,
 };
-use super::{rotation_vector, RefResult, ReferenceError};
+use crate::{rotation_vector, RefResult, ReferenceError};
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3, Vector6};
 
 /// Largest continuation step in the load factor.  Small steps with a secant

@@ -28,7 +28,7 @@
 //! of radius `sin ϑ/|ω|` and pitch `2π cos ϑ/|ω|` about an axis parallel to
 //! `ŵ`, where `cos ϑ = ŵ·e3`; it is a planar circle when `M_z = 0`.
 
-use super::{RefResult, ReferenceError};
+use crate::{RefResult, ReferenceError};
 use nalgebra::{Rotation3, Vector3};
 use std::f64::consts::PI;
 
