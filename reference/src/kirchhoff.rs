@@ -1,12 +1,16 @@
 //! High-resolution shooting solution of the static 3D Kirchhoff rod.
 //!
 //! Inextensible, unshearable rod, straight along body `d3` when unloaded, with
-//! principal stiffnesses `K = diag(EI_xx, EI_yy, GJ)` about the body axes.
-//! State along the arc length `s` (Antman, *Nonlinear Problems of
+//! principal stiffnesses `K = diag(EI_xx, EI_yy, GJ)` about the body axes; or, with
+//! [`Rod::with_strains`], Reissner's extensible and shearable rod (Reissner 1972; Simo
+//! 1985), whose centreline strain is `v = e3 + C Rᵀ n` with the strain compliances
+//! `C = diag(1/GA_x, 1/GA_y, 1/EA)`.
+//! State along the (undeformed) arc length `s` (Antman, *Nonlinear Problems of
 //! Elasticity*, ch. 8):
 //!
 //! ```text
-//! p' = R e3,   R' = R hat(u),   u = K⁻¹ Rᵀ m,
+//! p' = R v,    v = e3 + C Rᵀ n  (C = 0: Kirchhoff),
+//! R' = R hat(u),   u = K⁻¹ Rᵀ m,
 //! n' = −q,     m' = −p' × n,    (∫p)' = p,
 //! p(0) = 0,    R(0) = I,
 //! ```
@@ -45,6 +49,9 @@ pub struct Rod {
     pub length: f64,
     /// `(EI_xx, EI_yy, GJ)` about the body axes `d1, d2, d3` (N·m²).
     pub stiffness: Vector3<f64>,
+    /// `(1/GA_x, 1/GA_y, 1/EA)` (1/N): shear along `d1`, `d2` and extension along `d3`
+    /// per unit force; zero for the inextensible, unshearable Kirchhoff rod.
+    pub strain_compliance: Vector3<f64>,
 }
 
 impl Rod {
@@ -60,6 +67,22 @@ impl Rod {
         Ok(Self {
             length,
             stiffness: Vector3::new(ei_xx, ei_yy, gj),
+            strain_compliance: Vector3::zeros(),
+        })
+    }
+
+    /// The same rod made extensible (axial stiffness `EA`) and shearable (shear
+    /// stiffnesses `GA_x`, `GA_y`, e.g. κGA with Timoshenko's coefficient κ), in N;
+    /// `f64::INFINITY` keeps that strain rigid.
+    pub fn with_strains(self, ea: f64, ga_x: f64, ga_y: f64) -> RefResult<Self> {
+        if ![ea, ga_x, ga_y].iter().all(|v| *v > 0.0 && !v.is_nan()) {
+            return Err(ReferenceError::InvalidInput(
+                "EA, GA_x and GA_y must be positive (infinite for a rigid strain)",
+            ));
+        }
+        Ok(Self {
+            strain_compliance: Vector3::new(1.0 / ga_x, 1.0 / ga_y, 1.0 / ea),
+            ..self
         })
     }
 
@@ -156,12 +179,14 @@ pub struct KirchhoffSolution {
     pub residual: f64,
 }
 
-fn derivative(inv_k: &Vector3<f64>, q_dist: &Vector3<f64>, y: &State) -> State {
+fn derivative(rod: &Rod, inv_k: &Vector3<f64>, q_dist: &Vector3<f64>, y: &State) -> State {
     let quat = Quaternion::from(Vector4::new(y[3], y[4], y[5], y[6]));
     let rot = UnitQuaternion::new_normalize(quat).to_rotation_matrix();
-    let t = rot.matrix().column(2).into_owned();
     let n = Vector3::new(y[7], y[8], y[9]);
     let m = Vector3::new(y[10], y[11], y[12]);
+    // p' = R (e3 + C Rᵀ n)
+    let strain = Vector3::z() + rod.strain_compliance.component_mul(&(rot.inverse() * n));
+    let t = rot * strain;
     let u = inv_k.component_mul(&(rot.inverse() * m));
     let dq = quat * Quaternion::from_imag(u) * 0.5;
     let dm = -t.cross(&n);
@@ -193,10 +218,10 @@ pub fn integrate_segment(
     y.fixed_rows_mut::<3>(7).copy_from(&start.force);
     y.fixed_rows_mut::<3>(10).copy_from(&start.moment);
     for _ in 0..steps {
-        let k1 = derivative(&inv_k, q_dist, &y);
-        let k2 = derivative(&inv_k, q_dist, &(y + k1 * (0.5 * h)));
-        let k3 = derivative(&inv_k, q_dist, &(y + k2 * (0.5 * h)));
-        let k4 = derivative(&inv_k, q_dist, &(y + k3 * h));
+        let k1 = derivative(rod, &inv_k, q_dist, &y);
+        let k2 = derivative(rod, &inv_k, q_dist, &(y + k1 * (0.5 * h)));
+        let k3 = derivative(rod, &inv_k, q_dist, &(y + k2 * (0.5 * h)));
+        let k4 = derivative(rod, &inv_k, q_dist, &(y + k3 * h));
         y += (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
         let qn = y.fixed_rows::<4>(3).normalize();
         y.fixed_rows_mut::<4>(3).copy_from(&qn);
@@ -247,6 +272,31 @@ pub fn integrate(
     steps: usize,
 ) -> RodState {
     integrate_segment(rod, q_dist, &RodState::clamp(*n0, *m0), rod.length, steps)
+}
+
+/// The centreline `p(s_k)`, `s_k = k L/points` (`k = 0 … points`), of the rod whose clamp
+/// carries the internal force `n0` and moment `m0` (a solved problem's `−base_force` and
+/// `−base_moment`; for a tip load `(m, f)` alone, `n0 = f`, `m0 = m + p(L) × f`): one
+/// forward integration, `steps` RK4 steps per interval, Richardson-extrapolated with
+/// `steps/2` (see [`integrate_segment_extrapolated`]).
+pub fn centreline(
+    rod: &Rod,
+    q_dist: &Vector3<f64>,
+    n0: &Vector3<f64>,
+    m0: &Vector3<f64>,
+    points: usize,
+    steps: usize,
+) -> Vec<Vector3<f64>> {
+    let points = points.max(1);
+    let h = rod.length / points as f64;
+    let mut state = RodState::clamp(*n0, *m0);
+    let mut out = Vec::with_capacity(points + 1);
+    out.push(state.position);
+    for _ in 0..points {
+        state = integrate_segment_extrapolated(rod, q_dist, &state, h, steps).0;
+        out.push(state.position);
+    }
+    out
 }
 
 /// Dimensionless residual of a shooting problem: `(λ, end state) → r ∈ ℝ⁶`.

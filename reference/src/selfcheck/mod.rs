@@ -9,6 +9,7 @@ mod closed_forms;
 mod elastica;
 mod elliptic;
 mod kirchhoff;
+mod reissner;
 
 /// Rod length (m) of the checks: not 1, so that a missing factor of L shows.
 pub(crate) const L: f64 = 0.7;
