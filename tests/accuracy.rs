@@ -6,6 +6,10 @@
 use rodchain_reference as reference;
 
 mod common;
+#[path = "accuracy/richardson.rs"]
+mod richardson;
+#[path = "accuracy/tolerance.rs"]
+mod tolerance;
 
 use std::f64::consts::PI;
 

@@ -10,7 +10,9 @@ use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
 use super::link::{Coupling, LinkError, LinkTip, RodLink, RodLinkDesc, RodResolution};
 use super::spring;
 use crate::math::Wrench;
-use crate::solve::{solve, solve_to_tolerance, Problem, SolveParams, TipCondition};
+use crate::solve::{
+    solve, solve_to_tolerance_with, Extrapolation, Problem, SolveParams, TipCondition,
+};
 
 /// Identifies a rod link in [`Rods`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -171,12 +173,12 @@ impl Rods {
             RodResolution::Segments(n) => (n, None),
             RodResolution::Tolerance(tol) => {
                 let problem = Problem { model, ..probe };
-                let (s, r) = solve_to_tolerance(&problem, tol, &self.params).map_err(|source| {
-                    LinkError::Solve {
-                        link: desc.name.clone(),
-                        source,
-                    }
-                })?;
+                let (s, r) =
+                    solve_to_tolerance_with(&problem, tol, &self.params, Extrapolation::Never)
+                        .map_err(|source| LinkError::Solve {
+                            link: desc.name.clone(),
+                            source,
+                        })?;
                 (r.segments, Some(s))
             }
         };
