@@ -373,6 +373,32 @@ fn tolerance_without_segments_chooses_n_meeting_it() {
 }
 
 #[test]
+fn tolerance_1e_6_reports_an_extrapolated_pair_within_its_estimate_of_the_elastica() {
+    let run = solve_file("tolerance-alpha-10-extrapolated.json");
+    let out = converged(&run);
+    let n = out["segments"].as_u64().expect("segments") as usize;
+    assert_eq!(
+        out["extrapolated_from"],
+        json!([n / 2, n]),
+        "{}",
+        run.stdout
+    );
+    assert_eq!(out["shape"].as_array().map(Vec::len), Some(n + 1));
+    let estimate = out["estimated_error"].as_f64().expect("estimated_error");
+    // The elliptic-integral elastica at α = 10 (rodchain-reference; EI = E·πr⁴/4).
+    let ei = 56.0e9 * std::f64::consts::PI * 1e-12 / 4.0;
+    let exact = rodchain_reference::elastica::cantilever_tip_force(1.0, ei, 10.0 * ei, 0.0)
+        .expect("elastica");
+    let tip = vec3(&out["tip"]["position"]);
+    let error = norm(sub(tip, exact.position.into()));
+    // the estimate is within a factor 3 of the truth (tests/accuracy/tolerance.rs)
+    assert!(
+        estimate <= 1e-6 && error <= 3.0 * estimate,
+        "estimate {estimate:e}, error {error:e}"
+    );
+}
+
+#[test]
 fn stdin_and_pretty_output_give_the_same_result_as_the_file() {
     let name = "load-planar-force-only.json";
     let file = solve_file(name);

@@ -1,5 +1,5 @@
 //! The case file as written: plain serde structs, one per JSON object of the case format
-//! (`/work/shared/spec/case-format.md`), each with `deny_unknown_fields` so that a typo is
+//! (`docs/case-format.md`), each with `deny_unknown_fields` so that a typo is
 //! an error. Nothing here checks ranges; [`validate`](super::validate::validate) does, naming the field.
 //!
 //! Conventions (from the spec): SI units; a vector is `[x, y, z]` with components in the

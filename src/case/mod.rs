@@ -1,4 +1,4 @@
-//! The JSON case format of `rodchain solve` (`/work/shared/spec/case-format.md`): one file
+//! The JSON case format of `rodchain solve` (`docs/case-format.md`): one file
 //! describes one quasi-static rod problem; one JSON object reports its solution.
 //!
 //! The life of a case, one module per step:

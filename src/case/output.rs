@@ -1,9 +1,11 @@
-//! The case format's output: one JSON object per run (`/work/shared/spec/case-format.md`).
+//! The case format's output: one JSON object per run (`docs/case-format.md`).
 //!
 //! Every field is in W and SI. Fields beyond the spec's (allowed as new optional fields):
-//! `message` (with every non-converged status), `stability` (always with a solution) and
+//! `message` (with every non-converged status), `stability` (always with a solution),
 //! `estimated_error` (when n was chosen from `tolerance`; with neither `segments` nor
-//! `tolerance` the tolerance is [`super::validate::DEFAULT_TOLERANCE`] = 1e-4). No number
+//! `tolerance` the tolerance is [`super::validate::DEFAULT_TOLERANCE`] = 1e-4) and
+//! `extrapolated_from` (when that choice was a Richardson-extrapolated pair: the tip,
+//! wrenches, shape, effective length and end are then the extrapolated ones). No number
 //! is ever NaN or infinite: [`super::run::solve_case`] turns such a result into `diverged`,
 //! and a non-finite residual of a failure is left out.
 
@@ -55,10 +57,15 @@ pub struct CaseOutput {
     /// The centreline at the element boundaries in W \[m\], base first (n + 1 points).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub shape: Option<Vec<[f64; 3]>>,
-    /// When n was chosen from a tolerance: the estimated centreline error as a fraction of
-    /// the length.
+    /// When n was chosen from a tolerance: the estimated error of the tip position (the
+    /// largest of the centreline's, tip included, and for a guide the free end's) as a
+    /// fraction of the length.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub estimated_error: Option<f64>,
+    /// When the result is Richardson-extrapolated: the two n combined, `[n/2, n]`
+    /// (`segments` is n, and `shape` has its n + 1 points).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extrapolated_from: Option<[usize; 2]>,
     /// Stability of the equilibrium.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stability: Option<StabilityOutput>,
@@ -114,12 +121,28 @@ impl CaseOutput {
             Ok(Solved {
                 solution,
                 resolution,
-            }) => Self {
-                status: "converged",
-                estimated_error: resolution.as_ref().map(|r| r.estimated_error),
-                solve_seconds: seconds,
-                ..Self::solution(solution)
-            },
+            }) => {
+                let plain = Self::solution(solution);
+                let solved = match resolution.as_ref().and_then(|r| r.extrapolated.as_ref()) {
+                    Some(e) => Self {
+                        extrapolated_from: Some([e.segments.0, e.segments.1]),
+                        tip: Some(pose(&e.tip)),
+                        tip_wrench: Some(wrench(&e.tip_wrench)),
+                        base_wrench: Some(wrench(&e.base_wrench)),
+                        effective_length: plain.effective_length.map(|_| e.length),
+                        end: e.end.as_ref().map(pose),
+                        shape: Some(e.shape.iter().map(|p| p.coords.into()).collect()),
+                        ..plain
+                    },
+                    None => plain,
+                };
+                Self {
+                    status: "converged",
+                    estimated_error: resolution.as_ref().map(|r| r.estimated_error),
+                    solve_seconds: seconds,
+                    ..solved
+                }
+            }
             Err(error) => {
                 let base = match error {
                     SolveError::Unstable { solution, .. } => Self::solution(solution),

@@ -48,10 +48,10 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
     let result = match result {
         Ok(solved) if !is_finite(&solved.solution) => Err(not_finite(&solved.solution)),
         Ok(solved)
-            if solved
-                .resolution
-                .as_ref()
-                .is_some_and(|r| !r.estimated_error.is_finite()) =>
+            if solved.resolution.as_ref().is_some_and(|r| {
+                !r.estimated_error.is_finite()
+                    || r.extrapolated.as_ref().is_some_and(|e| !e.is_finite())
+            }) =>
         {
             Err(not_finite(&solved.solution))
         }
