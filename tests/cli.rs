@@ -10,6 +10,9 @@ use std::process::{Command, Stdio};
 
 use serde_json::{json, Value};
 
+#[path = "cli/bench.rs"]
+mod bench;
+
 /// One run of the binary.
 struct Run {
     code: i32,

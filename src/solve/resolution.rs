@@ -12,19 +12,23 @@
 //! user reads: for a guide, the free end beyond it (|δl|); for a pose or a pin, the largest
 //! distance of the centreline points the two results share.
 //!
+//! Errors follow power laws, e(x_n) ≈ C n⁻ᵖ: p = 2 for the chain (its element is
+//! symmetric); for a pair p = 4 where the error expansion has no odd terms and about 3 where
+//! the shear joints add one, so the pairs' order is measured, not assumed:
+//!
 //! 1. **Measure.** Solve at n = 8 (from the straight rod, with the caller's parameters: this
-//!    solve picks the branch and checks its stability), 16 and 32 (each from the last one,
-//!    [`prolong`]ed). The chain is second order, x_n = x* + C/n² + O(n⁻⁴), so
-//!    e(x₃₂) ≈ d(x₁₆, x₃₂)/3; and the extrapolated results are fourth order,
-//!    e(R(16, 32)) ≈ d(R(8, 16), R(16, 32))/15.
-//! 2. **Choose** the cheaper of a plain n_p = 1.2·32·√(e(x₃₂)/tol) and an extrapolated pair
-//!    (m, 2m), m = 1.2·16·(e(R(16, 32))/tol)^¼, both rounded up to multiples of 16 so that
-//!    every result shares the 16-element chain's 17 points. The cost of a warm solve is
-//!    proportional to n (the O(N) Newton step, a few iterations): n_p against m + 2m. A
-//!    result already in hand costs nothing.
-//! 3. **Solve** it, from the 32-element state (the pair's fine half from its coarse half),
-//!    and estimate its error a posteriori over the widest gap measured:
-//!    e(x_n) ≈ d(x₃₂, x_n)/((n/32)² − 1), e(R(m, 2m)) ≈ d(R(16, 32), R(m, 2m))/((m/16)⁴ − 1).
+//!    solve picks the branch and checks its stability), then 16, 32 and, when extrapolation
+//!    is allowed, 64, each from the last one [`prolong`]ed (a few Newton iterations). From
+//!    the last two plain results b, c at 2n, 4n: e(c) = d(b, c)/(2ᵖ − 1), p = 2 (Richardson's
+//!    rule). From the pairs a, b, c = R(8, 16), R(16, 32), R(32, 64):
+//!    p = log₂(d(a, b)/d(b, c)), clamped to \[2, 6\], and e(c) = d(b, c)/(2ᵖ − 1).
+//! 2. **Choose** the cheaper of a plain n = 1.2·n_c·(e(c)/tol)^{1/p} and a pair (m, 2m) from
+//!    its own law, both rounded up to multiples of 16 so that every result shares points
+//!    with the measured ones. The cost of a warm solve is proportional to n (the O(N) Newton
+//!    step, a few iterations): n against m + 2m; a result already in hand costs nothing.
+//! 3. **Solve** it, from the last state, and estimate its error a posteriori over the gap
+//!    to the finest measured result c at n_c: e(x_n) ≈ d(c, x_n)/((n/n_c)ᵖ − 1). If that
+//!    is still above the tolerance, choose again from it (at most twice).
 
 use nalgebra::Point3;
 
@@ -64,7 +68,7 @@ pub enum Extrapolation {
     Never,
 }
 
-/// The coarse n of the error measurement (then 2n and 4n).
+/// The coarse n of the error measurement (then 2n, 4n and 8n).
 pub const COARSE_SEGMENTS: usize = 8;
 /// The largest n chosen.
 pub const MAX_SEGMENTS: usize = 4000;
@@ -72,6 +76,8 @@ pub const MAX_SEGMENTS: usize = 4000;
 const GRID: usize = 2 * COARSE_SEGMENTS;
 /// The margin on the predicted n.
 const SAFETY: f64 = 1.2;
+/// How many times n may be chosen again after an estimate above the tolerance.
+const ROUNDS: usize = 2;
 
 /// Solves `problem` (ignoring its `segments`) so that its error is below `tolerance`·L,
 /// choosing n and whether to extrapolate (see the module documentation). The returned
@@ -105,8 +111,8 @@ pub fn solve_to_tolerance_with(
         ..*params
     };
     let iterations = std::cell::Cell::new(0);
-    let at = |segments: usize, params: &SolveParams, from: Option<&Solution>| {
-        let warm = from.and_then(|s| prolong(&s.state, problem.model, segments));
+    let at = |segments: usize, params: &SolveParams, from: &Solution| {
+        let warm = prolong(&from.state, problem.model, segments);
         let solution = solve(
             &Problem {
                 segments,
@@ -118,67 +124,103 @@ pub fn solve_to_tolerance_with(
         iterations.set(iterations.get() + solution.report.iterations);
         Ok::<_, SolveError>(solution)
     };
-    let length = problem.rod.length;
     let measure = Measure::of(&problem.tip);
+    let length = problem.rod.length;
     let distance = |a: &Points, b: &Points| measure.distance(a, b) / length;
-    // 1. measure
-    let n0 = COARSE_SEGMENTS;
-    let s8 = at(n0, params, None)?;
-    let s16 = at(2 * n0, &quiet, Some(&s8))?;
-    let s32 = at(4 * n0, &quiet, Some(&s16))?;
-    let r16 = extrapolate(&s8, &s16)?;
-    let r32 = extrapolate(&s16, &s32)?;
-    let plain_32 = distance(&plain(&s16), &plain(&s32)) / 3.0;
-    let extrapolated_16 = distance(&richardson(&r16), &richardson(&r32)) / 15.0;
+    let allowed = extrapolation == Extrapolation::Allowed;
+    // 1. measure: plain results at 8, 16, 32 (and 64), and the pairs between them
+    let first = solve(
+        &Problem {
+            segments: COARSE_SEGMENTS,
+            ..*problem
+        },
+        params,
+        None,
+    )?;
+    iterations.set(first.report.iterations);
+    let mut levels = vec![first];
+    while levels.len() < if allowed { 4 } else { 3 } {
+        let last = &levels[levels.len() - 1];
+        let next = at(2 * last.chain.segments, &quiet, last)?;
+        levels.push(next);
+    }
+    let pairs = levels
+        .windows(2)
+        .map(|w| extrapolate(&w[0], &w[1]))
+        .collect::<Result<Vec<_>, _>>()?;
+    let k = levels.len();
+    let plain_law = Law::fit(
+        distance(&plain(&levels[k - 3]), &plain(&levels[k - 2])),
+        distance(&plain(&levels[k - 2]), &plain(&levels[k - 1])),
+        levels[k - 1].chain.segments,
+        // second order: a property of the symmetric element (tests/accuracy.rs); fitting p
+        // at n ≤ 64 would catch the pre-asymptotic O(h³) of the shear joints instead
+        (2.0, 2.0, 2.0),
+    );
+    let pair_law = (pairs.len() >= 3).then(|| {
+        let j = pairs.len();
+        Law::fit(
+            distance(&richardson(&pairs[j - 3]), &richardson(&pairs[j - 2])),
+            distance(&richardson(&pairs[j - 2]), &richardson(&pairs[j - 1])),
+            pairs[j - 1].segments.0,
+            (2.0, 6.0, 4.0),
+        )
+    });
     // 2. choose
-    let round = |n: f64, least: usize, most: usize| {
-        let n = if n.is_finite() {
-            n.ceil() as usize
-        } else {
-            most
-        };
-        (n.div_ceil(GRID) * GRID).clamp(least, most)
-    };
-    let n_plain = round(
-        SAFETY * (4 * n0) as f64 * (plain_32 / tolerance).sqrt(),
-        4 * n0,
-        MAX_SEGMENTS,
-    );
-    let m = round(
-        SAFETY * (2 * n0) as f64 * (extrapolated_16 / tolerance).powf(0.25),
-        2 * n0,
-        MAX_SEGMENTS / 2,
-    );
-    let free = |cost: usize, least: usize| if cost == least { 0 } else { cost };
-    let plain_cost = free(n_plain, 4 * n0);
-    let extrapolated_cost = free(3 * m, 6 * n0);
-    let extrapolate_it = extrapolation == Extrapolation::Allowed
-        && (extrapolated_cost < plain_cost
-            || (extrapolated_cost == plain_cost && extrapolated_16 < plain_32));
-    // 3. solve, and estimate a posteriori
-    let (solution, estimated_error, extrapolated) = if extrapolate_it {
-        if m == 2 * n0 {
-            // the pair in hand; solved again with the caller's parameters (zero iterations)
-            let fine = at(4 * n0, params, Some(&s32))?;
-            (fine, extrapolated_16, Some(r32))
-        } else {
-            let coarse = at(m, &quiet, Some(&s32))?;
-            let fine = at(2 * m, params, Some(&coarse))?;
-            let result = extrapolate(&coarse, &fine)?;
-            let gap = (m as f64 / (2 * n0) as f64).powi(4) - 1.0;
-            let estimate = distance(&richardson(&r32), &richardson(&result)) / gap;
-            (fine, estimate, Some(result))
+    let n_plain = plain_law.segments_for(tolerance, MAX_SEGMENTS);
+    let pair_choice = pair_law
+        .as_ref()
+        .map(|law| law.segments_for(tolerance, MAX_SEGMENTS / 2));
+    let plain_cost = plain_law.cost(n_plain, 1);
+    let use_pair = match (&pair_law, pair_choice) {
+        (Some(law), Some(m)) => {
+            let pair_cost = law.cost(m, 3);
+            pair_cost < plain_cost
+                || (pair_cost == plain_cost && law.base_error < plain_law.base_error)
         }
-    } else {
-        // n_plain = 32: solved again with the caller's parameters (zero iterations)
-        let solution = at(n_plain, params, Some(&s32))?;
-        let estimate = if n_plain == 4 * n0 {
-            plain_32
-        } else {
-            let gap = (n_plain as f64 / (4 * n0) as f64).powi(2) - 1.0;
-            distance(&plain(&s32), &plain(&solution)) / gap
-        };
-        (solution, estimate, None)
+        _ => false,
+    };
+    // 3. solve, estimate a posteriori, and choose again if the estimate is above tolerance
+    let (solution, estimated_error, extrapolated) = match (use_pair, &pair_law, pair_choice) {
+        (true, Some(law), Some(mut m)) => {
+            let base = &pairs[pairs.len() - 1];
+            let mut from = levels[k - 1].clone();
+            let mut rounds = ROUNDS;
+            loop {
+                let (coarse, fine, result) = if m == law.base_n {
+                    // the pair in hand, its fine half solved again with the caller's parameters
+                    let fine = at(2 * m, params, &levels[k - 1])?;
+                    (levels[k - 2].clone(), fine, base.clone())
+                } else {
+                    let coarse = at(m, &quiet, &from)?;
+                    let fine = at(2 * m, params, &coarse)?;
+                    let result = extrapolate(&coarse, &fine)?;
+                    (coarse, fine, result)
+                };
+                let estimate = law.posteriori(m, distance(&richardson(base), &richardson(&result)));
+                match law.next(m, estimate, tolerance, MAX_SEGMENTS / 2) {
+                    Some(bigger) if rounds > 0 => {
+                        (rounds, m, from) = (rounds - 1, bigger, coarse);
+                    }
+                    _ => break (fine, estimate, Some(result)),
+                }
+            }
+        }
+        _ => {
+            let base = &levels[k - 1];
+            let (mut n, mut from) = (n_plain, base.clone());
+            let mut rounds = ROUNDS;
+            loop {
+                let solution = at(n, params, &from)?;
+                let estimate = plain_law.posteriori(n, distance(&plain(base), &plain(&solution)));
+                match plain_law.next(n, estimate, tolerance, MAX_SEGMENTS) {
+                    Some(bigger) if rounds > 0 => {
+                        (rounds, n, from) = (rounds - 1, bigger, solution);
+                    }
+                    _ => break (solution, estimate, None),
+                }
+            }
+        }
     };
     // the report counts the Newton iterations of every solve above
     let mut solution = solution;
@@ -190,6 +232,77 @@ pub fn solve_to_tolerance_with(
         extrapolated,
     };
     Ok((solution, resolution))
+}
+
+/// A measured power law e(n) ≈ C n⁻ᵖ of a sequence of results at n, 2n, 4n = `base_n`.
+struct Law {
+    /// p, measured and clamped to the range given to [`Law::fit`].
+    order: f64,
+    /// The n of the finest result measured.
+    base_n: usize,
+    /// Its estimated error (over L).
+    base_error: f64,
+}
+
+impl Law {
+    /// From d(a, b) and d(b, c) of three results at n, 2n, 4n = `base_n`: p = log₂ of their
+    /// ratio, clamped to \[lo, hi\] (the default where a difference vanishes), and
+    /// e(c) = d(b, c)/(2ᵖ − 1).
+    fn fit(d_ab: f64, d_bc: f64, base_n: usize, (lo, hi, default): (f64, f64, f64)) -> Self {
+        let order = if d_ab > 0.0 && d_bc > 0.0 {
+            (d_ab / d_bc).log2().clamp(lo, hi)
+        } else {
+            default
+        };
+        Self {
+            order,
+            base_n,
+            base_error: d_bc / (order.exp2() - 1.0),
+        }
+    }
+
+    /// 1.2·n_c·(e(c)/tol)^{1/p}, rounded up to a multiple of 16, from n_c to `most`.
+    fn segments_for(&self, tolerance: f64, most: usize) -> usize {
+        let n = SAFETY * self.base_n as f64 * (self.base_error / tolerance).powf(1.0 / self.order);
+        round(n, self.base_n, most)
+    }
+
+    /// The cost of a result at n (`per_n` solves' worth of elements per n); zero in hand.
+    fn cost(&self, n: usize, per_n: usize) -> usize {
+        if n == self.base_n {
+            0
+        } else {
+            per_n * n
+        }
+    }
+
+    /// e(x_n) from d(c, x_n): d/((n/n_c)ᵖ − 1), or e(c) itself at n = n_c.
+    fn posteriori(&self, n: usize, d: f64) -> f64 {
+        if n <= self.base_n {
+            self.base_error
+        } else {
+            d / ((n as f64 / self.base_n as f64).powf(self.order) - 1.0)
+        }
+    }
+
+    /// The next n when `estimate` at n is above the tolerance and n below `most`.
+    fn next(&self, n: usize, estimate: f64, tolerance: f64, most: usize) -> Option<usize> {
+        if estimate <= tolerance || n >= most {
+            return None;
+        }
+        let bigger = SAFETY * n as f64 * (estimate / tolerance).powf(1.0 / self.order);
+        Some(round(bigger, n + GRID, most))
+    }
+}
+
+/// n rounded up to a multiple of 16, from `least` to `most` (`most` if not finite).
+fn round(n: f64, least: usize, most: usize) -> usize {
+    let n = if n.is_finite() {
+        n.ceil() as usize
+    } else {
+        most
+    };
+    (n.div_ceil(GRID) * GRID).clamp(least, most)
 }
 
 /// The points a result's error is measured on: its centreline (the tip last) and a guide's

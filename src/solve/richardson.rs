@@ -10,10 +10,12 @@
 //! Every element is symmetric about its centre (δ/2, the joints, δ/2), so a result's error
 //! has an expansion in even powers of the element length: x(h) = x* + C h² + D h⁴ + … .
 //! Eliminating C between h and h/2 gives x* = x₂ + (x₂ − x₁)/3 + O(h⁴) for vector results
-//! (end wrenches, effective length, centreline points). For the extensible models the
-//! prismatic joints act after the element's rotation, which adds an odd term of order
-//! ε·κ·δ (ε the axial strain); it is negligible for stiff rods (ε ≲ 1e-5) and is seen by
-//! the measured error estimate of [`super::resolution`] where it is not.
+//! (end wrenches, effective length, centreline points). The prismatic joints of the
+//! extensible models act after the element's rotation, which adds odd terms, of the order
+//! of the strain: measured by `rodchain bench` on the paper's rod, the pairs of the `full`
+//! model (shear joints, shear strain ~1e-5) converge as n⁻³, and those of the
+//! `*-extensible` models as n⁻⁴ down to about 1e-9·L, where an O(h) term of the axial
+//! strain remains. [`super::resolution`] measures the order instead of assuming it.
 //!
 //! **The tip pose** is combined on SE(3), not by averaging matrices:
 //! g* = g₂ · exp(⅓ · log(g₁⁻¹ g₂)). Why: write each result as the exact pose moved by a

@@ -28,6 +28,31 @@ pub(crate) enum Command {
     /// 2 invalid input (the URDF file, or a --target), 1 the output could not be written.
     #[cfg(feature = "urdf")]
     Simulate(SimulateArgs),
+    /// Measure speed against error: sweep n for every element model of the reference
+    /// problems (or of CASE.json, against a high-n solve) and write a Markdown report, the
+    /// measurements as JSON and SVG plots to --out.
+    ///
+    /// Exit codes: 0 written, 2 invalid case file, 1 a reference failed or DIR not writable.
+    Bench(BenchArgs),
+}
+
+/// `rodchain bench`.
+#[derive(Debug, Args)]
+pub(crate) struct BenchArgs {
+    /// A case file (the JSON case format) to sweep instead of the reference problems.
+    pub(crate) case: Option<PathBuf>,
+    /// The directory for report.md, results.json and the SVG plots (created if missing).
+    #[arg(long)]
+    pub(crate) out: PathBuf,
+    /// A small sweep (n = 5 to 40, each problem's first model, 3 runs per timing; seconds).
+    #[arg(long)]
+    pub(crate) quick: bool,
+    /// Runs per timing, of which the median is reported [default: 5, or 3 with --quick].
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub(crate) repeats: Option<u64>,
+    /// Show the progress bar even when stderr is not a terminal.
+    #[arg(long)]
+    pub(crate) progress: bool,
 }
 
 /// `rodchain solve`.

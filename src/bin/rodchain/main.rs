@@ -1,10 +1,12 @@
-//! `rodchain`: the command line program of the case format (`rodchain solve CASE.json`)
-//! and of URDF robots with flexible links (`rodchain simulate ROBOT.urdf`).
+//! `rodchain`: the command line program of the case format (`rodchain solve CASE.json`),
+//! of URDF robots with flexible links (`rodchain simulate ROBOT.urdf`), and of speed
+//! against error (`rodchain bench --out DIR`).
 //!
 //! `solve`: stdout carries exactly one JSON object (the result, or `{"status": …,
 //! "message": …}`); a failure's message goes to stderr as well.
 
 mod args;
+mod bench;
 #[cfg(feature = "urdf")]
 mod simulate;
 
@@ -45,6 +47,7 @@ fn main() -> ExitCode {
         Command::Solve(args) => solve(args),
         #[cfg(feature = "urdf")]
         Command::Simulate(args) => simulate::run(args),
+        Command::Bench(args) => bench::run(args),
     }
 }
 
