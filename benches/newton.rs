@@ -1,8 +1,9 @@
 //! Cost of one Newton iteration: forward kinematics, joint residual, Newton matrix and the
 //! linear solve, for the O(N) structured path against the dense O(N³) oracle.
 //!
-//! `cargo bench --bench newton`; the README's table comes from `rodchain bench`, which runs
-//! the same kernels in one process and prints the ratios.
+//! `cargo bench --bench newton` prints the README's "One Newton iteration" table. `rodchain
+//! bench` measures whole solves instead: the time per iteration against one forward pass, and
+//! the structured path against the dense oracle, in one process.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
 use nalgebra::{DMatrix, DVector, Vector3};

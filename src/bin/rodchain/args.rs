@@ -47,7 +47,7 @@ pub(crate) struct BenchArgs {
     /// A small sweep (n = 5 to 40, each problem's first model, 3 runs per timing; seconds).
     #[arg(long)]
     pub(crate) quick: bool,
-    /// Runs per timing, of which the median is reported [default: 5, or 3 with --quick].
+    /// Runs per timing, of which the best is reported [default: 5, or 3 with --quick].
     #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub(crate) repeats: Option<u64>,
     /// Show the progress bar even when stderr is not a terminal.

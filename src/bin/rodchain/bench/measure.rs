@@ -153,9 +153,10 @@ pub(crate) fn errors(view: &View, exact: &Exact, problem: &Problem) -> Errors {
 /// A run longer than this is timed once.
 const SLOW_SECONDS: f64 = 0.25;
 
-/// The median wall time of `repeats` runs of `run` \[s\] (one run if the first is slower than
-/// 0.25 s) and the last run's output.
-pub(crate) fn median_time<T>(repeats: usize, mut run: impl FnMut() -> T) -> (f64, T) {
+/// The best (least) wall time of `repeats` runs of `run` \[s\] (one run if the first is
+/// slower than 0.25 s) and the last run's output. The least, not the median: on a shared
+/// machine other work only ever adds time.
+pub(crate) fn best_time<T>(repeats: usize, mut run: impl FnMut() -> T) -> (f64, T) {
     let mut times = Vec::with_capacity(repeats);
     let mut last;
     loop {
@@ -166,11 +167,11 @@ pub(crate) fn median_time<T>(repeats: usize, mut run: impl FnMut() -> T) -> (f64
             break;
         }
     }
-    (median(&mut times), last)
+    (times.iter().copied().fold(f64::INFINITY, f64::min), last)
 }
 
-/// The median time of one call of `call` \[s\]: calls batched to at least 1 ms, the median of
-/// `repeats` batches (for kernels far shorter than the clock's resolution matters).
+/// The time of one call of `call` \[s\]: calls batched to at least 1 ms (for kernels far
+/// shorter than the clock's resolution matters), the best of `repeats` batches.
 pub(crate) fn time_per_call<T>(repeats: usize, mut call: impl FnMut() -> T) -> f64 {
     let mut batch = 1usize;
     loop {
@@ -183,7 +184,7 @@ pub(crate) fn time_per_call<T>(repeats: usize, mut call: impl FnMut() -> T) -> f
         }
         batch *= 2;
     }
-    let mut times: Vec<f64> = (0..repeats.max(1))
+    (0..repeats.max(1))
         .map(|_| {
             let start = Instant::now();
             for _ in 0..batch {
@@ -191,18 +192,7 @@ pub(crate) fn time_per_call<T>(repeats: usize, mut call: impl FnMut() -> T) -> f
             }
             start.elapsed().as_secs_f64() / batch as f64
         })
-        .collect();
-    median(&mut times)
-}
-
-fn median(times: &mut [f64]) -> f64 {
-    times.sort_by(f64::total_cmp);
-    let k = times.len();
-    if k % 2 == 1 {
-        times[k / 2]
-    } else {
-        0.5 * (times[k / 2 - 1] + times[k / 2])
-    }
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The least-squares slope of log y against log x over the points with finite, positive

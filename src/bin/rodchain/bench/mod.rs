@@ -4,7 +4,7 @@
 //!
 //! One module per step: [`problems`] and [`case`] (what is solved, and its exact answer),
 //! [`sweep`] (solving and timing, on [`measure`]'s errors and clocks), [`report`] and
-//! [`plots`] (what is written).
+//! [`plots`] and [`tables`] (what is written).
 
 mod case;
 mod measure;
@@ -12,6 +12,7 @@ mod plots;
 mod problems;
 mod report;
 mod sweep;
+mod tables;
 
 use std::io::IsTerminal;
 use std::path::Path;
@@ -23,7 +24,7 @@ use rodchain::solve::{solve, solve_to_tolerance_with, Extrapolation, Problem};
 use serde::Serialize;
 
 use crate::args::BenchArgs;
-use measure::{errors, median_time, Headline, View};
+use measure::{best_time, errors, Headline, View};
 use plots::Figure;
 use problems::BenchProblem;
 use sweep::{Series, ToleranceRow};
@@ -86,7 +87,7 @@ pub(crate) struct Claim {
     pub(crate) model: &'static str,
     /// The tolerance asked for (a fraction of L).
     pub(crate) tolerance: f64,
-    /// `solve_to_tolerance`, median \[s\].
+    /// `solve_to_tolerance`, best of k \[s\].
     pub(crate) tolerance_seconds: f64,
     /// Its true headline error.
     pub(crate) tolerance_error: f64,
@@ -96,7 +97,7 @@ pub(crate) struct Claim {
     pub(crate) pair: Option<(usize, usize)>,
     /// The plain n compared with.
     pub(crate) plain_segments: usize,
-    /// Its cold solve, median \[s\].
+    /// Its cold solve, best of k \[s\].
     pub(crate) plain_seconds: f64,
     /// Its true headline error.
     pub(crate) plain_error: f64,
@@ -231,9 +232,9 @@ fn claim(problems: &[BenchProblem], repeats: usize) -> Result<Claim, String> {
         segments: 400,
         ..run.problem
     };
-    let (plain_seconds, plain) = median_time(repeats, || solve(&plain_problem, &params, None));
+    let (plain_seconds, plain) = best_time(repeats, || solve(&plain_problem, &params, None));
     let plain = plain.map_err(|e| format!("plain n = 400: {e}"))?;
-    let (tolerance_seconds, result) = median_time(repeats, || {
+    let (tolerance_seconds, result) = best_time(repeats, || {
         solve_to_tolerance_with(&run.problem, 1e-6, &params, Extrapolation::Allowed)
     });
     let (solution, resolution) = result.map_err(|e| format!("tolerance 1e-6: {e}"))?;

@@ -135,19 +135,21 @@ impl Figure {
                 }
             }
         }
-        if let (Figure::ErrorVsTime, Some(model)) = (self, problem.series.first()) {
-            let points = problem
-                .tolerance
-                .iter()
-                .filter(|t| t.extrapolation_allowed)
-                .map(|t| (t.seconds, t.error))
-                .collect();
-            out.push(Line {
-                points,
-                colour: colour(model.model),
-                style: Style::Marks,
-                label: None,
-            });
+        if let Figure::ErrorVsTime = self {
+            for series in &problem.series {
+                let points = problem
+                    .tolerance
+                    .iter()
+                    .filter(|t| t.extrapolation_allowed && t.model == series.model)
+                    .map(|t| (t.seconds, t.error))
+                    .collect();
+                out.push(Line {
+                    points,
+                    colour: colour(series.model),
+                    style: Style::Marks,
+                    label: None,
+                });
+            }
         }
         out
     }
@@ -203,6 +205,8 @@ fn draw_panel(
     let lines = figure.lines(problem);
     let xs = range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.0)));
     let ys = range(lines.iter().flat_map(|l| l.points.iter().map(|p| p.1)));
+    // room for the legend above the data (errors and times fall to the right)
+    let ys = ys.start..ys.end * 30.0;
     let mut chart = ChartBuilder::on(area)
         .caption(&problem.name, ("sans-serif", 15))
         .margin(8)
@@ -267,7 +271,11 @@ fn draw_panel(
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(match figure {
+            // times grow to the right, errors fall: the empty corner
+            Figure::TimeVsN => SeriesLabelPosition::UpperLeft,
+            Figure::ErrorVsN | Figure::ErrorVsTime => SeriesLabelPosition::UpperRight,
+        })
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .label_font(("sans-serif", 12))

@@ -2,22 +2,21 @@
 
 use std::fmt::Write;
 
-use super::measure::Errors;
 use super::plots::Figure;
-use super::sweep::{Row, Series};
-use super::{Claim, ProblemResults, Results};
+use super::sweep::Series;
+use super::{tables, Claim, Results};
 
 /// `x` in a table: three significant digits in scientific notation.
-fn e(x: f64) -> String {
+pub(crate) fn e(x: f64) -> String {
     format!("{x:.2e}")
 }
 
 /// Seconds as milliseconds.
-fn ms(seconds: f64) -> String {
+pub(crate) fn ms(seconds: f64) -> String {
     format!("{:.3}", seconds * 1e3)
 }
 
-fn opt(x: Option<f64>, f: impl Fn(f64) -> String) -> String {
+pub(crate) fn opt(x: Option<f64>, f: impl Fn(f64) -> String) -> String {
     x.map_or_else(|| "—".into(), f)
 }
 
@@ -32,13 +31,14 @@ pub(crate) fn report(results: &Results) -> String {
     if let Some(claim) = &results.claim {
         claim_section(&mut out, claim);
     }
+    accuracy_against_cost(&mut out, results);
     summary(&mut out, results);
     slopes(&mut out, results);
     tolerance(&mut out, results);
     dense(&mut out, results);
     iteration(&mut out, results);
     for problem in &results.problems {
-        sweep_section(&mut out, problem);
+        tables::sweep_section(&mut out, problem);
     }
     out
 }
@@ -54,7 +54,8 @@ fn header(out: &mut String, r: &Results) {
     );
     let _ = writeln!(
         out,
-        "- Timings: the median of k = {} runs (a run over 0.25 s is timed once); solver \
+        "- Timings: the best of k = {} runs (a run over 0.25 s is timed once; the least time, since \
+         other work on the machine only adds to it); solver \
          defaults without the stability check (`assess_stability: false`; `rodchain solve` \
          runs it after the solve). *Cold*: from the straight rod. *Warm step*: from the cold \
          solution after a small boundary move (loads and weight ×1.01, a held tip 1e-3·L \
@@ -137,9 +138,60 @@ fn cheapest(series: &Series, target: f64, pairs: bool) -> Option<(String, f64)> 
         .min_by(|a, b| a.1.total_cmp(&b.1))
 }
 
+/// The README's table: per problem (its first model), the cheapest plain solve and pair
+/// reaching 1e-4 and 1e-6, and what `tolerance` did.
+fn accuracy_against_cost(out: &mut String, r: &Results) {
+    let targets = [1e-4, 1e-6];
+    let _ = writeln!(out, "## Accuracy against cost\n");
+    let _ = writeln!(
+        out,
+        "Each problem's first model. *plain n*: the cheapest swept cold solve whose headline \
+         error is at most the target; *pair*: the cheapest Richardson pair (n, 2n); \
+         *tolerance*: what `solve_to_tolerance` (`rodchain solve` with `tolerance`) chose \
+         and took. Time in ms; — : not reached in the sweep.\n"
+    );
+    let mut head = "| problem | model |".to_string();
+    let mut rule = "|---|---|".to_string();
+    for t in targets {
+        let _ = write!(
+            head,
+            " {t:.0e}: plain n (ms) | {t:.0e}: pair (ms) | {t:.0e}: tolerance (ms) |"
+        );
+        rule.push_str("---:|---:|---:|");
+    }
+    let _ = writeln!(out, "{head}\n{rule}");
+    for p in &r.problems {
+        let Some(s) = p.series.first() else { continue };
+        let mut line = format!("| {} | {} |", p.name, s.model);
+        for t in targets {
+            for pairs in [false, true] {
+                let cell = cheapest(s, t, pairs)
+                    .map_or_else(|| "—".into(), |(n, secs)| format!("{n} ({})", ms(secs)));
+                let _ = write!(line, " {cell} |");
+            }
+            let run = p
+                .tolerance
+                .iter()
+                .find(|x| x.model == s.model && x.extrapolation_allowed && x.tolerance == t);
+            let cell = run.map_or_else(
+                || "—".into(),
+                |x| {
+                    let n = x
+                        .pair
+                        .map_or_else(|| x.segments.to_string(), |(a, b)| format!("({a}, {b})"));
+                    format!("{n} ({})", ms(x.seconds))
+                },
+            );
+            let _ = write!(line, " {cell} |");
+        }
+        let _ = writeln!(out, "{line}");
+    }
+    let _ = writeln!(out);
+}
+
 fn summary(out: &mut String, r: &Results) {
     let targets = [1e-3, 1e-4, 1e-5, 1e-6];
-    let _ = writeln!(out, "## Which model and n for which accuracy\n");
+    let _ = writeln!(out, "## Every model: which n for which accuracy\n");
     let _ = writeln!(
         out,
         "The cheapest swept solve whose headline error is at most the target: plain n, or a \
@@ -241,15 +293,17 @@ fn tolerance(out: &mut String, r: &Results) {
             let _ = writeln!(out, "\n{}: {f}", p.name);
         }
     }
-    let worst = r
-        .problems
+    let runs: Vec<_> = r.problems.iter().flat_map(|p| &p.tolerance).collect();
+    let worst = runs
         .iter()
-        .flat_map(|p| &p.tolerance)
         .map(|t| t.ratio.max(1.0 / t.ratio))
         .fold(1.0, f64::max);
+    let met = runs.iter().filter(|t| t.error <= t.tolerance).count();
     let _ = writeln!(
         out,
-        "\nThe estimate is within a factor {worst:.2} of the true error in every row.\n"
+        "\n{} runs, {met} of which met their tolerance; the estimate is within a factor \
+         {worst:.2} of the true error in every row.\n",
+        runs.len()
     );
 }
 
@@ -257,7 +311,7 @@ fn dense(out: &mut String, r: &Results) {
     let _ = writeln!(out, "## Structured O(N) against the dense O(N³) oracle\n");
     let _ = writeln!(
         out,
-        "The same cold solve with `LinearSolver::Structured` (median) and `LinearSolver::Dense` \
+        "The same cold solve with `LinearSolver::Structured` (best of k) and `LinearSolver::Dense` \
          (one run), up to the n where a dense solve takes over 0.25 s.\n"
     );
     let _ = writeln!(
@@ -295,11 +349,12 @@ fn iteration(out: &mut String, r: &Results) {
         out,
         "Per model, on the first problem that has it: the cold solve's time over its \
          iterations (line-search evaluations included) against one `Chain::forward` at the \
-         solution (batched, median).\n"
+         solution (batched, best of 5).\n"
     );
     let _ = writeln!(out, "| problem | model | n | N | iterations | per iteration (µs) | forward pass (µs) | iteration / forward |");
     let _ = writeln!(out, "|---|---|---:|---:|---:|---:|---:|---:|");
     let mut seen: Vec<&str> = Vec::new();
+    let mut ratios = Range::default();
     for p in &r.problems {
         for s in &p.series {
             if seen.contains(&s.model) {
@@ -308,6 +363,7 @@ fn iteration(out: &mut String, r: &Results) {
             seen.push(s.model);
             for row in &s.rows {
                 let per = row.cold_seconds / row.iterations.max(1) as f64;
+                ratios.add(per / row.forward_seconds);
                 let _ = writeln!(
                     out,
                     "| {} | {} | {} | {} | {} | {:.1} | {:.2} | {:.1} |",
@@ -323,57 +379,43 @@ fn iteration(out: &mut String, r: &Results) {
             }
         }
     }
-    let _ = writeln!(out);
-}
-
-fn errors_cells(e: &Errors) -> String {
-    format!(
-        "{} | {} | {} | {}",
-        self::e(e.headline),
-        opt(e.tip, self::e),
-        self::e(e.wrench),
-        self::e(e.shape)
-    )
-}
-
-fn sweep_section(out: &mut String, p: &ProblemResults) {
-    let _ = writeln!(out, "## {}: {}\n", p.name, p.title);
+    let rows = r
+        .problems
+        .iter()
+        .flat_map(|p| &p.series)
+        .flat_map(|s| &s.rows);
+    let (mut iterations, mut share) = (Range::default(), Range::default());
+    for row in rows {
+        iterations.add(row.warm_iterations as f64);
+        share.add(100.0 * row.warm_seconds / row.cold_seconds);
+    }
     let _ = writeln!(
         out,
-        "Reference: {}. Headline: {}.\n",
-        p.reference,
-        p.headline.words()
+        "\nOne iteration costs {:.1} to {:.1} forward passes in this table. Warm steps after \
+         the small move, on every problem and model: {:.0} to {:.0} Newton iterations, \
+         {:.0} % to {:.0} % of the cold solve's time.\n",
+        ratios.lo, ratios.hi, iterations.lo, iterations.hi, share.lo, share.hi
     );
-    for s in &p.series {
-        let _ = writeln!(out, "**{}**\n", s.model);
-        let _ = writeln!(out, "| n | N | iterations | headline | tip | wrench | shape | cold (ms) | warm step (ms) | warm iterations | pair headline | pair tip | pair wrench | pair shape | pair (ms) |");
-        let _ = writeln!(
-            out,
-            "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-        );
-        for row in &s.rows {
-            let _ = writeln!(out, "| {} |", row_cells(row));
+}
+
+/// The smallest and largest of some values.
+struct Range {
+    lo: f64,
+    hi: f64,
+}
+
+impl Default for Range {
+    fn default() -> Self {
+        Self {
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
         }
-        for (n, why) in &s.failures {
-            let _ = writeln!(out, "\nn = {n} did not solve: {why}");
-        }
-        let _ = writeln!(out);
     }
 }
 
-fn row_cells(row: &Row) -> String {
-    let pair = row.extrapolated.as_ref().map_or_else(
-        || "— | — | — | — | —".to_string(),
-        |p| format!("{} | {}", errors_cells(&p.errors), ms(p.seconds)),
-    );
-    format!(
-        "{} | {} | {} | {} | {} | {} | {} | {pair}",
-        row.n,
-        row.coordinates,
-        row.iterations,
-        errors_cells(&row.errors),
-        ms(row.cold_seconds),
-        ms(row.warm_seconds),
-        row.warm_iterations
-    )
+impl Range {
+    fn add(&mut self, x: f64) {
+        self.lo = self.lo.min(x);
+        self.hi = self.hi.max(x);
+    }
 }

@@ -1,8 +1,8 @@
 //! The sweep of one problem and model over n, and its tolerance runs.
 //!
-//! Per n: a cold solve (from the straight rod, median of k), a warm step after a small
-//! boundary move (from the cold state, median of k), the dense oracle's cold solve (one run,
-//! while the last took under 0.25 s), one forward-kinematics pass (batched, median), the
+//! Per n: a cold solve (from the straight rod, best of k), a warm step after a small
+//! boundary move (from the cold state, best of k), the dense oracle's cold solve (one run,
+//! while the last took under 0.25 s), one forward-kinematics pass (batched, best of 5), the
 //! errors; and the extrapolated pair (n, 2n) when 2n is swept too (errors from the two cold
 //! solutions; time of `solve_richardson`, cold n then 2n from it).
 
@@ -15,7 +15,7 @@ use rodchain::solve::{
 };
 use serde::Serialize;
 
-use super::measure::{errors, loglog_slope, median_time, time_per_call, Errors, Exact, View};
+use super::measure::{best_time, errors, loglog_slope, time_per_call, Errors, Exact, View};
 
 /// The solver parameters of every timing: the defaults without the stability check (a
 /// separate assessment of the equilibrium, which `rodchain solve` runs by default).
@@ -35,9 +35,9 @@ pub(crate) struct Row {
     pub(crate) coordinates: usize,
     /// Newton iterations of the cold solve.
     pub(crate) iterations: usize,
-    /// Cold solve, median \[s\].
+    /// Cold solve, best of k \[s\].
     pub(crate) cold_seconds: f64,
-    /// Warm step after the boundary move, median \[s\].
+    /// Warm step after the boundary move, best of k \[s\].
     pub(crate) warm_seconds: f64,
     /// Newton iterations of the warm step.
     pub(crate) warm_iterations: usize,
@@ -56,7 +56,7 @@ pub(crate) struct Row {
 pub(crate) struct Pair {
     /// (n, 2n).
     pub(crate) segments: (usize, usize),
-    /// `solve_richardson` from the straight rod, median \[s\].
+    /// `solve_richardson` from the straight rod, best of k \[s\].
     pub(crate) seconds: f64,
     /// Its errors.
     pub(crate) errors: Errors,
@@ -140,7 +140,7 @@ pub(crate) fn sweep(
             segments: n,
             ..*problem
         };
-        let (cold_seconds, cold) = median_time(repeats, || solve(&at_n, &params, None));
+        let (cold_seconds, cold) = best_time(repeats, || solve(&at_n, &params, None));
         let cold = match cold {
             Ok(s) => s,
             Err(e) => {
@@ -150,11 +150,10 @@ pub(crate) fn sweep(
             }
         };
         let moved = moved(&at_n);
-        let (warm_seconds, warm) =
-            median_time(repeats, || solve(&moved, &params, Some(&cold.state)));
+        let (warm_seconds, warm) = best_time(repeats, || solve(&moved, &params, Some(&cold.state)));
         let warm_iterations = warm.map_or(0, |w| w.report.iterations);
         let dense_seconds = if dense_affordable {
-            let (seconds, result) = median_time(1, || solve(&at_n, &dense, None));
+            let (seconds, result) = best_time(1, || solve(&at_n, &dense, None));
             dense_affordable = seconds < DENSE_LIMIT_SECONDS;
             result.ok().map(|_| seconds)
         } else {
@@ -188,7 +187,7 @@ pub(crate) fn sweep(
             segments: row.n,
             ..*problem
         };
-        let (seconds, _) = median_time(repeats, || solve_richardson(&at_n, &params, None));
+        let (seconds, _) = best_time(repeats, || solve_richardson(&at_n, &params, None));
         row.extrapolated = Some(Pair {
             segments: result.segments,
             seconds,
@@ -251,7 +250,7 @@ pub(crate) struct ToleranceRow {
     pub(crate) error: f64,
     /// estimated / true.
     pub(crate) ratio: f64,
-    /// `solve_to_tolerance`, median \[s\].
+    /// `solve_to_tolerance`, best of k \[s\].
     pub(crate) seconds: f64,
     /// Newton iterations in all.
     pub(crate) iterations: usize,
@@ -272,7 +271,7 @@ pub(crate) fn tolerances(
     for &tolerance in tolerances {
         for extrapolation in [Extrapolation::Allowed, Extrapolation::Never] {
             bar.set_message(format!("{} tolerance {tolerance:e}", problem.model));
-            let (seconds, result) = median_time(repeats, || {
+            let (seconds, result) = best_time(repeats, || {
                 solve_to_tolerance_with(problem, tolerance, &params, extrapolation)
             });
             bar.inc(1);
