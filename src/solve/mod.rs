@@ -5,6 +5,8 @@
 //! | τ = K_θ θ − Jᵀ F | [`joint_residual`] |
 //! | K = K_θ + K_J + K_F (eq. 17) | [`Tangent`] (O(N)), [`dense::dense_tangent`] (oracle) |
 //! | F (tip wrench), f (pin force), l (effective length) | [`State::reaction`], [`State::length`] |
+//! | x* = x₂ + (x₂ − x₁)/3, g* = g₂·exp(⅓ log(g₁⁻¹g₂)) (Richardson on n, 2n) | [`extrapolate`], [`solve_richardson`] |
+//! | n and extrapolation from a tolerance, e(x) (estimated error) | [`solve_to_tolerance`], [`Resolution::estimated_error`] |
 
 pub mod dense;
 pub mod error;

@@ -1,4 +1,4 @@
-//! Choosing n, and whether to extrapolate, from a requested accuracy \[design §8\].
+//! Choosing n, and whether to extrapolate, from a requested accuracy.
 //!
 //! | symbol | identifier |
 //! |---|---|

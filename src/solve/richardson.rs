@@ -1,4 +1,4 @@
-//! Richardson extrapolation of the solutions at n and 2n elements \[design §8\].
+//! Richardson extrapolation of the solutions at n and 2n elements.
 //!
 //! | symbol | identifier |
 //! |---|---|

@@ -60,7 +60,7 @@ fn tolerance_1e_6_on_the_alpha_10_cantilever_is_met_faster_than_plain_n_400() {
     });
     let error = (tip_of(&solution, &resolution) - exact).norm();
     let plain_error = (plain.tip.translation.vector - exact).norm();
-    // Measured in the test profile, stability assessed in both: 0.45 ms against 15 ms (the
+    // Measured in the test profile, stability assessed in both: 0.49 ms against 17 ms (the
     // cold n = 400 solve continues from the straight rod; the tolerance's solves after the
     // first start from the last one), and the extrapolated (32, 64) pair is 1.2e-7·L off
     // where n = 400 is 2.5e-6·L off. A 30× margin on a ratio measured in one run.
@@ -126,8 +126,8 @@ fn problems() -> Vec<(&'static str, Problem, TrueError)> {
 
 #[test]
 fn estimated_error_is_within_a_factor_3_of_the_true_error_plain_and_extrapolated() {
-    // Measured ratios 0.97 to 1.09 (tolerance.rs's estimates are a posteriori, over the
-    // widest gap solved); a factor 3 is what the report promises.
+    // Measured ratios 0.96 to 1.06 (the estimates are a posteriori, over the widest gap
+    // solved); a factor 3 is what the report promises.
     let params = SolveParams::default();
     for (what, problem, true_error) in problems() {
         for tolerance in [1e-4, 1e-6] {
