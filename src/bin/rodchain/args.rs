@@ -40,9 +40,10 @@ pub(crate) enum Command {
 #[derive(Debug, Args)]
 pub(crate) struct BenchArgs {
     /// A case file (the JSON case format) to sweep instead of the reference problems.
+    #[arg(value_name = "CASE.json")]
     pub(crate) case: Option<PathBuf>,
     /// The directory for report.md, results.json and the SVG plots (created if missing).
-    #[arg(long)]
+    #[arg(long, value_name = "DIR")]
     pub(crate) out: PathBuf,
     /// A small sweep (n = 5 to 40, each problem's first model, 3 runs per timing; seconds).
     #[arg(long)]
