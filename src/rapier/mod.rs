@@ -7,9 +7,13 @@
 //! steps the world.
 
 pub mod convert;
+mod explicit;
 mod link;
 mod rods;
+
+pub mod split;
 mod spring;
+mod substeps;
 
 pub use link::{Attachment, Coupling, LinkError, LinkTip, RodLink, RodLinkDesc, RodResolution};
 pub use rods::{RodHandle, Rods, StepReport};

@@ -8,11 +8,14 @@
 //! | x* = x₂ + (x₂ − x₁)/3, g* = g₂·exp(⅓ log(g₁⁻¹g₂)) (Richardson on n, 2n) | [`extrapolate`], [`solve_richardson`] |
 //! | n and extrapolation from a tolerance, e(x) (estimated error) | [`solve_to_tolerance`], [`Resolution::estimated_error`] |
 
+mod boundary;
+mod continuation;
 pub mod dense;
+mod driver;
 pub mod error;
 mod express;
 pub mod loads;
-pub mod newton;
+mod newton;
 pub mod params;
 pub mod problem;
 mod prolong;
@@ -26,9 +29,9 @@ mod system;
 pub mod tangent;
 mod tip_stiffness;
 
+pub use driver::solve;
 pub use error::SolveError;
 pub use loads::{LoadState, Loads};
-pub use newton::solve;
 pub use params::{LinearSolver, SolveParams};
 pub use problem::{LoadFrame, Problem, TipCondition};
 pub use prolong::prolong;

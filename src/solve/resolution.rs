@@ -32,8 +32,8 @@
 
 use nalgebra::Point3;
 
+use super::driver::solve;
 use super::error::SolveError;
-use super::newton::solve;
 use super::params::SolveParams;
 use super::problem::{Problem, TipCondition};
 use super::prolong::prolong;
