@@ -13,8 +13,9 @@
 //! the solved chain's element centres (held constant beyond the first and the last):
 //! φ = κ(s) δ₂, ε = ε(s). That is within O(δ₁²) of the continuum state, so Newton starts
 //! inside its quadratic basin and, after a small boundary move or a change of n, converges in
-//! a few iterations instead of a continuation from the straight rod. The reaction and the
-//! effective length belong to the rod, not to the discretisation, and are kept.
+//! a few iterations instead of a continuation from the straight rod. The reaction, the
+//! effective length and the boundary the state was solved under belong to the problem, not
+//! to the discretisation, and are kept.
 
 use nalgebra::DVector;
 
@@ -55,5 +56,6 @@ pub fn prolong(state: &State, model: ElementModel, to: usize) -> Option<State> {
         q,
         reaction: state.reaction,
         length: state.length,
+        boundary: state.boundary,
     })
 }

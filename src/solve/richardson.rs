@@ -36,7 +36,7 @@
 use nalgebra::{Isometry3, Point3, Translation3};
 
 use super::error::SolveError;
-use super::newton::solve;
+use super::driver::solve;
 use super::params::SolveParams;
 use super::problem::Problem;
 use super::prolong::prolong;
