@@ -18,7 +18,9 @@ fn main() {
                 let o = match stiff_rod::run_rod(rod, mass, 0.01, 0.0, coupling, substeps, 600) {
                     Ok(o) => o,
                     Err(e) => {
-                        println!("| {mass} | | | {name} | {substeps} | refused at insertion: {e} | | |");
+                        println!(
+                            "| {mass} | | | {name} | {substeps} | refused at insertion: {e} | | |"
+                        );
                         continue;
                     }
                 };

@@ -35,8 +35,8 @@
 
 use nalgebra::{Isometry3, Point3, Translation3};
 
-use super::error::SolveError;
 use super::driver::solve;
+use super::error::SolveError;
 use super::params::SolveParams;
 use super::problem::Problem;
 use super::prolong::prolong;
