@@ -60,10 +60,10 @@ fn tolerance_1e_6_on_the_alpha_10_cantilever_is_met_faster_than_plain_n_400() {
     });
     let error = (tip_of(&solution, &resolution) - exact).norm();
     let plain_error = (plain.tip.translation.vector - exact).norm();
-    // Measured in the test profile, stability assessed in both: 0.49 ms against 17 ms (the
+    // Measured in the test profile, stability assessed in both: 0.5 ms against 40 ms (the
     // cold n = 400 solve continues from the straight rod; the tolerance's solves after the
     // first start from the last one), and the extrapolated (32, 64) pair is 1.2e-7·L off
-    // where n = 400 is 2.5e-6·L off. A 30× margin on a ratio measured in one run.
+    // where n = 400 is 2.5e-6·L off. A wide margin on a ratio measured in one run.
     assert!(resolution.extrapolated.is_some(), "{resolution:?}");
     assert!(error <= 1e-6, "tip error {error:e}·L > 1e-6");
     assert!(

@@ -111,7 +111,7 @@ fn bench_quick_writes_report_and_plots_and_meets_its_claims() {
         f(&claim["tolerance_seconds"]),
         f(&claim["plain_seconds"]),
     );
-    // measured: a (32, 64) pair 1.2e-7·L off in 0.22 ms, plain n = 400 in 4.4 ms (release,
+    // measured: a (32, 64) pair 1.2e-7·L off in 0.26 ms, plain n = 400 in 5.1 ms (release,
     // docs/figures/bench/report.md)
     assert!(error <= 1e-6, "tolerance 1e-6: error {error:e}");
     assert!(
