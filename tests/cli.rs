@@ -10,6 +10,9 @@ use std::process::{Command, Stdio};
 
 use serde_json::{json, Value};
 
+#[path = "cli/bench.rs"]
+mod bench;
+
 /// One run of the binary.
 struct Run {
     code: i32,
@@ -369,6 +372,32 @@ fn tolerance_without_segments_chooses_n_meeting_it() {
         out["shape"].as_array().map(Vec::len),
         Some(n as usize + 1),
         "n + 1 shape points"
+    );
+}
+
+#[test]
+fn tolerance_1e_6_reports_an_extrapolated_pair_within_its_estimate_of_the_elastica() {
+    let run = solve_file("tolerance-alpha-10-extrapolated.json");
+    let out = converged(&run);
+    let n = out["segments"].as_u64().expect("segments") as usize;
+    assert_eq!(
+        out["extrapolated_from"],
+        json!([n / 2, n]),
+        "{}",
+        run.stdout
+    );
+    assert_eq!(out["shape"].as_array().map(Vec::len), Some(n + 1));
+    let estimate = out["estimated_error"].as_f64().expect("estimated_error");
+    // The elliptic-integral elastica at α = 10 (rodchain-reference; EI = E·πr⁴/4).
+    let ei = 56.0e9 * std::f64::consts::PI * 1e-12 / 4.0;
+    let exact = rodchain_reference::elastica::cantilever_tip_force(1.0, ei, 10.0 * ei, 0.0)
+        .expect("elastica");
+    let tip = vec3(&out["tip"]["position"]);
+    let error = norm(sub(tip, exact.position.into()));
+    // the estimate is within a factor 3 of the truth (tests/accuracy/tolerance.rs)
+    assert!(
+        estimate <= 1e-6 && error <= 3.0 * estimate,
+        "estimate {estimate:e}, error {error:e}"
     );
 }
 

@@ -11,8 +11,7 @@
 //! axial component at 1e-3 plus that f32 bound.
 #![cfg(feature = "urdf")]
 
-#[path = "reference/mod.rs"]
-mod reference;
+use rodchain_reference as reference;
 
 use std::path::Path;
 

@@ -12,7 +12,9 @@ use super::link::{Attachment, Coupling, LinkError, LinkTip, RodLink, RodLinkDesc
 use super::spring;
 use super::substeps;
 use crate::math::Wrench;
-use crate::solve::{solve, solve_to_tolerance, Problem, SolveParams, TipCondition};
+use crate::solve::{
+    solve, solve_to_tolerance_with, Extrapolation, Problem, SolveParams, TipCondition,
+};
 
 /// Identifies a rod link in [`Rods`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -220,12 +222,12 @@ impl Rods {
             RodResolution::Segments(n) => (n, None),
             RodResolution::Tolerance(tol) => {
                 let problem = Problem { model, ..probe };
-                let (s, r) = solve_to_tolerance(&problem, tol, &self.params).map_err(|source| {
-                    LinkError::Solve {
-                        link: desc.name.clone(),
-                        source,
-                    }
-                })?;
+                let (s, r) =
+                    solve_to_tolerance_with(&problem, tol, &self.params, Extrapolation::Never)
+                        .map_err(|source| LinkError::Solve {
+                            link: desc.name.clone(),
+                            source,
+                        })?;
                 (r.segments, Some(s))
             }
         };
