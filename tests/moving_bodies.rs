@@ -403,3 +403,33 @@ fn explicit_coupling_of_a_stiff_forearm_is_refused_at_load() {
         "{message}"
     );
 }
+
+/// Explicit coupling where it is stable: the wrist's rod ends on the stand and on a hand that
+/// joints hold, so no body is held by the rod alone and the explicit wrench, from the poses
+/// predicted half a step ahead, is accepted; it settles where statics puts it, as the
+/// implicit coupling does.
+#[test]
+fn explicit_coupling_between_jointed_bodies_is_accepted_and_settles() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/wrist_twist.urdf");
+    let text = std::fs::read_to_string(path)
+        .expect("the wrist")
+        .replace("segments=\"40\">", "segments=\"40\" coupling=\"explicit\">");
+    let (mut w, mut rods) = (world(1.0 / 60.0, 32), Rods::new());
+    let scene = load_str(
+        &text,
+        "wrist.urdf",
+        &mut w,
+        &mut rods,
+        &UrdfLoadOptions::default(),
+    )
+    .expect("explicit coupling of the wrist's rod is stable");
+    let run = drive(&mut w, &mut rods, &scene, 240, |t| {
+        vec![
+            ("wrist_roll", ramp(1.5, 2.0, t)),
+            ("wrist_pitch", ramp(0.6, 2.0, t)),
+        ]
+    });
+    assert_eq!(run.failed, 0, "{run:?}");
+    assert!(run.excursion < 0.1, "{run:?}");
+    assert_motors_match_statics(&w, &rods, &scene, "explicit wrist");
+}

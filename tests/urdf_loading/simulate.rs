@@ -135,3 +135,104 @@ fn simulate_exits_2_naming_the_file_for_a_bad_urdf_or_target() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A ramped run of the flexible arm: the summary on stderr names the rod, its model and n
+/// and says it converged at every step; the records carry the model, n and substeps, and
+/// the shoulder follows its ramp (half-way at t = 1 s of a 2 s ramp, reached after).
+#[test]
+fn simulate_ramps_a_target_and_summarises_the_run() {
+    let file = urdf("flexible_arm.urdf");
+    let (code, stdout, stderr) = simulate(&[
+        file.to_str().expect("UTF-8"),
+        "--steps",
+        "240",
+        "--ramp",
+        "shoulder=-0.4@2",
+        "--progress",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stderr.contains("240 steps") && stderr.contains("forearm: thin-extensible n = 40"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("converged at every step"), "{stderr}");
+    // stderr is not a terminal here: --progress prints a line every tenth of the run
+    assert!(stderr.contains("step 120/240 (50 %)"), "{stderr}");
+    let records: Vec<Value> = stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("JSON"))
+        .collect();
+    let rod = &records[0]["rods"][0];
+    assert_eq!(
+        (rod["model"].as_str(), rod["segments"].as_u64()),
+        (Some("thin-extensible"), Some(40))
+    );
+    assert!(records[0]["substeps"].as_u64().is_some_and(|m| m >= 1));
+    let shoulder = |r: &Value, field: &str| {
+        r["joints"]
+            .as_array()
+            .and_then(|j| j.iter().find(|j| j["name"] == "shoulder"))
+            .and_then(|j| j[field].as_f64())
+            .expect("shoulder")
+    };
+    // half-way (t = 1 s): the motor (k = 800, c = 40) lags the ramp by about c/k = 0.05 s
+    // (0.01 rad) and the arm's weight (~6.5 N·m) sags it by ~0.008 rad
+    let half = shoulder(&records[59], "position");
+    assert!((half + 0.2).abs() < 0.035, "{half}");
+    // settled (t = 4 s): within the sag of the target. The motor law q = target − τ/k holds
+    // only to ~5e-3 rad here: at 32 × 8 rapier's joint rows in the chain have not converged
+    // to it, which is why the torque is read from the motor's impulse (the settled torque
+    // matches statics to ~1e-5 when they have, tests/moving_bodies.rs)
+    let (q, tau) = (
+        shoulder(&records[239], "position"),
+        shoulder(&records[239], "torque"),
+    );
+    assert!((q + 0.4).abs() < 0.015, "q = {q}");
+    assert!(
+        (q - (-0.4 - tau / 800.0)).abs() < 1e-2,
+        "q = {q}, τ = {tau}"
+    );
+}
+
+/// A hand pulled along the rod's axis, 0.3 m beyond its reach, by a stiff slide: the rod
+/// fails (unreachable) at every step from the first; the run exits 4, and with --fail-fast it
+/// stops at that step.
+#[test]
+fn simulate_exits_4_when_a_rod_ends_failed_and_fail_fast_stops_at_the_first() {
+    let text = r#"<?xml version="1.0"?>
+<robot name="pull" xmlns:rodchain="https://rodchain.dev/urdf/1">
+  <link name="stand"><inertial><mass value="5"/><inertia ixx="1e-2" ixy="0" ixz="0" iyy="1e-2" iyz="0" izz="1e-2"/></inertial></link>
+  <link name="rod"><visual><origin xyz="0 0 0.2"/><geometry><cylinder radius="0.002" length="0.4"/></geometry></visual></link>
+  <joint name="clamp" type="fixed"><parent link="stand"/><child link="rod"/></joint>
+  <link name="hand"><inertial><mass value="0.5"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial></link>
+  <joint name="slide" type="prismatic"><parent link="stand"/><child link="hand"/><origin xyz="0 0 0.4"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1e6" velocity="1"/></joint>
+  <rodchain:motor joint="slide" type="position" stiffness="1e9" damping="1e6" target="0"/>
+  <rodchain:flexible link="rod" youngs_modulus="200e9" shear_modulus="80e9" weight="false">
+    <rodchain:tip type="clamp" link="hand"/>
+  </rodchain:flexible>
+</robot>"#;
+    let dir = std::env::temp_dir().join(format!("rodchain-pull-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let path = dir.join("pull.urdf");
+    std::fs::write(&path, text).expect("writable");
+    let file = path.to_str().expect("UTF-8");
+    let (code, stdout, stderr) = simulate(&[file, "--steps", "30", "--target", "slide=0.3"]);
+    assert_eq!(code, 4, "{stderr}");
+    assert!(
+        stderr.contains("failed in") && stderr.contains("unreachable"),
+        "{stderr}"
+    );
+    assert_eq!(stdout.lines().count(), 30);
+    let (code, stdout, stderr) = simulate(&[
+        file,
+        "--steps",
+        "30",
+        "--target",
+        "slide=0.3",
+        "--fail-fast",
+    ]);
+    assert_eq!(code, 4, "{stderr}");
+    assert!(stderr.contains("--fail-fast"), "{stderr}");
+    assert!(stdout.lines().count() < 30, "{stdout}");
+    std::fs::remove_dir_all(&dir).ok();
+}
