@@ -334,3 +334,39 @@ fn rod_entity_is_found_by_name_and_handle_and_its_state_queried() {
     assert_eq!(summary.shape.len(), 21, "n + 1 = 21 centreline points");
     assert_eq!(summary.effective_length, solution.state.length);
 }
+
+/// Despawning a rod's entity removes its link: from `RodLinks` (its name and handle reach
+/// nothing) and from the world (its spring joints are gone), so the ball falls.
+#[test]
+fn despawning_a_rod_entity_removes_its_link_and_springs() {
+    let Scene {
+        mut world,
+        mut schedule,
+        rod,
+        ..
+    } = scene();
+    for _ in 0..3 {
+        schedule.run(&mut world);
+    }
+    let handle = world
+        .resource::<RodLinks>()
+        .0
+        .handle(NAME)
+        .expect("the link");
+    let springs = world.resource::<Physics>().0.impulse_joints.iter().count();
+    assert!(springs > 0, "the implicit coupling inserted no springs");
+    world.despawn(rod);
+    world.flush();
+    let links = &world.resource::<RodLinks>().0;
+    assert!(
+        links.handle(NAME).is_none() && links.get(handle).is_none(),
+        "the link survived its entity"
+    );
+    assert_eq!(
+        world.resource::<Physics>().0.impulse_joints.iter().count(),
+        0,
+        "springs left behind"
+    );
+    schedule.run(&mut world);
+    assert!(world.resource::<RodLinks>().0.is_empty());
+}

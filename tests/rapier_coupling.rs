@@ -94,6 +94,7 @@ fn failed_solve_keeps_the_last_good_state_reports_and_recovers() {
     use rapier3d::prelude::*;
     use rodchain::rapier::convert::na_to_pose;
     use rodchain::rapier::Rods;
+    use rodchain::rapier::StepError;
     use rodchain::solve::SolveError;
     let rod = stiff_rod::rod();
     let mut world = PhysicsWorld {
@@ -129,7 +130,10 @@ fn failed_solve_keeps_the_last_good_state_reports_and_recovers() {
     );
     let link = rods.get(h).expect("link");
     assert!(
-        matches!(link.last_error, Some(SolveError::Unreachable { .. })),
+        matches!(
+            link.last_error,
+            Some(StepError::Solve(SolveError::Unreachable { .. }))
+        ),
         "{:?}",
         link.last_error
     );
@@ -145,4 +149,99 @@ fn failed_solve_keeps_the_last_good_state_reports_and_recovers() {
     assert!(rods
         .get(h)
         .is_some_and(|l| l.last_error.is_none() && l.failures == 0));
+}
+
+/// A ball clamped to a wall by the steel rod, settled: removing the rod removes its two
+/// spring joints and its wrench (the ball then falls freely), its handle reaches nothing,
+/// and a new rod takes the slot with a handle of its own.
+#[test]
+fn removing_a_rod_removes_its_springs_and_its_wrench() {
+    use rapier3d::prelude::*;
+    use rodchain::rapier::convert::na_to_pose;
+    use rodchain::rapier::{RodLinkBuilder, Rods};
+    let mut world = PhysicsWorld::default();
+    let wall = world.insert_body(RigidBodyBuilder::fixed().pose(na_to_pose(&stiff_rod::base())));
+    let (ball, _) = world.insert(
+        RigidBodyBuilder::dynamic().can_sleep(false),
+        ColliderBuilder::ball(0.01).density(2000.0),
+    );
+    let mut rods = Rods::new();
+    let rod = stiff_rod::rod();
+    let handle = rods
+        .insert(
+            &mut world,
+            RodLinkBuilder::clamp(rod, wall, ball).segments(20),
+        )
+        .expect("rod");
+    for _ in 0..60 {
+        rods.step(&mut world);
+    }
+    let joints_with = world.impulse_joints.iter().count();
+    assert!(
+        joints_with >= 2,
+        "the implicit coupling's springs: {joints_with}"
+    );
+    let held = world.bodies[ball].translation();
+    let removed = rods.remove(&mut world, handle).expect("the rod was there");
+    assert_eq!(removed.desc.name, "rod0");
+    assert_eq!(
+        world.impulse_joints.iter().count(),
+        0,
+        "springs left behind"
+    );
+    assert!(rods.get(handle).is_none() && rods.remove(&mut world, handle).is_none());
+    assert_eq!(
+        world.bodies[ball].user_force(),
+        Vector::ZERO,
+        "the rod's wrench stayed"
+    );
+    for _ in 0..30 {
+        world.step();
+    }
+    // free fall for 0.5 s: g t²/2 = 1.23 m
+    let fallen = held.y - world.bodies[ball].translation().y;
+    assert!((fallen - 1.226).abs() < 0.05, "fell {fallen} m");
+    let again = rods
+        .insert(
+            &mut world,
+            RodLinkBuilder::clamp(rod, wall, ball).segments(20),
+        )
+        .expect("rod");
+    assert_ne!(again, handle);
+    assert!(rods.get(handle).is_none() && rods.get(again).is_some());
+}
+
+/// Removing a body a rod holds makes that rod's solves fail with a per-rod error naming the
+/// end (not a silent count), while the rod keeps its last good state.
+#[test]
+fn a_removed_body_is_a_per_rod_error_naming_the_end() {
+    use rapier3d::prelude::*;
+    use rodchain::rapier::convert::na_to_pose;
+    use rodchain::rapier::{RodLinkBuilder, Rods, StepError};
+    let mut world = PhysicsWorld::default();
+    let wall = world.insert_body(RigidBodyBuilder::fixed().pose(na_to_pose(&stiff_rod::base())));
+    let (ball, _) = world.insert(
+        RigidBodyBuilder::dynamic(),
+        ColliderBuilder::ball(0.01).density(2000.0),
+    );
+    let mut rods = Rods::new();
+    let handle = rods
+        .insert(
+            &mut world,
+            RodLinkBuilder::clamp(stiff_rod::rod(), wall, ball)
+                .segments(20)
+                .name("holder"),
+        )
+        .expect("rod");
+    rods.step(&mut world);
+    world.remove_body_with_colliders(ball, true);
+    let report = rods.step(&mut world);
+    assert_eq!(report.failed, 1);
+    let link = rods.get(handle).expect("the rod");
+    assert!(
+        matches!(link.last_error, Some(StepError::BodyRemoved { end: "tip" })),
+        "{:?}",
+        link.last_error
+    );
+    assert!(link.solution.is_some(), "the last good state is kept");
 }

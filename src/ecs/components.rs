@@ -1,21 +1,45 @@
 //! The components of a rod entity: its handle and a readable mirror of its last state.
 
-use bevy_ecs::prelude::Component;
+use bevy_ecs::lifecycle::HookContext;
+use bevy_ecs::prelude::{Component, Mut, World};
+use bevy_ecs::world::DeferredWorld;
 use nalgebra::{Isometry3, Point3};
 
+use super::resources::{Physics, RodLinks};
 use crate::math::Wrench;
-use crate::rapier::{RodHandle, RodLink};
-use crate::solve::SolveError;
+use crate::rapier::{RodHandle, RodLink, StepError};
 
 /// Marks an entity as a rod link: the handle of its link in [`crate::ecs::RodLinks`].
 ///
 /// Immutable (a changed handle would point the entity at another rod): to re-point an
-/// entity, insert a new component.
+/// entity, insert a new component. Removing the component, or despawning the entity,
+/// removes its link from [`crate::ecs::RodLinks`] and the world ([`Rods::remove`](crate::rapier::Rods::remove):
+/// its springs and its wrench), at the next command flush.
 #[derive(Component, Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[component(immutable)]
+#[component(immutable, on_remove = remove_rod_link)]
 pub struct RodLinkComponent {
     /// The link's handle in [`crate::ecs::RodLinks`].
     pub handle: RodHandle,
+}
+
+/// The `on_remove` hook of [`RodLinkComponent`]: queues the removal of its link.
+fn remove_rod_link(mut world: DeferredWorld<'_>, context: HookContext) {
+    let Some(handle) = world
+        .get::<RodLinkComponent>(context.entity)
+        .map(|c| c.handle)
+    else {
+        return;
+    };
+    world.commands().queue(move |world: &mut World| {
+        if !world.contains_resource::<RodLinks>() {
+            return;
+        }
+        world.resource_scope(|world, mut links: Mut<RodLinks>| {
+            if let Some(mut physics) = world.get_resource_mut::<Physics>() {
+                links.0.remove(&mut physics.0, handle);
+            }
+        });
+    });
 }
 
 /// The readable part of a converged solution. Wrench convention: components in W, moment
@@ -62,7 +86,7 @@ pub struct RodState {
     /// The last converged solution; `None` until a solve has converged.
     pub summary: Option<RodSummary>,
     /// The error of the last solve, if it failed (`summary` then keeps the last good one).
-    pub last_error: Option<SolveError>,
+    pub last_error: Option<StepError>,
     /// Solves that failed in a row.
     pub failures: usize,
     /// Wall time of the last solve (s).

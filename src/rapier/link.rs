@@ -2,11 +2,11 @@
 
 use nalgebra::Isometry3;
 use rapier3d::prelude::{ImpulseJointHandle, RigidBodyHandle};
-use thiserror::Error;
 
+use super::error::StepError;
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Rod};
-use crate::solve::{LoadFrame, Solution, SolveError, State};
+use crate::solve::{LoadFrame, Solution, State};
 
 /// A frame fixed on a rigid body: `body_from_frame` is its pose in the body's local frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -99,39 +99,6 @@ pub struct RodLinkDesc {
     pub coupling: Coupling,
 }
 
-/// Why a link could not be inserted.
-#[derive(Clone, Debug, Error)]
-pub enum LinkError {
-    /// A body handle does not exist in the world.
-    #[error("rod link `{link}`: the {end} body does not exist in the world")]
-    MissingBody {
-        /// The link's name.
-        link: String,
-        /// "base" or "tip".
-        end: &'static str,
-    },
-    /// The name is already taken.
-    #[error("rod link `{0}`: a link of this name already exists")]
-    DuplicateName(String),
-    /// Explicit coupling would be unstable or inaccurate: the rod's stiffest direction on the
-    /// lightest body it moves has k·dt²/m ≥ 1 at the world's time step.
-    #[error("rod link `{link}`: explicit coupling is not stable here: k·dt²/m = {ratio:.3e} ≥ 1 for the rod's stiffest direction on the bodies it moves; use implicit coupling (the default), a heavier body or a smaller time step")]
-    UnstableCoupling {
-        /// The link's name.
-        link: String,
-        /// The largest k·dt²/m.
-        ratio: f64,
-    },
-    /// The initial solve failed (choosing n from a tolerance solves the rod once).
-    #[error("rod link `{link}`: {source}")]
-    Solve {
-        /// The link's name.
-        link: String,
-        /// The solver's error.
-        source: SolveError,
-    },
-}
-
 /// A rod link in a world: its description, resolved discretisation and last state.
 #[derive(Clone, Debug)]
 pub struct RodLink {
@@ -144,7 +111,7 @@ pub struct RodLink {
     /// The last converged solution (shape, end wrenches, effective length, report).
     pub solution: Option<Solution>,
     /// The error of the last solve, if it failed (the last good solution is kept).
-    pub last_error: Option<SolveError>,
+    pub last_error: Option<StepError>,
     /// Solves that failed in a row.
     pub failures: usize,
     /// Solves that failed since insertion.
@@ -157,6 +124,8 @@ pub struct RodLink {
     pub(crate) last_relative: Option<(Isometry3<f64>, f64)>,
     /// base_from_tip at the last successful solve.
     pub(crate) solved_relative: Option<Isometry3<f64>>,
+    /// world_from_base of the last successful solve.
+    pub(crate) solved_base: Option<Isometry3<f64>>,
 }
 
 impl RodLink {

@@ -1,22 +1,42 @@
 //! Rod links in rapier3d worlds (feature `rapier`).
 //!
-//! A [`RodLinkDesc`] joins a base body and a tip body (clamp, pin or guide) or a base body
-//! and a free, loaded end. [`Rods::step`] solves every rod's equilibrium under the bodies'
+//! A rod link joins a base body and a tip body (clamp, pin or guide) or a base body and a
+//! free, loaded end: build one with [`RodLinkBuilder`] (or give a plain [`RodLinkDesc`]) and
+//! [`Rods::insert`] it. [`Rods::step`] solves every rod's equilibrium under the bodies'
 //! current poses (warm-started from the last step), applies the negated end wrenches to the
-//! bodies, carries the rod's tangent stiffness implicitly through a joint-motor spring, and
-//! steps the world.
+//! bodies, carries the rod's tangent stiffness implicitly through joint-motor springs, and
+//! steps the world (`docs/coupling.md`).
+//!
+//! | file | holds |
+//! |---|---|
+//! | `builder` | [`RodLinkBuilder`] |
+//! | `link` | the plain description ([`RodLinkDesc`], [`LinkTip`], [`Attachment`]) and a link's state ([`RodLink`]) |
+//! | `handle` | generational [`RodHandle`]s |
+//! | `rods` | [`Rods`]: insert, get, remove |
+//! | `update` | one step: read poses, solve, apply, springs, substeps |
+//! | `split`, `spring`, `explicit`, `substeps` | the coupling |
+//! | `shape` | [`RodShape`], the deformed rod with its material frames |
+//! | `convert` | the one place where rapier's f32 types meet nalgebra's f64 |
 
+mod builder;
 pub mod convert;
+mod error;
 mod explicit;
+mod handle;
 mod link;
 mod rods;
-
+mod shape;
 pub mod split;
 mod spring;
 mod substeps;
+mod update;
 
-pub use link::{Attachment, Coupling, LinkError, LinkTip, RodLink, RodLinkDesc, RodResolution};
-pub use rods::{RodHandle, Rods, StepReport};
+pub use builder::{IntoRodLink, RodLinkBuilder};
+pub use error::{LinkError, StepError};
+pub use handle::RodHandle;
+pub use link::{Attachment, Coupling, LinkTip, RodLink, RodLinkDesc, RodResolution};
+pub use rods::{Rods, StepReport};
+pub use shape::RodShape;
 
 /// Whether an impulse joint is one of the springs [`Rods`] inserts to carry a rod's
 /// stiffness (not a joint of the mechanism).

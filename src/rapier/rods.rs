@@ -1,31 +1,26 @@
-//! The rod links of a world, and the per-step update: read poses → solve → apply → step.
+//! The rod links of a world: inserting, finding and removing them. The per-step update is
+//! in `update`.
 
 use std::collections::HashMap;
-use std::time::Instant;
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::Isometry3;
 use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
 
-use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
+use super::builder::IntoRodLink;
+use super::convert::pose_to_na;
+use super::error::LinkError;
 use super::explicit;
-use super::link::{Attachment, Coupling, LinkError, LinkTip, RodLink, RodLinkDesc, RodResolution};
-use super::spring;
-use super::substeps;
-use crate::math::Wrench;
-use crate::solve::{
-    solve, solve_to_tolerance_with, Extrapolation, Problem, SolveParams, TipCondition,
-};
+use super::handle::{Arena, RodHandle};
+use super::link::{Coupling, LinkTip, RodLink, RodLinkDesc, RodResolution};
+use crate::rod::ElementModel;
+use crate::solve::{solve_to_tolerance_with, Extrapolation, Problem, SolveParams};
 
-/// Identifies a rod link in [`Rods`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct RodHandle(pub usize);
-
-/// What one update did.
+/// What one update (or step) did.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct StepReport {
     /// Rod solves that converged (over all substeps).
     pub solved: usize,
-    /// Rod solves that failed (the rod kept its last good state).
+    /// Rod solves that failed (the rod kept its last good state; see its `last_error`).
     pub failed: usize,
     /// The most Newton iterations any rod took.
     pub max_iterations: usize,
@@ -41,15 +36,34 @@ pub struct StepReport {
     pub world_seconds: f64,
 }
 
-/// The rod links of one rapier world.
+/// The rod links of one rapier world, as rapier's sets hold bodies: insert, get by
+/// generational handle or name, remove.
 ///
 /// The bodies a rod touches have their user forces and torques replaced at every update
 /// (rapier keeps user forces across steps, so they are reset, then every rod's reaction is
 /// added); add other user forces after [`Rods::update`].
+///
+/// ```
+/// use rapier3d::prelude::*;
+/// use rodchain::rapier::{RodLinkBuilder, Rods};
+/// use rodchain::rod::{Material, Rod, Section};
+///
+/// let mut world = PhysicsWorld::default(); // gravity −9.81 along y
+/// let wall = world.insert_body(RigidBodyBuilder::fixed().rotation(Vector::new(-1.5708, 0.0, 0.0)));
+/// let ball = world.insert(RigidBodyBuilder::dynamic().translation(Vector::new(0.0, 0.0, 0.3)), ColliderBuilder::ball(0.02)).0;
+/// let rod = Rod::new(0.3, Section::circle(2e-3), Material::STEEL); // along the wall's +z
+/// let mut rods = Rods::new();
+/// let handle = rods.insert(&mut world, RodLinkBuilder::clamp(rod, wall, ball)).expect("rod");
+/// for _ in 0..120 { rods.step(&mut world); }
+/// let sag = world.bodies[ball].translation().y; // the ball hangs on the steel rod
+/// assert!(sag < 0.0 && sag > -0.01, "{sag}");
+/// # assert!(rods.get(handle).is_some_and(|l| l.last_error.is_none()));
+/// ```
 #[derive(Clone, Debug)]
 pub struct Rods {
-    links: Vec<RodLink>,
+    links: Arena<RodLink>,
     names: HashMap<String, RodHandle>,
+    inserted: usize,
     /// Solver parameters for every rod (stability assessment is off by default here, and
     /// an extensible rod may be stretched by up to 10 % before it is called unreachable;
     /// `max_total_iterations` and `max_warm_iterations` are set from the budgets below).
@@ -78,8 +92,9 @@ pub struct Rods {
 impl Default for Rods {
     fn default() -> Self {
         Self {
-            links: Vec::new(),
+            links: Arena::default(),
             names: HashMap::new(),
+            inserted: 0,
             params: SolveParams {
                 assess_stability: false,
                 // a rod between moving bodies can be stretched for a step before the
@@ -96,52 +111,19 @@ impl Default for Rods {
     }
 }
 
-/// The problem a link poses at the world's current body poses.
-fn problem_of(
-    world: &PhysicsWorld,
-    link: &RodLinkDesc,
-    model: crate::rod::ElementModel,
-    segments: usize,
-) -> Option<Problem> {
-    // an explicit link is solved at the poses half a step ahead (see `explicit`)
-    let pose = |h: RigidBodyHandle| {
-        world.bodies.get(h).map(|b| match link.coupling {
-            Coupling::Explicit => explicit::predicted_pose(world, b),
-            Coupling::Implicit => pose_to_na(b.position()),
-        })
-    };
-    let world_from_base = pose(link.base.body)? * link.base.body_from_frame;
-    let tip = match &link.tip {
-        LinkTip::Free { load, frame } => TipCondition::Load {
-            wrench: *load,
-            frame: *frame,
-        },
-        LinkTip::Clamp(a) => TipCondition::Pose(pose(a.body)? * a.body_from_frame),
-        LinkTip::Pin(a) => {
-            TipCondition::Pin((pose(a.body)? * a.body_from_frame).translation.vector)
-        }
-        LinkTip::Guide {
-            guide,
-            total_length,
-            ..
-        } => TipCondition::Guide {
-            world_from_guide: pose(guide.body)? * guide.body_from_frame,
-            total_length: *total_length,
-        },
-    };
-    let gravity = if link.weight {
-        vector_to_na(world.gravity)
-    } else {
-        Vector3::zeros()
-    };
-    Some(Problem {
-        rod: link.rod,
-        model,
-        segments,
-        world_from_base,
-        gravity,
-        tip,
-    })
+/// The bodies a description names, with what they are to the rod.
+pub(crate) fn bodies_of(desc: &RodLinkDesc) -> Vec<(RigidBodyHandle, &'static str)> {
+    let mut out = vec![(desc.base.body, "base")];
+    if let Some(tip) = desc.tip.body() {
+        out.push((tip, "tip"));
+    }
+    if let LinkTip::Guide {
+        carried: Some(c), ..
+    } = desc.tip
+    {
+        out.push((c, "carried"));
+    }
+    out
 }
 
 impl Rods {
@@ -150,10 +132,11 @@ impl Rods {
         Self::default()
     }
 
-    /// Inserts a rod link: checks the bodies, resolves the model and n (solving once when n
-    /// comes from a tolerance). With `desc.model` `None` the model is the least a spatial rod
-    /// with this tip needs: thin (free end, guide) or thin-extensible (clamp, pin, whose
-    /// straight state would be singular without extension).
+    /// Inserts a rod link (a [`RodLinkBuilder`](super::RodLinkBuilder) or a plain
+    /// [`RodLinkDesc`]): checks the bodies and the coupling, resolves the model (unset: the
+    /// least a spatial rod with this tip needs, [`ElementModel::least`]), a guide's starting
+    /// effective length (the distance from the base to the guide, at most the total length)
+    /// and n (solving once when n comes from a tolerance).
     ///
     /// Bodies the rod touches are kept awake. If the world has never been stepped, it is
     /// stepped once with dt = 0 so that the bodies' mass properties (and centres of mass,
@@ -161,32 +144,26 @@ impl Rods {
     pub fn insert(
         &mut self,
         world: &mut PhysicsWorld,
-        desc: RodLinkDesc,
+        link: impl IntoRodLink,
     ) -> Result<RodHandle, LinkError> {
+        let mut desc = link.into_desc(world, self.inserted);
         if self.names.contains_key(&desc.name) {
             return Err(LinkError::DuplicateName(desc.name));
         }
-        let missing = |end| LinkError::MissingBody {
-            link: desc.name.clone(),
-            end,
-        };
-        if world.bodies.get(desc.base.body).is_none() {
-            return Err(missing("base"));
-        }
-        if let Some(tip) = desc.tip.body() {
-            if world.bodies.get(tip).is_none() {
-                return Err(missing("tip"));
+        for (body, end) in bodies_of(&desc) {
+            if world.bodies.get(body).is_none() {
+                return Err(LinkError::MissingBody {
+                    link: desc.name.clone(),
+                    end,
+                });
             }
         }
-        let needs_mass = [Some(desc.base.body), desc.tip.body()]
-            .into_iter()
-            .flatten()
-            .any(|h| {
-                world
-                    .bodies
-                    .get(h)
-                    .is_some_and(|b| b.is_dynamic() && b.mass() == 0.0)
-            });
+        let needs_mass = bodies_of(&desc).iter().any(|(h, _)| {
+            world
+                .bodies
+                .get(*h)
+                .is_some_and(|b| b.is_dynamic() && b.mass() == 0.0)
+        });
         if needs_mass {
             let dt = world.integration_parameters.dt;
             world.integration_parameters.dt = 0.0;
@@ -202,26 +179,43 @@ impl Rods {
                 });
             }
         }
-        for h in [Some(desc.base.body), desc.tip.body()]
-            .into_iter()
-            .flatten()
-        {
+        for (h, _) in bodies_of(&desc) {
             if let Some(b) = world.bodies.get_mut(h) {
                 b.wake_up(true);
             }
         }
-        let probe = problem_of(world, &desc, crate::rod::ElementModel::Thin, 1)
-            .ok_or_else(|| missing("base"))?;
-        // a scene moves: a rod that starts in a plane need not stay in it, so the default is
-        // spatial; planar models are for mechanisms known to be planar (say so in `model`)
-        let model = desc.model.unwrap_or(match desc.tip {
-            LinkTip::Clamp(_) | LinkTip::Pin(_) => crate::rod::ElementModel::ThinExtensible,
-            LinkTip::Free { .. } | LinkTip::Guide { .. } => crate::rod::ElementModel::Thin,
-        });
+        let frame = |h: RigidBodyHandle, f: &Isometry3<f64>| {
+            world.bodies.get(h).map(|b| pose_to_na(b.position()) * f)
+        };
+        if let LinkTip::Guide {
+            guide,
+            total_length,
+            ..
+        } = &desc.tip
+        {
+            // the effective length's starting guess: the base-to-guide distance now
+            let base = frame(desc.base.body, &desc.base.body_from_frame);
+            let at = frame(guide.body, &guide.body_from_frame);
+            if let (Some(b), Some(g)) = (base, at) {
+                let d = (g.translation.vector - b.translation.vector).norm();
+                desc.rod.length = if d > 0.0 {
+                    d.min(*total_length)
+                } else {
+                    *total_length
+                };
+            }
+        }
+        let held = matches!(desc.tip, LinkTip::Clamp(_) | LinkTip::Pin(_));
+        let model = desc.model.unwrap_or(ElementModel::least(false, held));
         let (segments, solution) = match desc.resolution {
             RodResolution::Segments(n) => (n, None),
             RodResolution::Tolerance(tol) => {
-                let problem = Problem { model, ..probe };
+                let problem = self.problem_at_insertion(world, &desc, model).ok_or(
+                    LinkError::MissingBody {
+                        link: desc.name.clone(),
+                        end: "base",
+                    },
+                )?;
                 let (s, r) =
                     solve_to_tolerance_with(&problem, tol, &self.params, Extrapolation::Never)
                         .map_err(|source| LinkError::Solve {
@@ -231,10 +225,9 @@ impl Rods {
                 (r.segments, Some(s))
             }
         };
-        let handle = RodHandle(self.links.len());
-        self.names.insert(desc.name.clone(), handle);
+        let name = desc.name.clone();
         let warm = solution.as_ref().map(|s| s.state.clone());
-        self.links.push(RodLink {
+        let handle = self.links.insert(RodLink {
             desc,
             model,
             segments,
@@ -247,13 +240,49 @@ impl Rods {
             spring: Vec::new(),
             last_relative: None,
             solved_relative: None,
+            solved_base: None,
         });
+        self.names.insert(name, handle);
+        self.inserted += 1;
         Ok(handle)
+    }
+
+    /// The problem a new link poses at the bodies' poses now (n is chosen later).
+    fn problem_at_insertion(
+        &self,
+        world: &PhysicsWorld,
+        desc: &RodLinkDesc,
+        model: ElementModel,
+    ) -> Option<Problem> {
+        // n is a placeholder: choosing it from a tolerance sets its own
+        super::update::problem_of(world, desc, model, 1)
+    }
+
+    /// Removes a rod link and what it put into the world: its spring joints, and its last
+    /// wrench on the bodies no other rod touches (their user forces are reset). The link, or
+    /// `None` for a handle that is not (or no longer) in the set.
+    pub fn remove(&mut self, world: &mut PhysicsWorld, handle: RodHandle) -> Option<RodLink> {
+        let link = self.links.remove(handle)?;
+        self.names.remove(&link.desc.name);
+        for joint in &link.spring {
+            world.impulse_joints.remove(*joint, true);
+        }
+        for (body, _) in bodies_of(&link.desc) {
+            let shared = self
+                .links
+                .values()
+                .any(|l| bodies_of(&l.desc).iter().any(|(b, _)| *b == body));
+            if let (false, Some(b)) = (shared, world.bodies.get_mut(body)) {
+                b.reset_forces(true);
+                b.reset_torques(true);
+            }
+        }
+        Some(link)
     }
 
     /// The link of a handle.
     pub fn get(&self, handle: RodHandle) -> Option<&RodLink> {
-        self.links.get(handle.0)
+        self.links.get(handle)
     }
 
     /// The handle of a link by name.
@@ -268,191 +297,29 @@ impl Rods {
 
     /// All links with their handles.
     pub fn iter(&self) -> impl Iterator<Item = (RodHandle, &RodLink)> {
-        self.links
-            .iter()
-            .enumerate()
-            .map(|(i, l)| (RodHandle(i), l))
+        self.links.iter()
+    }
+
+    /// How many links there are.
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
     }
 
     /// Mutable access to a link's description (e.g. to change a free end's load).
     pub fn desc_mut(&mut self, handle: RodHandle) -> Option<&mut RodLinkDesc> {
-        self.links.get_mut(handle.0).map(|l| &mut l.desc)
+        self.links.get_mut(handle).map(|l| &mut l.desc)
     }
 
-    /// Solves every rod at the bodies' current poses and applies the results, without
-    /// stepping: 1. read poses (f64 relative poses); 2. solve, warm-started; a failed solve
-    /// keeps the last good state and reports; 3. reset the touched bodies' user forces and
-    /// apply each rod's negated end wrenches (force at the attachment point, torque about
-    /// the centre of mass); 4. re-anchor the implicit springs; 5. place carried bodies.
-    pub fn update(&mut self, world: &mut PhysicsWorld) -> StepReport {
-        let mut report = StepReport::default();
-        let dt = f64::from(world.integration_parameters.dt);
-        for link in &mut self.links {
-            let relative = substeps::relative_pose(world, link);
-            link.last_relative = relative.map(|g| (g, dt));
-            let Some(problem) = problem_of(world, &link.desc, link.model, link.segments) else {
-                link.failures += 1;
-                link.total_failures += 1;
-                report.failed += 1;
-                continue;
-            };
-            // the budget grows with how far the ends moved since the last solve: the warm
-            // path then takes several continuation steps, as a substepped world would
-            let moved = match (&link.solved_relative, &relative) {
-                (Some(a), Some(b)) => substeps::motion(a, b, link.desc.rod.length),
-                _ => 0.0,
-            };
-            let legs = if self.max_step_motion > 0.0 && moved.is_finite() {
-                ((moved / self.max_step_motion).ceil() as usize).max(1)
-            } else {
-                1
-            };
-            let budget =
-                (self.iteration_budget * legs).min(self.recovery_budget.max(self.iteration_budget));
-            let mut params = self.params;
-            params.max_warm_iterations = budget;
-            params.max_total_iterations = if link.failures == 0 {
-                budget
-            } else {
-                self.recovery_budget.max(budget)
-            };
-            params.tip_stiffness =
-                link.desc.coupling == Coupling::Implicit && link.desc.tip.body().is_some();
-            let start = Instant::now();
-            let result = solve(&problem, &params, link.warm.as_ref());
-            link.solve_seconds = start.elapsed().as_secs_f64();
-            report.solve_seconds += link.solve_seconds;
-            match result {
-                Ok(s) => {
-                    report.solved += 1;
-                    report.max_iterations = report.max_iterations.max(s.report.iterations);
-                    link.warm = Some(s.state.clone());
-                    link.solved_relative = relative;
-                    link.solution = Some(s);
-                    link.last_error = None;
-                    link.failures = 0;
-                }
-                Err(e) => {
-                    report.failed += 1;
-                    link.failures += 1;
-                    link.total_failures += 1;
-                    link.last_error = Some(e);
-                }
-            }
-        }
-        // reset every touched body once, then add every rod's reactions
-        for link in &self.links {
-            for h in [Some(link.desc.base.body), link.desc.tip.body()]
-                .into_iter()
-                .flatten()
-            {
-                if let Some(b) = world.bodies.get_mut(h) {
-                    b.reset_forces(true);
-                    b.reset_torques(true);
-                }
-            }
-        }
-        for link in &mut self.links {
-            let Some(s) = &link.solution else { continue };
-            // each wrench acts at its attachment point where the body is now (an explicit
-            // link was solved at predicted poses: its moments are about the material points,
-            // which are here now)
-            let base_point = attachment_point(
-                world,
-                &link.desc.base,
-                s.shape.first().copied().unwrap_or_else(Point3::origin),
-            );
-            add_wrench(
-                world,
-                link.desc.base.body,
-                &negate(&s.base_wrench),
-                &base_point,
-            );
-            if let LinkTip::Clamp(a) | LinkTip::Pin(a) | LinkTip::Guide { guide: a, .. } =
-                &link.desc.tip
-            {
-                let tip_point = attachment_point(world, a, Point3::from(s.tip.translation.vector));
-                add_wrench(world, a.body, &negate(&s.tip_wrench), &tip_point);
-            }
-            if let LinkTip::Guide {
-                carried: Some(body),
-                ..
-            } = link.desc.tip
-            {
-                if let (Some(end), Some(b)) = (s.end, world.bodies.get_mut(body)) {
-                    b.set_next_kinematic_position(na_to_pose(&end));
-                }
-            }
-            // after a failed solve the springs keep their frames (and the bodies their last
-            // good wrench), so that they pull the bodies back towards the last good state
-            if link.desc.coupling == Coupling::Implicit && link.last_error.is_none() {
-                spring::update(world, link, self.damping_ratio);
-            }
-        }
-        report
+    pub(crate) fn links_mut(&mut self) -> impl Iterator<Item = &mut RodLink> {
+        self.links.values_mut()
     }
 
-    /// [`Rods::update`], then one world step; or, when some rod's ends would move too far
-    /// relative to each other in one step (see [`Rods::max_step_motion`]), m substeps of
-    /// dt/m, each an update and a world step (the report's `substeps`). The world's dt is
-    /// restored afterwards. User forces on the bodies the rods touch are replaced at every
-    /// update: to add some, call [`Rods::update`], add them, and step the world yourself
-    /// (then without substeps).
-    pub fn step(&mut self, world: &mut PhysicsWorld) -> StepReport {
-        let m = substeps::substeps_needed(
-            world,
-            self.links.iter(),
-            self.max_step_motion,
-            self.max_substeps,
-        );
-        let dt = world.integration_parameters.dt;
-        let substep = dt / m as f32;
-        world.integration_parameters.dt = substep;
-        let mut report = StepReport {
-            substeps: m,
-            substep_dt: f64::from(substep),
-            ..StepReport::default()
-        };
-        for _ in 0..m {
-            let r = self.update(world);
-            let start = Instant::now();
-            world.step();
-            report.world_seconds += start.elapsed().as_secs_f64();
-            report.solved += r.solved;
-            report.failed += r.failed;
-            report.max_iterations = report.max_iterations.max(r.max_iterations);
-            report.solve_seconds += r.solve_seconds;
-        }
-        world.integration_parameters.dt = dt;
-        report
+    pub(crate) fn links(&self) -> impl Iterator<Item = &RodLink> {
+        self.links.values()
     }
-}
-
-/// Where an attachment frame's origin is now (W), or `solved` if its body is gone.
-fn attachment_point(world: &PhysicsWorld, a: &Attachment, solved: Point3<f64>) -> Point3<f64> {
-    world.bodies.get(a.body).map_or(solved, |b| {
-        Point3::from(
-            (pose_to_na(b.position()) * a.body_from_frame)
-                .translation
-                .vector,
-        )
-    })
-}
-
-fn negate(w: &Wrench) -> Wrench {
-    Wrench::new(-w.moment, -w.force)
-}
-
-/// Adds a wrench (force at `point`, moment about `point`, W axes) to a dynamic body.
-fn add_wrench(world: &mut PhysicsWorld, body: RigidBodyHandle, w: &Wrench, point: &Point3<f64>) {
-    let Some(b) = world.bodies.get_mut(body) else {
-        return;
-    };
-    if !b.is_dynamic() || !w.force.iter().chain(w.moment.iter()).all(|v| v.is_finite()) {
-        return;
-    }
-    let com = vector_to_na(b.center_of_mass());
-    let torque = w.moment + (point.coords - com).cross(&w.force);
-    b.add_force(na_to_vector(&w.force), true);
-    b.add_torque(na_to_vector(&torque), true);
 }

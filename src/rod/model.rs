@@ -69,6 +69,20 @@ impl ElementModel {
     pub fn is_extensible(&self) -> bool {
         !matches!(self, ElementModel::Planar | ElementModel::Thin)
     }
+    /// The least model a rod needs (the one rule of `auto`, in the case format, the URDF
+    /// extension and the rapier layer alike): planar when the rod stays in its base's x–z
+    /// plane, spatial otherwise; with extension along the rod when its tip position is held
+    /// (a clamp or pin: an inextensible straight rod cannot move its tip along its axis, so
+    /// the held tip would be singular there; a guide has its free length instead)
+    /// \[docs/design.md §3\].
+    pub fn least(planar: bool, tip_position_held: bool) -> Self {
+        match (planar, tip_position_held) {
+            (true, false) => ElementModel::Planar,
+            (true, true) => ElementModel::PlanarExtensible,
+            (false, false) => ElementModel::Thin,
+            (false, true) => ElementModel::ThinExtensible,
+        }
+    }
     /// The name used by the case format.
     pub fn name(&self) -> &'static str {
         match self {

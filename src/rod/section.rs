@@ -52,6 +52,28 @@ pub struct Material {
     pub density: f64,
 }
 
+impl Material {
+    /// Structural steel: E = 200 GPa, G = 80 GPa, ρ = 7850 kg/m³.
+    pub const STEEL: Material = Material {
+        youngs_modulus: 200e9,
+        shear_modulus: 80e9,
+        density: 7850.0,
+    };
+    /// Aluminium alloy: E = 70 GPa, G = 26 GPa, ρ = 2700 kg/m³.
+    pub const ALUMINIUM: Material = Material {
+        youngs_modulus: 70e9,
+        shear_modulus: 26e9,
+        density: 2700.0,
+    };
+    /// The glass-fibre rod of Chen, Zhang & Wang's experiments: E = 56 GPa, G = 21.5 GPa
+    /// (CZ18 Table 1); ρ = 1900 kg/m³, a typical glass-fibre composite (the paper gives none).
+    pub const GLASS_FIBRE: Material = Material {
+        youngs_modulus: 56e9,
+        shear_modulus: 21.5e9,
+        density: 1900.0,
+    };
+}
+
 /// A straight uniform rod: length, section and material.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rod {
@@ -64,6 +86,14 @@ pub struct Rod {
 }
 
 impl Rod {
+    /// A rod of this length \[m\], section and material.
+    pub fn new(length: f64, section: Section, material: Material) -> Self {
+        Self {
+            length,
+            section,
+            material,
+        }
+    }
     /// E·I_xx \[N·m²\].
     pub fn bending_stiffness_x(&self) -> f64 {
         self.material.youngs_modulus * self.section.ixx

@@ -47,6 +47,44 @@ impl TipCondition {
     pub fn holds_position(&self) -> bool {
         !matches!(self, TipCondition::Load { .. })
     }
+
+    /// Whether this tip condition, with `gravity` (W), stays in the x–z plane of the base
+    /// frame `world_from_base` (deflection along x, rotation about y), for a rod of `length`
+    /// \[m\]: the planar models apply. `tol` is relative.
+    pub fn is_planar(
+        &self,
+        world_from_base: &Isometry3<f64>,
+        gravity: &Vector3<f64>,
+        length: f64,
+        tol: f64,
+    ) -> bool {
+        let b = world_from_base.inverse();
+        let small = |x: f64, scale: f64| x.abs() <= tol * scale.max(f64::MIN_POSITIVE);
+        let g = b.rotation * gravity;
+        if !small(g.y, g.norm()) {
+            return false;
+        }
+        let planar_pose = |pose: &Isometry3<f64>| {
+            let local = b * pose;
+            let r = local.rotation.to_rotation_matrix();
+            let axis_y = r.matrix().column(1).into_owned();
+            small(local.translation.vector.y, length) && small(1.0 - axis_y.y, 1.0)
+        };
+        match self {
+            TipCondition::Load { wrench, frame } => {
+                let (f, m) = match frame {
+                    LoadFrame::World => (b.rotation * wrench.force, b.rotation * wrench.moment),
+                    LoadFrame::Tip => (wrench.force, wrench.moment),
+                };
+                small(f.y, f.norm()) && small(m.x, m.norm()) && small(m.z, m.norm())
+            }
+            TipCondition::Pose(pose) => planar_pose(pose),
+            TipCondition::Pin(p) => small((b * nalgebra::Point3::from(*p)).y, length),
+            TipCondition::Guide {
+                world_from_guide, ..
+            } => planar_pose(world_from_guide),
+        }
+    }
 }
 
 /// One quasi-static rod problem.
@@ -82,45 +120,15 @@ impl Problem {
     /// Whether every load and target stays in the base frame's x–z plane (deflection along
     /// x, rotation about y), so that the planar models apply. `tol` is relative.
     pub fn is_planar(&self, tol: f64) -> bool {
-        let b = self.world_from_base.inverse();
-        let small = |x: f64, scale: f64| x.abs() <= tol * scale.max(f64::MIN_POSITIVE);
-        let g = b.rotation * self.gravity;
-        if !small(g.y, g.norm()) {
-            return false;
-        }
-        let planar_pose = |pose: &Isometry3<f64>| {
-            let local = b * pose;
-            let r = local.rotation.to_rotation_matrix();
-            let axis_y = r.matrix().column(1).into_owned();
-            small(local.translation.vector.y, self.rod.length) && small(1.0 - axis_y.y, 1.0)
-        };
-        match &self.tip {
-            TipCondition::Load { wrench, frame } => {
-                let (f, m) = match frame {
-                    LoadFrame::World => (b.rotation * wrench.force, b.rotation * wrench.moment),
-                    LoadFrame::Tip => (wrench.force, wrench.moment),
-                };
-                small(f.y, f.norm()) && small(m.x, m.norm()) && small(m.z, m.norm())
-            }
-            TipCondition::Pose(pose) => planar_pose(pose),
-            TipCondition::Pin(p) => small((b * nalgebra::Point3::from(*p)).y, self.rod.length),
-            TipCondition::Guide {
-                world_from_guide, ..
-            } => planar_pose(world_from_guide),
-        }
+        self.tip
+            .is_planar(&self.world_from_base, &self.gravity, self.rod.length, tol)
     }
 
     /// The least element model the problem needs (the case format's `auto`): planar when
     /// [`Problem::is_planar`], thin otherwise, with extension whenever the tip position is
     /// held by a pose or pin (a guide has its free length instead) \[design §3\].
     pub fn auto_model(&self) -> ElementModel {
-        let planar = self.is_planar(1e-12);
-        let extensible = matches!(self.tip, TipCondition::Pose(_) | TipCondition::Pin(_));
-        match (planar, extensible) {
-            (true, false) => ElementModel::Planar,
-            (true, true) => ElementModel::PlanarExtensible,
-            (false, false) => ElementModel::Thin,
-            (false, true) => ElementModel::ThinExtensible,
-        }
+        let held = matches!(self.tip, TipCondition::Pose(_) | TipCondition::Pin(_));
+        ElementModel::least(self.is_planar(1e-12), held)
     }
 }

@@ -9,10 +9,12 @@ use super::tree::AXIS_TOLERANCE;
 use crate::rapier::convert::vector_to_na;
 use crate::rapier::{Attachment, LinkError, LinkTip, RodLinkDesc, Rods};
 use crate::rod::ElementModel;
-use crate::solve::{Problem, TipCondition};
+use crate::solve::TipCondition;
 
-/// Inserts every planned rod (model `auto` resolved by [`auto_model`], a guide's effective
-/// length guessed from the load poses). The error is the rod's name and the rod layer's reason.
+/// Inserts every planned rod, with `model="auto"` resolved here (see docs/urdf-extension.md:
+/// planar when the mechanism keeps the rod in a plane, by [`ElementModel::least`]; the rod
+/// layer guesses a guide's starting length). The error is the rod's name and the rod
+/// layer's reason.
 pub(crate) fn insert_rods(
     world: &mut PhysicsWorld,
     rods: &mut Rods,
@@ -72,42 +74,28 @@ pub(crate) fn insert_rods(
                 },
             ),
         };
-        let mut rod = r.rod;
-        if let TipCondition::Guide {
-            world_from_guide,
-            total_length,
-        } = &condition
-        {
-            // the effective length's starting guess: the base-to-guide distance at load
-            let d =
-                (world_from_guide.translation.vector - world_from_base.translation.vector).norm();
-            rod.length = if d > 0.0 {
-                d.min(*total_length)
-            } else {
-                *total_length
-            };
-        }
-        let problem = Problem {
-            rod,
-            model: ElementModel::Thin,
-            segments: 1,
-            world_from_base,
-            gravity: if r.weight { gravity } else { Vector3::zeros() },
-            tip: condition,
-        };
         // a body held only by rods is not kept in the plane by any joint, and a floating
         // root lets the whole mechanism leave it
         let in_plane = fixed_root
             && std::iter::once(r.base_link.as_str())
                 .chain(r.tip.held().map(|(l, _)| l))
                 .all(|l| !plan.held_by_rods_only.contains(l));
-        let planar_axis = scene.planar_axis.filter(|_| in_plane);
-        let model = r
-            .model
-            .unwrap_or_else(|| auto_model(&problem, planar_axis.as_ref()));
+        let gravity = if r.weight { gravity } else { Vector3::zeros() };
+        let model = r.model.unwrap_or_else(|| {
+            let planar = in_plane
+                && scene.planar_axis.as_ref().is_some_and(|a| {
+                    let base_y = world_from_base.rotation * Vector3::y();
+                    base_y.cross(a).norm() < AXIS_TOLERANCE
+                })
+                && condition.is_planar(&world_from_base, &gravity, r.rod.length, AXIS_TOLERANCE);
+            ElementModel::least(
+                planar,
+                matches!(condition, TipCondition::Pose(_) | TipCondition::Pin(_)),
+            )
+        });
         let desc = RodLinkDesc {
             name: r.name.clone(),
-            rod,
+            rod: r.rod,
             model: Some(model),
             resolution: r.resolution,
             weight: r.weight,
@@ -121,24 +109,4 @@ pub(crate) fn insert_rods(
         scene.rods.insert(r.name.clone(), handle);
     }
     Ok(())
-}
-
-/// `model="auto"`: planar models when the rigid mechanism is planar about a (with a fixed
-/// root, and both the rod's base and tip links tied to the root by joints, not held by
-/// rods alone), the rod's base y axis is parallel to a and the rod's problem at load is
-/// planar (its tip in the base's x–z plane, loads and weight in it), so that it stays
-/// planar as the mechanism moves; the spatial models otherwise. Extensible when the tip position is held (clamp,
-/// pin), as [`Problem::auto_model`] chooses. The choice is made here, once, so that a
-/// spatial mechanism that happens to be planar at load does not get a planar rod.
-fn auto_model(problem: &Problem, planar_axis: Option<&Vector3<f64>>) -> ElementModel {
-    let base_y = problem.world_from_base.rotation * Vector3::y();
-    let planar = planar_axis.is_some_and(|a| base_y.cross(a).norm() < AXIS_TOLERANCE)
-        && problem.is_planar(AXIS_TOLERANCE);
-    let extensible = matches!(problem.tip, TipCondition::Pose(_) | TipCondition::Pin(_));
-    match (planar, extensible) {
-        (true, false) => ElementModel::Planar,
-        (true, true) => ElementModel::PlanarExtensible,
-        (false, false) => ElementModel::Thin,
-        (false, true) => ElementModel::ThinExtensible,
-    }
 }

@@ -236,3 +236,53 @@ fn simulate_exits_4_when_a_rod_ends_failed_and_fail_fast_stops_at_the_first() {
     assert!(stdout.lines().count() < 30, "{stdout}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--shape`: each rod's record carries its n + 1 centreline points and material frames;
+/// the wrist's roll twists the rod, so the frames' x axes turn along it, from the base's to
+/// the hand's (the tip frame's x axis is turned about z by the roll joint's angle).
+#[test]
+fn simulate_shape_gives_the_rods_points_and_frames_showing_the_twist() {
+    let file = urdf("wrist_twist.urdf");
+    let (code, stdout, stderr) = simulate(&[
+        file.to_str().expect("UTF-8"),
+        "--steps",
+        "120",
+        "--every",
+        "120",
+        "--target",
+        "wrist_roll=1",
+        "--shape",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let record: Value =
+        serde_json::from_str(stdout.lines().last().expect("a record")).expect("JSON");
+    let shape = &record["rods"][0]["shape"];
+    let points = shape["points"].as_array().expect("points");
+    let rotations = shape["rotations"].as_array().expect("rotations");
+    assert_eq!((points.len(), rotations.len()), (41, 41));
+    // the x axis of a frame: the first column of its row-major rotation
+    let x_angle = |r: &Value| {
+        let m = |i: usize, j: usize| r[i][j].as_f64().expect("a number");
+        m(1, 0).atan2(m(0, 0))
+    };
+    let roll = record["joints"]
+        .as_array()
+        .and_then(|j| j.iter().find(|j| j["name"] == "wrist_roll"))
+        .and_then(|j| j["position"].as_f64())
+        .expect("the roll");
+    assert!(
+        x_angle(&rotations[0]).abs() < 1e-9,
+        "the base frame is the stand's"
+    );
+    assert!(
+        (x_angle(&rotations[40]) - roll).abs() < 1e-4,
+        "tip twist {} against the roll {roll}",
+        x_angle(&rotations[40])
+    );
+    // and the twist grows along the rod (uniform torsion: half-way, half the roll)
+    assert!(
+        (x_angle(&rotations[20]) - roll / 2.0).abs() < 2e-2,
+        "{}",
+        x_angle(&rotations[20])
+    );
+}

@@ -111,6 +111,10 @@ pub(crate) struct SimulateArgs {
     /// Stop at the first step in which a rod fails to solve (exit code 4).
     #[arg(long)]
     pub(crate) fail_fast: bool,
+    /// Add each rod's deformed shape to its records: the centreline points and the
+    /// material frames at the element boundaries (JSON records only).
+    #[arg(long)]
+    pub(crate) shape: bool,
     /// The record format.
     #[arg(long, value_enum, default_value_t = Format::Jsonl)]
     pub(crate) format: Format,

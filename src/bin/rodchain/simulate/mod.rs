@@ -18,6 +18,10 @@
 //! - `end_position` (m, world): a guided rod's free end beyond the guide, else null;
 //! - `iterations` (Newton) and `solve_seconds` (wall time);
 //!
+//! - with `--shape`, `shape`: `points` (the centreline at the element boundaries) and
+//!   `rotations` (the material frames there, row-major, columns the section's x, y and the
+//!   tangent), base first;
+//!
 //! and for each motorised joint (sorted by name) its `position` (rad or m) and the `torque`
 //! (N·m, revolute) or `force` (N, prismatic) its motor applied to the child link about
 //! (along) the joint axis in the step's last substep (`UrdfScene::joint_motor_effort`).
@@ -52,12 +56,14 @@ enum Failure {
     Output(std::io::Error),
     /// A rod ended failed (or failed at all, with `--fail-fast`).
     Rod,
+    /// Options that do not go together.
+    Usage(&'static str),
 }
 
 /// The one mapping from failures to exit codes.
 fn exit_code(failure: &Failure) -> u8 {
     match failure {
-        Failure::Input(_) => 2,
+        Failure::Input(_) | Failure::Usage(_) => 2,
         Failure::Output(_) => 1,
         Failure::Rod => 4,
     }
@@ -72,6 +78,7 @@ pub(crate) fn run(args: &SimulateArgs) -> ExitCode {
                 Failure::Input(error) => eprintln!("rodchain: invalid: {error}"),
                 Failure::Output(error) => eprintln!("rodchain: cannot write the records: {error}"),
                 Failure::Rod => {}
+                Failure::Usage(message) => eprintln!("rodchain: invalid: {message}"),
             }
             ExitCode::from(exit_code(&failure))
         }
@@ -146,6 +153,11 @@ fn apply_ramps(
 
 /// Loads, sets the targets, steps and writes the records and the summary.
 fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
+    if args.shape && args.format == Format::Csv {
+        return Err(Failure::Usage(
+            "--shape adds nested arrays to the records: use it with --format jsonl",
+        ));
+    }
     let [gx, gy, gz] = args.gravity;
     let mut world = PhysicsWorld {
         gravity: Vector::new(gx as f32, gy as f32, gz as f32),
@@ -215,6 +227,7 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
             rods: &rods,
             scene: &scene,
             world: &world,
+            shape: args.shape,
         };
         let r = record(step, step as f64 * args.dt, &report, &sources);
         let line = match args.format {

@@ -23,6 +23,33 @@ pub(crate) struct RodRecord<'a> {
     pub(crate) end_position: Option<[f64; 3]>,
     pub(crate) iterations: Option<usize>,
     pub(crate) solve_seconds: f64,
+    /// With `--shape`: the deformed rod.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) shape: Option<ShapeRecord>,
+}
+
+/// A rod's shape: the centreline points and the material frames at the element
+/// boundaries (W; a rotation is row-major, its columns the section's x, y and the tangent).
+#[derive(Serialize)]
+pub(crate) struct ShapeRecord {
+    pub(crate) points: Vec<[f64; 3]>,
+    pub(crate) rotations: Vec<[[f64; 3]; 3]>,
+}
+
+impl ShapeRecord {
+    fn of(shape: &rodchain::rapier::RodShape) -> Self {
+        Self {
+            points: shape.points.iter().map(|p| [p.x, p.y, p.z]).collect(),
+            rotations: shape
+                .frames
+                .iter()
+                .map(|f| {
+                    let m = f.rotation.to_rotation_matrix().into_inner();
+                    [0, 1, 2].map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]])
+                })
+                .collect(),
+        }
+    }
 }
 
 /// What a motor applied: a torque (revolute) or a force (prismatic).
@@ -57,7 +84,7 @@ fn array(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-fn rod_record<'a>(name: &'a str, link: &RodLink) -> RodRecord<'a> {
+fn rod_record<'a>(name: &'a str, link: &RodLink, with_shape: bool) -> RodRecord<'a> {
     let mut record = RodRecord {
         name,
         status: "converged",
@@ -73,6 +100,7 @@ fn rod_record<'a>(name: &'a str, link: &RodLink) -> RodRecord<'a> {
         end_position: None,
         iterations: None,
         solve_seconds: link.solve_seconds,
+        shape: None,
     };
     match (&link.solution, &link.last_error) {
         (_, Some(error)) => {
@@ -96,6 +124,9 @@ fn rod_record<'a>(name: &'a str, link: &RodLink) -> RodRecord<'a> {
             record.base_moment = Some(array(&s.base_wrench.moment));
             record.end_position = s.end.map(|e| array(&e.translation.vector));
             record.iterations = Some(s.report.iterations);
+            if with_shape {
+                record.shape = link.shape().as_ref().map(ShapeRecord::of);
+            }
         }
     }
     record
@@ -108,6 +139,8 @@ pub(crate) struct Sources<'a> {
     pub(crate) rods: &'a Rods,
     pub(crate) scene: &'a UrdfScene,
     pub(crate) world: &'a PhysicsWorld,
+    /// Whether the records carry the rods' shapes.
+    pub(crate) shape: bool,
 }
 
 /// The record of step `step` (1-based) ending at `time`.
@@ -125,7 +158,12 @@ pub(crate) fn record<'a>(
         rods: sources
             .rod_names
             .iter()
-            .filter_map(|n| sources.rods.by_name(n).map(|link| rod_record(n, link)))
+            .filter_map(|n| {
+                sources
+                    .rods
+                    .by_name(n)
+                    .map(|link| rod_record(n, link, sources.shape))
+            })
             .collect(),
         joints: sources
             .motor_names

@@ -1,0 +1,56 @@
+//! A rod link's deformed shape with its material frames, for drawing a scene.
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
+
+use super::link::RodLink;
+use crate::rod::chain::Frame;
+
+/// The rod's centreline and material frames at the element boundaries, in W, from its last
+/// converged solution: `frames[k]` sits at `points[k]`, its z axis along the rod's tangent
+/// there and its x and y the section's principal axes, so that twist shows as the x axes
+/// turning along the rod (base first, tip last; n + 1 of each).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RodShape {
+    /// The centreline points (W) \[m\].
+    pub points: Vec<Point3<f64>>,
+    /// The material frames (world_from_section).
+    pub frames: Vec<Isometry3<f64>>,
+}
+
+impl RodLink {
+    /// The rod's shape and material frames at its last converged solution (`None` before
+    /// one). The frame of a half-element is constant along it, so the frame at boundary k
+    /// is the one that enters element k (the base frame for k = 0) and the tip frame at the
+    /// end.
+    pub fn shape(&self) -> Option<RodShape> {
+        let s = self.solution.as_ref()?;
+        let world_from_base = self.solved_base?;
+        let kin = s.chain.forward(&s.state.q);
+        let to_world = |f: &Frame| {
+            world_from_base
+                * Isometry3::from_parts(
+                    Translation3::from(f.position),
+                    UnitQuaternion::from_rotation_matrix(
+                        &nalgebra::Rotation3::from_matrix_unchecked(f.rotation),
+                    ),
+                )
+        };
+        let mut frames: Vec<Isometry3<f64>> = kin
+            .joint_frames
+            .iter()
+            .zip(&kin.shape)
+            .map(|(g, p)| {
+                to_world(&Frame {
+                    rotation: g.rotation,
+                    position: *p,
+                })
+            })
+            .collect();
+        frames.push(to_world(&kin.tip));
+        let points = frames
+            .iter()
+            .map(|f| Point3::from(f.translation.vector))
+            .collect();
+        Some(RodShape { points, frames })
+    }
+}

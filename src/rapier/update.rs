@@ -1,0 +1,254 @@
+//! One world step of the rods: read poses → solve → apply → springs → (sub)step
+//! (`ARCHITECTURE.md`, "The life of one engine step"; `docs/coupling.md`).
+
+use std::time::Instant;
+
+use nalgebra::{Point3, Vector3};
+use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
+
+use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
+use super::error::StepError;
+use super::explicit;
+use super::link::{Attachment, Coupling, LinkTip, RodLinkDesc};
+use super::rods::{bodies_of, Rods, StepReport};
+use super::spring;
+use super::substeps;
+use crate::math::Wrench;
+use crate::solve::{solve, Problem, TipCondition};
+
+/// The problem a link poses at the world's current body poses.
+pub(crate) fn problem_of(
+    world: &PhysicsWorld,
+    link: &RodLinkDesc,
+    model: crate::rod::ElementModel,
+    segments: usize,
+) -> Option<Problem> {
+    // an explicit link is solved at the poses half a step ahead (see `explicit`)
+    let pose = |h: RigidBodyHandle| {
+        world.bodies.get(h).map(|b| match link.coupling {
+            Coupling::Explicit => explicit::predicted_pose(world, b),
+            Coupling::Implicit => pose_to_na(b.position()),
+        })
+    };
+    let world_from_base = pose(link.base.body)? * link.base.body_from_frame;
+    let tip = match &link.tip {
+        LinkTip::Free { load, frame } => TipCondition::Load {
+            wrench: *load,
+            frame: *frame,
+        },
+        LinkTip::Clamp(a) => TipCondition::Pose(pose(a.body)? * a.body_from_frame),
+        LinkTip::Pin(a) => {
+            TipCondition::Pin((pose(a.body)? * a.body_from_frame).translation.vector)
+        }
+        LinkTip::Guide {
+            guide,
+            total_length,
+            ..
+        } => TipCondition::Guide {
+            world_from_guide: pose(guide.body)? * guide.body_from_frame,
+            total_length: *total_length,
+        },
+    };
+    let gravity = if link.weight {
+        vector_to_na(world.gravity)
+    } else {
+        Vector3::zeros()
+    };
+    Some(Problem {
+        rod: link.rod,
+        model,
+        segments,
+        world_from_base,
+        gravity,
+        tip,
+    })
+}
+
+impl Rods {
+    /// Solves every rod at the bodies' current poses and applies the results, without
+    /// stepping: 1. read poses (f64 relative poses); 2. solve, warm-started; a failed solve
+    /// keeps the last good state and reports; 3. reset the touched bodies' user forces and
+    /// apply each rod's negated end wrenches (force at the attachment point, torque about
+    /// the centre of mass); 4. re-anchor the implicit springs; 5. place carried bodies.
+    pub fn update(&mut self, world: &mut PhysicsWorld) -> StepReport {
+        let mut report = StepReport::default();
+        let dt = f64::from(world.integration_parameters.dt);
+        let (iteration_budget, recovery_budget, max_step_motion, base_params) = (
+            self.iteration_budget,
+            self.recovery_budget,
+            self.max_step_motion,
+            self.params,
+        );
+        for link in self.links_mut() {
+            let relative = substeps::relative_pose(world, link);
+            link.last_relative = relative.map(|g| (g, dt));
+            let gone = bodies_of(&link.desc)
+                .into_iter()
+                .find(|(h, _)| world.bodies.get(*h).is_none());
+            let problem = problem_of(world, &link.desc, link.model, link.segments);
+            let (Some(problem), None) = (problem, gone) else {
+                link.failures += 1;
+                link.total_failures += 1;
+                report.failed += 1;
+                link.last_error = Some(StepError::BodyRemoved {
+                    end: gone.map_or("base", |(_, end)| end),
+                });
+                continue;
+            };
+            // the budget grows with how far the ends moved since the last solve: the warm
+            // path then takes several continuation steps, as a substepped world would
+            let moved = match (&link.solved_relative, &relative) {
+                (Some(a), Some(b)) => substeps::motion(a, b, link.desc.rod.length),
+                _ => 0.0,
+            };
+            let legs = if max_step_motion > 0.0 && moved.is_finite() {
+                ((moved / max_step_motion).ceil() as usize).max(1)
+            } else {
+                1
+            };
+            let budget = (iteration_budget * legs).min(recovery_budget.max(iteration_budget));
+            let mut params = base_params;
+            params.max_warm_iterations = budget;
+            params.max_total_iterations = if link.failures == 0 {
+                budget
+            } else {
+                recovery_budget.max(budget)
+            };
+            params.tip_stiffness =
+                link.desc.coupling == Coupling::Implicit && link.desc.tip.body().is_some();
+            let start = Instant::now();
+            let result = solve(&problem, &params, link.warm.as_ref());
+            link.solve_seconds = start.elapsed().as_secs_f64();
+            report.solve_seconds += link.solve_seconds;
+            match result {
+                Ok(s) => {
+                    report.solved += 1;
+                    report.max_iterations = report.max_iterations.max(s.report.iterations);
+                    link.warm = Some(s.state.clone());
+                    link.solved_relative = relative;
+                    link.solved_base = Some(problem.world_from_base);
+                    link.solution = Some(s);
+                    link.last_error = None;
+                    link.failures = 0;
+                }
+                Err(e) => {
+                    report.failed += 1;
+                    link.failures += 1;
+                    link.total_failures += 1;
+                    link.last_error = Some(StepError::Solve(e));
+                }
+            }
+        }
+        // reset every touched body once, then add every rod's reactions
+        for link in self.links() {
+            for h in [Some(link.desc.base.body), link.desc.tip.body()]
+                .into_iter()
+                .flatten()
+            {
+                if let Some(b) = world.bodies.get_mut(h) {
+                    b.reset_forces(true);
+                    b.reset_torques(true);
+                }
+            }
+        }
+        let damping_ratio = self.damping_ratio;
+        for link in self.links_mut() {
+            let Some(s) = &link.solution else { continue };
+            // each wrench acts at its attachment point where the body is now (an explicit
+            // link was solved at predicted poses: its moments are about the material points,
+            // which are here now)
+            let base_point = attachment_point(
+                world,
+                &link.desc.base,
+                s.shape.first().copied().unwrap_or_else(Point3::origin),
+            );
+            add_wrench(
+                world,
+                link.desc.base.body,
+                &negate(&s.base_wrench),
+                &base_point,
+            );
+            if let LinkTip::Clamp(a) | LinkTip::Pin(a) | LinkTip::Guide { guide: a, .. } =
+                &link.desc.tip
+            {
+                let tip_point = attachment_point(world, a, Point3::from(s.tip.translation.vector));
+                add_wrench(world, a.body, &negate(&s.tip_wrench), &tip_point);
+            }
+            if let LinkTip::Guide {
+                carried: Some(body),
+                ..
+            } = link.desc.tip
+            {
+                if let (Some(end), Some(b)) = (s.end, world.bodies.get_mut(body)) {
+                    b.set_next_kinematic_position(na_to_pose(&end));
+                }
+            }
+            // after a failed solve the springs keep their frames (and the bodies their last
+            // good wrench), so that they pull the bodies back towards the last good state
+            if link.desc.coupling == Coupling::Implicit && link.last_error.is_none() {
+                spring::update(world, link, damping_ratio);
+            }
+        }
+        report
+    }
+
+    /// [`Rods::update`], then one world step; or, when some rod's ends would move too far
+    /// relative to each other in one step (see [`Rods::max_step_motion`]), m substeps of
+    /// dt/m, each an update and a world step (the report's `substeps`). The world's dt is
+    /// restored afterwards. User forces on the bodies the rods touch are replaced at every
+    /// update: to add some, call [`Rods::update`], add them, and step the world yourself
+    /// (then without substeps).
+    pub fn step(&mut self, world: &mut PhysicsWorld) -> StepReport {
+        let m =
+            substeps::substeps_needed(world, self.links(), self.max_step_motion, self.max_substeps);
+        let dt = world.integration_parameters.dt;
+        let substep = dt / m as f32;
+        world.integration_parameters.dt = substep;
+        let mut report = StepReport {
+            substeps: m,
+            substep_dt: f64::from(substep),
+            ..StepReport::default()
+        };
+        for _ in 0..m {
+            let r = self.update(world);
+            let start = Instant::now();
+            world.step();
+            report.world_seconds += start.elapsed().as_secs_f64();
+            report.solved += r.solved;
+            report.failed += r.failed;
+            report.max_iterations = report.max_iterations.max(r.max_iterations);
+            report.solve_seconds += r.solve_seconds;
+        }
+        world.integration_parameters.dt = dt;
+        report
+    }
+}
+
+/// Where an attachment frame's origin is now (W), or `solved` if its body is gone.
+fn attachment_point(world: &PhysicsWorld, a: &Attachment, solved: Point3<f64>) -> Point3<f64> {
+    world.bodies.get(a.body).map_or(solved, |b| {
+        Point3::from(
+            (pose_to_na(b.position()) * a.body_from_frame)
+                .translation
+                .vector,
+        )
+    })
+}
+
+fn negate(w: &Wrench) -> Wrench {
+    Wrench::new(-w.moment, -w.force)
+}
+
+/// Adds a wrench (force at `point`, moment about `point`, W axes) to a dynamic body.
+fn add_wrench(world: &mut PhysicsWorld, body: RigidBodyHandle, w: &Wrench, point: &Point3<f64>) {
+    let Some(b) = world.bodies.get_mut(body) else {
+        return;
+    };
+    if !b.is_dynamic() || !w.force.iter().chain(w.moment.iter()).all(|v| v.is_finite()) {
+        return;
+    }
+    let com = vector_to_na(b.center_of_mass());
+    let torque = w.moment + (point.coords - com).cross(&w.force);
+    b.add_force(na_to_vector(&w.force), true);
+    b.add_torque(na_to_vector(&torque), true);
+}
