@@ -12,6 +12,7 @@
 //! | `builder` | [`RodLinkBuilder`] |
 //! | `link` | the plain description ([`RodLinkDesc`], [`LinkTip`], [`Attachment`]) and a link's state ([`RodLink`]) |
 //! | `handle` | generational [`RodHandle`]s |
+//! | `problem` | the equilibrium problem a link poses at the world's poses |
 //! | `rods` | [`Rods`]: insert, get, remove |
 //! | `update` | one step: read poses, solve, apply, springs, substeps |
 //! | `split`, `spring`, `explicit`, `substeps` | the coupling |
@@ -24,6 +25,7 @@ mod error;
 mod explicit;
 mod handle;
 mod link;
+mod problem;
 mod rods;
 mod shape;
 pub mod split;

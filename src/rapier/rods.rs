@@ -12,6 +12,7 @@ use super::error::LinkError;
 use super::explicit;
 use super::handle::{Arena, RodHandle};
 use super::link::{Coupling, LinkTip, RodLink, RodLinkDesc, RodResolution};
+use super::problem::bodies_of;
 use crate::rod::ElementModel;
 use crate::solve::{solve_to_tolerance_with, Extrapolation, Problem, SolveParams};
 
@@ -109,21 +110,6 @@ impl Default for Rods {
             max_substeps: 16,
         }
     }
-}
-
-/// The bodies a description names, with what they are to the rod.
-pub(crate) fn bodies_of(desc: &RodLinkDesc) -> Vec<(RigidBodyHandle, &'static str)> {
-    let mut out = vec![(desc.base.body, "base")];
-    if let Some(tip) = desc.tip.body() {
-        out.push((tip, "tip"));
-    }
-    if let LinkTip::Guide {
-        carried: Some(c), ..
-    } = desc.tip
-    {
-        out.push((c, "carried"));
-    }
-    out
 }
 
 impl Rods {
@@ -255,7 +241,7 @@ impl Rods {
         model: ElementModel,
     ) -> Option<Problem> {
         // n is a placeholder: choosing it from a tolerance sets its own
-        super::update::problem_of(world, desc, model, 1)
+        super::problem::problem_of(world, desc, model, 1)
     }
 
     /// Removes a rod link and what it put into the world: its spring joints, and its last

@@ -3,66 +3,18 @@
 
 use std::time::Instant;
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::Point3;
 use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
 
 use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
 use super::error::StepError;
-use super::explicit;
-use super::link::{Attachment, Coupling, LinkTip, RodLinkDesc};
-use super::rods::{bodies_of, Rods, StepReport};
+use super::link::{Attachment, Coupling, LinkTip};
+use super::problem::{bodies_of, problem_of};
+use super::rods::{Rods, StepReport};
 use super::spring;
 use super::substeps;
 use crate::math::Wrench;
-use crate::solve::{solve, Problem, TipCondition};
-
-/// The problem a link poses at the world's current body poses.
-pub(crate) fn problem_of(
-    world: &PhysicsWorld,
-    link: &RodLinkDesc,
-    model: crate::rod::ElementModel,
-    segments: usize,
-) -> Option<Problem> {
-    // an explicit link is solved at the poses half a step ahead (see `explicit`)
-    let pose = |h: RigidBodyHandle| {
-        world.bodies.get(h).map(|b| match link.coupling {
-            Coupling::Explicit => explicit::predicted_pose(world, b),
-            Coupling::Implicit => pose_to_na(b.position()),
-        })
-    };
-    let world_from_base = pose(link.base.body)? * link.base.body_from_frame;
-    let tip = match &link.tip {
-        LinkTip::Free { load, frame } => TipCondition::Load {
-            wrench: *load,
-            frame: *frame,
-        },
-        LinkTip::Clamp(a) => TipCondition::Pose(pose(a.body)? * a.body_from_frame),
-        LinkTip::Pin(a) => {
-            TipCondition::Pin((pose(a.body)? * a.body_from_frame).translation.vector)
-        }
-        LinkTip::Guide {
-            guide,
-            total_length,
-            ..
-        } => TipCondition::Guide {
-            world_from_guide: pose(guide.body)? * guide.body_from_frame,
-            total_length: *total_length,
-        },
-    };
-    let gravity = if link.weight {
-        vector_to_na(world.gravity)
-    } else {
-        Vector3::zeros()
-    };
-    Some(Problem {
-        rod: link.rod,
-        model,
-        segments,
-        world_from_base,
-        gravity,
-        tip,
-    })
-}
+use crate::solve::solve;
 
 impl Rods {
     /// Solves every rod at the bodies' current poses and applies the results, without
