@@ -1,7 +1,7 @@
 //! The paper's compliant parallel manipulator (CZ18 §5) in a rapier world: over
-//! q1 ∈ [0, 0.8] the rods' effective length and the end-effector agree with the fixed–guided
-//! closed form, the guide carries no force along its axis, and the actuator torque read from
-//! rapier is the virtual-work torque of the rod reactions.
+//! q1 ∈ [0, 0.8] the rods' effective length, their guide forces and the end-effector agree
+//! with the fixed–guided closed form, and the actuator torque read from rapier is the
+//! virtual-work torque of the closed form's guide forces (signed).
 
 use rodchain_reference as reference;
 
@@ -38,35 +38,40 @@ fn manipulator_matches_fixed_guided_closed_form_and_virtual_work_over_q1() {
                 link.last_error
             );
             let l = s.state.length;
+            // the motor must hold the guides' generalised force F·∂p/∂q1, F the closed
+            // form's lateral force (the guide force has no component along the guide axis,
+            // ≈ z: the platform tilts by ~1e-4 rad)
+            let dp = Vector3::new(R0 * q1.cos(), 0.0, -R0 * q1.sin());
             if x.abs() < 1e-12 {
                 assert!((l - H0).abs() < 1e-6, "q1 = 0: straight rod length {l}");
-            } else {
-                let exact = reference::guided::fixed_guided_through(ei, x, z).expect("closed form");
-                // 1e-4 m asked; the chain's n = 50 error is ~7e-5·l ≈ 6e-6 m, the platform's
-                // tilt under the rods' load ~1e-4 rad·0.035 m
-                assert!(
-                    (l - exact.effective_length).abs() < 1e-4,
-                    "q1 = {target}: l = {l}, closed form {} ({steps} steps)",
-                    exact.effective_length
-                );
-                if i == 0 {
-                    let want = Vector3::new(x, 0.0, z + (L0 - exact.effective_length));
-                    let got = m.end_effector();
-                    assert!(
-                        (got - want).norm() < 1e-4,
-                        "q1 = {target}: end-effector {got:?}, closed form {want:?}"
-                    );
-                }
+                continue;
             }
-            // the force along the guide axis vanishes (relative to the lateral force)
-            let axis = m.guide(i).rotation * Vector3::z();
+            let exact = reference::guided::fixed_guided_through(ei, x, z).expect("closed form");
+            // 1e-4 m asked; the chain's n = 50 error is ~7e-5·l ≈ 6e-6 m, the platform's
+            // tilt under the rods' load ~1e-4 rad·0.035 m
+            assert!(
+                (l - exact.effective_length).abs() < 1e-4,
+                "q1 = {target}: l = {l}, closed form {} ({steps} steps)",
+                exact.effective_length
+            );
+            // the lateral force against the closed form, signed: P ∝ EI/l², so the 6e-6 m
+            // error of l is 1.5e-4 of P, and the platform's 1e-4 rad tilt turns 1e-4 of it
             let f = s.tip_wrench.force;
-            let along = f.dot(&axis).abs();
-            let lateral = (f - axis * f.dot(&axis)).norm();
-            assert!(along <= 1e-6 * lateral.max(1e-9), "q1 = {target}: rod {i}: force along the guide {along:e} N against lateral {lateral:e} N");
-            // the motor must hold the guide force's generalised force F·∂p/∂q1
-            let dp = Vector3::new(R0 * q1.cos(), 0.0, -R0 * q1.sin());
-            virtual_work += f.dot(&dp);
+            assert!(
+                (f.x - exact.lateral_force).abs() < 2e-3 * exact.lateral_force.abs(),
+                "q1 = {target}: rod {i}: lateral guide force {} N, closed form {} N",
+                f.x,
+                exact.lateral_force
+            );
+            if i == 0 {
+                let want = Vector3::new(x, 0.0, z + (L0 - exact.effective_length));
+                let got = m.end_effector();
+                assert!(
+                    (got - want).norm() < 1e-4,
+                    "q1 = {target}: end-effector {got:?}, closed form {want:?}"
+                );
+            }
+            virtual_work += exact.lateral_force * dp.x;
         }
         let torque = m.actuator_torque();
         if virtual_work.abs() > 1e-6 {
@@ -143,14 +148,20 @@ fn shipped_urdf_manipulator_matches_closed_form_and_virtual_work() {
                 "q1 = {target}: {name}: end {end:?}, closed form {want:?}"
             );
             let f = s.tip_wrench.force;
-            let lateral = (f - axis * f.dot(&axis)).norm();
+            // the guide's lateral force against the closed form, signed; the platform's tilt
+            // (up to 5e-3 rad at q1 = 0.8, outside the closed form) changes it by up to 0.9 %
             assert!(
-                f.dot(&axis).abs() <= 1e-6 * lateral,
-                "q1 = {target}: {name}: axial guide force"
+                (f.x - exact.lateral_force).abs() < 2e-2 * exact.lateral_force.abs(),
+                "q1 = {target}: {name}: lateral guide force {} N, closed form {} N",
+                f.x,
+                exact.lateral_force
             );
             virtual_work += f.dot(&nalgebra::Vector3::new(R0 * q1.cos(), 0.0, -R0 * q1.sin()));
         }
-        let rel = (torque.abs() - virtual_work.abs()).abs() / virtual_work.abs();
+        // signed: the motor holds the generalised force of the rods on the platform,
+        // τ₁ = Σ f·∂p/∂q₁ (f the guides' force on the rods), about +y as rapier3d-urdf
+        // builds the joint from the file's axis
+        let rel = (torque - virtual_work).abs() / virtual_work.abs();
         assert!(rel < 0.01, "q1 = {target}: motor torque {torque} N·m against virtual work {virtual_work} N·m ({rel:e})");
     }
 }
