@@ -87,7 +87,8 @@ pub struct RodLinkDesc {
     pub rod: Rod,
     /// The element model; `None` picks the least the boundary conditions need.
     pub model: Option<ElementModel>,
-    /// n, or a tolerance to choose it from. Default: 50 elements.
+    /// n, or a tolerance to choose it from ([`RodLinkBuilder`](super::RodLinkBuilder) sets
+    /// 50 elements unless told otherwise).
     pub resolution: RodResolution,
     /// Whether the rod carries its own weight (world gravity, `rod.material.density`).
     pub weight: bool,
@@ -95,7 +96,7 @@ pub struct RodLinkDesc {
     pub base: Attachment,
     /// The tip condition.
     pub tip: LinkTip,
-    /// How the wrench reaches the bodies. Default [`Coupling::Implicit`].
+    /// How the wrench reaches the bodies ([`Coupling::default`] is [`Coupling::Implicit`]).
     pub coupling: Coupling,
 }
 

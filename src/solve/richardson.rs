@@ -15,7 +15,8 @@
 //! of the strain: measured by `rodchain bench` on the paper's rod, the pairs of the `full`
 //! model (shear joints, shear strain ~1e-5) converge as n⁻³, and those of the
 //! `*-extensible` models as n⁻⁴ down to about 1e-9·L, where an O(h) term of the axial
-//! strain remains. [`super::resolution`] measures the order instead of assuming it.
+//! strain remains. The resolution study (`resolution.rs`, which calls this module) measures
+//! the order instead of assuming it.
 //!
 //! **The tip pose** is combined on SE(3), not by averaging matrices:
 //! g* = g₂ · exp(⅓ · log(g₁⁻¹ g₂)). Why: write each result as the exact pose moved by a

@@ -22,9 +22,10 @@ fn simulate(args: &[&str]) -> (i32, String, String) {
 
 /// One second of the manipulator driven to q1 = 0.3. At q1 = 0.3 the guide is
 /// x = r0 sin q1 = 0.022 m off its clamp and z = h0 − r0 (1 − cos q1) = 0.0767 m above it,
-/// so l ≈ 0.08 m. At 32 substeps × 8 sweeps rapier's impulse joints hold the parallelogram
-/// under the rods' ~24 N guide forces (the default 8 × 4 does not: the platform tilts by
-/// 0.02 rad and the motor torque is 26 % low, measured; see docs/urdf-extension.md).
+/// so l ≈ 0.08 m. At 32 substeps × 8 sweeps (simulate's defaults, given explicitly so the
+/// test does not change with them) rapier's impulse joints hold the parallelogram under the
+/// rods' ~24 N guide forces; at 8 × 4 they do not (the platform tilts by 0.02 rad and the
+/// motor torque is 26 % low; see docs/urdf-extension.md).
 #[test]
 fn simulate_drives_the_manipulator_to_its_q1_target_with_both_rods_converged() {
     let file = urdf("planar_manipulator.urdf");
