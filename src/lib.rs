@@ -2,6 +2,7 @@
 #![warn(missing_docs, unreachable_pub)]
 #![warn(clippy::print_stdout, clippy::allow_attributes_without_reason)]
 
+pub mod contact;
 pub mod math;
 pub mod rod;
 pub mod solve;

@@ -33,9 +33,12 @@
 //!   the multiple-shooting Newton engine in [`shooting`].
 //! * [`guided`] – planar fixed–guided rod by antisymmetry.
 //! * [`helix`] – exact helical solution for a tip couple on an isotropic rod.
+//! * [`contact`] – planar rods against a wall (frictionless, and Coulomb stick/slip), a
+//!   cylinder (point contact at an unknown location) and a floor (a heavy rod's touchdown).
 
 #![warn(missing_docs)]
 
+pub mod contact;
 pub mod elastica;
 pub mod elliptic;
 pub mod guided;

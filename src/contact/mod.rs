@@ -1,0 +1,19 @@
+//! Contact between the rod and rigid obstacles: the geometry the equilibrium needs
+//! \[contact.md\].
+//!
+//! | symbol | identifier |
+//! |---|---|
+//! | φ(x), n = ∇φ, ∇²φ (an obstacle's signed distance) | [`Obstacle::proximity`], [`Proximity`] |
+//! | r (tube radius), the capsule of element i | [`Tube::radius`], [`Tube::capsule`] |
+//! | g_i = φ(x_i) − r (a node's gap) | [`NodeProximity::gap`] |
+//!
+//! This module knows nalgebra alone; its parry3d view (feature `parry`) is [`parry`]-side
+//! only, and the rapier world query lives in `rapier::contact`.
+
+mod obstacle;
+#[cfg(feature = "parry")]
+pub mod parry;
+mod tube;
+
+pub use obstacle::{Obstacle, Proximity};
+pub use tube::{Aabb, NodeProximity, Tube};
