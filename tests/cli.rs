@@ -12,6 +12,8 @@ use serde_json::{json, Value};
 
 #[path = "cli/bench.rs"]
 mod bench;
+#[path = "cli/obstacles.rs"]
+mod obstacles;
 
 /// One run of the binary.
 struct Run {

@@ -38,6 +38,12 @@ pub struct Case {
     pub base: Option<BaseInput>,
     /// What holds or loads the tip: exactly one of `load`, `pose`, `pin`, `guide`.
     pub tip: TipInput,
+    /// Rigid obstacles the rod may touch (`docs/case-format.md`, Contact). Default: none.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleInput>,
+    /// μ ≥ 0, Coulomb's friction coefficient between the rod and every obstacle. Default:
+    /// frictionless.
+    pub friction: Option<f64>,
 }
 
 /// `rod`: length, section and material.
@@ -55,6 +61,9 @@ pub struct RodInput {
     /// ρ \[kg/m³\]; default 0. Only used with `gravity`.
     #[serde(default)]
     pub density: f64,
+    /// r \[m\], the radius of the tube the obstacles see about the centreline; default the
+    /// circle's radius (required with obstacles for a `general` section).
+    pub contact_radius: Option<f64>,
 }
 
 /// `rod.section`: exactly one of `circle` or `general`.
@@ -252,6 +261,105 @@ impl TryFrom<TipFields> for TipInput {
             }
         };
         Ok(tip)
+    }
+}
+
+/// One entry of `obstacles`: exactly one of `plane`, `sphere`, `capsule`, `cuboid`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(try_from = "ObstacleFields")]
+pub enum ObstacleInput {
+    /// `{ "plane": { "point": p, "normal": n } }`: the half-space behind the plane.
+    Plane(PlaneInput),
+    /// `{ "sphere": { "center": c, "radius": R } }`.
+    Sphere(SphereInput),
+    /// `{ "capsule": { "a": a, "b": b, "radius": R } }`: the points within R of the segment ab.
+    Capsule(CapsuleInput),
+    /// `{ "cuboid": { "center": c, "rotation": R, "half_extents": h } }`.
+    Cuboid(CuboidInput),
+}
+
+/// `obstacles[i].plane`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlaneInput {
+    /// A point of the plane in W \[m\].
+    pub point: Vec3,
+    /// The normal in W, pointing out of the obstacle (towards the rod); scaled to unit length.
+    pub normal: Vec3,
+}
+
+/// `obstacles[i].sphere`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SphereInput {
+    /// The centre in W \[m\].
+    pub center: Vec3,
+    /// R \[m\].
+    pub radius: f64,
+}
+
+/// `obstacles[i].capsule`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CapsuleInput {
+    /// One end of the axis in W \[m\].
+    pub a: Vec3,
+    /// The other end of the axis in W \[m\].
+    pub b: Vec3,
+    /// R \[m\].
+    pub radius: f64,
+}
+
+/// `obstacles[i].cuboid`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CuboidInput {
+    /// The centre in W \[m\].
+    pub center: Vec3,
+    /// The box's axes in W (columns), row-major; default identity.
+    pub rotation: Option<Rows3>,
+    /// Half the side along each of the box's axes \[m\].
+    pub half_extents: Vec3,
+}
+
+/// An obstacle as the JSON object holds it, before "exactly one" is checked.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObstacleFields {
+    plane: Option<PlaneInput>,
+    sphere: Option<SphereInput>,
+    capsule: Option<CapsuleInput>,
+    cuboid: Option<CuboidInput>,
+}
+
+impl TryFrom<ObstacleFields> for ObstacleInput {
+    type Error = String;
+    fn try_from(f: ObstacleFields) -> Result<Self, String> {
+        let given: Vec<&str> = [
+            ("plane", f.plane.is_some()),
+            ("sphere", f.sphere.is_some()),
+            ("capsule", f.capsule.is_some()),
+            ("cuboid", f.cuboid.is_some()),
+        ]
+        .into_iter()
+        .filter_map(|(name, present)| present.then_some(name))
+        .collect();
+        Ok(match (f.plane, f.sphere, f.capsule, f.cuboid) {
+            (Some(p), None, None, None) => ObstacleInput::Plane(p),
+            (None, Some(s), None, None) => ObstacleInput::Sphere(s),
+            (None, None, Some(c), None) => ObstacleInput::Capsule(c),
+            (None, None, None, Some(c)) => ObstacleInput::Cuboid(c),
+            _ => {
+                let got = if given.is_empty() {
+                    "none".to_string()
+                } else {
+                    given.join(" and ")
+                };
+                return Err(format!(
+                    "each of `obstacles` must be exactly one of `plane`, `sphere`, `capsule` or `cuboid`, got {got}"
+                ));
+            }
+        })
     }
 }
 

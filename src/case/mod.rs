@@ -4,8 +4,9 @@
 //! The life of a case, one module per step:
 //! 1. [`input::parse`]: text → [`Case`] (serde; unknown fields are errors, and a parse
 //!    error names its line, column and JSON path);
-//! 2. [`validate::validate`]: [`Case`] → [`ValidCase`] (a [`crate::solve::Problem`] and a
-//!    [`Discretisation`]), every range checked, errors naming the field;
+//! 2. [`validate::validate`]: [`Case`] → [`ValidCase`] (a [`crate::solve::Problem`], a
+//!    [`Discretisation`] and the obstacles, [`obstacles::environment`]), every range
+//!    checked, errors naming the field;
 //! 3. [`run::solve_case`]: [`ValidCase`] → [`Outcome`] (timed; non-finite results are
 //!    failures);
 //! 4. [`output::CaseOutput::of`]: [`Outcome`] → the output object.
@@ -16,6 +17,7 @@
 pub mod error;
 pub mod input;
 mod json_path;
+pub mod obstacles;
 pub mod output;
 pub mod run;
 pub mod validate;

@@ -11,6 +11,7 @@
 //! | `tip.pose`, `tip.pin`, `tip.guide` | [`TipCondition::Pose`], [`TipCondition::Pin`], [`TipCondition::Guide`] |
 //! | `model` | [`ElementModel`]; `auto` is [`Problem::auto_model`] |
 //! | `segments` / `tolerance` | [`Discretisation`] |
+//! | `obstacles`, `friction`, `rod.contact_radius` | [`ValidCase::environment`] (`case::obstacles`) |
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
@@ -18,6 +19,7 @@ use super::error::CaseError;
 use super::input::{
     BaseInput, Case, FrameChoice, ModelChoice, RodInput, Rows3, SectionInput, TipInput, Vec3,
 };
+use crate::contact::Environment;
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Material, Rod, Section};
 use crate::solve::{LoadFrame, Problem, TipCondition};
@@ -48,6 +50,8 @@ pub struct ValidCase {
     pub problem: Problem,
     /// Fixed n or a tolerance.
     pub discretisation: Discretisation,
+    /// The obstacles the rod may touch, in W (empty without `obstacles`).
+    pub environment: Environment,
 }
 
 /// Checks `case` and builds its problem. The model is resolved here (`auto` →
@@ -65,6 +69,13 @@ pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
         Some(g) => vector("gravity", g)?,
     };
     let tip = tip(&case.tip, &rod)?;
+    let environment = super::obstacles::environment(case, &world_from_base)?;
+    if !environment.is_empty() && matches!(discretisation, Discretisation::Tolerance(_)) {
+        return Err(CaseError::invalid(
+            "segments",
+            "a case with `obstacles` takes a fixed number of elements: give `segments` (n is not chosen for a tolerance with contact: its error estimates assume a smooth solution)",
+        ));
+    }
     let segments = match discretisation {
         Discretisation::Segments(n) => n,
         Discretisation::Tolerance(_) => 1,
@@ -81,6 +92,7 @@ pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
     Ok(ValidCase {
         problem,
         discretisation,
+        environment,
     })
 }
 
@@ -239,7 +251,7 @@ fn isometry(field: &str, position: &Vec3, rows: &Rows3) -> Result<Isometry3<f64>
 /// A rotation from its row-major rows, checked to be orthonormal with det +1 within
 /// [`ROTATION_TOLERANCE`], then projected onto SO(3) (R = UVᵀ of its SVD) so that the
 /// solver sees an exact rotation.
-fn rotation(field: &str, rows: &Rows3) -> Result<UnitQuaternion<f64>, CaseError> {
+pub(super) fn rotation(field: &str, rows: &Rows3) -> Result<UnitQuaternion<f64>, CaseError> {
     let m = Matrix3::from_fn(|i, j| rows[i][j]);
     let expected = "must be a rotation matrix: 3 rows of 3 numbers, row-major, whose columns are the frame's axes in W (orthonormal, determinant +1";
     if !m.iter().all(|x| x.is_finite()) {
@@ -270,7 +282,7 @@ fn rotation(field: &str, rows: &Rows3) -> Result<UnitQuaternion<f64>, CaseError>
     }
 }
 
-fn vector(field: &str, v: &Vec3) -> Result<Vector3<f64>, CaseError> {
+pub(super) fn vector(field: &str, v: &Vec3) -> Result<Vector3<f64>, CaseError> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(Vector3::from(*v))
     } else {
@@ -281,7 +293,7 @@ fn vector(field: &str, v: &Vec3) -> Result<Vector3<f64>, CaseError> {
     }
 }
 
-fn positive(field: &str, value: f64, unit: &str) -> Result<f64, CaseError> {
+pub(super) fn positive(field: &str, value: f64, unit: &str) -> Result<f64, CaseError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {

@@ -7,13 +7,15 @@
 //! | r (tube radius), the capsule of element i | [`Tube::radius`], [`Tube::capsule`] |
 //! | g_i = φ(x_i) − r (a node's gap) | [`NodeProximity::gap`] |
 //!
-//! This module knows nalgebra alone; its parry3d view (feature `parry`) is [`parry`]-side
-//! only, and the rapier world query lives in `rapier::contact`.
+//! This module knows nalgebra alone, but for its parry3d view (`parry`, feature `parry`);
+//! the query of a rapier world lives in `rapier::contact`.
 
+mod environment;
 mod obstacle;
 #[cfg(feature = "parry")]
 pub mod parry;
 mod tube;
 
+pub use environment::Environment;
 pub use obstacle::{Obstacle, Proximity};
 pub use tube::{Aabb, NodeProximity, Tube};

@@ -1,0 +1,184 @@
+//! The case format's `obstacles`, `friction` and `rod.contact_radius`: what is accepted, and
+//! that every rejection names its field (checked on the library's parse and validate, the
+//! steps `rodchain solve` runs before any solve).
+
+use rodchain::case::{parse, validate, CaseError};
+use rodchain::contact::Obstacle;
+use serde_json::{json, Value};
+
+/// A planar cantilever case with the given extra fields.
+fn case_with(extra: Value) -> Value {
+    let mut case = json!({
+        "rod": { "length": 1.0, "section": { "circle": { "radius": 0.01 } },
+                 "youngs_modulus": 70e9, "shear_modulus": 26e9 },
+        "segments": 20,
+        "tip": { "load": { "force": [1.0, 0, 0] } }
+    });
+    for (k, v) in extra.as_object().expect("an object of fields") {
+        if k == "rod" {
+            for (rk, rv) in v.as_object().expect("rod fields") {
+                case["rod"][rk] = rv.clone();
+            }
+        } else {
+            case[k] = v.clone();
+        }
+    }
+    case
+}
+
+fn check(case: &Value) -> Result<rodchain::case::ValidCase, CaseError> {
+    let c = parse(&case.to_string(), "<test>")?;
+    validate(&c)
+}
+
+/// Asserts that `case` is rejected and that the message names `field` and has `words`.
+fn rejected(case: Value, field: &str, words: &[&str]) {
+    let err = check(&case).expect_err("the case is invalid");
+    let text = err.to_string();
+    assert!(text.contains(field), "`{text}` does not name `{field}`");
+    for w in words {
+        assert!(text.contains(w), "`{text}` does not say `{w}`");
+    }
+}
+
+#[test]
+fn the_four_obstacle_kinds_are_read_in_world_coordinates() {
+    let case = case_with(json!({
+        "obstacles": [
+            { "plane": { "point": [0.3, 0, 0], "normal": [-2.0, 0, 0] } },
+            { "sphere": { "center": [0.5, 0, 0.5], "radius": 0.1 } },
+            { "capsule": { "a": [0.4, -1, 0.5], "b": [0.4, 1, 0.5], "radius": 0.05 } },
+            { "cuboid": { "center": [0.5, 0, 0.8], "half_extents": [0.1, 0.2, 0.3],
+                          "rotation": [[0, -1, 0], [1, 0, 0], [0, 0, 1]] } }
+        ],
+        "friction": 0.3
+    }));
+    let valid = check(&case).expect("valid");
+    let env = &valid.environment;
+    assert_eq!(env.obstacles.len(), 4);
+    assert_eq!(env.friction, 0.3);
+    assert_eq!(
+        env.radius, 0.01,
+        "the contact radius defaults to the circle's"
+    );
+    match env.obstacles[0] {
+        Obstacle::Plane { normal, .. } => assert!((normal.x + 1.0).abs() < 1e-15, "unit normal"),
+        ref other => panic!("expected a plane, got {other:?}"),
+    }
+    // the rotated box: its x half extent 0.1 lies along W's y, its y half extent 0.2 along
+    // W's −x
+    let along_y = env.obstacles[3].proximity(&nalgebra::Vector3::new(0.5, 0.15, 0.8));
+    assert!((along_y.distance - 0.05).abs() < 1e-12, "{along_y:?}");
+    let along_x = env.obstacles[3].proximity(&nalgebra::Vector3::new(0.75, 0.0, 0.8));
+    assert!((along_x.distance - 0.05).abs() < 1e-12, "{along_x:?}");
+}
+
+#[test]
+fn without_obstacles_the_environment_is_empty_and_contact_radius_may_be_given() {
+    let valid = check(&case_with(json!({ "rod": { "contact_radius": 0.02 } }))).expect("valid");
+    assert!(valid.environment.is_empty());
+}
+
+#[test]
+fn obstacle_errors_name_their_field() {
+    let one = |o: Value| case_with(json!({ "obstacles": [o] }));
+    rejected(
+        one(json!({ "sphere": { "center": [1, 0, 0], "radius": -1.0 } })),
+        "obstacles[0].sphere.radius",
+        &["positive"],
+    );
+    rejected(
+        one(json!({ "plane": { "point": [1, 0, 0], "normal": [0, 0, 0] } })),
+        "obstacles[0].plane.normal",
+        &["non-zero", "out of the obstacle"],
+    );
+    rejected(
+        one(json!({ "cuboid": { "center": [1, 0, 0], "half_extents": [0.1, 0, 0.1] } })),
+        "obstacles[0].cuboid.half_extents",
+        &["positive"],
+    );
+    rejected(
+        one(
+            json!({ "cuboid": { "center": [1, 0, 0], "half_extents": [0.1, 0.1, 0.1],
+                                "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, -1]] } }),
+        ),
+        "obstacles[0].cuboid.rotation",
+        &["rotation"],
+    );
+    rejected(
+        one(json!({ "capsule": { "a": [1, 0, 0], "b": [1, 1, 0], "radius": 0.0 } })),
+        "obstacles[0].capsule.radius",
+        &["positive"],
+    );
+    rejected(
+        one(json!({})),
+        "obstacles",
+        &["exactly one of `plane`", "got none"],
+    );
+    rejected(
+        one(json!({ "sphere": { "center": [1, 0, 0], "radius": 1.0 },
+                    "plane": { "point": [0, 0, 0], "normal": [1, 0, 0] } })),
+        "obstacles",
+        &["got plane and sphere"],
+    );
+    rejected(
+        one(json!({ "sphere": { "centre": [1, 0, 0], "radius": 1.0 } })),
+        "centre",
+        &["unknown field"],
+    );
+}
+
+#[test]
+fn a_base_inside_an_obstacle_is_rejected_with_its_depth() {
+    let case = case_with(json!({
+        "obstacles": [
+            { "plane": { "point": [0, 0, -1], "normal": [0, 0, 1] } },
+            { "sphere": { "center": [0.05, 0, 0], "radius": 0.1 } }
+        ]
+    }));
+    rejected(
+        case,
+        "obstacles[1]",
+        &["base point", "inside", "6.000e-2 m deep"],
+    );
+}
+
+#[test]
+fn friction_and_contact_radius_are_checked() {
+    let sphere = json!([{ "sphere": { "center": [1, 0, 0.5], "radius": 0.1 } }]);
+    rejected(
+        case_with(json!({ "obstacles": sphere, "friction": -0.1 })),
+        "friction",
+        &["non-negative"],
+    );
+    rejected(
+        case_with(json!({ "friction": 0.2 })),
+        "friction",
+        &["no `obstacles`"],
+    );
+    rejected(
+        case_with(json!({ "obstacles": sphere, "rod": { "contact_radius": -1.0 } })),
+        "rod.contact_radius",
+        &["non-negative"],
+    );
+    let general = json!({ "general": { "area": 1e-4, "ixx": 1e-9, "iyy": 1e-9, "izz": 2e-9 } });
+    rejected(
+        case_with(json!({ "obstacles": sphere, "rod": { "section": general } })),
+        "rod.contact_radius",
+        &["general", "outer radius"],
+    );
+    let ok = check(&case_with(json!({
+        "obstacles": sphere, "rod": { "section": general, "contact_radius": 0.0 }
+    })))
+    .expect("a centreline contact is valid");
+    assert_eq!(ok.environment.radius, 0.0);
+}
+
+#[test]
+fn obstacles_need_a_fixed_number_of_elements() {
+    let mut case = case_with(json!({
+        "obstacles": [{ "sphere": { "center": [1, 0, 0.5], "radius": 0.1 } }]
+    }));
+    case.as_object_mut().expect("object").remove("segments");
+    rejected(case, "segments", &["fixed number of elements"]);
+}
