@@ -17,9 +17,11 @@
 //! | `update` | one step: read poses, solve, apply, springs, substeps |
 //! | `split`, `spring`, `explicit`, `substeps` | the coupling |
 //! | `shape` | [`RodShape`], the deformed rod with its material frames |
-//! | `convert` | the one place where rapier's f32 types meet nalgebra's f64 |
+//! | `contact` | the colliders near a rod, as obstacles ([`contact::nearby`]) |
+//! | `convert` | rapier's f32 types and nalgebra's f64 (re-exported from `contact::parry`) |
 
 mod builder;
+pub mod contact;
 pub mod convert;
 mod error;
 mod explicit;
