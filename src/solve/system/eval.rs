@@ -1,0 +1,195 @@
+//! The residual r(x) of a system at one state, and the rounding floor of each of its rows.
+
+use nalgebra::{DVector, Matrix3, Vector3, Vector6};
+
+use super::super::loads::{LoadState, Loads};
+use super::super::report::State;
+use super::super::tangent::joint_residual;
+use super::{active_components, Kind, System, Target};
+use crate::math::se3;
+use crate::rod::chain::{Frame, Kinematics};
+use crate::rod::Chain;
+
+/// The system evaluated at one x.
+pub(crate) struct Eval {
+    pub(crate) chain: Chain,
+    pub(crate) kin: Kinematics,
+    pub(crate) stiffness: DVector<f64>,
+    pub(crate) stiffness_dl: DVector<f64>,
+    pub(crate) loads: Loads,
+    pub(crate) load_state: LoadState,
+    pub(crate) tau: DVector<f64>,
+    /// Constraint residuals (pose error, position error, guide force), unscaled.
+    pub(crate) constraint: DVector<f64>,
+    /// The scaled residual (see `SolveParams::tolerance`).
+    pub(crate) scaled: DVector<f64>,
+    /// ‖scaled‖∞.
+    pub(crate) norm: f64,
+    /// Per row of `scaled`: the rounding error its evaluation can carry (see
+    /// [`rounding_floor`]); Newton cannot drive a row below it.
+    pub(crate) floor: DVector<f64>,
+}
+
+/// The safety factor on the rounding-error bounds of the residual rows: the rows are sums of
+/// O(n) products, whose errors grow like √n·ε in practice and n·ε at worst.
+fn floor_factor(elements: usize) -> f64 {
+    16.0 * (1.0 + (elements as f64).sqrt())
+}
+
+/// A bound on the rounding error of a joint row τ_i/k_i = θ_i − ξ′_iᵀF_i/k_i, computed from
+/// the magnitudes that enter it: ε·(|k_i θ_i| + Σ_j |ξ′_ij||F_ij|)/k_i times
+/// [`floor_factor`]. A stiff axial element (k = EA/δ ~ 1e8 N) under a large moment about B's
+/// origin has a floor far above 1e-16, and a fixed threshold below it would never be met.
+fn rounding_floor(
+    stiffness: &DVector<f64>,
+    q: &DVector<f64>,
+    kin: &Kinematics,
+    load_state: &LoadState,
+    elements: usize,
+) -> DVector<f64> {
+    let c = floor_factor(elements) * f64::EPSILON;
+    let mut floor = DVector::zeros(q.len());
+    for block in &kin.blocks {
+        let f = load_state.joint_wrench(block.element).abs();
+        for i in 0..block.dim() {
+            let j = block.start + i;
+            let k = stiffness[j];
+            let magnitude = (k * q[j]).abs() + kin.columns[j].abs().dot(&f);
+            floor[j] = c * magnitude / k;
+        }
+    }
+    floor
+}
+
+impl Eval {
+    /// ½‖scaled‖², the line-search merit.
+    pub(crate) fn merit(&self) -> f64 {
+        0.5 * self.scaled.norm_squared()
+    }
+
+    /// Whether every row is within `tolerance` of zero, above its rounding floor:
+    /// |r_i| ≤ tolerance + floor_i.
+    pub(crate) fn converged(&self, tolerance: f64) -> bool {
+        self.norm.is_finite()
+            && self
+                .scaled
+                .iter()
+                .zip(self.floor.iter())
+                .all(|(r, f)| r.abs() <= tolerance + f)
+    }
+}
+
+/// The spatial pose error log(g g_t⁻¹)∨ in B.
+fn pose_error(tip: &Frame, target: &Target) -> Vector6<f64> {
+    let g = tip.isometry();
+    let t = Frame {
+        rotation: target.rotation,
+        position: target.position,
+    }
+    .isometry();
+    se3::log(&(g * t.inverse())).as_vector()
+}
+
+impl System {
+    /// Evaluates r(x) at continuation parameter λ (loads and gravity scaled by λ, a held
+    /// tip tied to its target through [`System::spring`]).
+    pub(crate) fn eval(&self, x: &State, lambda: f64) -> Eval {
+        let chain = self.chain(x.length);
+        let (stiffness, stiffness_dl) = chain.stiffness();
+        let kin = chain.forward(&x.q);
+        let scaled_loads = self.loads.scaled(lambda);
+        let mut loads = Loads {
+            gravity: scaled_loads.gravity,
+            mass_per_length: self.loads.mass_per_length,
+            ..Loads::default()
+        };
+        let mut target = None;
+        match self.kind {
+            Kind::Load => loads = scaled_loads,
+            Kind::Pose(t) | Kind::Guide(t, _) => {
+                loads.spatial_wrench = x.reaction;
+                target = Some(t);
+            }
+            Kind::Pin(p) => {
+                loads.tip_force = x.reaction.fixed_rows::<3>(3).into();
+                target = Some(Target {
+                    rotation: Matrix3::identity(),
+                    position: p,
+                });
+            }
+        }
+        let load_state = LoadState::new(&loads, &kin, chain.segment_length());
+        let tau = joint_residual(&stiffness, &x.q, &kin, &load_state);
+        let mut constraint = DVector::zeros(self.constraint_rows());
+        let spring = self.spring(lambda);
+        let l = x.length;
+        let mut scaled = DVector::zeros(tau.len() + constraint.len());
+        for i in 0..tau.len() {
+            scaled[i] = tau[i] / stiffness[i];
+        }
+        let base = tau.len();
+        match (self.kind, target) {
+            (Kind::Pose(_), Some(t)) | (Kind::Guide(..), Some(t)) => {
+                let e = pose_error(&kin.tip, &t) + spring.component_mul(&x.reaction);
+                constraint.rows_mut(0, 6).copy_from(&e);
+                for &i in active_components(self.model) {
+                    scaled[base + i] = if i < 3 { e[i] } else { e[i] / l };
+                }
+                if let Kind::Guide(..) = self.kind {
+                    let z = t.rotation.column(2);
+                    let fz = z.dot(&x.reaction.fixed_rows::<3>(3));
+                    constraint[6] = fz;
+                    scaled[base + 6] = fz * l * l / self.reference_bending();
+                }
+            }
+            (Kind::Pin(_), Some(t)) => {
+                let f: Vector3<f64> = x.reaction.fixed_rows::<3>(3).into();
+                let c: Vector3<f64> = spring.fixed_rows::<3>(3).into();
+                let e = kin.tip.position - t.position + c.component_mul(&f);
+                constraint.copy_from(&e);
+                for i in 0..3 {
+                    if !(self.model.is_planar() && i == 1) {
+                        scaled[base + i] = e[i] / l;
+                    }
+                }
+            }
+            _ => {}
+        }
+        let norm = if scaled.iter().all(|v| v.is_finite()) {
+            scaled.amax()
+        } else {
+            f64::INFINITY
+        };
+        let mut floor = DVector::zeros(scaled.len());
+        floor.rows_mut(0, tau.len()).copy_from(&rounding_floor(
+            &stiffness,
+            &x.q,
+            &kin,
+            &load_state,
+            self.segments,
+        ));
+        let c = floor_factor(self.segments) * f64::EPSILON;
+        for i in base..scaled.len() {
+            // pose and pin errors are O(1) rotations and positions over l; the guide's force
+            // row scales |f| by l²/EI
+            floor[i] = c * (1.0 + kin.tip.position.norm() / l);
+        }
+        if let Kind::Guide(..) = self.kind {
+            let f = x.reaction.fixed_rows::<3>(3).norm();
+            floor[base + 6] = c * f * l * l / self.reference_bending();
+        }
+        Eval {
+            chain,
+            kin,
+            stiffness,
+            stiffness_dl,
+            loads,
+            load_state,
+            tau,
+            constraint,
+            scaled,
+            norm,
+            floor,
+        }
+    }
+}
