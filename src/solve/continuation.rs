@@ -8,7 +8,8 @@
 //! than [`SolveParams::max_continuation_jump`] is refused and the step shortened, because
 //! Newton may have jumped to another branch (an inclined compressive load has several).
 
-use super::newton::{newton, Budget, Converged, Failure};
+use super::descent::{self, equilibrium};
+use super::newton::{Budget, Converged, Failure};
 use super::params::SolveParams;
 use super::report::State;
 use super::system::{advance, Kind, System};
@@ -55,9 +56,10 @@ fn follow<'a>(
             _ => x.clone(),
         };
         let (system, newton_lambda) = at(target);
-        match newton(&system, newton_lambda, guess.clone(), params, budget) {
+        match equilibrium(&system, newton_lambda, guess.clone(), params, budget) {
             Ok(c)
                 if step > 1.0 / 64.0
+                    && !descent::applies(&system)
                     && system.configuration_distance(&c.state, &guess)
                         > params.max_continuation_jump =>
             {
@@ -130,7 +132,7 @@ pub(crate) fn from_warm(
     let wanted = system.boundary();
     let solved = warm.boundary.filter(|b| b.towards(&wanted, 1.0).is_some());
     let Some(solved) = solved else {
-        return newton(system, 1.0, warm.clone(), params, budget)
+        return equilibrium(system, 1.0, warm.clone(), params, budget)
             .map(|c| (c, 1))
             .map_err(|failure| Stopped {
                 failure,
@@ -147,4 +149,39 @@ pub(crate) fn from_warm(
         params,
         budget,
     )
+}
+
+/// From the straight rod for a held tip (pose or pin) under its weight: energy descent on
+/// the rod tied to its target by the continuation spring at decreasing compliance scales
+/// c (`SCALES`), then the exact constraint by the bordered Newton iteration from there, the
+/// spring's wrench as the first reaction.
+pub(crate) fn penalised_from_straight(
+    system: &System,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<(Converged, usize), Stopped> {
+    const SCALES: [f64; 2] = [1.0, 1e-2];
+    let mut x = system.cold_start();
+    let mut steps = 0;
+    for (k, &c) in SCALES.iter().enumerate() {
+        match descent::minimize_penalised(system, c, x.clone(), params, budget) {
+            Ok(found) => {
+                x = found.state;
+                steps += 1;
+            }
+            Err(failure) => {
+                return Err(Stopped {
+                    failure,
+                    reached: k as f64 / SCALES.len() as f64,
+                })
+            }
+        }
+    }
+    match super::newton::newton(system, 1.0, x, params, budget) {
+        Ok(c) => Ok((c, steps + 1)),
+        Err(failure) => Err(Stopped {
+            failure,
+            reached: SCALES.len() as f64 / (SCALES.len() + 1) as f64,
+        }),
+    }
 }

@@ -1,15 +1,16 @@
 //! The public entry point [`solve`]: the problem into the base frame, the way to an
 //! equilibrium (warm, then from the straight rod), stability, and the results in W.
 
-use super::continuation::{from_straight, from_warm, Stopped};
+use super::continuation::{from_straight, from_warm, penalised_from_straight, Stopped};
+use super::descent::equilibrium;
 use super::error::SolveError;
 use super::express::express;
-use super::newton::{newton, Budget, Converged};
+use super::newton::{Budget, Converged};
 use super::params::SolveParams;
 use super::problem::Problem;
 use super::report::{Report, Solution, Stability};
 use super::setup::system_of;
-use super::stability::{assess, Assessment};
+use super::stability::{assess, seek_stable_branch};
 use super::system::{Kind, System};
 
 fn diverged(stopped: Stopped, budget: &Budget) -> SolveError {
@@ -69,6 +70,10 @@ pub fn solve(
     });
     let (converged, steps) = match warm_result {
         Some(Ok(found)) => found,
+        _ if matches!(system.kind, Kind::Pose(_) | Kind::Pin(_)) => {
+            penalised_from_straight(&system, params, &mut budget)
+                .map_err(|s| diverged(s, &budget))?
+        }
         _ => from_straight(&system, params, &mut budget).map_err(|s| diverged(s, &budget))?,
     };
     finish(problem, &system, params, converged, steps, &mut budget)
@@ -100,20 +105,14 @@ fn finish(
     {
         if params.seek_stable_branch {
             searched = true;
-            let scale = direction.amax().max(f64::MIN_POSITIVE);
-            'search: for amplitude in [0.05, 0.2, 0.6] {
-                for sign in [1.0, -1.0] {
-                    let mut start = converged.state.clone();
-                    start.q += &direction * (sign * amplitude / scale);
-                    if let Ok(c) = newton(system, 1.0, start, params, budget) {
-                        let a: Assessment = assess(system, &c.state, params);
-                        if matches!(a.stability, Stability::Stable { .. }) {
-                            converged = c;
-                            assessment = a;
-                            break 'search;
-                        }
-                    }
-                }
+            let restart = |s: &System, start, p: &SolveParams, b: &mut Budget| {
+                equilibrium(s, 1.0, start, p, b).ok()
+            };
+            if let Some((c, a)) =
+                seek_stable_branch(system, &converged, &direction, params, budget, restart)
+            {
+                converged = c;
+                assessment = a;
             }
         }
     }

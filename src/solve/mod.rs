@@ -6,10 +6,13 @@
 //! | K = K_θ + K_J + K_F (eq. 17) | [`Tangent`] (O(N)), [`dense::dense_tangent`] (oracle) |
 //! | F (tip wrench), f (pin force), l (effective length) | [`State::reaction`], [`State::length`] |
 
+pub mod block_tridiagonal;
 mod boundary;
 mod continuation;
 pub mod dense;
+mod descent;
 mod driver;
+pub mod energy;
 pub mod error;
 mod express;
 pub mod loads;

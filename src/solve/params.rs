@@ -46,10 +46,10 @@ pub struct SolveParams {
     /// step shortened, so that the solve follows the branch that grows from the unloaded
     /// rod. Default 0.3.
     pub max_continuation_jump: f64,
-    /// Whether to assess stability (a dense eigenvalue problem of size N). Default true.
+    /// Whether to assess stability: the inertia of the energy Hessian (reduced to a held
+    /// tip's constraints) from its block LDLᵀ factorisation, O(N) at every n, and its lowest
+    /// eigenvalue by inverse iteration (`docs/solver.md` §3). Default true.
     pub assess_stability: bool,
-    /// Above this number of coordinates stability is not assessed. Default 1500.
-    pub max_stability_size: usize,
     /// If the equilibrium found is unstable under conservative loads, look for a stable
     /// one from perturbed starts along the unstable directions. Default true.
     pub seek_stable_branch: bool,
@@ -75,7 +75,6 @@ impl Default for SolveParams {
             min_continuation_step: 1e-4,
             max_continuation_jump: 0.3,
             assess_stability: true,
-            max_stability_size: 1500,
             seek_stable_branch: true,
             max_axial_strain: 0.01,
             linear_solver: LinearSolver::Structured,

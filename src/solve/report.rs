@@ -21,12 +21,16 @@ pub struct State {
     pub(crate) boundary: Option<Boundary>,
 }
 
-/// Whether the equilibrium is stable.
+/// Whether the equilibrium is stable: the signs of the eigenvalues of the energy Hessian in
+/// body coordinates (each body's rotation ψ \[rad\] and strains ε), reduced to a held tip's
+/// constraints (`docs/solver.md` §3). The signs are those of the joint-coordinate Hessian
+/// at an equilibrium (Sylvester); the eigenvalues themselves depend on the coordinates.
+/// A planar chain is judged in 3-D (its out-of-plane bending and torsion counted too).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Stability {
     /// The (reduced) energy Hessian is positive definite.
     Stable {
-        /// Its smallest eigenvalue \[N·m per unit coordinate²\].
+        /// Its smallest eigenvalue \[N·m per rad², or N per unit strain²\].
         min_eigenvalue: f64,
     },
     /// The (reduced) energy Hessian has negative eigenvalues.

@@ -62,6 +62,26 @@ fn rounding_floor(
 }
 
 impl Eval {
+    /// Adds a constant spatial wrench w (about B's origin) on the tip to an evaluation of a
+    /// load problem (no constraint rows): τ_i −= ξ′_iᵀw, the loads, the scaled residual and
+    /// its rounding floor follow. (The continuation spring of energy descent is such a
+    /// wrench, known only once the tip pose is.)
+    pub(crate) fn add_tip_wrench(&mut self, w: &Vector6<f64>, q: &DVector<f64>, elements: usize) {
+        self.loads.spatial_wrench += w;
+        self.load_state.tip += w;
+        for (i, column) in self.kin.columns.iter().enumerate() {
+            self.tau[i] -= column.dot(w);
+            self.scaled[i] = self.tau[i] / self.stiffness[i];
+        }
+        self.norm = if self.scaled.iter().all(|v| v.is_finite()) {
+            self.scaled.amax()
+        } else {
+            f64::INFINITY
+        };
+        let floor = rounding_floor(&self.stiffness, q, &self.kin, &self.load_state, elements);
+        self.floor.rows_mut(0, floor.len()).copy_from(&floor);
+    }
+
     /// ½‖scaled‖², the line-search merit.
     pub(crate) fn merit(&self) -> f64 {
         0.5 * self.scaled.norm_squared()

@@ -13,6 +13,7 @@
 //! and solves a 3×3, 6×6 or 7×7 system for the reaction and length.
 
 mod definition;
+mod equivalent;
 mod eval;
 mod step;
 

@@ -1,0 +1,188 @@
+//! Energy descent for conservative problems (`docs/solver.md` §4): trust-region Newton on the
+//! potential energy in body coordinates, whose Hessian is block tridiagonal. Every accepted
+//! step lowers the energy, and a saddle (an unstable equilibrium) is left along its
+//! direction of negative curvature, so the iteration ends at a local minimum: a stable
+//! equilibrium. (A residual-norm line search can settle on a saddle.)
+//!
+//! | symbol | identifier |
+//! |---|---|
+//! | E(x), the potential energy at λ | `energy` |
+//! | g = Tᵀτ, H (block tridiagonal) | `gradient`, `hessian` |
+//! | M, the elastic metric (H of the unloaded straight rod) | [`metric`] |
+//! | Δ, the trust radius in ‖·‖_M | `radius` |
+//! | ρ = ΔE / m(s) | `ratio` |
+
+mod curvature;
+mod metric;
+mod objective;
+mod trust;
+
+use nalgebra::DVector;
+
+use super::energy::{body_gradient, retract_into, with_block_size};
+use super::newton::{Budget, Converged, Failure};
+use super::params::SolveParams;
+use super::report::State;
+use super::system::{Eval, Kind, System};
+use curvature::Curvature;
+use objective::{Objective, Point};
+use trust::TrustRegion;
+
+/// Whether `system` is solved by energy descent: its loads derive from a potential and
+/// its tip is free (a held tip is solved by the bordered Newton iteration).
+pub(crate) fn applies(system: &System) -> bool {
+    matches!(system.kind, Kind::Load) && system.loads.is_conservative(system.model.is_planar())
+}
+
+/// The equilibrium iteration for `system` at λ from `start`: energy descent where it
+/// applies, the bordered Newton iteration otherwise.
+pub(crate) fn equilibrium(
+    system: &System,
+    lambda: f64,
+    start: State,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<Converged, Failure> {
+    if applies(system) {
+        minimize(system, lambda, start, params, budget)
+    } else {
+        super::newton::newton(system, lambda, start, params, budget)
+    }
+}
+
+/// Trust-region Newton on the energy of `system` at λ from `start`; converged by the same
+/// row-wise residual test as [`super::newton::newton`].
+pub(crate) fn minimize(
+    system: &System,
+    lambda: f64,
+    start: State,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<Converged, Failure> {
+    let objective = Objective::free(system, lambda);
+    with_block_size!(system.model, D => descend::<D>(&objective, start, params, budget))
+}
+
+/// Trust-region Newton on a held tip's problem with the continuation spring of compliance
+/// scale c as a potential; the converged state carries the spring's wrench as its reaction.
+pub(crate) fn minimize_penalised(
+    system: &System,
+    c: f64,
+    start: State,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<Converged, Failure> {
+    let Some(objective) = Objective::penalised(system, c) else {
+        return minimize(system, 1.0, start, params, budget);
+    };
+    with_block_size!(system.model, D => descend::<D>(&objective, start, params, budget))
+}
+
+fn descend<const D: usize>(
+    objective: &Objective,
+    start: State,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<Converged, Failure> {
+    let system = &objective.free;
+    let mut x = start;
+    let mut point = objective.evaluate(&x);
+    let mut history = vec![point.ev.norm];
+    let size = x.q.len();
+    let m = metric::elastic::<D>(&point.ev.chain);
+    let mut radius = metric::initial_radius(&point.ev.chain);
+    let mut curvature = Curvature::<D>::new(system.segments);
+    let mut jacobian = Vec::new();
+    let mut gradient = DVector::zeros(size);
+    let mut region = TrustRegion::<D>::new(size);
+    let mut trial = x.clone();
+    let fail = |ev: &Eval, reason: String, budget: bool| Failure {
+        residual: if ev.norm.is_finite() {
+            ev.norm
+        } else {
+            f64::MAX
+        },
+        reason,
+        budget,
+    };
+    let done = |mut x: State, point: &Point, iterations: usize, history: Vec<f64>| {
+        if let Some(reaction) = objective.reaction(point) {
+            x.reaction = reaction;
+        }
+        Converged {
+            state: x,
+            iterations,
+            history,
+            residual: point.ev.norm,
+        }
+    };
+    for iteration in 0..=params.max_iterations {
+        if point.ev.converged(params.tolerance) {
+            return Ok(done(x, &point, iteration, history));
+        }
+        if iteration == params.max_iterations {
+            break;
+        }
+        if budget.exhausted() {
+            let reason = format!(
+                "the iteration budget of {} Newton iterations ran out (SolveParams::max_total_iterations)",
+                budget.limit
+            );
+            return Err(fail(&point.ev, reason, true));
+        }
+        budget.used += 1;
+        objective.hessian::<D>(&point, &x.q, &mut curvature, &mut jacobian);
+        body_gradient(system.model, &x.q, &point.ev.tau, &mut gradient);
+        let Some(step) = region.solve(&mut curvature, &m, &gradient, radius, DVector::zeros(size))
+        else {
+            return Err(fail(
+                &point.ev,
+                "the energy Hessian is not finite".into(),
+                false,
+            ));
+        };
+        retract_into(system.model, &x.q, &step.s, &mut trial.q);
+        if trial.q == x.q {
+            // the step is below the rounding of the coordinates
+            if point.ev.norm <= params.stall_tolerance {
+                return Ok(done(x, &point, iteration + 1, history));
+            }
+            let reason = format!("the energy-descent step fell below rounding with the residual at {:.1e}: the equilibrium is singular here", point.ev.norm);
+            return Err(fail(&point.ev, reason, false));
+        }
+        let next = objective.evaluate(&trial);
+        // the energy change is below rounding near convergence: judge the step by the model
+        let rounding = 1e3 * f64::EPSILON * (point.energy.abs() + next.energy.abs());
+        let ratio = if step.predicted.abs() <= rounding {
+            if next.energy - point.energy <= rounding {
+                1.0
+            } else {
+                0.0
+            }
+        } else {
+            (next.energy - point.energy) / step.predicted
+        };
+        if ratio < 0.25 {
+            radius = 0.25 * step.norm;
+        } else if ratio > 0.75 && step.norm >= 0.9 * radius {
+            radius *= 2.0;
+        }
+        if ratio > 1e-4 && next.ev.norm.is_finite() {
+            std::mem::swap(&mut x, &mut trial);
+            point = next;
+            history.push(point.ev.norm);
+        }
+        if radius.is_nan() || radius <= 0.0 {
+            return Err(fail(
+                &point.ev,
+                "the trust region shrank to nothing".into(),
+                false,
+            ));
+        }
+    }
+    let reason = format!(
+        "no convergence in {} energy-descent iterations of one step",
+        params.max_iterations
+    );
+    Err(fail(&point.ev, reason, false))
+}

@@ -1,0 +1,59 @@
+//! The stable-branch search after an unstable equilibrium (`docs/solver.md` §3.3): restart
+//! from the equilibrium turned along its most unstable direction, both ways and at growing
+//! amplitudes, and keep the stable equilibrium of least energy. An imperfection that
+//! favours one side is honoured that way: its branch has the lower energy.
+
+use nalgebra::DVector;
+
+use super::super::energy::retract_into;
+use super::super::newton::{Budget, Converged};
+use super::super::params::SolveParams;
+use super::super::report::Stability;
+use super::super::system::System;
+use super::{assess, Assessment};
+
+/// The largest body rotation of the restarts \[rad\]: the first amplitude that yields a
+/// stable equilibrium on either side ends the search.
+const AMPLITUDES: [f64; 3] = [0.05, 0.2, 0.6];
+
+/// Looks for a stable equilibrium near the unstable `converged` along `direction` (body
+/// coordinates); `solve` runs the equilibrium iteration from a start. Returns the stable
+/// equilibrium of least energy found at the first amplitude that gives one.
+pub(crate) fn seek_stable_branch(
+    system: &System,
+    converged: &Converged,
+    direction: &DVector<f64>,
+    params: &SolveParams,
+    budget: &mut Budget,
+    solve: impl Fn(&System, super::super::report::State, &SolveParams, &mut Budget) -> Option<Converged>,
+) -> Option<(Converged, Assessment)> {
+    let scale = direction.amax().max(f64::MIN_POSITIVE);
+    let mut q = converged.state.q.clone();
+    for amplitude in AMPLITUDES {
+        let mut best: Option<(f64, Converged, Assessment)> = None;
+        for sign in [1.0, -1.0] {
+            if budget.exhausted() {
+                return best.map(|(_, c, a)| (c, a));
+            }
+            let step = direction * (sign * amplitude / scale);
+            retract_into(system.model, &converged.state.q, &step, &mut q);
+            let mut start = converged.state.clone();
+            start.q.copy_from(&q);
+            let Some(c) = solve(system, start, params, budget) else {
+                continue;
+            };
+            let a = assess(system, &c.state, params);
+            if !matches!(a.stability, Stability::Stable { .. }) {
+                continue;
+            }
+            let energy = system.energy(&c.state);
+            if best.as_ref().is_none_or(|(e, _, _)| energy < *e) {
+                best = Some((energy, c, a));
+            }
+        }
+        if let Some((_, c, a)) = best {
+            return Some((c, a));
+        }
+    }
+    None
+}

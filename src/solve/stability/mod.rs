@@ -1,0 +1,194 @@
+//! Stability of an equilibrium under conservative loads, in O(N) at every n
+//! (`docs/solver.md` §3): the energy Hessian in body coordinates is block tridiagonal, its
+//! inertia at an equilibrium is the joint-coordinate Hessian's (Sylvester: H_ψ = Tᵀ H_θ T
+//! there), a block LDLᵀ counts its negative eigenvalues, and a held tip reduces it to the
+//! constraints' tangent space by Haynsworth's formula (`reduced`).
+//!
+//! A planar chain is judged in 3-D: at a planar state under in-plane loads the spatial
+//! Hessian splits into the in-plane part (the planar chain's) and the out-of-plane part
+//! (bending about x and torsion), which a planar model cannot see; both are counted.
+
+mod branch;
+mod reduced;
+
+pub(crate) use branch::seek_stable_branch;
+
+use nalgebra::{DVector, Vector3};
+
+use super::block_tridiagonal::BlockTridiagonal;
+use super::energy::{assemble_hessian, tip_jacobian, with_block_size};
+use super::params::SolveParams;
+use super::report::{Stability, State};
+use super::system::{Kind, System};
+use crate::rod::ElementModel;
+use reduced::{Count, Reduced};
+
+/// A stability verdict and, when unstable, the most unstable direction.
+#[derive(Clone, Debug)]
+pub(crate) struct Assessment {
+    pub(crate) stability: Stability,
+    /// The eigenvector of the lowest reduced eigenvalue, in the solved model's body
+    /// coordinates (unit length); `None` when stable, or when the instability is out of the
+    /// plane of a planar chain (which cannot follow it).
+    pub(crate) direction: Option<DVector<f64>>,
+}
+
+impl Assessment {
+    fn not_assessed(reason: &'static str) -> Self {
+        Self {
+            stability: Stability::NotAssessed(reason),
+            direction: None,
+        }
+    }
+}
+
+/// The verdict of one Hessian.
+struct Verdict {
+    negative: usize,
+    min_eigenvalue: f64,
+    direction: Option<DVector<f64>>,
+}
+
+/// Assesses the equilibrium x of `system`.
+pub(crate) fn assess(system: &System, x: &State, params: &SolveParams) -> Assessment {
+    if !params.assess_stability {
+        return Assessment::not_assessed("stability assessment is switched off");
+    }
+    match system.kind {
+        Kind::Load if !system.loads.is_conservative(system.model.is_planar()) => {
+            return Assessment::not_assessed(
+                "the load is not conservative (a follower load, or a couple on a spatial rod)",
+            )
+        }
+        Kind::Guide(..) => {
+            return Assessment::not_assessed(
+                "not assessed for a sliding guide: its free-length condition (no force along the guide) is not the stationarity of an energy",
+            )
+        }
+        _ => {}
+    }
+    let own = match verdict(system, x) {
+        Ok(v) => v,
+        Err(reason) => return Assessment::not_assessed(reason),
+    };
+    let Some((spatial, x3)) = system.spatial_equivalent(x) else {
+        return Assessment::from_verdict(own, None);
+    };
+    if own.negative > 0 {
+        // unstable in its own plane already; the spatial count adds the out-of-plane modes
+        let negative = verdict(&spatial, &x3).map_or(own.negative, |v| v.negative);
+        return Assessment::from_verdict(own, Some(negative));
+    }
+    if system.loads.tip_couple != Vector3::zeros() {
+        return Assessment::not_assessed(
+            "stable in its plane; out of the plane a dead tip couple is not conservative, so the out-of-plane stability is not assessed",
+        );
+    }
+    match verdict(&spatial, &x3) {
+        Ok(v) if v.negative > 0 => Assessment {
+            stability: Stability::Unstable {
+                min_eigenvalue: v.min_eigenvalue,
+                negative: v.negative,
+            },
+            direction: None,
+        },
+        Ok(v) => Assessment::from_verdict(v, None),
+        Err(reason) => Assessment::not_assessed(reason),
+    }
+}
+
+impl Assessment {
+    fn from_verdict(v: Verdict, negative: Option<usize>) -> Self {
+        if v.negative == 0 {
+            Self {
+                stability: Stability::Stable {
+                    min_eigenvalue: v.min_eigenvalue,
+                },
+                direction: None,
+            }
+        } else {
+            Self {
+                stability: Stability::Unstable {
+                    min_eigenvalue: v.min_eigenvalue,
+                    negative: negative.unwrap_or(v.negative),
+                },
+                direction: v.direction,
+            }
+        }
+    }
+}
+
+/// The rows of the 6-row tip Jacobian that a held tip constrains.
+fn constraint_rows(model: ElementModel, kind: &Kind) -> &'static [usize] {
+    match (kind, model.is_planar()) {
+        (Kind::Pose(_), false) => &[0, 1, 2, 3, 4, 5],
+        (Kind::Pose(_), true) => &[1, 3, 5],
+        (Kind::Pin(_), false) => &[3, 4, 5],
+        (Kind::Pin(_), true) => &[3, 5],
+        _ => &[],
+    }
+}
+
+fn verdict(system: &System, x: &State) -> Result<Verdict, &'static str> {
+    with_block_size!(system.model, D => verdict_of::<D>(system, x))
+}
+
+fn verdict_of<const D: usize>(system: &System, x: &State) -> Result<Verdict, &'static str> {
+    let ev = system.eval(x, 1.0);
+    let mut hessian = BlockTridiagonal::<D>::zeros(system.segments);
+    assemble_hessian::<D>(
+        &ev.chain,
+        &ev.kin,
+        &ev.stiffness,
+        &ev.load_state,
+        &x.q,
+        &mut hessian,
+    );
+    let scale = hessian
+        .diagonal
+        .iter()
+        .map(|b| b.amax())
+        .fold(f64::MIN_POSITIVE, f64::max);
+    let rows = constraint_rows(system.model, &system.kind);
+    let mut jac = Vec::new();
+    if !rows.is_empty() {
+        tip_jacobian::<D>(&ev.chain, &ev.kin, &x.q, &mut jac);
+    }
+    let n = x.q.len();
+    let a = rows
+        .iter()
+        .map(|&r| {
+            let mut row = DVector::zeros(n);
+            for (e, block) in jac.iter().enumerate() {
+                for c in 0..D {
+                    row[e * D + c] = block[(r, c)];
+                }
+            }
+            row
+        })
+        .collect();
+    let mut reduced = Reduced::new(hessian, a);
+    // an exactly singular pivot at σ = 0 (a critical equilibrium): count below −ε·scale
+    let mut negative = None;
+    for shift in [0.0, -1e-12 * scale, -1e-9 * scale] {
+        match reduced.count(shift) {
+            Count::Below(k) => {
+                negative = Some(k);
+                break;
+            }
+            Count::Singular => continue,
+            Count::Degenerate => {
+                return Err("the held directions are not independent here (the constraint Jacobian has lost rank), so the reduced Hessian is undefined")
+            }
+        }
+    }
+    let negative =
+        negative.ok_or("the energy Hessian is singular here (a critical equilibrium)")?;
+    let lowest = reduced.lowest(negative > 0);
+    let min_eigenvalue = lowest.as_ref().map_or(0.0, |l| l.value);
+    Ok(Verdict {
+        negative,
+        min_eigenvalue,
+        direction: lowest.filter(|_| negative > 0).map(|l| l.vector),
+    })
+}
