@@ -1,8 +1,8 @@
-//! The two ways to an equilibrium \[design §7\]: from a warm start along the boundaries
-//! between the one it was solved under and the wanted one, and from the straight rod by
-//! continuation in the load (or in a stiffening spring that pulls a held tip to its target).
+//! The way from a warm start to an equilibrium \[design §7\]: along the boundaries between
+//! the one it was solved under and the wanted one (the way from the straight rod is in
+//! `cold`).
 //!
-//! Both step λ from 0 to 1 adaptively: a step is doubled after an easy success (≤ 6 Newton
+//! It steps λ from 0 to 1 adaptively: a step is doubled after an easy success (≤ 6 Newton
 //! iterations) and divided by four after a failure; each starts from the secant prediction
 //! through the last two equilibria; and an equilibrium that lies farther from its prediction
 //! than [`SolveParams::max_continuation_jump`] is refused and the step shortened, because
@@ -12,7 +12,7 @@ use super::descent::{self, equilibrium};
 use super::newton::{Budget, Converged, Failure};
 use super::params::SolveParams;
 use super::report::State;
-use super::system::{advance, Kind, System};
+use super::system::{advance, System};
 
 /// Where a continuation stopped short.
 #[derive(Clone, Debug)]
@@ -97,28 +97,6 @@ fn follow<'a>(
     })
 }
 
-/// From the straight, unloaded rod: λ scales the loads and gravity; a held tip starts
-/// tied to its target by a spring 7× softer than the rod (λ = 1/8), which stiffens to the
-/// exact constraint at λ = 1 (see [`System::spring`]).
-pub(crate) fn from_straight(
-    system: &System,
-    params: &SolveParams,
-    budget: &mut Budget,
-) -> Result<(Converged, usize), Stopped> {
-    let first = if matches!(system.kind, Kind::Load) {
-        1.0
-    } else {
-        0.125
-    };
-    follow(
-        system.cold_start(),
-        first,
-        |lambda| (std::borrow::Cow::Borrowed(system), lambda),
-        params,
-        budget,
-    )
-}
-
 /// From a warm start: straight for the target first (one continuation step of λ = 1,
 /// the plain warm Newton), then, if that fails, along the boundaries between the one
 /// `warm` was solved under and `system`'s (see `solve::boundary`). A warm start without a
@@ -149,39 +127,4 @@ pub(crate) fn from_warm(
         params,
         budget,
     )
-}
-
-/// From the straight rod for a held tip (pose or pin) under its weight: energy descent on
-/// the rod tied to its target by the continuation spring at decreasing compliance scales
-/// c (`SCALES`), then the exact constraint by the bordered Newton iteration from there, the
-/// spring's wrench as the first reaction.
-pub(crate) fn penalised_from_straight(
-    system: &System,
-    params: &SolveParams,
-    budget: &mut Budget,
-) -> Result<(Converged, usize), Stopped> {
-    const SCALES: [f64; 2] = [1.0, 1e-2];
-    let mut x = system.cold_start();
-    let mut steps = 0;
-    for (k, &c) in SCALES.iter().enumerate() {
-        match descent::minimize_penalised(system, c, x.clone(), params, budget) {
-            Ok(found) => {
-                x = found.state;
-                steps += 1;
-            }
-            Err(failure) => {
-                return Err(Stopped {
-                    failure,
-                    reached: k as f64 / SCALES.len() as f64,
-                })
-            }
-        }
-    }
-    match super::newton::newton(system, 1.0, x, params, budget) {
-        Ok(c) => Ok((c, steps + 1)),
-        Err(failure) => Err(Stopped {
-            failure,
-            reached: SCALES.len() as f64 / (SCALES.len() + 1) as f64,
-        }),
-    }
 }

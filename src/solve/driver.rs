@@ -1,7 +1,8 @@
 //! The public entry point [`solve`]: the problem into the base frame, the way to an
 //! equilibrium (warm, then from the straight rod), stability, and the results in W.
 
-use super::continuation::{from_straight, from_warm, penalised_from_straight, Stopped};
+use super::cold::from_straight;
+use super::continuation::{from_warm, Stopped};
 use super::descent::equilibrium;
 use super::error::SolveError;
 use super::express::express;
@@ -70,10 +71,6 @@ pub fn solve(
     });
     let (converged, steps) = match warm_result {
         Some(Ok(found)) => found,
-        _ if matches!(system.kind, Kind::Pose(_) | Kind::Pin(_)) => {
-            penalised_from_straight(&system, params, &mut budget)
-                .map_err(|s| diverged(s, &budget))?
-        }
         _ => from_straight(&system, params, &mut budget).map_err(|s| diverged(s, &budget))?,
     };
     finish(problem, &system, params, converged, steps, &mut budget)

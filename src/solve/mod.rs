@@ -8,6 +8,7 @@
 
 pub mod block_tridiagonal;
 mod boundary;
+mod cold;
 mod continuation;
 pub mod dense;
 mod descent;

@@ -58,14 +58,15 @@ impl Objective {
         }
     }
 
-    /// A held tip (pose or pin) tied to its target by the continuation spring of compliance
-    /// scale c ([`System::spring`] at λ = 1/(1 + c)), under its full weight.
+    /// A held tip (pose or pin; a guide as a clamp at the length of the state) tied to its
+    /// target by the continuation spring of compliance scale c ([`System::spring`] at λ = 1/(1 + c)), under its full weight.
     pub(crate) fn penalised(system: &System, c: f64) -> Option<Self> {
         let lambda = 1.0 / (1.0 + c);
         let compliance = system.spring(lambda);
         let inverse = |v: f64| if v > 0.0 { 1.0 / v } else { 0.0 };
         let (target, rotation) = match system.kind {
-            Kind::Pose(t) => (
+            // a guide is held like a clamp at the length of the state while the spring pulls
+            Kind::Pose(t) | Kind::Guide(t, _) => (
                 t,
                 Vector3::new(
                     inverse(compliance[0]),

@@ -15,6 +15,7 @@
 mod definition;
 mod equivalent;
 mod eval;
+mod predictor;
 mod step;
 
 pub(crate) use definition::{active_components, Kind, System, Target};
