@@ -67,33 +67,40 @@ pub(crate) fn assess(system: &System, x: &State, params: &SolveParams) -> Assess
         }
         _ => {}
     }
-    let own = match verdict(system, x) {
+    let Some((spatial, x3)) = system.spatial_equivalent(x) else {
+        return match verdict(system, x) {
+            Ok(v) => Assessment::from_verdict(v, None),
+            Err(reason) => Assessment::not_assessed(reason),
+        };
+    };
+    // a planar chain: its spatial twin counts both parts; the in-plane verdict gives the
+    // direction a planar chain can follow
+    if system.loads.tip_couple != Vector3::zeros() {
+        return match verdict(system, x) {
+            Ok(v) if v.negative > 0 => Assessment::from_verdict(v, None),
+            Ok(_) => Assessment::not_assessed(
+                "stable in its plane; out of the plane a dead tip couple is not conservative, so the out-of-plane stability is not assessed",
+            ),
+            Err(reason) => Assessment::not_assessed(reason),
+        };
+    }
+    let whole = match verdict(&spatial, &x3) {
         Ok(v) => v,
         Err(reason) => return Assessment::not_assessed(reason),
     };
-    let Some((spatial, x3)) = system.spatial_equivalent(x) else {
-        return Assessment::from_verdict(own, None);
-    };
-    if own.negative > 0 {
-        // unstable in its own plane already; the spatial count adds the out-of-plane modes
-        let negative = verdict(&spatial, &x3).map_or(own.negative, |v| v.negative);
-        return Assessment::from_verdict(own, Some(negative));
+    if whole.negative == 0 {
+        return Assessment::from_verdict(whole, None);
     }
-    if system.loads.tip_couple != Vector3::zeros() {
-        return Assessment::not_assessed(
-            "stable in its plane; out of the plane a dead tip couple is not conservative, so the out-of-plane stability is not assessed",
-        );
-    }
-    match verdict(&spatial, &x3) {
-        Ok(v) if v.negative > 0 => Assessment {
+    match verdict(system, x) {
+        Ok(own) if own.negative > 0 => Assessment::from_verdict(own, Some(whole.negative)),
+        // unstable out of its plane only
+        _ => Assessment {
             stability: Stability::Unstable {
-                min_eigenvalue: v.min_eigenvalue,
-                negative: v.negative,
+                min_eigenvalue: whole.min_eigenvalue,
+                negative: whole.negative,
             },
             direction: None,
         },
-        Ok(v) => Assessment::from_verdict(v, None),
-        Err(reason) => Assessment::not_assessed(reason),
     }
 }
 

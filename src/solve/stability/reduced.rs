@@ -185,7 +185,8 @@ impl<const D: usize> Reduced<D> {
     }
 
     /// Inverse iteration x ← P (H − σI)⁻¹ x on null(A) (P the bordered projection), from a
-    /// smooth start, until the Rayleigh quotient settles to 1e-6 (at most 60 steps).
+    /// smooth start, until the Rayleigh quotient settles to 1e-4 (at most 40 steps): the
+    /// eigenvalue is reported, not used, and its sign is settled by the count already.
     fn inverse_iteration(&mut self) -> Option<Lowest> {
         let n = self.size();
         let m = self.rows.len();
@@ -194,7 +195,7 @@ impl<const D: usize> Reduced<D> {
         let mut x = DVector::from_fn(n, |i, _| 1.0 + 0.5 * ((i as f64) * 0.37).sin());
         let mut hx = DVector::zeros(n);
         let mut value = f64::NAN;
-        for _ in 0..60 {
+        for _ in 0..40 {
             self.factor.solve_in_place(&mut x);
             if m > 0 {
                 let mut ay = [0.0; 6];
@@ -213,7 +214,7 @@ impl<const D: usize> Reduced<D> {
             x /= norm;
             self.hessian.apply(&x, &mut hx);
             let rayleigh = x.dot(&hx);
-            let settled = (rayleigh - value).abs() <= 1e-6 * rayleigh.abs().max(f64::MIN_POSITIVE);
+            let settled = (rayleigh - value).abs() <= 1e-4 * rayleigh.abs().max(f64::MIN_POSITIVE);
             value = rayleigh;
             if settled {
                 break;
