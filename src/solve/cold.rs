@@ -65,22 +65,31 @@ fn follow_tangent(
     let mut x: State = system.cold_start();
     let (mut lambda, mut steps) = (0.0_f64, 0usize);
     let mut tangent = system.tangent(&x, 0.0);
-    // the first step: the linear response moved by at most the allowed jump
+    // the first step: the linear response moved by half the allowed jump
     let mut step = match &tangent {
         Some(t) => {
             let linear = system.configuration_distance(&advance(&x, t, 1.0), &x);
-            (params.max_continuation_jump / linear.max(f64::MIN_POSITIVE)).min(1.0)
+            (0.5 * params.max_continuation_jump / linear.max(f64::MIN_POSITIVE)).min(1.0)
         }
         None => 0.125,
     };
     let mut last = None;
+    // the tangent at the previous equilibrium and the step since: the predictor's curvature
+    let mut previous: Option<(State, f64)> = None;
     while lambda < 1.0 {
         let target = (lambda + step).min(1.0);
-        let guess = match &tangent {
-            Some(t) => advance(&x, t, target - lambda),
-            None => x.clone(),
+        let h = target - lambda;
+        let guess = match (&tangent, &previous) {
+            // Hermite: x + h t + h²/(2 h₀) (t − t₀)
+            (Some(t), Some((t0, h0))) => {
+                let bend = advance(t, t0, -1.0);
+                advance(&advance(&x, t, h), &bend, h * h / (2.0 * h0))
+            }
+            (Some(t), None) => advance(&x, t, h),
+            _ => x.clone(),
         };
-        match equilibrium(system, target, guess.clone(), params, budget) {
+        let r = equilibrium(system, target, guess.clone(), params, budget);
+        match r {
             Ok(c) => {
                 let deviation = system.configuration_distance(&c.state, &guess);
                 if deviation > params.max_continuation_jump && step > params.min_continuation_step {
@@ -91,10 +100,11 @@ fn follow_tangent(
                 steps += 1;
                 lambda = target;
                 x = c.state.clone();
+                previous = tangent.take().map(|t| (t, h));
                 tangent = system.tangent(&x, lambda);
-                // deviation ∝ step²: aim at half the allowed jump
+                // deviation ∝ step² at least: aim at half the allowed jump
                 let grow = (0.5 * params.max_continuation_jump / deviation.max(1e-12)).sqrt();
-                step *= grow.clamp(0.5, 2.0);
+                step *= grow.clamp(0.5, 3.0);
                 last = Some(c);
             }
             Err(failure) => {
