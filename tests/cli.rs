@@ -171,6 +171,22 @@ fn load_tip_position_fed_back_as_a_pin_returns_the_force_with_zero_moment() {
     held_tip_returns_the_load("load-planar-force-only.json", true);
 }
 
+/// An inextensible planar rod clamped at the α = 3 elastica's tip pose carries the
+/// elastica's force P = 3EI/L² along +x (n = 60: the discretisation error is 34/n² ≈ 1 % of
+/// P, see tests/hard_cases/held.rs), and no moment.
+#[test]
+fn an_inextensible_rod_clamped_at_the_elastica_tip_pose_carries_its_load() {
+    let run = solve_file("pose-inextensible-elastica-alpha-3.json");
+    let out = converged(&run);
+    assert_eq!(out["model"], "planar");
+    let p = 0.131_946_891_450_771_32;
+    let f = vec3(&out["tip_wrench"]["force"]);
+    let m = vec3(&out["tip_wrench"]["moment"]);
+    assert!(norm(sub(f, [p, 0.0, 0.0])) < 1.5e-2 * p, "force {f:?}");
+    assert!(norm(m) < 1e-3 * p, "moment {m:?}");
+    assert_eq!(out["stability"]["stable"], true);
+}
+
 #[test]
 fn guide_reports_effective_length_and_an_end_moved_along_the_guide_axis() {
     let run = solve_file("guide-fixed-guided.json");
@@ -341,7 +357,7 @@ rejects! {
     zero_segments_are_rejected: "bad-segments-zero.json" names "segments", "from 1";
     segments_and_tolerance_together_are_rejected: "bad-segments-and-tolerance.json" names "tolerance", "not both";
     a_planar_model_for_a_spatial_load_is_rejected: "bad-planar-model-spatial-load.json" names "model", "x–z plane";
-    a_held_tip_with_an_inextensible_model_is_rejected_by_the_solver_as_invalid: "bad-planar-model-with-pose.json" names "model", "extensible";
+    a_straight_target_of_an_inextensible_model_is_rejected_for_its_axial_force: "bad-inextensible-straight-target.json" names "tip.pose.position", "axial force";
     a_nonexistent_file_is_rejected_naming_it: "no-such-case.json" names "no-such-case.json", "cannot read";
 }
 

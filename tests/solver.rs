@@ -166,21 +166,6 @@ fn pin_beyond_the_rods_reach_is_unreachable_with_the_distance() {
 }
 
 #[test]
-fn inextensible_model_with_a_held_tip_is_rejected_naming_the_model() {
-    let rod = paper_rod(1.0, 0.0);
-    let problem = Problem::new(
-        rod,
-        ElementModel::Thin,
-        20,
-        TipCondition::Pin(Vector3::new(0.3, 0.0, 0.9)),
-    );
-    match solve(&problem, &SolveParams::default(), None) {
-        Err(SolveError::Invalid { field, .. }) => assert_eq!(field, "model"),
-        other => panic!("expected Invalid(model), got {other:?}"),
-    }
-}
-
-#[test]
 fn a_solve_that_cannot_converge_reports_diverged_with_a_finite_residual() {
     let rod = paper_rod(1.0, 0.0);
     let ei = rod.bending_stiffness_y();

@@ -182,14 +182,20 @@ pub enum FrameChoice {
     Tip,
 }
 
-/// `tip.pose`: world_from_tip.
+/// `tip.pose`: world_from_tip, its rotation given by exactly one of `rotation` and
+/// `rotation_vector`.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseInput {
     /// The tip point in W \[m\].
     pub position: Vec3,
     /// The tip axes in W (columns), row-major.
-    pub rotation: Rows3,
+    pub rotation: Option<Rows3>,
+    /// φ \[rad\], components in W: the tip axes are the base axes turned by φ (axis ×
+    /// angle, any angle; R_tip = exp(φ̂)·R_base), and the solve turns the tip about φ from
+    /// the straight rod, so whole turns count (2π about y with the tip at the base: one
+    /// loop).
+    pub rotation_vector: Option<Vec3>,
 }
 
 /// `tip.pin`.

@@ -9,6 +9,7 @@
 //! | `base` {position, rotation} | [`Problem::world_from_base`] |
 //! | `tip.load` {force, moment, frame} | [`TipCondition::Load`] |
 //! | `tip.pose`, `tip.pin`, `tip.guide` | [`TipCondition::Pose`], [`TipCondition::Pin`], [`TipCondition::Guide`] |
+//! | `tip.pose.rotation_vector` | [`TipCondition::TurnedPose`] |
 //! | `model` | [`ElementModel`]; `auto` is [`Problem::auto_model`] |
 //! | `segments` / `tolerance` | [`Discretisation`] |
 
@@ -177,9 +178,24 @@ fn tip(input: &TipInput, rod: &Rod) -> Result<TipCondition, CaseError> {
                 FrameChoice::Tip => LoadFrame::Tip,
             },
         },
-        TipInput::Pose(pose) => {
-            TipCondition::Pose(isometry("tip.pose", &pose.position, &pose.rotation)?)
-        }
+        TipInput::Pose(pose) => match (&pose.rotation, &pose.rotation_vector) {
+            (Some(rotation), None) => {
+                TipCondition::Pose(isometry("tip.pose", &pose.position, rotation)?)
+            }
+            (None, Some(phi)) => TipCondition::TurnedPose {
+                position: vector("tip.pose.position", &pose.position)?,
+                rotation_vector: vector("tip.pose.rotation_vector", phi)?,
+            },
+            (given, _) => {
+                return Err(CaseError::invalid(
+                    "tip.pose",
+                    format!(
+                        "give exactly one of `rotation` (a rotation matrix) or `rotation_vector` (axis × angle [rad], any angle, whole turns included), got {}",
+                        if given.is_some() { "both" } else { "neither" }
+                    ),
+                ))
+            }
+        },
         TipInput::Pin(pin) => TipCondition::Pin(vector("tip.pin.position", &pin.position)?),
         TipInput::Guide(guide) => {
             let total_length = positive("tip.guide.total_length", guide.total_length, "m")?;

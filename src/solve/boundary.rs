@@ -33,6 +33,7 @@ fn target(g: &Isometry3<f64>) -> Target {
     Target {
         rotation: g.rotation.to_rotation_matrix().into_inner(),
         position: g.translation.vector,
+        rotation_vector: None,
     }
 }
 

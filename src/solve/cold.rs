@@ -12,11 +12,11 @@
 //!   [`SolveParams::max_continuation_jump`] refused as a possible jump to another branch.
 
 use super::continuation::Stopped;
-use super::descent::{self, equilibrium, minimize, minimize_penalised};
+use super::descent::{self, equilibrium, minimize_penalised, minimize_spring, minimize_within};
 use super::newton::{newton, Budget, Converged};
 use super::params::SolveParams;
 use super::report::State;
-use super::system::{advance, Kind, System};
+use super::system::{advance, Kind, System, Target};
 
 /// The compliance scales c of the spring stages of a held tip (1: the spring as stiff as
 /// the rod; 1e-2: the tip within about 1 % of its target's reach).
@@ -29,8 +29,21 @@ pub(crate) fn from_straight(
     params: &SolveParams,
     budget: &mut Budget,
 ) -> Result<(Converged, usize), Stopped> {
+    // a spatial chain under an in-plane problem: its in-plane equilibrium through the planar
+    // twin, lifted and polished (the stability assessment then judges it in 3-D)
+    if let Some(twin) = system.planar_twin() {
+        if let Ok((planar, steps)) = from_straight(&twin, params, budget) {
+            if let Some((_, lifted)) = twin.spatial_equivalent(&planar.state) {
+                if let Ok(c) = equilibrium(system, 1.0, lifted, params, budget) {
+                    return Ok((c, steps));
+                }
+            }
+        }
+    }
     if descent::applies(system) {
-        if let Ok(c) = minimize(system, 1.0, system.cold_start(), params, budget) {
+        let in_plane = system.is_in_plane();
+        let start = system.cold_start();
+        if let Ok(c) = minimize_within(system, 1.0, in_plane, start, params, budget) {
             return Ok((c, 1));
         }
     } else if !matches!(system.kind, Kind::Load) {
@@ -41,6 +54,53 @@ pub(crate) fn from_straight(
     follow_tangent(system, params, budget)
 }
 
+/// The equilibrium reached from a perturbed `start` (the stable-branch search): energy
+/// descent where the loads have a potential (a held tip tied by the stiff spring of the
+/// last stage first, then the exact Newton iteration), the Newton iteration otherwise.
+pub(crate) fn settle(
+    system: &System,
+    start: State,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Option<Converged> {
+    if matches!(system.kind, Kind::Pose(_) | Kind::Pin(_)) {
+        // the spring shifted to carry the unstable equilibrium's reaction at the target, and
+        // stiff enough that this force cannot pull the tip more than 1 % of L (or 0.01 rad)
+        // away: the linear term −f₀·e of the shifted spring is bounded by ½W|e|² beyond
+        // |e| = 2|f₀|/W
+        let shift = start.reaction;
+        let c = shifted_spring_scale(system, &shift);
+        let x = minimize_spring(system, c, Some(&shift), false, start, params, budget)
+            .ok()?
+            .state;
+        return newton(system, 1.0, x, params, budget).ok();
+    }
+    equilibrium(system, 1.0, start, params, budget).ok()
+}
+
+/// The compliance scale of a spring shifted to carry the reaction `w` (spatial, about B's
+/// origin): c ≤ 1e-2, and small enough that 2|f₀|/W_p ≤ 0.01·L and 2|μ₀|/W_r ≤ 0.01 rad
+/// with W_p = 3EI/(cL³), W_r = EI/(cL) (`System::spring`).
+fn shifted_spring_scale(system: &System, w: &nalgebra::Vector6<f64>) -> f64 {
+    let (l, ei) = (
+        system.rod.length,
+        system
+            .rod
+            .bending_stiffness_x()
+            .max(system.rod.bending_stiffness_y()),
+    );
+    let f = w.fixed_rows::<3>(3).norm();
+    let tip = match system.kind {
+        Kind::Pose(t) => t.position,
+        Kind::Pin(p) => p,
+        _ => nalgebra::Vector3::zeros(),
+    };
+    let m = (w.fixed_rows::<3>(0) - tip.cross(&w.fixed_rows::<3>(3))).norm();
+    let by_force = 3.0 * ei * 0.01 / (2.0 * f * l * l).max(f64::MIN_POSITIVE);
+    let by_moment = ei * 0.01 / (2.0 * m * l).max(f64::MIN_POSITIVE);
+    SPRING_SCALES[1].min(by_force).min(by_moment)
+}
+
 /// The spring stages and the exact Newton iteration; `None` if any of them fails (the
 /// budget, if spent, stops the fall-back too).
 fn penalised(
@@ -49,11 +109,54 @@ fn penalised(
     budget: &mut Budget,
 ) -> Option<(Converged, usize)> {
     let mut x = system.cold_start();
-    for &c in &SPRING_SCALES {
-        x = minimize_penalised(system, c, x, params, budget).ok()?.state;
+    let in_plane = system.is_in_plane();
+    let turning = turning_stages(system);
+    for stage in &turning {
+        x = minimize_penalised(stage, SPRING_SCALES[0], in_plane, x, params, budget)
+            .ok()?
+            .state;
+    }
+    let scales = &SPRING_SCALES;
+    for &c in scales {
+        x = minimize_penalised(system, c, in_plane, x, params, budget)
+            .ok()?
+            .state;
     }
     let converged = newton(system, 1.0, x, params, budget).ok()?;
-    Some((converged, SPRING_SCALES.len() + 1))
+    Some((converged, turning.len() + scales.len() + 1))
+}
+
+/// A spatial chain's target given with its turns φ is reached through intermediate
+/// targets turned by kφ/K (K = ⌈|φ|/(π/2)⌉, each within a quarter turn of the last, so
+/// that the spring's log(R_tᵀR) stays on its branch), the tip point moved along the
+/// straight line from the straight rod's tip. (The spring of a chain kept in its plane
+/// counts the turns itself.)
+fn turning_stages(system: &System) -> Vec<System> {
+    let Kind::Pose(target) = system.kind else {
+        return Vec::new();
+    };
+    let Some(phi) = target.rotation_vector else {
+        return Vec::new();
+    };
+    if system.model.is_planar() || system.is_in_plane() {
+        return Vec::new();
+    }
+    let k = (phi.norm() / std::f64::consts::FRAC_PI_2).ceil() as usize;
+    let straight = nalgebra::Vector3::new(0.0, 0.0, system.rod.length);
+    (1..k)
+        .map(|i| {
+            let l = i as f64 / k as f64;
+            let turned = phi * l;
+            System {
+                kind: Kind::Pose(Target {
+                    rotation: crate::math::so3::exp(&turned).into_inner(),
+                    position: straight + (target.position - straight) * l,
+                    rotation_vector: Some(turned),
+                }),
+                ..system.clone()
+            }
+        })
+        .collect()
 }
 
 /// Continuation in λ from the straight rod with the tangent predictor.

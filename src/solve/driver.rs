@@ -1,9 +1,8 @@
 //! The public entry point [`solve`]: the problem into the base frame, the way to an
 //! equilibrium (warm, then from the straight rod), stability, and the results in W.
 
-use super::cold::from_straight;
+use super::cold::{from_straight, settle};
 use super::continuation::{from_warm, Stopped};
-use super::descent::equilibrium;
 use super::error::SolveError;
 use super::express::express;
 use super::newton::{Budget, Converged};
@@ -102,9 +101,8 @@ fn finish(
     {
         if params.seek_stable_branch {
             searched = true;
-            let restart = |s: &System, start, p: &SolveParams, b: &mut Budget| {
-                equilibrium(s, 1.0, start, p, b).ok()
-            };
+            let restart =
+                |s: &System, start, p: &SolveParams, b: &mut Budget| settle(s, start, p, b);
             if let Some((c, a)) =
                 seek_stable_branch(system, &converged, &direction, params, budget, restart)
             {

@@ -29,6 +29,18 @@ pub enum TipCondition {
     },
     /// The tip frame is clamped at this pose (world_from_tip) \[CZ18 §3.3\].
     Pose(Isometry3<f64>),
+    /// The tip frame is clamped at `position` (W) with its axes those of the base frame
+    /// turned by the rotation vector φ = `rotation_vector` (axis × angle, components in W,
+    /// any angle): R_WT = exp(φ̂)·R_WB. The solve turns the tip about φ on its way from the
+    /// straight rod, so whole turns count: φ = 2π e_y with the tip back at the base is one
+    /// loop, 4π e_y two, and 2π about the rod's axis a full twist (a rotation matrix cannot
+    /// say any of these).
+    TurnedPose {
+        /// The tip point in W \[m\].
+        position: Vector3<f64>,
+        /// φ \[rad\], components in W.
+        rotation_vector: Vector3<f64>,
+    },
     /// The tip point is held at this world position, free to rotate (no tip moment).
     Pin(Vector3<f64>),
     /// A frictionless sliding guide \[CZ18 §5\]: at the guide the tip frame equals
@@ -103,6 +115,14 @@ impl Problem {
                 small(f.y, f.norm()) && small(m.x, m.norm()) && small(m.z, m.norm())
             }
             TipCondition::Pose(pose) => planar_pose(pose),
+            TipCondition::TurnedPose {
+                position,
+                rotation_vector,
+            } => {
+                let phi = b.rotation * rotation_vector;
+                let p = b * nalgebra::Point3::from(*position);
+                small(p.y, self.rod.length) && small(phi.x, phi.norm()) && small(phi.z, phi.norm())
+            }
             TipCondition::Pin(p) => small((b * nalgebra::Point3::from(*p)).y, self.rod.length),
             TipCondition::Guide {
                 world_from_guide, ..
@@ -115,7 +135,10 @@ impl Problem {
     /// held by a pose or pin (a guide has its free length instead) \[design §3\].
     pub fn auto_model(&self) -> ElementModel {
         let planar = self.is_planar(1e-12);
-        let extensible = matches!(self.tip, TipCondition::Pose(_) | TipCondition::Pin(_));
+        let extensible = matches!(
+            self.tip,
+            TipCondition::Pose(_) | TipCondition::TurnedPose { .. } | TipCondition::Pin(_)
+        );
         match (planar, extensible) {
             (true, false) => ElementModel::Planar,
             (true, true) => ElementModel::PlanarExtensible,

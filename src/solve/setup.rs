@@ -13,6 +13,7 @@ fn target_of(pose: &Isometry3<f64>) -> Target {
     Target {
         rotation: pose.rotation.to_rotation_matrix().into_inner(),
         position: pose.translation.vector,
+        rotation_vector: None,
     }
 }
 
@@ -22,14 +23,24 @@ fn target_of(pose: &Isometry3<f64>) -> Target {
 /// in a plane by their joints drift out of it by rounding, and the spatial pose error of
 /// such a target would mix the ignored out-of-plane parts into the in-plane rows (the
 /// Newton iteration then converges only linearly).
-fn planar_target(t: &Target) -> Target {
-    let angle = t.rotation[(0, 2)].atan2(t.rotation[(2, 2)]);
+/// A target given with its turns keeps the angle about y of its rotation vector (whole
+/// turns included).
+pub(crate) fn planar_target(t: &Target) -> Target {
+    let angle = match t.rotation_vector {
+        Some(phi) => phi.y,
+        None => t.rotation[(0, 2)].atan2(t.rotation[(2, 2)]),
+    };
     let (s, c) = angle.sin_cos();
     Target {
         rotation: nalgebra::Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
         position: Vector3::new(t.position.x, 0.0, t.position.z),
+        rotation_vector: t.rotation_vector.map(|_| Vector3::new(0.0, angle, 0.0)),
     }
 }
+
+/// How close to an inextensible rod's length a held tip may be (relative) before its axial
+/// force is called indeterminate.
+const INDETERMINATE: f64 = 1e-6;
 
 /// Checks the problem's fields and puts it in the base frame.
 pub(crate) fn system_of(problem: &Problem, params: &SolveParams) -> Result<System, SolveError> {
@@ -80,26 +91,25 @@ pub(crate) fn system_of(problem: &Problem, params: &SolveParams) -> Result<Syste
                 1.0
             }
     };
-    let check_reach = |p: &Vector3<f64>, reach: f64| {
+    // An inextensible rod reaches a point at its full length only straight, and then
+    // nothing determines its axial force (any tension balances): refuse that target alone.
+    let extensible = problem.model.is_extensible();
+    let check_reach = |p: &Vector3<f64>, reach: f64, field: &'static str| {
         let distance = p.norm();
         if distance > reach {
-            Err(SolveError::Unreachable { distance, reach })
-        } else {
-            Ok(())
+            return Err(SolveError::Unreachable { distance, reach });
         }
+        if !extensible && reach - distance <= INDETERMINATE * reach {
+            return Err(SolveError::Invalid {
+                field,
+                message: format!(
+                    "the target is {distance:.9} m from the base, within {INDETERMINATE:e} of the rod's length {reach} m: the {} model cannot stretch, so it reaches the target only straight, and then nothing determines its axial force; use an extensible model (planar-extensible, thin-extensible or full) or a target the rod can reach bent",
+                    problem.model
+                ),
+            });
+        }
+        Ok(())
     };
-    if problem.tip.holds_position()
-        && !matches!(problem.tip, TipCondition::Guide { .. })
-        && !problem.model.is_extensible()
-    {
-        return invalid(
-            "model",
-            format!(
-                "the {} model cannot stretch, so a held tip position makes the straight rod singular; use an extensible model (planar-extensible, thin-extensible, full or auto)",
-                problem.model
-            ),
-        );
-    }
     let in_plane = |t: Target| {
         if problem.model.is_planar() {
             planar_target(&t)
@@ -120,7 +130,27 @@ pub(crate) fn system_of(problem: &Problem, params: &SolveParams) -> Result<Syste
         }
         TipCondition::Pose(pose) => {
             let t = in_plane(target_of(&(base_from_world * pose)));
-            check_reach(&t.position, reach(problem.model.is_extensible()))?;
+            check_reach(&t.position, reach(extensible), "tip.pose.position")?;
+            Kind::Pose(t)
+        }
+        TipCondition::TurnedPose {
+            position,
+            rotation_vector,
+        } => {
+            if !rotation_vector.iter().all(|v| v.is_finite()) {
+                return invalid(
+                    "tip.pose.rotation_vector",
+                    format!("must be 3 finite numbers, got {rotation_vector:?}"),
+                );
+            }
+            // R_BT = R_BW exp(φ̂_W) R_WB = exp((R_BW φ_W)^)
+            let phi = base_from_world.rotation * rotation_vector;
+            let t = in_plane(Target {
+                rotation: crate::math::so3::exp(&phi).into_inner(),
+                position: (base_from_world * Point3::from(*position)).coords,
+                rotation_vector: Some(phi),
+            });
+            check_reach(&t.position, reach(extensible), "tip.pose.position")?;
             Kind::Pose(t)
         }
         TipCondition::Pin(p) => {
@@ -128,7 +158,7 @@ pub(crate) fn system_of(problem: &Problem, params: &SolveParams) -> Result<Syste
             if problem.model.is_planar() {
                 local.y = 0.0;
             }
-            check_reach(&local.coords, reach(problem.model.is_extensible()))?;
+            check_reach(&local.coords, reach(extensible), "tip.pin.position")?;
             Kind::Pin(local.coords)
         }
         TipCondition::Guide {
@@ -142,7 +172,12 @@ pub(crate) fn system_of(problem: &Problem, params: &SolveParams) -> Result<Syste
                 );
             }
             let t = in_plane(target_of(&(base_from_world * world_from_guide)));
-            check_reach(&t.position, *total_length)?;
+            if t.position.norm() > *total_length {
+                return Err(SolveError::Unreachable {
+                    distance: t.position.norm(),
+                    reach: *total_length,
+                });
+            }
             Kind::Guide(t, *total_length)
         }
     };

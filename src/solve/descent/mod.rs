@@ -59,7 +59,22 @@ pub(crate) fn minimize(
     params: &SolveParams,
     budget: &mut Budget,
 ) -> Result<Converged, Failure> {
-    let objective = Objective::free(system, lambda);
+    minimize_within(system, lambda, false, start, params, budget)
+}
+
+/// [`minimize`], its steps kept in B's x–z plane when `in_plane`.
+pub(crate) fn minimize_within(
+    system: &System,
+    lambda: f64,
+    in_plane: bool,
+    start: State,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<Converged, Failure> {
+    let mut objective = Objective::free(system, lambda);
+    if in_plane {
+        objective = objective.in_plane();
+    }
     with_block_size!(system.model, D => descend::<D>(&objective, start, params, budget))
 }
 
@@ -68,13 +83,31 @@ pub(crate) fn minimize(
 pub(crate) fn minimize_penalised(
     system: &System,
     c: f64,
+    in_plane: bool,
     start: State,
     params: &SolveParams,
     budget: &mut Budget,
 ) -> Result<Converged, Failure> {
-    let Some(objective) = Objective::penalised(system, c) else {
-        return minimize(system, 1.0, start, params, budget);
+    minimize_spring(system, c, None, in_plane, start, params, budget)
+}
+
+/// [`minimize_penalised`] with the spring shifted to carry the reaction `shift` at the
+/// target (an augmented Lagrangian; see `Objective::penalised`).
+pub(crate) fn minimize_spring(
+    system: &System,
+    c: f64,
+    shift: Option<&nalgebra::Vector6<f64>>,
+    in_plane: bool,
+    start: State,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<Converged, Failure> {
+    let Some(mut objective) = Objective::penalised(system, c, shift) else {
+        return minimize_within(system, 1.0, in_plane, start, params, budget);
     };
+    if in_plane {
+        objective = objective.in_plane();
+    }
     with_block_size!(system.model, D => descend::<D>(&objective, start, params, budget))
 }
 
@@ -133,6 +166,7 @@ fn descend<const D: usize>(
         budget.used += 1;
         objective.hessian::<D>(&point, &x.q, &mut curvature, &mut jacobian);
         body_gradient(system.model, &x.q, &point.ev.tau, &mut gradient);
+        objective.restrict(&mut gradient);
         let Some(step) = region.solve(&mut curvature, &m, &gradient, radius, DVector::zeros(size))
         else {
             return Err(fail(
@@ -153,7 +187,10 @@ fn descend<const D: usize>(
         let next = objective.evaluate(&trial);
         // the energy change is below rounding near convergence: judge the step by the model
         let rounding = 1e3 * f64::EPSILON * (point.energy.abs() + next.energy.abs());
-        let ratio = if step.predicted.abs() <= rounding {
+        let ratio = if step.predicted >= 0.0 && step.predicted.abs() > rounding {
+            // no predicted decrease (a subproblem solved only roughly): shrink and retry
+            0.0
+        } else if step.predicted.abs() <= rounding {
             if next.energy - point.energy <= rounding {
                 1.0
             } else {

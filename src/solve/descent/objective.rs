@@ -4,6 +4,9 @@
 //!
 //! P = ½ e_pᵀ W_p e_p + ½ e_rᵀ W_r e_r,  e_p = p − p_t (in B),  e_r = log(R_tᵀR) (tip frame),
 //!
+//! (for a chain kept in its plane whose target has its turns, e_r = (Σθ − φ_y) e_y: its tip
+//! angle is the sum of its joint angles, so the spring pulls it round whole turns too),
+//!
 //! with W = C_s⁻¹, the spring of [`System::spring`] at compliance scale c. P acts on the rod
 //! as the tip wrench f = −W_p e_p at the tip point and the couple m = −R J_r⁻ᵀ(e_r) W_r e_r
 //! (so τ stays the gradient of the whole energy); its Hessian in body coordinates is
@@ -13,7 +16,7 @@
 use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3, Vector6};
 
 use super::super::energy::{
-    add_rotation_block, assemble_hessian, joint, potential_energy, tip_jacobian,
+    add_rotation_block, assemble_hessian, body_coordinates, joint, potential_energy, tip_jacobian,
 };
 use super::super::loads::Loads;
 use super::super::report::State;
@@ -29,6 +32,10 @@ pub(crate) struct Spring {
     position: Vector3<f64>,
     /// W_r \[N·m/rad\] per axis of the tip frame; zero for a pin.
     rotation: Vector3<f64>,
+    /// f₀ \[N\] (B axes): the force the spring carries at e = 0 (augmented Lagrangian).
+    force: Vector3<f64>,
+    /// μ₀ \[N·m\] (tip frame): the couple the spring carries at e = 0.
+    couple: Vector3<f64>,
 }
 
 /// The energy to minimise.
@@ -39,6 +46,10 @@ pub(crate) struct Objective {
     spring: Option<Spring>,
     /// The load factor the free system is evaluated at.
     lambda: f64,
+    /// Whether steps stay in B's x–z plane (the out-of-plane coordinates ψ_x, ψ_z, ε_y
+    /// frozen): a spatial chain under an in-plane problem seeks its in-plane equilibrium
+    /// first, whose stability is then judged in 3-D.
+    in_plane: bool,
 }
 
 /// The objective at one state.
@@ -55,12 +66,17 @@ impl Objective {
             free: system.clone(),
             spring: None,
             lambda,
+            in_plane: false,
         }
     }
 
     /// A held tip (pose or pin; a guide as a clamp at the length of the state) tied to its
     /// target by the continuation spring of compliance scale c ([`System::spring`] at λ = 1/(1 + c)), under its full weight.
-    pub(crate) fn penalised(system: &System, c: f64) -> Option<Self> {
+    /// With `shift`, a reaction wrench (spatial, about B's origin), the spring is shifted to
+    /// carry it at the target (an augmented Lagrangian, P = −f₀·e_p − μ₀·e_r + ½eᵀWe), so
+    /// that the constrained equilibrium with that reaction is an equilibrium of P too, with
+    /// its stability (a plain spring's equilibrium lies off the target by C F and may differ).
+    pub(crate) fn penalised(system: &System, c: f64, shift: Option<&Vector6<f64>>) -> Option<Self> {
         let lambda = 1.0 / (1.0 + c);
         let compliance = system.spring(lambda);
         let inverse = |v: f64| if v > 0.0 { 1.0 / v } else { 0.0 };
@@ -78,6 +94,7 @@ impl Objective {
                 Target {
                     rotation: Matrix3::identity(),
                     position: p,
+                    rotation_vector: None,
                 },
                 Vector3::zeros(),
             ),
@@ -88,6 +105,20 @@ impl Objective {
             inverse(compliance[4]),
             inverse(compliance[5]),
         );
+        let (force, couple) = match shift {
+            Some(w) => {
+                let f: Vector3<f64> = w.fixed_rows::<3>(3).into();
+                let m: Vector3<f64> = w.fixed_rows::<3>(0).into();
+                let about_tip = m - target.position.cross(&f);
+                let couple = if rotation == Vector3::zeros() {
+                    Vector3::zeros()
+                } else {
+                    target.rotation.transpose() * about_tip
+                };
+                (f, couple)
+            }
+            None => (Vector3::zeros(), Vector3::zeros()),
+        };
         let free = System {
             kind: Kind::Load,
             loads: Loads {
@@ -103,9 +134,36 @@ impl Objective {
                 target,
                 position,
                 rotation,
+                force,
+                couple,
             }),
             lambda: 1.0,
+            in_plane: false,
         })
+    }
+
+    /// The same objective with its steps kept in B's x–z plane.
+    pub(crate) fn in_plane(self) -> Self {
+        Self {
+            in_plane: true,
+            ..self
+        }
+    }
+
+    /// Zeroes the out-of-plane entries of a body-coordinate vector (when in-plane).
+    pub(crate) fn restrict(&self, v: &mut DVector<f64>) {
+        if !self.in_plane {
+            return;
+        }
+        let coords = body_coordinates(self.free.model);
+        let d = coords.len();
+        for e in 0..self.free.segments {
+            for (i, c) in coords.iter().enumerate() {
+                if matches!(c, 0 | 2 | 4) {
+                    v[e * d + i] = 0.0;
+                }
+            }
+        }
     }
 
     /// The spring's wrench on the tip (spatial, about B's origin) at the state of `point`,
@@ -122,15 +180,30 @@ impl Objective {
         if let Some(spring) = &self.spring {
             let tip = ev.kin.tip;
             let e_p = tip.position - spring.target.position;
-            let force = -spring.position.component_mul(&e_p);
-            let relative = spring.target.rotation.transpose() * tip.rotation;
-            let e_r = UnitQuaternion::from_matrix(&relative).scaled_axis();
-            let restoring = spring.rotation.component_mul(&e_r);
+            let force = spring.force - spring.position.component_mul(&e_p);
+            let planar = self.free.model.is_planar() || self.in_plane;
+            let e_r = match (spring.target.rotation_vector, planar) {
+                // a chain in its plane has the tip angle Σθ (the joints' angles about y),
+                // turns and all
+                (Some(phi), true) => {
+                    let d = self.free.model.dofs();
+                    let y = if self.free.model.is_planar() { 0 } else { 1 };
+                    let angle: f64 = (0..self.free.segments).map(|e| x.q[e * d + y]).sum();
+                    Vector3::new(0.0, angle - phi.y, 0.0)
+                }
+                _ => {
+                    let relative = spring.target.rotation.transpose() * tip.rotation;
+                    UnitQuaternion::from_matrix(&relative).scaled_axis()
+                }
+            };
+            let restoring = spring.rotation.component_mul(&e_r) - spring.couple;
             let couple_tip = -(so3::left_jacobian_inv(&-e_r).transpose() * restoring);
             let couple = tip.rotation * couple_tip;
             let wrench = crate::math::se3::stack(&(couple + tip.position.cross(&force)), &force);
             ev.add_tip_wrench(&wrench, &x.q, self.free.segments);
-            energy += 0.5 * (e_p.dot(&spring.position.component_mul(&e_p)) + e_r.dot(&restoring));
+            energy += 0.5 * e_p.dot(&spring.position.component_mul(&e_p)) - spring.force.dot(&e_p)
+                + 0.5 * e_r.dot(&spring.rotation.component_mul(&e_r))
+                - spring.couple.dot(&e_r);
             rotation_error = e_r;
         }
         Point {
@@ -160,11 +233,14 @@ impl Objective {
         );
         let Some(spring) = &self.spring else {
             h.set_low_rank(0, q.len(), [0.0; 3]);
+            self.restrict_hessian::<D>(h, &ev.stiffness);
             return;
         };
         let model = self.free.model;
         let last = self.free.segments - 1;
-        let terms = joint::spherical(&point.rotation_error, &spring.rotation);
+        let e_r = &point.rotation_error;
+        let u = spring.rotation.component_mul(e_r) - spring.couple;
+        let terms = joint::rotation_terms(e_r, &u, &Matrix3::from_diagonal(&spring.rotation));
         add_rotation_block::<D>(model, &mut h.tri.diagonal[last], &terms.bb);
         tip_jacobian::<D>(&ev.chain, &ev.kin, q, jacobian);
         let axes: &[usize] = if model.is_planar() {
@@ -183,6 +259,37 @@ impl Objective {
                 for c in 0..D {
                     row[e * D + c] = block[(3 + axis, c)];
                 }
+            }
+        }
+        for r in 0..h.rows.len() {
+            let mut row = std::mem::replace(&mut h.rows[r], DVector::zeros(0));
+            self.restrict(&mut row);
+            h.rows[r] = row;
+        }
+        self.restrict_hessian::<D>(h, &ev.stiffness);
+    }
+
+    /// Decouples the out-of-plane coordinates (when in-plane): their rows and columns zero
+    /// but the diagonal, set to their joint stiffness, so that steps leave them at zero.
+    fn restrict_hessian<const D: usize>(&self, h: &mut Curvature<D>, stiffness: &DVector<f64>) {
+        if !self.in_plane {
+            return;
+        }
+        let coords = body_coordinates(self.free.model);
+        for e in 0..self.free.segments {
+            for (i, c) in coords.iter().enumerate() {
+                if !matches!(c, 0 | 2 | 4) {
+                    continue;
+                }
+                for j in 0..D {
+                    h.tri.diagonal[e][(i, j)] = 0.0;
+                    h.tri.diagonal[e][(j, i)] = 0.0;
+                    h.tri.lower[e][(i, j)] = 0.0;
+                    if e + 1 < self.free.segments {
+                        h.tri.lower[e + 1][(j, i)] = 0.0;
+                    }
+                }
+                h.tri.diagonal[e][(i, i)] = stiffness[e * D + i];
             }
         }
     }

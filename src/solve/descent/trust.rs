@@ -131,39 +131,56 @@ impl<const D: usize> TrustRegion<D> {
         if mu > 0.0 {
             self.mu_hint = mu;
         }
-        // 4. the hard case: inside the region with μ at its floor (H indefinite)
+        // 4. the hard case: inside the region with μ at its floor (H indefinite); the
+        //    completion along v lowers the model only there ((H + μM)v ≈ 0)
         if mu_floor > 0.0 && n < 0.9 * radius {
-            let v = self.lowest_direction(h, m, &s);
-            self.hs.copy_from(&v);
-            // ‖s + τv‖_M = Δ: τ² vᵀMv + 2τ sᵀMv + ‖s‖² − Δ² = 0, the root whose gᵀ(τv) ≤ 0
-            m.apply(&v, &mut self.work);
-            let (vv, sv) = (v.dot(&self.work), s.dot(&self.work));
-            let c = n * n - radius * radius;
-            let disc = (sv * sv - vv * c).max(0.0).sqrt();
-            let (t1, t2) = ((-sv + disc) / vv, (-sv - disc) / vv);
-            let tau = if g.dot(&v) * t1 <= g.dot(&v) * t2 {
-                t1
+            // two candidates for v: from the step itself (the eigenvector the gradient leans
+            // towards, which picks a branch when the lowest eigenvalue is degenerate) and,
+            // near a stationary point only (the step within a tenth of the radius), from a
+            // smooth start, which finds a negative curvature the gradient has no part in, as
+            // at a symmetric saddle. Away from one the symmetry of the state is kept: the
+            // iteration leaves a saddle only when it would otherwise settle on it.
+            let mut best: Option<(f64, DVector<f64>)> = None;
+            let seeds: &[Option<&DVector<f64>>] = if n < 0.1 * radius {
+                &[Some(&s), None]
             } else {
-                t2
+                &[Some(&s)]
             };
-            s.axpy(tau, &v, 1.0);
-            n = self.norm(m, &s);
+            for &seed in seeds {
+                let v = self.lowest_direction(h, m, seed);
+                if let Some((value, step)) = self.complete(h, m, g, &s, &v, radius) {
+                    if best.as_ref().is_none_or(|(b, _)| value < *b) {
+                        best = Some((value, step));
+                    }
+                }
+            }
+            if let Some((_, step)) = best {
+                s = step;
+                n = self.norm(m, &s);
+            }
         }
         Some(self.finish(h, g, s, n))
     }
 
     /// The eigenvector of the pencil (H, M) for its lowest eigenvalue, by inverse iteration
-    /// with the current factor of H + μM (μ just above −λ_min, so that eigenvalue is the
-    /// one nearest zero): v ← (H + μM)⁻¹ M v, ten steps from a start mixed from `seed`.
+    /// with the current factor of H + μM (μ above −λ_min, so that eigenvalue is the one
+    /// nearest zero): v ← (H + μM)⁻¹ M v, twenty steps from `seed` or a smooth vector.
+    /// Seeded with the step, a degenerate lowest eigenspace (the two bending planes of a
+    /// round column) yields the eigenvector the gradient leans towards, so an imperfection
+    /// picks the branch however small it is.
     fn lowest_direction(
         &mut self,
         h: &Curvature<D>,
         m: &BlockTridiagonal<D>,
-        seed: &DVector<f64>,
+        seed: Option<&DVector<f64>>,
     ) -> DVector<f64> {
-        let size = seed.len();
-        let mut v = DVector::from_fn(size, |i, _| 1.0 + 0.3 * ((i as f64) * 0.61).sin()) + seed;
-        for _ in 0..10 {
+        let smooth =
+            || DVector::from_fn(self.hs.len(), |i, _| 1.0 + 0.3 * ((i as f64) * 0.61).sin());
+        let mut v = match seed {
+            Some(s) if s.norm() > 0.0 => s.clone(),
+            _ => smooth(),
+        };
+        for _ in 0..20 {
             m.apply(&v, &mut self.work);
             v.copy_from(&self.work);
             h.solve_in_place(&mut v);
@@ -174,6 +191,36 @@ impl<const D: usize> TrustRegion<D> {
             v /= norm;
         }
         v
+    }
+
+    /// s + τv on the boundary ‖s + τv‖_M = Δ (τ² vᵀMv + 2τ sᵀMv + ‖s‖²_M − Δ² = 0), the root
+    /// of lower model, and the model's change m(s + τv) − m(s) = τ(g + Hs)ᵀv + ½τ²vᵀHv;
+    /// `None` unless v has negative curvature.
+    fn complete(
+        &mut self,
+        h: &Curvature<D>,
+        m: &BlockTridiagonal<D>,
+        g: &DVector<f64>,
+        s: &DVector<f64>,
+        v: &DVector<f64>,
+        radius: f64,
+    ) -> Option<(f64, DVector<f64>)> {
+        h.apply(v, &mut self.hs);
+        let curvature = v.dot(&self.hs);
+        if curvature.is_nan() || curvature >= 0.0 {
+            return None;
+        }
+        m.apply(v, &mut self.work);
+        let (vv, sv) = (v.dot(&self.work), s.dot(&self.work));
+        m.apply(s, &mut self.work);
+        let ss = s.dot(&self.work);
+        let disc = (sv * sv - vv * (ss - radius * radius)).max(0.0).sqrt();
+        h.apply(s, &mut self.work);
+        let slope = g.dot(v) + self.work.dot(v);
+        let model = |t: f64| t * slope + 0.5 * t * t * curvature;
+        let (t1, t2) = ((-sv + disc) / vv, (-sv - disc) / vv);
+        let tau = if model(t1) <= model(t2) { t1 } else { t2 };
+        Some((model(tau), s + v * tau))
     }
 
     fn finish(&mut self, h: &Curvature<D>, g: &DVector<f64>, s: DVector<f64>, norm: f64) -> Step {

@@ -44,11 +44,22 @@ pub(crate) struct JointTerms {
 
 /// The terms of a spherical joint with rotation vector φ and stiffnesses K = diag(k).
 pub(crate) fn spherical(phi: &Vector3<f64>, k: &Vector3<f64>) -> JointTerms {
+    rotation_terms(phi, &k.component_mul(phi), &Matrix3::from_diagonal(k))
+}
+
+/// The terms of any energy U(φ) of the relative rotation, given its gradient u = ∂U/∂φ and
+/// Hessian U″ at φ: the same formulas with Kφ → u and K → U″ (ν = J_r⁻ᵀu,
+/// H_V = −½ν̂ + J_r⁻ᵀ(U″ − D)J_r⁻¹).
+pub(crate) fn rotation_terms(
+    phi: &Vector3<f64>,
+    u: &Vector3<f64>,
+    hessian: &Matrix3<f64>,
+) -> JointTerms {
     let right_inverse = so3::left_jacobian_inv(&-phi);
-    let nu = right_inverse.transpose() * k.component_mul(phi);
+    let nu = right_inverse.transpose() * u;
     // D = ∂(J_l(φ)ν)/∂φ = −[∂(J_l(x)ᵀν)/∂x] at x = −φ, since J_l(φ) = J_l(−φ)ᵀ
     let d = -so3::left_jacobian_t_derivative(&-phi, &nu);
-    let raw = right_inverse.transpose() * (Matrix3::from_diagonal(k) - d) * right_inverse;
+    let raw = right_inverse.transpose() * (hessian - d) * right_inverse;
     let hv = (raw + raw.transpose()) * 0.5;
     let q = so3::exp(phi).into_inner();
     JointTerms {

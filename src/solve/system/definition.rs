@@ -12,6 +12,10 @@ use crate::rod::{Chain, ElementModel, Rod};
 pub(crate) struct Target {
     pub(crate) rotation: Matrix3<f64>,
     pub(crate) position: Vector3<f64>,
+    /// φ with R = exp(φ̂), when the target was given with its turns
+    /// ([`TipCondition::TurnedPose`](super::super::TipCondition::TurnedPose)); the way from
+    /// the straight rod then turns the tip about φ.
+    pub(crate) rotation_vector: Option<Vector3<f64>>,
 }
 
 /// What holds the tip, in B.

@@ -5,7 +5,8 @@ use nalgebra::DVector;
 use super::super::energy::potential_energy;
 use super::super::loads::Loads;
 use super::super::report::State;
-use super::System;
+use super::super::setup::planar_target;
+use super::{Kind, System, Target};
 use crate::rod::ElementModel;
 
 impl System {
@@ -25,6 +26,70 @@ impl System {
             },
         };
         potential_energy(&chain, &kin, &stiffness, &x.q, &loads)
+    }
+
+    /// For a thin or thin-extensible system whose loads and target stay in B's x–z plane
+    /// (to 1e-12 relative), the same rod and boundary with the planar model of the same
+    /// extensibility: its equilibria are the spatial system's in-plane ones, found at a
+    /// fraction of the cost and without a spatial iteration breaking the symmetry on the way.
+    pub(crate) fn planar_twin(&self) -> Option<System> {
+        let model = match self.model {
+            ElementModel::Thin => ElementModel::Planar,
+            ElementModel::ThinExtensible => ElementModel::PlanarExtensible,
+            _ => return None,
+        };
+        self.in_plane_kind().map(|kind| {
+            let mut loads = self.loads;
+            loads.tip_force.y = 0.0;
+            loads.tip_couple.x = 0.0;
+            loads.tip_couple.z = 0.0;
+            loads.gravity.y = 0.0;
+            System {
+                model,
+                kind,
+                loads,
+                ..self.clone()
+            }
+        })
+    }
+
+    /// Whether a spatial system's loads and target stay in B's x–z plane (to 1e-12
+    /// relative), so that its in-plane equilibria can be sought within the plane.
+    pub(crate) fn is_in_plane(&self) -> bool {
+        !self.model.is_planar() && self.in_plane_kind().is_some()
+    }
+
+    /// The tip condition projected into the plane, if the system stays in it.
+    fn in_plane_kind(&self) -> Option<Kind> {
+        let tol = 1e-12;
+        let small = |x: f64, scale: f64| x.abs() <= tol * scale.max(f64::MIN_POSITIVE);
+        let l = &self.loads;
+        let loads_planar = small(l.tip_force.y, l.tip_force.norm())
+            && small(l.tip_couple.x, l.tip_couple.norm())
+            && small(l.tip_couple.z, l.tip_couple.norm())
+            && l.follower.force == nalgebra::Vector3::zeros()
+            && l.follower.moment == nalgebra::Vector3::zeros()
+            && small(l.gravity.y, l.gravity.norm());
+        let target_planar = |t: &Target| {
+            let r = &t.rotation;
+            small(t.position.y, self.rod.length)
+                && small(r[(0, 1)], 1.0)
+                && small(r[(1, 0)], 1.0)
+                && small(r[(1, 2)], 1.0)
+                && small(r[(2, 1)], 1.0)
+                && t.rotation_vector
+                    .is_none_or(|phi| small(phi.x, phi.norm()) && small(phi.z, phi.norm()))
+        };
+        let kind = match self.kind {
+            Kind::Load => Kind::Load,
+            Kind::Pose(t) if target_planar(&t) => Kind::Pose(planar_target(&t)),
+            Kind::Guide(t, total) if target_planar(&t) => Kind::Guide(planar_target(&t), total),
+            Kind::Pin(p) if small(p.y, self.rod.length) => {
+                Kind::Pin(nalgebra::Vector3::new(p.x, 0.0, p.z))
+            }
+            _ => return None,
+        };
+        loads_planar.then_some(kind)
     }
 
     /// For a planar system, the same rod and boundary with the spatial model that adds

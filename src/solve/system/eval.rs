@@ -135,6 +135,7 @@ impl System {
                 target = Some(Target {
                     rotation: Matrix3::identity(),
                     position: p,
+                    rotation_vector: None,
                 });
             }
         }

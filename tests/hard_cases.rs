@@ -1,0 +1,19 @@
+//! Hard cases (issue 10): each against an independent reference, from a cold start; no
+//! equilibrium unstable in 3-D is returned as stable, and failures say why.
+//!
+//! The references share no code with the solver: the elliptic-integral elastica and the
+//! Kirchhoff shooting of `tests/reference/`, closed forms, and (for the out-of-plane
+//! stability of arcs) a finite-element second variation of the Kirchhoff rod in
+//! `hard_cases/second_variation.rs`.
+
+#[path = "reference/mod.rs"]
+mod reference;
+
+mod common;
+
+#[path = "hard_cases/columns.rs"]
+mod columns;
+#[path = "hard_cases/held.rs"]
+mod held;
+#[path = "hard_cases/large_loads.rs"]
+mod large_loads;

@@ -1,0 +1,133 @@
+//! Held tips on every model: inextensible rods solved (the classical clamped and pinned
+//! elastica), only a target that leaves the axial force indeterminate refused, and targets
+//! beyond reach unreachable whatever the model.
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rodchain::rod::ElementModel;
+use rodchain::solve::{solve, Problem, SolveError, SolveParams, Stability, TipCondition};
+
+use super::common::paper_rod;
+use super::reference::elastica::cantilever_tip_force;
+
+const MODELS: [ElementModel; 5] = [
+    ElementModel::Planar,
+    ElementModel::PlanarExtensible,
+    ElementModel::Thin,
+    ElementModel::ThinExtensible,
+    ElementModel::Full,
+];
+
+/// The tip of the α = 3 cantilever elastica (a dead perpendicular force P = 3EI/L²) clamped
+/// at its pose, and pinned at its point: every model, inextensible ones included, returns
+/// the force P along +x and no moment, to the discretisation error, which falls as 1/n²
+/// (measured: 34/n² of P for the clamp; n = 60 → 120 four times smaller, within 15 %).
+/// Stable in 3-D, and at most 12 iterations from cold.
+#[test]
+fn held_tips_of_inextensible_rods_return_the_elastica_load() {
+    let rod = paper_rod(1.0, 0.0);
+    let ei = rod.bending_stiffness_y();
+    let p = 3.0 * ei;
+    let exact = cantilever_tip_force(1.0, ei, p, 0.0).expect("elastica");
+    let pose = Isometry3::from_parts(
+        Translation3::from(exact.position),
+        UnitQuaternion::from_scaled_axis(Vector3::new(0.0, exact.angle, 0.0)),
+    );
+    for model in MODELS {
+        for tip in [TipCondition::Pose(pose), TipCondition::Pin(exact.position)] {
+            let kind = if matches!(tip, TipCondition::Pin(_)) {
+                "pin"
+            } else {
+                "clamp"
+            };
+            let mut errors = Vec::new();
+            for n in [60, 120] {
+                let s = solve(
+                    &Problem::new(rod, model, n, tip),
+                    &SolveParams::default(),
+                    None,
+                )
+                .unwrap_or_else(|e| panic!("{model} {kind}: {e}"));
+                let f = s.tip_wrench.force;
+                let moment = s.tip_wrench.moment.norm() / p;
+                errors.push((f - Vector3::new(p, 0.0, 0.0)).norm() / p);
+                assert!(moment < 1e-3, "{model} {kind}: tip moment {moment:e}·P·L");
+                assert!(
+                    matches!(s.report.stability, Stability::Stable { .. }),
+                    "{model} {kind}: {:?}",
+                    s.report.stability
+                );
+                assert!(
+                    s.report.iterations <= 12,
+                    "{model} {kind}: {} iterations",
+                    s.report.iterations
+                );
+            }
+            let ratio = errors[0] / errors[1];
+            assert!(
+                errors[1] < 3e-3 && (3.5..4.6).contains(&ratio),
+                "{model} {kind}: force errors {errors:?} (n = 60, 120), ratio {ratio}"
+            );
+        }
+    }
+}
+
+/// A held tip at the straight rod's own tip: an inextensible rod can only be straight there
+/// and its axial force is indeterminate, so the problem is refused naming the target and
+/// saying so; an extensible model solves it (the straight rod, no force).
+#[test]
+fn a_straight_target_for_an_inextensible_rod_is_refused_for_its_indeterminate_axial_force() {
+    let rod = paper_rod(1.0, 0.0);
+    let straight = Vector3::new(0.0, 0.0, 1.0);
+    for model in MODELS {
+        for tip in [
+            TipCondition::Pose(Isometry3::translation(0.0, 0.0, 1.0)),
+            TipCondition::Pin(straight),
+        ] {
+            let result = solve(
+                &Problem::new(rod, model, 20, tip),
+                &SolveParams::default(),
+                None,
+            );
+            match (model.is_extensible(), result) {
+                (false, Err(SolveError::Invalid { field, message })) => {
+                    assert!(field.starts_with("tip."), "{model}: field {field}");
+                    assert!(
+                        message.contains("axial force") && message.contains("extensible"),
+                        "{model}: {message}"
+                    );
+                }
+                (true, Ok(s)) => assert!(s.tip_wrench.force.norm() < 1e-9, "{model}"),
+                (_, other) => panic!("{model}: {other:?}"),
+            }
+        }
+    }
+}
+
+/// A pin and a clamp 1.5·L from the base are unreachable (exit 3) for every model, with
+/// the distance and the reach in the error.
+#[test]
+fn targets_beyond_reach_are_unreachable_for_every_model() {
+    let rod = paper_rod(1.0, 0.0);
+    let far = Vector3::new(0.9, 0.0, 1.2);
+    for model in MODELS {
+        for tip in [
+            TipCondition::Pin(far),
+            TipCondition::Pose(Isometry3::translation(far.x, far.y, far.z)),
+        ] {
+            match solve(
+                &Problem::new(rod, model, 20, tip),
+                &SolveParams::default(),
+                None,
+            ) {
+                Err(e @ SolveError::Unreachable { distance, reach }) => {
+                    assert!(
+                        (distance - 1.5).abs() < 1e-12 && reach <= 1.01,
+                        "{model}: {e}"
+                    );
+                    assert_eq!(e.status(), "unreachable");
+                }
+                other => panic!("{model}: expected unreachable, got {other:?}"),
+            }
+        }
+    }
+}
