@@ -11,9 +11,13 @@ mod reference;
 
 mod common;
 
+#[path = "hard_cases/arcs.rs"]
+mod arcs;
 #[path = "hard_cases/columns.rs"]
 mod columns;
 #[path = "hard_cases/held.rs"]
 mod held;
 #[path = "hard_cases/large_loads.rs"]
 mod large_loads;
+#[path = "hard_cases/second_variation.rs"]
+mod second_variation;

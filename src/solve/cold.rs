@@ -111,12 +111,19 @@ fn penalised(
     let mut x = system.cold_start();
     let in_plane = system.is_in_plane();
     let turning = turning_stages(system);
+    // turned targets: every stage with the stiff spring, so that the tip follows within a
+    // few per cent of each quarter turn (a soft one lets the rod's own torque unwind it
+    // past the branch cut of the spring's log)
     for stage in &turning {
-        x = minimize_penalised(stage, SPRING_SCALES[0], in_plane, x, params, budget)
+        x = minimize_penalised(stage, SPRING_SCALES[1], in_plane, x, params, budget)
             .ok()?
             .state;
     }
-    let scales = &SPRING_SCALES;
+    let scales = if turning.is_empty() {
+        &SPRING_SCALES[..]
+    } else {
+        &SPRING_SCALES[1..]
+    };
     for &c in scales {
         x = minimize_penalised(system, c, in_plane, x, params, budget)
             .ok()?

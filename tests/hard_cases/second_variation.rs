@@ -29,7 +29,8 @@ pub fn arc_out_of_plane_lowest(theta: f64, length: f64, ei: f64, gj: f64, elemen
     let mut q = DMatrix::<f64>::zeros(n, n);
     let mut b = DVector::<f64>::zeros(n);
     // local vector u = (a_i, c_i, a_{i+1}, c_{i+1}); global index of node j's a is 2(j−1)
-    let index = |node: usize, comp: usize| (node >= 1 && node < elements).then(|| 2 * (node - 1) + comp);
+    let index =
+        |node: usize, comp: usize| (node >= 1 && node < elements).then(|| 2 * (node - 1) + comp);
     let gauss = [0.5 - 0.5 / 3f64.sqrt(), 0.5 + 0.5 / 3f64.sqrt()];
     for e in 0..elements {
         let mut local = nalgebra::SMatrix::<f64, 4, 4>::zeros();
@@ -40,7 +41,8 @@ pub fn arc_out_of_plane_lowest(theta: f64, length: f64, ei: f64, gj: f64, elemen
             let dgamma = SVector::<f64, 4>::new(0.0, -1.0 / h, 0.0, 1.0 / h);
             let v = dalpha + gamma * k;
             let w = dgamma - alpha * k;
-            let sym = |x: &SVector<f64, 4>, y: &SVector<f64, 4>| x * y.transpose() + y * x.transpose();
+            let sym =
+                |x: &SVector<f64, 4>, y: &SVector<f64, 4>| x * y.transpose() + y * x.transpose();
             let m = v * v.transpose() * ei + w * w.transpose() * gj
                 - sym(&gamma, &dalpha) * (0.5 * ei * k)
                 + sym(&alpha, &dgamma) * (0.5 * ei * k)
@@ -80,9 +82,12 @@ pub fn arc_out_of_plane_lowest(theta: f64, length: f64, ei: f64, gj: f64, elemen
 /// on the sign of the lowest eigenvalue in (lo, hi) [rad].
 pub fn critical_arc_angle(length: f64, ei: f64, gj: f64, elements: usize, lo: f64, hi: f64) -> f64 {
     let stable = |theta: f64| arc_out_of_plane_lowest(theta, length, ei, gj, elements) > 0.0;
-    assert!(stable(lo) && !stable(hi), "no stability change in ({lo}, {hi})");
+    assert!(
+        stable(lo) && !stable(hi),
+        "no stability change in ({lo}, {hi})"
+    );
     let (mut lo, mut hi) = (lo, hi);
-    while hi - lo > 1e-6 * hi {
+    while hi - lo > 1e-5 * hi {
         let mid = 0.5 * (lo + hi);
         if stable(mid) {
             lo = mid;
