@@ -21,3 +21,5 @@ mod held;
 mod large_loads;
 #[path = "hard_cases/second_variation.rs"]
 mod second_variation;
+#[path = "hard_cases/shortening.rs"]
+mod shortening;

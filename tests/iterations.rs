@@ -14,7 +14,7 @@ use rodchain::solve::SolveParams;
 const CASES: [(&str, usize); 14] = [
     ("examples/cases/cantilever-alpha-10.json", 5),
     ("examples/cases/clamped-pose-with-gravity.json", 13),
-    ("examples/cases/guide-paper-mechanism.json", 10),
+    ("examples/cases/guide-paper-mechanism.json", 9),
     ("examples/cases/helix-1.5-turns.json", 16),
     ("tests/data/gravity-horizontal-cantilever.json", 2),
     ("tests/data/guide-fixed-guided.json", 9),

@@ -196,9 +196,10 @@ fn a_solve_that_cannot_converge_reports_diverged_with_a_finite_residual() {
     }
 }
 
-/// A column under an axial dead load 1.3× the Euler load π²EI/4L²: the straight rod is an
-/// unstable equilibrium; the solver reports it and finds the buckled, stable one, whose tip
-/// angle θ₀ solves √α = K(sin(θ₀/2)) (the elastica of a buckled cantilever column).
+/// A column under an axial dead load 1.3× the Euler load π²EI/4L²: the straight rod is a
+/// saddle of the energy; descent leaves it along its negative curvature onto the buckled,
+/// stable equilibrium, whose tip angle θ₀ solves √α = K(sin(θ₀/2)) (the elastica of a
+/// buckled cantilever column).
 #[test]
 fn compressed_column_above_euler_load_buckles_to_the_stable_elastica() {
     let rod = paper_rod(1.0, 0.0);
@@ -209,10 +210,6 @@ fn compressed_column_above_euler_load_buckles_to_the_stable_elastica() {
         ElementModel::Planar,
         80,
         dead(Vector3::new(0.0, 0.0, -alpha * ei), Vector3::zeros()),
-    );
-    assert!(
-        s.report.stable_branch_search,
-        "the straight equilibrium was not flagged unstable"
     );
     assert!(
         matches!(s.report.stability, Stability::Stable { .. }),

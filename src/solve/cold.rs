@@ -15,12 +15,14 @@ use super::continuation::Stopped;
 use super::descent::{self, equilibrium, minimize_penalised, minimize_spring, minimize_within};
 use super::newton::{newton, Budget, Converged};
 use super::params::SolveParams;
+use super::report::Stability;
 use super::report::State;
+use super::stability::{assess, lowest_direction, seek_stable_branch, AMPLITUDES};
 use super::system::{advance, Kind, System, Target};
 
 /// The compliance scales c of the spring stages of a held tip (1: the spring as stiff as
 /// the rod; 1e-2: the tip within about 1 % of its target's reach).
-const SPRING_SCALES: [f64; 2] = [1.0, 1e-2];
+const SPRING_SCALES: [f64; 2] = [0.2, 2e-2];
 
 /// From the straight, unloaded rod (see the module docs). Returns the equilibrium and the
 /// number of continuation steps.
@@ -64,16 +66,44 @@ pub(crate) fn settle(
     budget: &mut Budget,
 ) -> Option<Converged> {
     if matches!(system.kind, Kind::Pose(_) | Kind::Pin(_)) {
-        // the spring shifted to carry the unstable equilibrium's reaction at the target, and
-        // stiff enough that this force cannot pull the tip more than 1 % of L (or 0.01 rad)
-        // away: the linear term −f₀·e of the shifted spring is bounded by ½W|e|² beyond
-        // |e| = 2|f₀|/W
+        // 1. the spring shifted to carry the unstable equilibrium's reaction at the target,
+        //    stiff enough that this force cannot pull the tip more than 1 % of L (or
+        //    0.01 rad) away (the linear term −f₀·e is bounded by ½W|e|² beyond |e| = 2|f₀|/W):
+        //    it keeps the constrained problem's stability where a plain spring would not;
+        // 2. the plain stiff spring, for a reaction far from the stable branch's (a straight
+        //    rod compressed by its held ends carries EA·ΔL/L, the buckled one about the
+        //    Euler load)
         let shift = start.reaction;
         let c = shifted_spring_scale(system, &shift);
-        let x = minimize_spring(system, c, Some(&shift), false, start, params, budget)
-            .ok()?
-            .state;
-        return newton(system, 1.0, x, params, budget).ok();
+        // a stiff spring from a perturbed start: more iterations than one continuation step
+        let patient = SolveParams {
+            max_iterations: 3 * params.max_iterations,
+            ..*params
+        };
+        let params = &patient;
+        let shifted = minimize_spring(
+            system,
+            c,
+            Some(&shift),
+            false,
+            start.clone(),
+            params,
+            budget,
+        )
+        .ok()
+        .and_then(|found| newton(system, 1.0, found.state, params, budget).ok());
+        if let Some(found) = &shifted {
+            if matches!(
+                assess(system, &found.state, params).stability,
+                Stability::Stable { .. }
+            ) {
+                return shifted;
+            }
+        }
+        let plain = minimize_penalised(system, SPRING_SCALES[1], false, start, params, budget)
+            .ok()
+            .and_then(|found| newton(system, 1.0, found.state, params, budget).ok());
+        return plain.or(shifted);
     }
     equilibrium(system, 1.0, start, params, budget).ok()
 }
@@ -124,13 +154,65 @@ fn penalised(
     } else {
         &SPRING_SCALES[1..]
     };
+    let mut errors = Vec::with_capacity(scales.len() + 1);
+    errors.push(system.tip_error(&x));
     for &c in scales {
         x = minimize_penalised(system, c, in_plane, x, params, budget)
             .ok()?
             .state;
+        errors.push(system.tip_error(&x));
     }
-    let converged = newton(system, 1.0, x, params, budget).ok()?;
-    Some((converged, turning.len() + scales.len() + 1))
+    // a spring too soft for the reaction the target needs (a rod shortened by ΔL buckles
+    // only once W·ΔL passes its Euler load) leaves the tip where it was as the spring
+    // stiffens: while the last stage did not halve the tip's distance from the target and it
+    // is more than a tenth of the straight rod's (and 1 % of L, in L and rad), stiffen it
+    // tenfold
+    let mut c = scales[scales.len() - 1];
+    let mut extra = 0;
+    let allowed = (0.1 * errors[0]).min(0.01);
+    // (a guide's length is free in the exact iteration: its clamp stage need not buckle)
+    let guide = matches!(system.kind, Kind::Guide(..));
+    let stuck = |errors: &[f64]| {
+        let n = errors.len();
+        !guide && errors[n - 1] > allowed && errors[n - 1] > 0.5 * errors[n - 2]
+    };
+    while extra < 5 && stuck(&errors) {
+        c *= 0.1;
+        extra += 1;
+        x = minimize_penalised(system, c, in_plane, x, params, budget)
+            .ok()?
+            .state;
+        errors.push(system.tip_error(&x));
+    }
+    let steps = turning.len() + scales.len() + extra + 1;
+    match newton(system, 1.0, x.clone(), params, budget) {
+        Ok(converged) => Some((converged, steps)),
+        // the exact constraint fails from the spring's state (an inextensible rod straight
+        // along its held axis is singular there): restart along the state's most unstable
+        // direction, as after an unstable equilibrium
+        Err(failure) if !failure.budget && params.seek_stable_branch => {
+            let direction = lowest_direction(system, &x)?;
+            let start = Converged {
+                state: x,
+                iterations: 0,
+                history: Vec::new(),
+                residual: failure.residual,
+            };
+            let restart =
+                |s: &System, x: State, p: &SolveParams, b: &mut Budget| settle(s, x, p, b);
+            seek_stable_branch(
+                system,
+                &start,
+                &direction,
+                &AMPLITUDES,
+                params,
+                budget,
+                restart,
+            )
+            .map(|(c, _)| (c, steps + 1))
+        }
+        Err(_) => None,
+    }
 }
 
 /// A spatial chain's target given with its turns φ is reached through intermediate

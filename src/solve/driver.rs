@@ -10,7 +10,7 @@ use super::params::SolveParams;
 use super::problem::Problem;
 use super::report::{Report, Solution, Stability};
 use super::setup::system_of;
-use super::stability::{assess, seek_stable_branch};
+use super::stability::{assess, seek_stable_branch, AMPLITUDES, FLIP_AMPLITUDES};
 use super::system::{Kind, System};
 
 fn diverged(stopped: Stopped, budget: &Budget) -> SolveError {
@@ -103,9 +103,14 @@ fn finish(
             searched = true;
             let restart =
                 |s: &System, start, p: &SolveParams, b: &mut Budget| settle(s, start, p, b);
-            if let Some((c, a)) =
-                seek_stable_branch(system, &converged, &direction, params, budget, restart)
-            {
+            let amplitudes: &[f64] = if assessment.out_of_plane {
+                &FLIP_AMPLITUDES
+            } else {
+                &AMPLITUDES
+            };
+            if let Some((c, a)) = seek_stable_branch(
+                system, &converged, &direction, amplitudes, params, budget, restart,
+            ) {
                 converged = c;
                 assessment = a;
             }

@@ -73,10 +73,11 @@ fn clamped_arcs_are_judged_in_3d_as_the_second_variation_says() {
                     assert!(out_of_plane(&s) < 1e-9, "{what}: left the plane");
                 }
                 Ok(s) => {
-                    // found a stable equilibrium nearby: off the plane
+                    // found another, stable equilibrium: off the plane, or not this arc
+                    let arc = (s.tip_wrench.moment.y - ei * theta).abs() < 1e-2 * ei * theta;
                     assert!(
-                        !model.is_planar() && out_of_plane(&s) > 1e-3,
-                        "{what}: an unstable arc returned as stable ({:?})",
+                        out_of_plane(&s) > 1e-3 || !arc,
+                        "{what}: the unstable arc returned as stable ({:?})",
                         s.report.stability
                     );
                     assert!(

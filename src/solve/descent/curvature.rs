@@ -7,6 +7,10 @@
 //! - (𝔅 + AᵀC⁻¹A)⁻¹ = 𝔅⁻¹ − Y S⁻¹ Yᵀ (Sherman–Morrison–Woodbury), O(N) per solve;
 //! - n₋(𝔅 + AᵀC⁻¹A) = n₋(𝔅) + n₊(S) − m (Haynsworth on \[\[𝔅, Aᵀ\], \[A, −C\]\], C ≻ 0),
 //!   so positive definiteness is read off the block pivots and the small S.
+//!
+//! The trust region's metric is the elastic one plus the same spring, M_el + AᵀWA, so that a
+//! step is measured by the energy it stores in the spring too (a stiff spring then does not
+//! make the region too wide for the model): H + μM = (B + μM_el) + Aᵀ(1 + μ)WA.
 
 use nalgebra::{DVector, Matrix3};
 
@@ -65,7 +69,11 @@ impl<const D: usize> Curvature<D> {
         for i in 0..3 {
             for j in 0..3 {
                 s[(i, j)] = if i < m && j < m {
-                    let c = if i == j { 1.0 / self.weights[i] } else { 0.0 };
+                    let c = if i == j {
+                        1.0 / ((1.0 + mu) * self.weights[i])
+                    } else {
+                        0.0
+                    };
                     c + 0.5
                         * (self.rows[i].dot(&self.solved[j]) + self.rows[j].dot(&self.solved[i]))
                 } else if i == j {
@@ -117,6 +125,19 @@ impl<const D: usize> Curvature<D> {
             }
         }
         value
+    }
+
+    /// (M_el + AᵀWA) x, the trust region's metric applied to x.
+    pub(crate) fn apply_metric(
+        &self,
+        metric: &BlockTridiagonal<D>,
+        x: &DVector<f64>,
+        out: &mut DVector<f64>,
+    ) {
+        metric.apply(x, out);
+        for (row, w) in self.rows.iter().zip(self.weights) {
+            out.axpy(w * row.dot(x), row, 1.0);
+        }
     }
 
     /// H x (without μM).

@@ -14,6 +14,8 @@
 
 mod curvature;
 mod metric;
+
+pub(crate) use metric::elastic as elastic_metric;
 mod objective;
 mod trust;
 
@@ -149,9 +151,18 @@ fn descend<const D: usize>(
             residual: point.ev.norm,
         }
     };
+    // how often a stationary point was found to be a saddle and left
+    let mut escapes = 0;
     for iteration in 0..=params.max_iterations {
         if point.ev.converged(params.tolerance) {
-            return Ok(done(x, &point, iteration, history));
+            // a minimum only if the Hessian is positive definite there; a saddle (the
+            // gradient of a symmetric state is exactly zero: a straight rod pushed along
+            // its axis) is left along its negative curvature, at most three times
+            objective.hessian::<D>(&point, &x.q, &mut curvature, &mut jacobian);
+            if escapes >= 3 || curvature.factor(0.0, &m) {
+                return Ok(done(x, &point, iteration, history));
+            }
+            escapes += 1;
         }
         if iteration == params.max_iterations {
             break;

@@ -44,8 +44,8 @@ impl<const D: usize> TrustRegion<D> {
     }
 
     /// ‖v‖_M.
-    fn norm(&mut self, m: &BlockTridiagonal<D>, v: &DVector<f64>) -> f64 {
-        m.apply(v, &mut self.work);
+    fn norm(&mut self, h: &Curvature<D>, m: &BlockTridiagonal<D>, v: &DVector<f64>) -> f64 {
+        h.apply_metric(m, v, &mut self.work);
         v.dot(&self.work).max(0.0).sqrt()
     }
 
@@ -80,8 +80,9 @@ impl<const D: usize> TrustRegion<D> {
         // 1. the Newton step, if H is positive definite and it fits
         let mut mu_floor = 0.0; // H + μM is indefinite at and below this μ
         let mut mu;
-        if self.try_mu(h, m, g, 0.0, &mut s) {
-            let n = self.norm(m, &s);
+        let indefinite = !self.try_mu(h, m, g, 0.0, &mut s);
+        if !indefinite {
+            let n = self.norm(h, m, &s);
             if n <= radius {
                 return Some(self.finish(h, g, s, n));
             }
@@ -101,7 +102,7 @@ impl<const D: usize> TrustRegion<D> {
         }
         // 3. Newton's method on 1/‖s(μ)‖ = 1/Δ, μ kept above the floor; the factor is
         //    always that of H + μM for the current μ
-        let mut n = self.norm(m, &s);
+        let mut n = self.norm(h, m, &s);
         let mut ms = DVector::zeros(s.len());
         let mut trial = s.clone();
         for _ in 0..12 {
@@ -109,7 +110,7 @@ impl<const D: usize> TrustRegion<D> {
             {
                 break;
             }
-            m.apply(&s, &mut ms);
+            h.apply_metric(m, &s, &mut ms);
             let q = h.inverse_quadratic_form(&ms);
             let mut next = mu + (n / radius - 1.0) * (n * n / q.max(f64::MIN_POSITIVE));
             if next <= mu_floor {
@@ -121,7 +122,7 @@ impl<const D: usize> TrustRegion<D> {
             if self.try_mu(h, m, g, next, &mut trial) {
                 mu = next;
                 std::mem::swap(&mut s, &mut trial);
-                n = self.norm(m, &s);
+                n = self.norm(h, m, &s);
             } else {
                 mu_floor = next;
                 let restored = self.try_mu(h, m, g, mu, &mut trial);
@@ -133,7 +134,7 @@ impl<const D: usize> TrustRegion<D> {
         }
         // 4. the hard case: inside the region with μ at its floor (H indefinite); the
         //    completion along v lowers the model only there ((H + μM)v ≈ 0)
-        if mu_floor > 0.0 && n < 0.9 * radius {
+        if indefinite && n < 0.9 * radius {
             // two candidates for v: from the step itself (the eigenvector the gradient leans
             // towards, which picks a branch when the lowest eigenvalue is degenerate) and,
             // near a stationary point only (the step within a tenth of the radius), from a
@@ -156,7 +157,7 @@ impl<const D: usize> TrustRegion<D> {
             }
             if let Some((_, step)) = best {
                 s = step;
-                n = self.norm(m, &s);
+                n = self.norm(h, m, &s);
             }
         }
         Some(self.finish(h, g, s, n))
@@ -181,7 +182,7 @@ impl<const D: usize> TrustRegion<D> {
             _ => smooth(),
         };
         for _ in 0..20 {
-            m.apply(&v, &mut self.work);
+            h.apply_metric(m, &v, &mut self.work);
             v.copy_from(&self.work);
             h.solve_in_place(&mut v);
             let norm = v.norm();
@@ -210,9 +211,9 @@ impl<const D: usize> TrustRegion<D> {
         if curvature.is_nan() || curvature >= 0.0 {
             return None;
         }
-        m.apply(v, &mut self.work);
+        h.apply_metric(m, v, &mut self.work);
         let (vv, sv) = (v.dot(&self.work), s.dot(&self.work));
-        m.apply(s, &mut self.work);
+        h.apply_metric(m, s, &mut self.work);
         let ss = s.dot(&self.work);
         let disc = (sv * sv - vv * (ss - radius * radius)).max(0.0).sqrt();
         h.apply(s, &mut self.work);

@@ -11,7 +11,7 @@
 mod branch;
 mod reduced;
 
-pub(crate) use branch::seek_stable_branch;
+pub(crate) use branch::{seek_stable_branch, AMPLITUDES, FLIP_AMPLITUDES};
 
 use nalgebra::{DVector, Vector3};
 
@@ -28,9 +28,13 @@ use reduced::{Count, Reduced};
 pub(crate) struct Assessment {
     pub(crate) stability: Stability,
     /// The eigenvector of the lowest reduced eigenvalue, in the solved model's body
-    /// coordinates (unit length); `None` when stable, or when the instability is out of the
-    /// plane of a planar chain (which cannot follow it).
+    /// coordinates (unit length); `None` when stable. When a planar chain is unstable only
+    /// out of its plane (which it cannot follow), its lowest in-plane eigenvector instead:
+    /// a large move along it may reach another in-plane equilibrium that is stable in 3-D
+    /// (the arch bulging the other way), see `out_of_plane`.
     pub(crate) direction: Option<DVector<f64>>,
+    /// Whether `direction` is such an in-plane fall-back.
+    pub(crate) out_of_plane: bool,
 }
 
 impl Assessment {
@@ -38,6 +42,7 @@ impl Assessment {
         Self {
             stability: Stability::NotAssessed(reason),
             direction: None,
+            out_of_plane: false,
         }
     }
 }
@@ -99,7 +104,8 @@ pub(crate) fn assess(system: &System, x: &State, params: &SolveParams) -> Assess
                 min_eigenvalue: whole.min_eigenvalue,
                 negative: whole.negative,
             },
-            direction: None,
+            direction: lowest_direction(system, x),
+            out_of_plane: true,
         },
     }
 }
@@ -112,6 +118,7 @@ impl Assessment {
                     min_eigenvalue: v.min_eigenvalue,
                 },
                 direction: None,
+                out_of_plane: false,
             }
         } else {
             Self {
@@ -120,9 +127,31 @@ impl Assessment {
                     negative: negative.unwrap_or(v.negative),
                 },
                 direction: v.direction,
+                out_of_plane: false,
             }
         }
     }
+}
+
+/// The lowest eigenvector of the (reduced) energy Hessian at any state x, in the model's
+/// body coordinates: at an equilibrium its most unstable direction, elsewhere a direction
+/// of least resistance (to restart from when an iteration cannot converge there).
+pub(crate) fn lowest_direction(system: &System, x: &State) -> Option<DVector<f64>> {
+    with_block_size!(system.model, D => lowest_of::<D>(system, x))
+}
+
+fn lowest_of<const D: usize>(system: &System, x: &State) -> Option<DVector<f64>> {
+    let (mut reduced, _) = reduced_at::<D>(system, x);
+    let unstable = !matches!(reduced.count(0.0), Count::Below(0));
+    reduced.lowest(unstable).map(|l| l.vector).or_else(|| {
+        // the held directions are dependent there (an inextensible chain straight along
+        // its held axis): the unconstrained Hessian's lowest mode instead
+        let (reduced, _) = reduced_at::<D>(system, x);
+        let metric = crate::solve::descent::elastic_metric::<D>(&system.chain(x.length));
+        let mut free = reduced.without_constraints().with_metric(metric);
+        let unstable = !matches!(free.count(0.0), Count::Below(0));
+        free.lowest(unstable).map(|l| l.vector)
+    })
 }
 
 /// The rows of the 6-row tip Jacobian that a held tip constrains.
@@ -140,7 +169,9 @@ fn verdict(system: &System, x: &State) -> Result<Verdict, &'static str> {
     with_block_size!(system.model, D => verdict_of::<D>(system, x))
 }
 
-fn verdict_of<const D: usize>(system: &System, x: &State) -> Result<Verdict, &'static str> {
+/// The Hessian at x reduced by the held tip's constraint rows, and its scale (the largest
+/// entry of a diagonal block).
+fn reduced_at<const D: usize>(system: &System, x: &State) -> (Reduced<D>, f64) {
     let ev = system.eval(x, 1.0);
     let mut hessian = BlockTridiagonal::<D>::zeros(system.segments);
     assemble_hessian::<D>(
@@ -174,7 +205,11 @@ fn verdict_of<const D: usize>(system: &System, x: &State) -> Result<Verdict, &'s
             row
         })
         .collect();
-    let mut reduced = Reduced::new(hessian, a);
+    (Reduced::new(hessian, a), scale)
+}
+
+fn verdict_of<const D: usize>(system: &System, x: &State) -> Result<Verdict, &'static str> {
+    let (mut reduced, scale) = reduced_at::<D>(system, x);
     // an exactly singular pivot at σ = 0 (a critical equilibrium): count below −ε·scale
     let mut negative = None;
     for shift in [0.0, -1e-12 * scale, -1e-9 * scale] {
@@ -193,9 +228,20 @@ fn verdict_of<const D: usize>(system: &System, x: &State) -> Result<Verdict, &'s
         negative.ok_or("the energy Hessian is singular here (a critical equilibrium)")?;
     let lowest = reduced.lowest(negative > 0);
     let min_eigenvalue = lowest.as_ref().map_or(0.0, |l| l.value);
+    // the direction to leave along: the lowest of the pencil (H, M_el), the smoothest
+    let direction = if negative > 0 {
+        let metric = crate::solve::descent::elastic_metric::<D>(&system.chain(x.length));
+        reduced
+            .with_metric(metric)
+            .lowest(true)
+            .map(|l| l.vector)
+            .or(lowest.map(|l| l.vector))
+    } else {
+        None
+    };
     Ok(Verdict {
         negative,
         min_eigenvalue,
-        direction: lowest.filter(|_| negative > 0).map(|l| l.vector),
+        direction,
     })
 }

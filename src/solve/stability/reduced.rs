@@ -24,6 +24,8 @@ pub(crate) struct Reduced<const D: usize> {
     rows: Vec<DVector<f64>>,
     factor: Factor<D>,
     solved: Vec<DVector<f64>>,
+    /// The metric of the eigenproblem: I (`None`), or M for the pencil (ZᵀHZ, ZᵀMZ).
+    metric: Option<BlockTridiagonal<D>>,
 }
 
 /// A Sturm count of the reduced Hessian.
@@ -54,6 +56,26 @@ impl<const D: usize> Reduced<D> {
             rows,
             factor: Factor::default(),
             solved,
+            metric: None,
+        }
+    }
+
+    /// The eigenproblem of the pencil (H, M) instead of H's: with M the elastic metric its
+    /// lowest eigenvector is the smoothest direction of negative curvature (at a column
+    /// compressed far beyond its first Euler load, its first buckling mode, where H alone
+    /// favours a high mode).
+    pub(crate) fn with_metric(self, metric: BlockTridiagonal<D>) -> Self {
+        Self {
+            metric: Some(metric),
+            ..self
+        }
+    }
+
+    /// The same Hessian without constraints.
+    pub(crate) fn without_constraints(self) -> Self {
+        Self {
+            metric: self.metric,
+            ..Self::new(self.hessian, Vec::new())
         }
     }
 
@@ -63,7 +85,10 @@ impl<const D: usize> Reduced<D> {
 
     /// Factors H − σI and solves Y = (H − σI)⁻¹Aᵀ; false if a pivot is singular.
     fn prepare(&mut self, sigma: f64) -> bool {
-        if !self.hessian.factor_into(-sigma, None, &mut self.factor) {
+        if !self
+            .hessian
+            .factor_into(-sigma, self.metric.as_ref(), &mut self.factor)
+        {
             return false;
         }
         for (row, y) in self.rows.iter().zip(self.solved.iter_mut()) {
@@ -157,7 +182,21 @@ impl<const D: usize> Reduced<D> {
     pub(crate) fn lowest(&mut self, unstable: bool) -> Option<Lowest> {
         let mut shift = 0.0;
         if unstable {
-            let (mut lo, mut hi) = (self.spectrum_floor().min(-f64::MIN_POSITIVE), 0.0);
+            let mut lo = if self.metric.is_some() {
+                // no Gershgorin bound for the pencil: double until nothing is below
+                let mut lo = -1.0;
+                for _ in 0..60 {
+                    match self.count(lo) {
+                        Count::Below(0) => break,
+                        Count::Degenerate => return None,
+                        _ => lo *= 2.0,
+                    }
+                }
+                lo
+            } else {
+                self.spectrum_floor().min(-f64::MIN_POSITIVE)
+            };
+            let mut hi = 0.0;
             let width = hi - lo;
             for _ in 0..60 {
                 if hi - lo <= 1e-3 * width {
@@ -194,8 +233,13 @@ impl<const D: usize> Reduced<D> {
         let s_inv = s.fixed_view::<6, 6>(0, 0).try_inverse()?;
         let mut x = DVector::from_fn(n, |i, _| 1.0 + 0.5 * ((i as f64) * 0.37).sin());
         let mut hx = DVector::zeros(n);
+        let mut mx = DVector::zeros(n);
         let mut value = f64::NAN;
         for _ in 0..40 {
+            if let Some(metric) = &self.metric {
+                metric.apply(&x, &mut mx);
+                x.copy_from(&mx);
+            }
             self.factor.solve_in_place(&mut x);
             if m > 0 {
                 let mut ay = [0.0; 6];
@@ -207,7 +251,13 @@ impl<const D: usize> Reduced<D> {
                     x.axpy(-yi, y, 1.0);
                 }
             }
-            let norm = x.norm();
+            let norm = match &self.metric {
+                Some(metric) => {
+                    metric.apply(&x, &mut mx);
+                    x.dot(&mx).max(0.0).sqrt()
+                }
+                None => x.norm(),
+            };
             if !(norm.is_finite() && norm > 0.0) {
                 return None;
             }

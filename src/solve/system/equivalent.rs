@@ -28,6 +28,23 @@ impl System {
         potential_energy(&chain, &kin, &stiffness, &x.q, &loads)
     }
 
+    /// How far x's tip is from a held tip's target: the distance over L plus the angle of
+    /// R_tᵀR \[rad\] (the position alone for a pin); 0 for a free tip.
+    pub(crate) fn tip_error(&self, x: &State) -> f64 {
+        let tip = self.chain(x.length).forward(&x.q).tip;
+        match self.kind {
+            Kind::Pose(t) | Kind::Guide(t, _) => {
+                let target = crate::rod::chain::Frame {
+                    rotation: t.rotation,
+                    position: t.position,
+                };
+                tip.distance(&target, self.rod.length)
+            }
+            Kind::Pin(p) => (tip.position - p).norm() / self.rod.length,
+            Kind::Load => 0.0,
+        }
+    }
+
     /// For a thin or thin-extensible system whose loads and target stay in B's x–z plane
     /// (to 1e-12 relative), the same rod and boundary with the planar model of the same
     /// extensibility: its equilibria are the spatial system's in-plane ones, found at a
