@@ -2,9 +2,10 @@
 //! equilibrium unstable in 3-D is returned as stable, and failures say why.
 //!
 //! The references share no code with the solver: the elliptic-integral elastica and the
-//! Kirchhoff shooting of `tests/reference/`, closed forms, and (for the out-of-plane
-//! stability of arcs) a finite-element second variation of the Kirchhoff rod in
-//! `hard_cases/second_variation.rs`.
+//! Kirchhoff shooting of `tests/reference/`, closed forms, and two references of their own
+//! here, each nalgebra only: a finite-element second variation of the Kirchhoff rod for the
+//! out-of-plane stability of arcs (`hard_cases/second_variation.rs`) and a shooting of the
+//! guided planar elastica (`hard_cases/guide_shooting.rs`).
 
 #[path = "reference/mod.rs"]
 mod reference;
@@ -15,6 +16,10 @@ mod common;
 mod arcs;
 #[path = "hard_cases/columns.rs"]
 mod columns;
+#[path = "hard_cases/guide_shooting.rs"]
+mod guide_shooting;
+#[path = "hard_cases/guides.rs"]
+mod guides;
 #[path = "hard_cases/held.rs"]
 mod held;
 #[path = "hard_cases/large_loads.rs"]
