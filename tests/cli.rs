@@ -187,6 +187,24 @@ fn an_inextensible_rod_clamped_at_the_elastica_tip_pose_carries_its_load() {
     assert_eq!(out["stability"]["stable"], true);
 }
 
+/// A pose given by its rotation vector counts whole turns: the tip back at the base turned
+/// 2π about y is the one-loop circle, held by the pure moment EI·2π/L about y (the
+/// discretisation's O((2π/n)²) ≈ 1e-2 relative at n = 60) and no force.
+#[test]
+fn a_rotation_vector_of_one_turn_asks_for_the_one_loop_circle() {
+    let run = solve_file("pose-one-loop-by-rotation-vector.json");
+    let out = converged(&run);
+    let ei = 56e9 * std::f64::consts::PI * 1e-12 / 4.0;
+    let moment = vec3(&out["tip_wrench"]["moment"]);
+    let force = vec3(&out["tip_wrench"]["force"]);
+    let exact = 2.0 * std::f64::consts::PI * ei;
+    assert!(
+        (moment[1] - exact).abs() < 1e-2 * exact,
+        "moment {moment:?} vs {exact}"
+    );
+    assert!(norm(force) < 1e-3 * exact, "force {force:?}");
+}
+
 #[test]
 fn guide_reports_effective_length_and_an_end_moved_along_the_guide_axis() {
     let run = solve_file("guide-fixed-guided.json");
@@ -358,6 +376,7 @@ rejects! {
     segments_and_tolerance_together_are_rejected: "bad-segments-and-tolerance.json" names "tolerance", "not both";
     a_planar_model_for_a_spatial_load_is_rejected: "bad-planar-model-spatial-load.json" names "model", "x–z plane";
     a_straight_target_of_an_inextensible_model_is_rejected_for_its_axial_force: "bad-inextensible-straight-target.json" names "tip.pose.position", "axial force";
+    a_pose_with_both_a_rotation_and_a_rotation_vector_is_rejected: "bad-pose-rotation-and-rotation-vector.json" names "tip.pose", "exactly one";
     a_nonexistent_file_is_rejected_naming_it: "no-such-case.json" names "no-such-case.json", "cannot read";
 }
 

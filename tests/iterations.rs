@@ -11,7 +11,7 @@ use rodchain::case::{parse, solve_case, validate};
 use rodchain::solve::SolveParams;
 
 /// (case file, the most iterations it may take from the straight rod).
-const CASES: [(&str, usize); 14] = [
+const CASES: [(&str, usize); 15] = [
     ("examples/cases/cantilever-alpha-10.json", 5),
     ("examples/cases/clamped-pose-with-gravity.json", 13),
     ("examples/cases/guide-paper-mechanism.json", 9),
@@ -24,6 +24,7 @@ const CASES: [(&str, usize); 14] = [
     ("tests/data/load-spatial-force-and-moment.json", 6),
     ("tests/data/pose-glass-fibre-paper.json", 13),
     ("tests/data/pose-inextensible-elastica-alpha-3.json", 10),
+    ("tests/data/pose-one-loop-by-rotation-vector.json", 14),
     ("tests/data/tolerance-chooses-segments.json", 12),
     // rejected before any solve (unreachable): no iteration
     ("tests/data/pin-unreachable-1.5-length.json", 0),

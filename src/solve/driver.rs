@@ -13,6 +13,10 @@ use super::setup::system_of;
 use super::stability::{assess, seek_stable_branch, AMPLITUDES, FLIP_AMPLITUDES};
 use super::system::{Kind, System};
 
+/// The most Newton iterations the stable-branch search may spend, so that an unstable
+/// equilibrium is reported (with why) after a bounded effort.
+const SEARCH_BUDGET: usize = 200;
+
 fn diverged(stopped: Stopped, budget: &Budget) -> SolveError {
     SolveError::Diverged {
         iterations: budget.used,
@@ -108,9 +112,20 @@ fn finish(
             } else {
                 &AMPLITUDES
             };
-            if let Some((c, a)) = seek_stable_branch(
-                system, &converged, &direction, amplitudes, params, budget, restart,
-            ) {
+            // the search may spend SEARCH_BUDGET iterations of what is left
+            let mut search =
+                Budget::new(SEARCH_BUDGET.min(budget.limit - budget.used.min(budget.limit)));
+            let found = seek_stable_branch(
+                system,
+                &converged,
+                &direction,
+                amplitudes,
+                params,
+                &mut search,
+                restart,
+            );
+            budget.used += search.used;
+            if let Some((c, a)) = found {
                 converged = c;
                 assessment = a;
             }

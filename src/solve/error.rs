@@ -24,7 +24,7 @@ pub enum SolveError {
         reach: f64,
     },
     /// Newton's method with continuation did not converge.
-    #[error("did not converge: residual {residual:.3e} after {iterations} iterations, with {load_fraction:.4} of the load or target reached ({reason})")]
+    #[error("did not converge: {reason}. (The scaled residual was still {residual:.1e} after {iterations} Newton iterations in all, {:.0} % of the way from the straight rod to the load or target.)", .load_fraction * 100.0)]
     Diverged {
         /// Newton iterations spent in all.
         iterations: usize,
@@ -36,13 +36,29 @@ pub enum SolveError {
         reason: String,
     },
     /// An equilibrium was found, but it is unstable and no stable one was found near it.
-    #[error("the equilibrium found is unstable (smallest reduced stiffness eigenvalue {min_eigenvalue:.3e}); no stable branch found nearby")]
+    #[error("{}", unstable_message(*.min_eigenvalue, solution))]
     Unstable {
         /// The smallest eigenvalue of the (reduced) energy Hessian.
         min_eigenvalue: f64,
         /// The unstable equilibrium, for inspection.
         solution: Box<Solution>,
     },
+}
+
+fn unstable_message(min_eigenvalue: f64, solution: &Solution) -> String {
+    let negative = match solution.report.stability {
+        super::report::Stability::Unstable { negative, .. } => negative,
+        _ => 1,
+    };
+    let hint = if solution.chain.model.is_planar() {
+        "; if it is unstable out of its plane, a spatial model (thin, thin-extensible or full) can find where it goes"
+    } else {
+        ""
+    };
+    format!(
+        "the equilibrium found is unstable: its energy Hessian has {negative} negative eigenvalue{} (the smallest {min_eigenvalue:.3e}), and no stable equilibrium was found near it (the unstable one is in the output){hint}",
+        if negative == 1 { "" } else { "s" }
+    )
 }
 
 impl SolveError {

@@ -106,7 +106,7 @@ pub(crate) fn newton(
         }
         if budget.exhausted() {
             let reason = format!(
-                "the iteration budget of {} Newton iterations ran out (SolveParams::max_total_iterations)",
+                "the budget of {} Newton iterations ran out (SolveParams::max_total_iterations): the way to this load or target is long or hard; raise the budget, or solve a nearer problem first and start warm from it",
                 budget.limit
             );
             return Err(fail(&ev, reason, true));
@@ -124,7 +124,7 @@ pub(crate) fn newton(
                     residual: ev.norm,
                 });
             }
-            let reason = format!("the Newton step fell below rounding with the residual at {:.1e}: the equilibrium is singular here", ev.norm);
+            let reason = format!("the Newton step fell below rounding with the residual at {:.1e}: the equilibrium is singular here (a bifurcation or a limit point); move the load or target slightly", ev.norm);
             return Err(fail(&ev, reason, false));
         }
         let mut alpha = system.step_cap(&x, &dx, params.max_joint_step);
@@ -141,7 +141,7 @@ pub(crate) fn newton(
             alpha *= 0.5;
         }
         let Some((trial, te)) = accepted else {
-            let reason = "the line search found no decrease of the residual".to_string();
+            let reason = "the line search found no decrease of the residual: there may be no equilibrium near this path; check that the target is reachable, or solve a nearer problem first".to_string();
             return Err(fail(&ev, reason, false));
         };
         x = trial;
@@ -149,7 +149,7 @@ pub(crate) fn newton(
         history.push(ev.norm);
     }
     let reason = format!(
-        "no convergence in {} Newton iterations of one step",
+        "the Newton iteration did not converge in the {} iterations a step may take (SolveParams::max_iterations), and shorter steps did not help: the equilibrium path may fold or end here; raise max_iterations, or approach the target from a nearby solution",
         params.max_iterations
     );
     Err(fail(&ev, reason, false))

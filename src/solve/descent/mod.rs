@@ -169,7 +169,7 @@ fn descend<const D: usize>(
         }
         if budget.exhausted() {
             let reason = format!(
-                "the iteration budget of {} Newton iterations ran out (SolveParams::max_total_iterations)",
+                "the budget of {} Newton iterations ran out (SolveParams::max_total_iterations): the way to this load or target is long or hard; raise the budget, or solve a nearer problem first and start warm from it",
                 budget.limit
             );
             return Err(fail(&point.ev, reason, true));
@@ -192,7 +192,7 @@ fn descend<const D: usize>(
             if point.ev.norm <= params.stall_tolerance {
                 return Ok(done(x, &point, iteration + 1, history));
             }
-            let reason = format!("the energy-descent step fell below rounding with the residual at {:.1e}: the equilibrium is singular here", point.ev.norm);
+            let reason = format!("the energy-descent step fell below rounding with the residual at {:.1e}: the equilibrium is singular here (a bifurcation or a limit point); move the load or target slightly", point.ev.norm);
             return Err(fail(&point.ev, reason, false));
         }
         let next = objective.evaluate(&trial);
@@ -229,7 +229,7 @@ fn descend<const D: usize>(
         }
     }
     let reason = format!(
-        "no convergence in {} energy-descent iterations of one step",
+        "energy descent did not converge in the {} iterations a step may take (SolveParams::max_iterations), and shorter steps did not help: raise max_iterations, or approach the target from a nearby solution",
         params.max_iterations
     );
     Err(fail(&point.ev, reason, false))
