@@ -8,7 +8,7 @@ use super::Obstacle;
 /// The obstacles of one problem and how the rod meets them.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Environment {
-    /// The obstacles, in the problem's frame (W for a [`crate::solve::Problem`]).
+    /// The obstacles, in the problem's frame (W for a solve).
     pub obstacles: Vec<Obstacle>,
     /// μ ≥ 0, Coulomb's friction coefficient (0: frictionless).
     pub friction: f64,

@@ -1,17 +1,18 @@
-//! The two ways to an equilibrium \[design §7\]: from a warm start along the boundaries
-//! between the one it was solved under and the wanted one, and from the straight rod by
-//! continuation in the load (or in a stiffening spring that pulls a held tip to its target).
+//! The way from a warm start to an equilibrium \[design §7\]: along the boundaries between
+//! the one it was solved under and the wanted one (the way from the straight rod is in
+//! `cold`).
 //!
-//! Both step λ from 0 to 1 adaptively: a step is doubled after an easy success (≤ 6 Newton
+//! It steps λ from 0 to 1 adaptively: a step is doubled after an easy success (≤ 6 Newton
 //! iterations) and divided by four after a failure; each starts from the secant prediction
 //! through the last two equilibria; and an equilibrium that lies farther from its prediction
 //! than [`SolveParams::max_continuation_jump`] is refused and the step shortened, because
 //! Newton may have jumped to another branch (an inclined compressive load has several).
 
-use super::newton::{newton, Budget, Converged, Failure};
+use super::descent::{self, equilibrium};
+use super::newton::{Budget, Converged, Failure};
 use super::params::SolveParams;
 use super::report::State;
-use super::system::{advance, Kind, System};
+use super::system::{advance, System};
 
 /// Where a continuation stopped short.
 #[derive(Clone, Debug)]
@@ -55,9 +56,10 @@ fn follow<'a>(
             _ => x.clone(),
         };
         let (system, newton_lambda) = at(target);
-        match newton(&system, newton_lambda, guess.clone(), params, budget) {
+        match equilibrium(&system, newton_lambda, guess.clone(), params, budget) {
             Ok(c)
                 if step > 1.0 / 64.0
+                    && !descent::applies(&system)
                     && system.configuration_distance(&c.state, &guess)
                         > params.max_continuation_jump =>
             {
@@ -95,28 +97,6 @@ fn follow<'a>(
     })
 }
 
-/// From the straight, unloaded rod: λ scales the loads and gravity; a held tip starts
-/// tied to its target by a spring 7× softer than the rod (λ = 1/8), which stiffens to the
-/// exact constraint at λ = 1 (see [`System::spring`]).
-pub(crate) fn from_straight(
-    system: &System,
-    params: &SolveParams,
-    budget: &mut Budget,
-) -> Result<(Converged, usize), Stopped> {
-    let first = if matches!(system.kind, Kind::Load) {
-        1.0
-    } else {
-        0.125
-    };
-    follow(
-        system.cold_start(),
-        first,
-        |lambda| (std::borrow::Cow::Borrowed(system), lambda),
-        params,
-        budget,
-    )
-}
-
 /// From a warm start: straight for the target first (one continuation step of λ = 1,
 /// the plain warm Newton), then, if that fails, along the boundaries between the one
 /// `warm` was solved under and `system`'s (see `solve::boundary`). A warm start without a
@@ -130,7 +110,7 @@ pub(crate) fn from_warm(
     let wanted = system.boundary();
     let solved = warm.boundary.filter(|b| b.towards(&wanted, 1.0).is_some());
     let Some(solved) = solved else {
-        return newton(system, 1.0, warm.clone(), params, budget)
+        return equilibrium(system, 1.0, warm.clone(), params, budget)
             .map(|c| (c, 1))
             .map_err(|failure| Stopped {
                 failure,

@@ -1,16 +1,21 @@
 //! The public entry point [`solve`]: the problem into the base frame, the way to an
 //! equilibrium (warm, then from the straight rod), stability, and the results in W.
 
-use super::continuation::{from_straight, from_warm, Stopped};
+use super::cold::{from_straight, settle};
+use super::continuation::{from_warm, Stopped};
 use super::error::SolveError;
 use super::express::express;
-use super::newton::{newton, Budget, Converged};
+use super::newton::{Budget, Converged};
 use super::params::SolveParams;
 use super::problem::Problem;
 use super::report::{Report, Solution, Stability};
 use super::setup::system_of;
-use super::stability::{assess, Assessment};
+use super::stability::{assess, seek_stable_branch, AMPLITUDES, FLIP_AMPLITUDES};
 use super::system::{Kind, System};
+
+/// The most Newton iterations the stable-branch search may spend, so that an unstable
+/// equilibrium is reported (with why) after a bounded effort.
+const SEARCH_BUDGET: usize = 200;
 
 fn diverged(stopped: Stopped, budget: &Budget) -> SolveError {
     SolveError::Diverged {
@@ -100,20 +105,29 @@ fn finish(
     {
         if params.seek_stable_branch {
             searched = true;
-            let scale = direction.amax().max(f64::MIN_POSITIVE);
-            'search: for amplitude in [0.05, 0.2, 0.6] {
-                for sign in [1.0, -1.0] {
-                    let mut start = converged.state.clone();
-                    start.q += &direction * (sign * amplitude / scale);
-                    if let Ok(c) = newton(system, 1.0, start, params, budget) {
-                        let a: Assessment = assess(system, &c.state, params);
-                        if matches!(a.stability, Stability::Stable { .. }) {
-                            converged = c;
-                            assessment = a;
-                            break 'search;
-                        }
-                    }
-                }
+            let restart =
+                |s: &System, start, p: &SolveParams, b: &mut Budget| settle(s, start, p, b);
+            let amplitudes: &[f64] = if assessment.out_of_plane {
+                &FLIP_AMPLITUDES
+            } else {
+                &AMPLITUDES
+            };
+            // the search may spend SEARCH_BUDGET iterations of what is left
+            let mut search =
+                Budget::new(SEARCH_BUDGET.min(budget.limit - budget.used.min(budget.limit)));
+            let found = seek_stable_branch(
+                system,
+                &converged,
+                &direction,
+                amplitudes,
+                params,
+                &mut search,
+                restart,
+            );
+            budget.used += search.used;
+            if let Some((c, a)) = found {
+                converged = c;
+                assessment = a;
             }
         }
     }

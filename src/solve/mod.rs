@@ -8,10 +8,14 @@
 //! | x* = x₂ + (x₂ − x₁)/3, g* = g₂·exp(⅓ log(g₁⁻¹g₂)) (Richardson on n, 2n) | [`extrapolate`], [`solve_richardson`] |
 //! | n and extrapolation from a tolerance, e(x) (estimated error) | [`solve_to_tolerance`], [`Resolution::estimated_error`] |
 
+pub mod block_tridiagonal;
 mod boundary;
+mod cold;
 mod continuation;
 pub mod dense;
+mod descent;
 mod driver;
+pub mod energy;
 pub mod error;
 mod express;
 pub mod loads;

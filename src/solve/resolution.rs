@@ -342,7 +342,9 @@ impl Measure {
         match tip {
             TipCondition::Load { .. } => Measure::Tip,
             TipCondition::Guide { .. } => Measure::End,
-            TipCondition::Pose(_) | TipCondition::Pin(_) => Measure::Centreline,
+            TipCondition::Pose(_) | TipCondition::TurnedPose { .. } | TipCondition::Pin(_) => {
+                Measure::Centreline
+            }
         }
     }
 

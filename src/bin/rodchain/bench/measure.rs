@@ -41,7 +41,9 @@ impl Headline {
         match tip {
             TipCondition::Load { .. } => Headline::Tip,
             TipCondition::Guide { .. } => Headline::End,
-            TipCondition::Pose(_) | TipCondition::Pin(_) => Headline::Centreline,
+            TipCondition::Pose(_) | TipCondition::TurnedPose { .. } | TipCondition::Pin(_) => {
+                Headline::Centreline
+            }
         }
     }
 

@@ -98,6 +98,13 @@ pub(crate) fn moved(problem: &Problem) -> Problem {
             frame,
         },
         TipCondition::Pose(pose) => TipCondition::Pose(shift * pose),
+        TipCondition::TurnedPose {
+            position,
+            rotation_vector,
+        } => TipCondition::TurnedPose {
+            position: position + shift.vector,
+            rotation_vector,
+        },
         TipCondition::Pin(p) => TipCondition::Pin(p + shift.vector),
         TipCondition::Guide {
             world_from_guide,

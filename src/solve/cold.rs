@@ -1,0 +1,321 @@
+//! The way from the straight rod to an equilibrium (`docs/solver.md` §5).
+//!
+//! - A free tip under conservative loads: energy descent at the full load, straight from
+//!   the unloaded rod (it ends at a local minimum, the natural stable equilibrium).
+//! - A held tip (pose, pin, guide) under its weight: energy descent on the rod tied to its
+//!   target by the continuation spring at decreasing compliance scales, then the exact
+//!   constraint by the bordered Newton iteration, the spring's wrench as the first reaction.
+//! - Otherwise (follower loads, couples on a spatial rod), and whenever the above fails:
+//!   continuation in λ with the tangent predictor dx/dλ ([`System::tangent`]) and steps sized
+//!   by how far each equilibrium lands from its prediction (the deviation grows as the
+//!   square of the step), an equilibrium farther than
+//!   [`SolveParams::max_continuation_jump`] refused as a possible jump to another branch.
+
+use super::continuation::Stopped;
+use super::descent::{self, equilibrium, minimize_penalised, minimize_spring, minimize_within};
+use super::newton::{newton, Budget, Converged};
+use super::params::SolveParams;
+use super::report::Stability;
+use super::report::State;
+use super::stability::{assess, lowest_direction, seek_stable_branch, AMPLITUDES};
+use super::system::{advance, Kind, System, Target};
+
+/// The compliance scales c of the spring stages of a held tip (1: the spring as stiff as
+/// the rod; 1e-2: the tip within about 1 % of its target's reach).
+const SPRING_SCALES: [f64; 2] = [0.2, 2e-2];
+
+/// From the straight, unloaded rod (see the module docs). Returns the equilibrium and the
+/// number of continuation steps.
+pub(crate) fn from_straight(
+    system: &System,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<(Converged, usize), Stopped> {
+    // a spatial chain under an in-plane problem: its in-plane equilibrium through the planar
+    // twin, lifted and polished (the stability assessment then judges it in 3-D)
+    if let Some(twin) = system.planar_twin() {
+        if let Ok((planar, steps)) = from_straight(&twin, params, budget) {
+            if let Some((_, lifted)) = twin.spatial_equivalent(&planar.state) {
+                if let Ok(c) = equilibrium(system, 1.0, lifted, params, budget) {
+                    return Ok((c, steps));
+                }
+            }
+        }
+    }
+    if descent::applies(system) {
+        let in_plane = system.is_in_plane();
+        let start = system.cold_start();
+        if let Ok(c) = minimize_within(system, 1.0, in_plane, start, params, budget) {
+            return Ok((c, 1));
+        }
+    } else if !matches!(system.kind, Kind::Load) {
+        if let Some(found) = penalised(system, params, budget) {
+            return Ok(found);
+        }
+    }
+    follow_tangent(system, params, budget)
+}
+
+/// The equilibrium reached from a perturbed `start` (the stable-branch search): energy
+/// descent where the loads have a potential (a held tip tied by the stiff spring of the
+/// last stage first, then the exact Newton iteration), the Newton iteration otherwise.
+pub(crate) fn settle(
+    system: &System,
+    start: State,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Option<Converged> {
+    if matches!(system.kind, Kind::Pose(_) | Kind::Pin(_)) {
+        // 1. the spring shifted to carry the unstable equilibrium's reaction at the target,
+        //    stiff enough that this force cannot pull the tip more than 1 % of L (or
+        //    0.01 rad) away (the linear term −f₀·e is bounded by ½W|e|² beyond |e| = 2|f₀|/W):
+        //    it keeps the constrained problem's stability where a plain spring would not;
+        // 2. the plain stiff spring, for a reaction far from the stable branch's (a straight
+        //    rod compressed by its held ends carries EA·ΔL/L, the buckled one about the
+        //    Euler load)
+        let shift = start.reaction;
+        let c = shifted_spring_scale(system, &shift);
+        // a stiff spring from a perturbed start: more iterations than one continuation step
+        let patient = SolveParams {
+            max_iterations: 3 * params.max_iterations,
+            ..*params
+        };
+        let params = &patient;
+        let shifted = minimize_spring(
+            system,
+            c,
+            Some(&shift),
+            false,
+            start.clone(),
+            params,
+            budget,
+        )
+        .ok()
+        .and_then(|found| newton(system, 1.0, found.state, params, budget).ok());
+        if let Some(found) = &shifted {
+            if matches!(
+                assess(system, &found.state, params).stability,
+                Stability::Stable { .. }
+            ) {
+                return shifted;
+            }
+        }
+        let plain = minimize_penalised(system, SPRING_SCALES[1], false, start, params, budget)
+            .ok()
+            .and_then(|found| newton(system, 1.0, found.state, params, budget).ok());
+        return plain.or(shifted);
+    }
+    equilibrium(system, 1.0, start, params, budget).ok()
+}
+
+/// The compliance scale of a spring shifted to carry the reaction `w` (spatial, about B's
+/// origin): c ≤ 1e-2, and small enough that 2|f₀|/W_p ≤ 0.01·L and 2|μ₀|/W_r ≤ 0.01 rad
+/// with W_p = 3EI/(cL³), W_r = EI/(cL) (`System::spring`).
+fn shifted_spring_scale(system: &System, w: &nalgebra::Vector6<f64>) -> f64 {
+    let (l, ei) = (
+        system.rod.length,
+        system
+            .rod
+            .bending_stiffness_x()
+            .max(system.rod.bending_stiffness_y()),
+    );
+    let f = w.fixed_rows::<3>(3).norm();
+    let tip = match system.kind {
+        Kind::Pose(t) => t.position,
+        Kind::Pin(p) => p,
+        _ => nalgebra::Vector3::zeros(),
+    };
+    let m = (w.fixed_rows::<3>(0) - tip.cross(&w.fixed_rows::<3>(3))).norm();
+    let by_force = 3.0 * ei * 0.01 / (2.0 * f * l * l).max(f64::MIN_POSITIVE);
+    let by_moment = ei * 0.01 / (2.0 * m * l).max(f64::MIN_POSITIVE);
+    SPRING_SCALES[1].min(by_force).min(by_moment)
+}
+
+/// The spring stages and the exact Newton iteration; `None` if any of them fails (the
+/// budget, if spent, stops the fall-back too).
+fn penalised(
+    system: &System,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Option<(Converged, usize)> {
+    let mut x = system.cold_start();
+    let in_plane = system.is_in_plane();
+    let turning = turning_stages(system);
+    // turned targets: every stage with the stiff spring, so that the tip follows within a
+    // few per cent of each quarter turn (a soft one lets the rod's own torque unwind it
+    // past the branch cut of the spring's log)
+    for stage in &turning {
+        x = minimize_penalised(stage, SPRING_SCALES[1], in_plane, x, params, budget)
+            .ok()?
+            .state;
+    }
+    let scales = if turning.is_empty() {
+        &SPRING_SCALES[..]
+    } else {
+        &SPRING_SCALES[1..]
+    };
+    let mut errors = Vec::with_capacity(scales.len() + 1);
+    errors.push(system.tip_error(&x));
+    for &c in scales {
+        x = minimize_penalised(system, c, in_plane, x, params, budget)
+            .ok()?
+            .state;
+        errors.push(system.tip_error(&x));
+    }
+    // a spring too soft for the reaction the target needs (a rod shortened by ΔL buckles
+    // only once W·ΔL passes its Euler load) leaves the tip where it was as the spring
+    // stiffens: while the last stage did not halve the tip's distance from the target and it
+    // is more than a tenth of the straight rod's (and 1 % of L, in L and rad), stiffen it
+    // tenfold
+    let mut c = scales[scales.len() - 1];
+    let mut extra = 0;
+    let allowed = (0.1 * errors[0]).min(0.01);
+    // (a guide's length is free in the exact iteration: its clamp stage need not buckle)
+    let guide = matches!(system.kind, Kind::Guide(..));
+    let stuck = |errors: &[f64]| {
+        let n = errors.len();
+        !guide && errors[n - 1] > allowed && errors[n - 1] > 0.5 * errors[n - 2]
+    };
+    while extra < 5 && stuck(&errors) {
+        c *= 0.1;
+        extra += 1;
+        x = minimize_penalised(system, c, in_plane, x, params, budget)
+            .ok()?
+            .state;
+        errors.push(system.tip_error(&x));
+    }
+    let steps = turning.len() + scales.len() + extra + 1;
+    match newton(system, 1.0, x.clone(), params, budget) {
+        Ok(converged) => Some((converged, steps)),
+        // the exact constraint fails from the spring's state (an inextensible rod straight
+        // along its held axis is singular there): restart along the state's most unstable
+        // direction, as after an unstable equilibrium
+        Err(failure) if !failure.budget && params.seek_stable_branch => {
+            let direction = lowest_direction(system, &x)?;
+            let start = Converged {
+                state: x,
+                iterations: 0,
+                history: Vec::new(),
+                residual: failure.residual,
+            };
+            let restart =
+                |s: &System, x: State, p: &SolveParams, b: &mut Budget| settle(s, x, p, b);
+            seek_stable_branch(
+                system,
+                &start,
+                &direction,
+                &AMPLITUDES,
+                params,
+                budget,
+                restart,
+            )
+            .map(|(c, _)| (c, steps + 1))
+        }
+        Err(_) => None,
+    }
+}
+
+/// A spatial chain's target given with its turns φ is reached through intermediate
+/// targets turned by kφ/K (K = ⌈|φ|/(π/2)⌉, each within a quarter turn of the last, so
+/// that the spring's log(R_tᵀR) stays on its branch), the tip point moved along the
+/// straight line from the straight rod's tip. (The spring of a chain kept in its plane
+/// counts the turns itself.)
+fn turning_stages(system: &System) -> Vec<System> {
+    let Kind::Pose(target) = system.kind else {
+        return Vec::new();
+    };
+    let Some(phi) = target.rotation_vector else {
+        return Vec::new();
+    };
+    if system.model.is_planar() || system.is_in_plane() {
+        return Vec::new();
+    }
+    let k = (phi.norm() / std::f64::consts::FRAC_PI_2).ceil() as usize;
+    let straight = nalgebra::Vector3::new(0.0, 0.0, system.rod.length);
+    (1..k)
+        .map(|i| {
+            let l = i as f64 / k as f64;
+            let turned = phi * l;
+            System {
+                kind: Kind::Pose(Target {
+                    rotation: crate::math::so3::exp(&turned).into_inner(),
+                    position: straight + (target.position - straight) * l,
+                    rotation_vector: Some(turned),
+                }),
+                ..system.clone()
+            }
+        })
+        .collect()
+}
+
+/// Continuation in λ from the straight rod with the tangent predictor.
+fn follow_tangent(
+    system: &System,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<(Converged, usize), Stopped> {
+    let mut x: State = system.cold_start();
+    let (mut lambda, mut steps) = (0.0_f64, 0usize);
+    let mut tangent = system.tangent(&x, 0.0);
+    // the first step: the linear response moved by half the allowed jump
+    let mut step = match &tangent {
+        Some(t) => {
+            let linear = system.configuration_distance(&advance(&x, t, 1.0), &x);
+            (0.5 * params.max_continuation_jump / linear.max(f64::MIN_POSITIVE)).min(1.0)
+        }
+        None => 0.125,
+    };
+    let mut last = None;
+    // the tangent at the previous equilibrium and the step since: the predictor's curvature
+    let mut previous: Option<(State, f64)> = None;
+    while lambda < 1.0 {
+        let target = (lambda + step).min(1.0);
+        let h = target - lambda;
+        let guess = match (&tangent, &previous) {
+            // Hermite: x + h t + h²/(2 h₀) (t − t₀)
+            (Some(t), Some((t0, h0))) => {
+                let bend = advance(t, t0, -1.0);
+                advance(&advance(&x, t, h), &bend, h * h / (2.0 * h0))
+            }
+            (Some(t), None) => advance(&x, t, h),
+            _ => x.clone(),
+        };
+        let r = equilibrium(system, target, guess.clone(), params, budget);
+        match r {
+            Ok(c) => {
+                let deviation = system.configuration_distance(&c.state, &guess);
+                if deviation > params.max_continuation_jump && step > params.min_continuation_step {
+                    // converged, but far from the prediction: perhaps on another branch
+                    step *= (0.5 * (params.max_continuation_jump / deviation).sqrt()).max(0.1);
+                    continue;
+                }
+                steps += 1;
+                lambda = target;
+                x = c.state.clone();
+                previous = tangent.take().map(|t| (t, h));
+                tangent = system.tangent(&x, lambda);
+                // deviation ∝ step² at least: aim at half the allowed jump
+                let grow = (0.5 * params.max_continuation_jump / deviation.max(1e-12)).sqrt();
+                step *= grow.clamp(0.5, 3.0);
+                last = Some(c);
+            }
+            Err(failure) => {
+                step *= 0.25;
+                if failure.budget || step < params.min_continuation_step {
+                    return Err(Stopped {
+                        failure,
+                        reached: lambda,
+                    });
+                }
+            }
+        }
+    }
+    last.map(|c| (c, steps)).ok_or_else(|| Stopped {
+        failure: super::newton::Failure {
+            residual: f64::MAX,
+            reason: "no continuation step was taken".into(),
+            budget: false,
+        },
+        reached: 0.0,
+    })
+}
