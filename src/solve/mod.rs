@@ -11,6 +11,7 @@
 pub mod block_tridiagonal;
 mod boundary;
 mod cold;
+pub mod contact;
 mod continuation;
 pub mod dense;
 mod descent;
@@ -33,6 +34,7 @@ mod system;
 pub mod tangent;
 mod tip_stiffness;
 
+pub use contact::{solve_with_obstacles, ContactForce, ContactSolution, ContactState};
 pub use driver::solve;
 pub use error::SolveError;
 pub use loads::{LoadState, Loads};

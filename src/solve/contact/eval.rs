@@ -1,0 +1,220 @@
+//! The residual of a contact problem at one state: the joint torques with the contact
+//! forces, the tip's constraint rows, and one complementarity row per edge–obstacle pair
+//! \[contact.md §2\].
+//!
+//! | symbol | identifier |
+//! |---|---|
+//! | τ̃ = τ − Σ_c J_cᵀ λ_c n_c | `ContactEval::ev.tau` |
+//! | C_c = min(λ_c/(κL), (g_c + ελ_c)/L), κ = 3EI/L³, ε = 10⁻⁹/κ | `ContactEval::scaled` (last rows), [`compliance`] |
+
+use nalgebra::{DVector, Vector3};
+
+use super::super::report::State;
+use super::super::system::{Eval, System};
+use super::super::tangent::joint_residual;
+use super::pairs::{add_point_forces, pairs, point_forces, slot, Pair, Spot};
+use crate::contact::Environment;
+
+/// The unknowns of a contact problem: the chain's state and the normal forces λ_c ≥ 0 of
+/// the candidates, two per element and obstacle (the element's distal node, and the
+/// closest point on its curve when that lies inside it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactState {
+    /// The chain's joint coordinates, tip reaction and length.
+    pub state: State,
+    /// λ_c \[N\], the normal force of each candidate (zero where apart), 2 n m of them.
+    pub normal_forces: Vec<f64>,
+}
+
+impl ContactState {
+    /// The straight, unloaded rod touching nothing.
+    pub(crate) fn straight(system: &System, obstacles: usize) -> Self {
+        Self {
+            state: system.cold_start(),
+            normal_forces: vec![0.0; 2 * system.segments * obstacles],
+        }
+    }
+
+    /// Whether this state fits a system of `segments` elements, `obstacles` obstacles and
+    /// `coordinates` joint coordinates (a warm start must).
+    pub(crate) fn fits(&self, segments: usize, obstacles: usize, coordinates: usize) -> bool {
+        self.normal_forces.len() == 2 * segments * obstacles && self.state.q.len() == coordinates
+    }
+}
+
+/// κ = 3EI/L³ \[N/m\], the cantilever's tip stiffness: the scale between a force and a gap
+/// in the complementarity rows.
+pub(crate) fn force_scale(system: &System) -> f64 {
+    let l = system.rod.length;
+    let ei = system
+        .rod
+        .bending_stiffness_x()
+        .min(system.rod.bending_stiffness_y());
+    3.0 * ei / (l * l * l)
+}
+
+/// ε = 10⁻⁹/κ \[m/N\]: each contact is given this compliance, g + ελ ≥ 0 in place of g ≥ 0,
+/// so that two pairs at one point (neighbouring edges meeting at a vertex) share its force
+/// instead of making the Newton system singular. The gap it leaves is 10⁻⁹ λ/κ, below
+/// 10⁻⁹ of the deflection the force would cause at the tip.
+pub(crate) fn compliance(system: &System) -> f64 {
+    1e-6 / force_scale(system)
+}
+
+/// A contact problem evaluated at one state.
+pub(crate) struct ContactEval {
+    /// The state evaluated (the forces of vanished candidates moved to their neighbours).
+    pub(crate) state: ContactState,
+    /// The chain's evaluation, its loads and τ including the contact forces.
+    pub(crate) ev: Eval,
+    /// Every edge–obstacle pair at this configuration.
+    pub(crate) pairs: Vec<Pair>,
+    /// Joint rows τ̃/k, the tip's rows, then C_c per slot of λ.
+    pub(crate) scaled: DVector<f64>,
+    /// The rounding floor of each row.
+    pub(crate) floor: DVector<f64>,
+    /// ‖scaled‖∞ (∞ when not finite).
+    pub(crate) norm: f64,
+}
+
+impl ContactEval {
+    /// ½‖scaled‖², the line-search merit.
+    pub(crate) fn merit(&self) -> f64 {
+        0.5 * self.scaled.norm_squared()
+    }
+
+    /// Every row within `tolerance` of zero above its rounding floor.
+    pub(crate) fn converged(&self, tolerance: f64) -> bool {
+        self.norm.is_finite()
+            && self
+                .scaled
+                .iter()
+                .zip(self.floor.iter())
+                .all(|(r, f)| r.abs() <= tolerance + f)
+    }
+}
+
+/// The slots a force moves to when its own candidate is gone or implied: a curve's
+/// neighbours are the nodes at its ends and the neighbouring curves; a node's, the two
+/// curves it joins. (A contact sliding past a node changes candidate, not force.)
+fn neighbours(slot_index: usize, m: usize, elements: usize) -> Vec<usize> {
+    let (element, within) = (slot_index / (2 * m), slot_index % (2 * m));
+    let (is_curve, o) = (within >= m, within % m);
+    let node = |e: usize| slot(Spot::Node(e), o, m);
+    let curve = |e: usize| slot(Spot::Curve(e, 0.5), o, m);
+    let mut out = Vec::new();
+    if is_curve {
+        // element e's curve: nodes e (if e ≥ 1) and e + 1, curves e − 1 and e + 1
+        if element >= 1 {
+            out.push(node(element));
+            out.push(curve(element - 1));
+        }
+        out.push(node(element + 1));
+        if element + 1 < elements {
+            out.push(curve(element + 1));
+        }
+    } else {
+        // node e = element + 1: the curves of elements e − 1 (= element) and e
+        out.push(curve(element));
+        if element + 1 < elements {
+            out.push(curve(element + 1));
+        }
+    }
+    out
+}
+
+/// `x` with every force whose candidate is gone or implied moved to the neighbouring kept
+/// candidate of the same obstacle with the smallest gap (unchanged when there is none).
+fn settled(x: &ContactState, pairs: &[Pair], m: usize, elements: usize) -> ContactState {
+    let mut by_slot = vec![None; x.normal_forces.len()];
+    for (k, p) in pairs.iter().enumerate() {
+        if p.kept {
+            by_slot[p.slot] = Some(k);
+        }
+    }
+    let mut out = x.clone();
+    for (i, lam) in x.normal_forces.iter().enumerate() {
+        if *lam == 0.0 || by_slot[i].is_some() {
+            continue;
+        }
+        let target = neighbours(i, m, elements)
+            .into_iter()
+            .filter_map(|j| by_slot.get(j).copied().flatten().map(|k| (j, pairs[k].gap)))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((j, _)) = target {
+            out.normal_forces[j] += lam;
+            out.normal_forces[i] = 0.0;
+        }
+    }
+    out
+}
+
+/// Evaluates the contact problem `system` with `env` (in B) at `x` and continuation λ. The
+/// evaluation is of [`ContactEval::state`]: `x` with the forces of vanished candidates
+/// moved to their neighbours.
+pub(crate) fn evaluate(
+    system: &System,
+    env: &Environment,
+    x: &ContactState,
+    lambda: f64,
+) -> ContactEval {
+    let mut ev = system.eval(&x.state, lambda);
+    let pairs = pairs(&ev.kin, &env.obstacles, env.radius, system.rod.length);
+    let x = &settled(x, &pairs, env.obstacles.len(), system.segments);
+    let forces: Vec<(usize, Vector3<f64>, Vector3<f64>)> = pairs
+        .iter()
+        .filter(|p| x.normal_forces[p.slot] != 0.0)
+        .flat_map(|p| point_forces(p, &(p.proximity.normal * x.normal_forces[p.slot])))
+        .collect();
+    add_point_forces(&mut ev.load_state, &forces);
+    ev.tau = joint_residual(&ev.stiffness, &x.state.q, &ev.kin, &ev.load_state);
+    let n = ev.tau.len();
+    let tip_rows = ev.scaled.len() - n;
+    let slots = x.normal_forces.len();
+    let mut scaled = DVector::zeros(n + tip_rows + slots);
+    let mut floor = DVector::zeros(scaled.len());
+    let factor = 16.0 * (1.0 + (system.segments as f64).sqrt()) * f64::EPSILON;
+    // the contact forces' share of each joint row's rounding: ε Σ_c |Λ(p_c)ξ′_j|·|f_c| / k_j
+    let mut contact_magnitude = DVector::<f64>::zeros(n);
+    let dofs = system.model.dofs();
+    for (proximal, point, f) in &forces {
+        let lam = super::super::loads::point_velocity_map(point);
+        for j in 0..(proximal * dofs).min(n) {
+            contact_magnitude[j] += (lam * ev.kin.columns[j]).abs().dot(&f.abs());
+        }
+    }
+    for i in 0..n {
+        scaled[i] = ev.tau[i] / ev.stiffness[i];
+        floor[i] = ev.floor[i] + factor * contact_magnitude[i] / ev.stiffness[i];
+    }
+    for i in 0..tip_rows {
+        scaled[n + i] = ev.scaled[n + i];
+        floor[n + i] = ev.floor[n + i];
+    }
+    let (kappa, l) = (force_scale(system), system.rod.length);
+    let eps = compliance(system);
+    // a slot without a candidate, or whose pair is implied by another, carries no force:
+    // its row is λ alone
+    for (k, lam) in x.normal_forces.iter().enumerate() {
+        scaled[n + tip_rows + k] = lam / (kappa * l);
+        floor[n + tip_rows + k] = factor;
+    }
+    for p in pairs.iter().filter(|p| p.kept) {
+        let (row, lam) = (n + tip_rows + p.slot, x.normal_forces[p.slot]);
+        scaled[row] = (lam / (kappa * l)).min((p.gap + eps * lam) / l);
+        floor[row] = factor * (1.0 + p.point.norm() / l);
+    }
+    let norm = if scaled.iter().all(|v| v.is_finite()) {
+        scaled.amax()
+    } else {
+        f64::INFINITY
+    };
+    ContactEval {
+        state: x.clone(),
+        ev,
+        pairs,
+        scaled,
+        floor,
+        norm,
+    }
+}

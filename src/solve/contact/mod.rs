@@ -1,0 +1,236 @@
+//! Equilibrium with unilateral contact: the rod's centreline kept out of rigid obstacles, the
+//! normal forces found with the configuration by a semismooth Newton iteration whose
+//! contact rows are bordered onto the structured O(N) solve (`docs/contact.md`).
+//!
+//! | symbol | identifier |
+//! |---|---|
+//! | g_c ≥ 0, λ_c ≥ 0, λ_c g_c = 0 (per edge–obstacle pair c) | [`ContactState::normal_forces`], `pairs::Pair::gap` |
+//! | min(λ_c, κ g_c) = 0, κ = 3EI/L³ | `eval::evaluate` |
+//! | the active set A = {λ − κg > 0} and the bordered step | `step::step` |
+//! | f_c = λ_c n_c at the edge's closest point x_c, in W | [`ContactForce`] |
+//!
+//! The path to an equilibrium: from a warm [`ContactState`], the iteration at the full
+//! load; otherwise (or when that fails) load continuation from the straight rod, the step
+//! in λ halved on failure and doubled on success. A held tip is tied to its target by the
+//! continuation spring below λ = 1 as in the plain solve. Guides are not supported with
+//! obstacles. Stability is not assessed with obstacles (the reduced Hessian of a
+//! complementarity problem is not what `solve::stability` counts): the report says so.
+
+mod eval;
+mod newton;
+mod pairs;
+mod step;
+#[cfg(test)]
+mod tests;
+
+pub use eval::ContactState;
+
+use nalgebra::{Point3, Vector3, Vector6};
+
+use super::error::SolveError;
+use super::express::express;
+use super::newton::Budget;
+use super::params::SolveParams;
+use super::problem::Problem;
+use super::report::{Report, Solution, Stability};
+use super::setup::system_of;
+use super::system::{Kind, System};
+use crate::contact::Environment;
+use crate::math::se3::stack;
+use crate::math::Wrench;
+use newton::{newton, Reached};
+use pairs::Spot;
+
+/// One contact of a solution, in W.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactForce {
+    /// The obstacle's index in [`Environment::obstacles`].
+    pub obstacle: usize,
+    /// The element (0-based) whose stretch of the centreline touches.
+    pub element: usize,
+    /// s \[m\], the contact's arc length from the base.
+    pub arc_length: f64,
+    /// Where the rod touches the obstacle: the obstacle's surface point nearest the
+    /// centreline \[m\] (the force's line passes through it and the centreline point).
+    pub position: Vector3<f64>,
+    /// The obstacle's unit normal there, out of it towards the rod.
+    pub normal: Vector3<f64>,
+    /// The force the obstacle applies to the rod \[N\].
+    pub force: Vector3<f64>,
+}
+
+/// A converged equilibrium with obstacles.
+#[derive(Clone, Debug)]
+pub struct ContactSolution {
+    /// The equilibrium (its `base_wrench` balances the contact forces too).
+    pub solution: Solution,
+    /// The contacts that carry a force, node order.
+    pub contacts: Vec<ContactForce>,
+    /// The unknowns, for a warm start of the next solve.
+    pub state: ContactState,
+}
+
+impl ContactSolution {
+    /// Σ f_c \[N\] and Σ p_c × f_c about the base point \[N·m\], in W.
+    pub fn total_contact_wrench(&self) -> Wrench {
+        let base = self.solution.shape[0].coords;
+        let (mut f, mut m) = (Vector3::zeros(), Vector3::zeros());
+        for c in &self.contacts {
+            f += c.force;
+            m += (c.position - base).cross(&c.force);
+        }
+        Wrench::new(m, f)
+    }
+}
+
+/// Solves `problem` with the rod kept out of `environment`'s obstacles (W). With
+/// `warm` (a previous [`ContactState`] of the same n, model and obstacles), the iteration
+/// starts there. A failed solve returns an error and changes nothing.
+pub fn solve_with_obstacles(
+    problem: &Problem,
+    environment: &Environment,
+    params: &SolveParams,
+    warm: Option<&ContactState>,
+) -> Result<ContactSolution, SolveError> {
+    let system = system_of(problem, params)?;
+    if let Kind::Guide(..) = system.kind {
+        return Err(SolveError::Invalid {
+            field: "tip",
+            message: "a guide cannot be combined with obstacles yet; hold the tip by a pose or pin, or give it a load".into(),
+        });
+    }
+    let env = environment.transformed(&problem.world_from_base.inverse());
+    let mut budget = Budget::new(params.max_total_iterations);
+    let m = env.obstacles.len();
+    let coordinates = system.chain(system.rod.length).num_coordinates();
+    let warm = warm.filter(|w| w.fits(system.segments, m, coordinates));
+    let mut reached = None;
+    let mut steps = 1;
+    if let Some(w) = warm {
+        reached = newton(&system, &env, 1.0, w.clone(), params, &mut budget).ok();
+    }
+    let reached = match reached {
+        Some(r) => r,
+        None => {
+            let (r, s) = follow(&system, &env, params, &mut budget)?;
+            steps = s;
+            r
+        }
+    };
+    finish(problem, &system, reached, steps, &budget)
+}
+
+/// Load continuation from the straight rod to λ = 1.
+fn follow(
+    system: &System,
+    env: &Environment,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<(Reached, usize), SolveError> {
+    let mut x = ContactState::straight(system, env.obstacles.len());
+    let (mut lambda, mut step, mut steps) = (0.0_f64, 1.0_f64, 0);
+    let mut last_failure = None;
+    loop {
+        let target = (lambda + step).min(1.0);
+        match newton(system, env, target, x.clone(), params, budget) {
+            Ok(r) => {
+                steps += 1;
+                lambda = target;
+                if lambda >= 1.0 {
+                    return Ok((r, steps));
+                }
+                x = r.state;
+                step = (2.0 * step).min(1.0);
+            }
+            Err(f) => {
+                let out_of_budget = f.budget;
+                last_failure = Some(f);
+                step *= 0.5;
+                if out_of_budget || step < 1e-4 {
+                    break;
+                }
+            }
+        }
+    }
+    let f = last_failure.map_or_else(
+        || ("no continuation step converged".to_string(), f64::MAX),
+        |f| (f.reason, f.residual),
+    );
+    Err(SolveError::Diverged {
+        iterations: budget.used,
+        residual: f.1,
+        load_fraction: lambda,
+        reason: format!("with obstacles: {}", f.0),
+    })
+}
+
+/// The converged state in W, its contacts, and the base wrench that balances them.
+fn finish(
+    problem: &Problem,
+    system: &System,
+    reached: Reached,
+    steps: usize,
+    budget: &Budget,
+) -> Result<ContactSolution, SolveError> {
+    let report = Report {
+        iterations: budget.used,
+        continuation_steps: steps,
+        residual: reached.eval.norm,
+        residual_history: reached.history.clone(),
+        stability: Stability::NotAssessed(
+            "with obstacles: the contact problem's stability is not assessed",
+        ),
+        stable_branch_search: false,
+    };
+    let mut solution = express(problem, system, &reached.state.state, report, None);
+    let wb = problem.world_from_base;
+    let delta = system.chain(reached.state.state.length).segment_length();
+    let mut contacts = Vec::new();
+    let mut total_b = Vector6::zeros();
+    for pair in &reached.eval.pairs {
+        let lam = reached.state.normal_forces[pair.slot];
+        if lam <= 0.0 || !pair.kept {
+            continue;
+        }
+        let f_b = pair.proximity.normal * lam;
+        total_b += stack(&pair.point.cross(&f_b), &f_b);
+        let (element, at) = match pair.spot {
+            Spot::Node(e) => (e - 1, 1.0),
+            Spot::Curve(e, u) => (e, u),
+        };
+        contacts.push(ContactForce {
+            obstacle: pair.obstacle,
+            element,
+            arc_length: delta * (element as f64 + at),
+            position: (wb * Point3::from(pair.proximity.closest)).coords,
+            normal: wb.rotation * pair.proximity.normal,
+            force: wb.rotation * f_b,
+        });
+    }
+    // base = −(tip + weight + Σ contacts), the contacts about B's origin = the base point
+    let (m, f) = (total_b.fixed_rows::<3>(0), total_b.fixed_rows::<3>(3));
+    solution.base_wrench = Wrench::new(
+        solution.base_wrench.moment - wb.rotation * m,
+        solution.base_wrench.force - wb.rotation * f,
+    );
+    let finite = solution.is_finite()
+        && contacts.iter().all(|c| {
+            c.force
+                .iter()
+                .chain(c.position.iter())
+                .all(|v| v.is_finite())
+        });
+    if !finite {
+        return Err(SolveError::Diverged {
+            iterations: budget.used,
+            residual: f64::MAX,
+            load_fraction: 1.0,
+            reason: "with obstacles: the result is not finite".into(),
+        });
+    }
+    Ok(ContactSolution {
+        solution,
+        contacts,
+        state: reached.state,
+    })
+}

@@ -1,0 +1,136 @@
+//! The semismooth Newton iteration of a contact problem at one continuation parameter λ,
+//! with a merit-function line search \[contact.md §3\].
+//!
+//! Each iteration: the active set from min(λ_c, κ g_c), the bordered step of
+//! [`super::step`], capped like the plain Newton step (no rotation coordinate moves more than
+//! `SolveParams::max_joint_step`), then halved until ½‖r‖² decreases (Armijo, at most 16
+//! halvings). A pair whose node crosses into an obstacle during a trial raises its
+//! complementarity row, so the line search also keeps trial steps from jumping through
+//! obstacles; pairs that come and go between iterations change the active set, not the
+//! unknowns.
+
+use super::super::newton::{Budget, Failure};
+use super::super::params::SolveParams;
+use super::super::report::State;
+use super::super::system::{advance, System};
+use super::eval::{evaluate, ContactEval, ContactState};
+use super::step::step;
+use crate::contact::Environment;
+
+/// A converged contact iteration.
+pub(crate) struct Reached {
+    /// The equilibrium.
+    pub(crate) state: ContactState,
+    /// Its evaluation.
+    pub(crate) eval: ContactEval,
+    /// Iterations taken.
+    pub(crate) iterations: usize,
+    /// ‖r‖∞ at every iteration.
+    pub(crate) history: Vec<f64>,
+    /// The largest number of active pairs in a step.
+    pub(crate) most_active: usize,
+}
+
+/// x + α δx for a contact state.
+fn advance_contact(x: &ContactState, dx: &ContactState, alpha: f64) -> ContactState {
+    let state: State = advance(&x.state, &dx.state, alpha);
+    ContactState {
+        state,
+        normal_forces: x
+            .normal_forces
+            .iter()
+            .zip(&dx.normal_forces)
+            .map(|(l, d)| l + alpha * d)
+            .collect(),
+    }
+}
+
+/// Semismooth Newton on the contact problem at λ from `start`.
+pub(crate) fn newton(
+    system: &System,
+    env: &Environment,
+    lambda: f64,
+    start: ContactState,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<Reached, Failure> {
+    let mut ce = evaluate(system, env, &start, lambda);
+    let mut x = ce.state.clone();
+    let mut history = vec![ce.norm];
+    let mut most_active = 0;
+    let fail = |ce: &ContactEval, reason: String, budget: bool| Failure {
+        residual: if ce.norm.is_finite() {
+            ce.norm
+        } else {
+            f64::MAX
+        },
+        reason,
+        budget,
+    };
+    let max_iterations = 2 * params.max_iterations;
+    for iteration in 0..=max_iterations {
+        if ce.converged(params.tolerance) {
+            return Ok(Reached {
+                state: x,
+                eval: ce,
+                iterations: iteration,
+                history,
+                most_active,
+            });
+        }
+        if iteration == max_iterations {
+            break;
+        }
+        if budget.exhausted() {
+            let reason = format!(
+                "the iteration budget of {} Newton iterations ran out (SolveParams::max_total_iterations)",
+                budget.limit
+            );
+            return Err(fail(&ce, reason, true));
+        }
+        budget.used += 1;
+        let (dx, active) = step(system, &x, &ce, lambda).map_err(|e| {
+            fail(
+                &ce,
+                format!("{e} (with the contact rows bordered on)"),
+                false,
+            )
+        })?;
+        most_active = most_active.max(active);
+        let mut alpha = system.step_cap(&x.state, &dx.state, params.max_joint_step);
+        let merit = ce.merit();
+        let mut accepted = None;
+        for _ in 0..16 {
+            let trial = advance_contact(&x, &dx, alpha);
+            let te = evaluate(system, env, &trial, lambda);
+            if te.norm.is_finite() && te.merit() <= (1.0 - 1e-4 * alpha) * merit {
+                accepted = Some((trial, te));
+                break;
+            }
+            alpha *= 0.5;
+        }
+        let Some((trial, te)) = accepted else {
+            if ce.norm <= params.stall_tolerance {
+                return Ok(Reached {
+                    state: x,
+                    eval: ce,
+                    iterations: iteration + 1,
+                    history,
+                    most_active,
+                });
+            }
+            let reason = format!(
+                "the line search found no decrease of the residual ({:.1e}) with {active} contacts active",
+                ce.norm
+            );
+            return Err(fail(&ce, reason, false));
+        };
+        let _ = trial;
+        x = te.state.clone();
+        ce = te;
+        history.push(ce.norm);
+    }
+    let reason =
+        format!("no convergence in {max_iterations} Newton iterations of one contact step");
+    Err(fail(&ce, reason, false))
+}

@@ -1,0 +1,297 @@
+//! The contact candidates at one configuration: where the rod's centreline comes closest
+//! to each obstacle, the gaps, normals and curvatures there, their Jacobians, and the
+//! contact forces as dead point loads on the chain \[contact.md §2\].
+//!
+//! The centreline the obstacles see is the C¹ curve made of one quadratic Bézier per
+//! element, x(u) = (1−u)² p_e + 2u(1−u) c_e + u² p_{e+1} (u ∈ \[0, 1\]): it passes through
+//! the nodes p_e, p_{e+1} tangent to the chain there, with the element's joint centre c_e
+//! as control point, so it cuts the chain's corners as the smooth rod does (the chain's
+//! polyline through its joint centres is a kink of κδ²/8 off the rod at every joint, and a
+//! contact on it lands O(δ) away from where the rod touches).
+//!
+//! | symbol | identifier |
+//! |---|---|
+//! | x(u), its weights w = ((1−u)², 2u(1−u), u²) on (p_e, c_e, p_{e+1}) | [`Pair::points`] |
+//! | u* = argmin φ(x(u)) inside an element (a contact on the curve) | [`Spot::Curve`] |
+//! | a node p_e (e ≥ 1) | [`Spot::Node`] |
+//! | g = φ(x) − r, n = ∇φ(x), H = ∇²φ(x), F_uu = ∂²φ(x(u))/∂u² | [`Pair::gap`], [`Pair::proximity`], [`Pair::sliding`] |
+//! | J_x = Σ wᵢ ∂pᵢ/∂θ, w = ∂F_u/∂θ | [`pair_rows`] |
+
+use nalgebra::{DMatrix, Matrix3x6, Vector3};
+
+use super::super::loads::{point_velocity_map, LoadState};
+use crate::contact::{Obstacle, Proximity};
+use crate::math::se3::stack;
+use crate::math::so3::hat;
+use crate::rod::chain::Kinematics;
+
+/// Where on the centreline a candidate sits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Spot {
+    /// Node e (1 ≤ e ≤ n; n is the tip).
+    Node(usize),
+    /// Inside element e's curve, at parameter u (0 < u < 1).
+    Curve(usize, f64),
+}
+
+/// A material point of the chain with the number of elements proximal to it (whose
+/// joints move it) and its weight in x.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Weighted {
+    /// Elements 0 … `proximal` − 1 move the point.
+    pub(crate) proximal: usize,
+    /// The point in B \[m\].
+    pub(crate) point: Vector3<f64>,
+    /// wᵢ, its weight in x.
+    pub(crate) weight: f64,
+    /// ∂wᵢ/∂u.
+    pub(crate) weight_u: f64,
+}
+
+/// One candidate and one obstacle at a configuration. Pairs are node-major: for each node
+/// e = 1 … n, the node's pair with every obstacle, then the curve pairs of element e − 1.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Pair {
+    /// Its place among the unknowns λ (see [`slot`]).
+    pub(crate) slot: usize,
+    /// Where on the centreline.
+    pub(crate) spot: Spot,
+    /// The obstacle's index.
+    pub(crate) obstacle: usize,
+    /// x \[m\], the candidate point.
+    pub(crate) point: Vector3<f64>,
+    /// The material points x is made of (one for a node, three on a curve).
+    pub(crate) points: [Option<Weighted>; 3],
+    /// F_uu when the contact slides along its curve, else `None`.
+    pub(crate) sliding: Option<f64>,
+    /// g = φ(x) − r \[m\].
+    pub(crate) gap: f64,
+    /// φ, n, H at x.
+    pub(crate) proximity: Proximity,
+    /// Whether the pair is a constraint (a node next to a curve contact on either side is
+    /// implied by it: the node is on that curve, whose minimum is no larger).
+    pub(crate) kept: bool,
+}
+
+/// The place of a candidate's normal force among the unknowns: 2m per element e, node
+/// e + 1's pairs with the m obstacles then element e's curve pairs.
+pub(crate) fn slot(spot: Spot, obstacle: usize, obstacles: usize) -> usize {
+    match spot {
+        Spot::Node(e) => (e - 1) * 2 * obstacles + obstacle,
+        Spot::Curve(e, _) => e * 2 * obstacles + obstacles + obstacle,
+    }
+}
+
+/// Element e's three control points with their proximal counts.
+fn controls(kin: &Kinematics, e: usize) -> [(usize, Vector3<f64>); 3] {
+    [
+        (e, kin.shape[e]),
+        (e, kin.joint_frames[e].position),
+        (e + 1, kin.shape[e + 1]),
+    ]
+}
+
+/// x(u), x_u, x_uu of element e's curve.
+fn curve(c: &[(usize, Vector3<f64>); 3], u: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    let (a, b, d) = (c[0].1, c[1].1, c[2].1);
+    let x = a * (1.0 - u).powi(2) + b * (2.0 * u * (1.0 - u)) + d * (u * u);
+    let xu = a * (-2.0 * (1.0 - u)) + b * (2.0 - 4.0 * u) + d * (2.0 * u);
+    let xuu = (a - b * 2.0 + d) * 2.0;
+    (x, xu, xuu)
+}
+
+/// The relative curvature below which a curve contact does not slide (a flat-lying element:
+/// its minimum is not located, and the node pairs carry it): F_uu > 10⁻³ |x_u|²/L.
+const FLAT: f64 = 1e-3;
+
+/// The interior minimum of φ along element e's curve, if there is one strictly inside and
+/// lower than both its ends: (u*, proximity, F_uu).
+fn curve_minimum(
+    ob: &Obstacle,
+    c: &[(usize, Vector3<f64>); 3],
+    length: f64,
+) -> Option<(f64, Proximity, f64)> {
+    let value = |u: f64| ob.proximity(&curve(c, u).0);
+    let ends = value(0.0).distance.min(value(1.0).distance);
+    // the best of five samples, then Newton on F(u)
+    let mut u = (1..4)
+        .map(|k| 0.25 * f64::from(k))
+        .min_by(|a, b| value(*a).distance.total_cmp(&value(*b).distance))
+        .unwrap_or(0.5);
+    for _ in 0..30 {
+        let (x, xu, xuu) = curve(c, u);
+        let q = ob.proximity(&x);
+        let fu = q.normal.dot(&xu);
+        let fuu = xu.dot(&(q.hessian * xu)) + q.normal.dot(&xuu);
+        if fuu <= 0.0 {
+            return None;
+        }
+        let next = (u - fu / fuu).clamp(0.0, 1.0);
+        let done = (next - u).abs() <= 1e-14;
+        u = next;
+        if done {
+            break;
+        }
+    }
+    if u <= 1e-9 || u >= 1.0 - 1e-9 {
+        return None;
+    }
+    let (x, xu, xuu) = curve(c, u);
+    let q = ob.proximity(&x);
+    let fuu = xu.dot(&(q.hessian * xu)) + q.normal.dot(&xuu);
+    let lower = q.distance < ends - 1e-14 * length;
+    (fuu > FLAT * xu.norm_squared() / length && lower).then_some((u, q, fuu))
+}
+
+/// Every candidate pair (see [`Pair`] for the order).
+pub(crate) fn pairs(
+    kin: &Kinematics,
+    obstacles: &[Obstacle],
+    radius: f64,
+    length: f64,
+) -> Vec<Pair> {
+    let n = kin.shape.len() - 1;
+    let m = obstacles.len();
+    let mut out = Vec::with_capacity(2 * n * m);
+    for e in 1..=n {
+        for (obstacle, ob) in obstacles.iter().enumerate() {
+            let x = kin.shape[e];
+            let proximity = ob.proximity(&x);
+            out.push(Pair {
+                slot: slot(Spot::Node(e), obstacle, m),
+                spot: Spot::Node(e),
+                obstacle,
+                point: x,
+                points: [
+                    Some(Weighted {
+                        proximal: e,
+                        point: x,
+                        weight: 1.0,
+                        weight_u: 0.0,
+                    }),
+                    None,
+                    None,
+                ],
+                sliding: None,
+                gap: proximity.distance - radius,
+                proximity,
+                kept: true,
+            });
+        }
+        // element e − 1's curve ends at node e
+        let element = e - 1;
+        let c = controls(kin, element);
+        for (obstacle, ob) in obstacles.iter().enumerate() {
+            let Some((u, proximity, fuu)) = curve_minimum(ob, &c, length) else {
+                continue;
+            };
+            let w = [(1.0 - u).powi(2), 2.0 * u * (1.0 - u), u * u];
+            let wu = [-2.0 * (1.0 - u), 2.0 - 4.0 * u, 2.0 * u];
+            let point = curve(&c, u).0;
+            let mut points = [None; 3];
+            for i in 0..3 {
+                points[i] = Some(Weighted {
+                    proximal: c[i].0,
+                    point: c[i].1,
+                    weight: w[i],
+                    weight_u: wu[i],
+                });
+            }
+            out.push(Pair {
+                slot: slot(Spot::Curve(element, u), obstacle, m),
+                spot: Spot::Curve(element, u),
+                obstacle,
+                point,
+                points,
+                sliding: Some(fuu),
+                gap: proximity.distance - radius,
+                proximity,
+                kept: true,
+            });
+        }
+    }
+    // a node next to a curve contact with the same obstacle is implied by it
+    let curves: Vec<(usize, usize)> = out
+        .iter()
+        .filter_map(|p| match p.spot {
+            Spot::Curve(e, _) => Some((e, p.obstacle)),
+            Spot::Node(_) => None,
+        })
+        .collect();
+    for p in &mut out {
+        if let Spot::Node(e) = p.spot {
+            let next_to = |(c, o): &(usize, usize)| *o == p.obstacle && (*c + 1 == e || *c == e);
+            p.kept = !curves.iter().any(next_to);
+        }
+    }
+    out
+}
+
+/// The rows of V for one pair: J_x = Σ wᵢ ∂pᵢ/∂θ (3 × N; ∂pᵢ/∂θ_j = Λ(pᵢ) ξ′_j for the
+/// coordinates of the elements proximal to pᵢ), and for a sliding contact the row
+/// w = x_uᵀ H J_x + nᵀ Σ ∂wᵢ/∂u ∂pᵢ/∂θ = ∂F_u/∂θ, so that ∇²g = J_xᵀ H J_x − w wᵀ/F_uu
+/// (+ the dead-force terms of the material points pᵢ).
+pub(crate) fn pair_rows(kin: &Kinematics, pair: &Pair, dofs: usize) -> DMatrix<f64> {
+    let n = kin.columns.len();
+    let rows = if pair.sliding.is_some() { 4 } else { 3 };
+    let mut j = DMatrix::zeros(rows, n);
+    let mut ju = DMatrix::zeros(3, n);
+    let mut xu = Vector3::zeros();
+    for wp in pair.points.iter().flatten() {
+        let lam: Matrix3x6<f64> = point_velocity_map(&wp.point);
+        xu += wp.point * wp.weight_u;
+        for c in 0..(wp.proximal * dofs).min(n) {
+            let v = lam * kin.columns[c];
+            let mut col = j.fixed_view_mut::<3, 1>(0, c);
+            col += v * wp.weight;
+            let mut col_u = ju.fixed_view_mut::<3, 1>(0, c);
+            col_u += v * wp.weight_u;
+        }
+    }
+    if rows == 4 {
+        let hxu = pair.proximity.hessian * xu;
+        let w = hxu.transpose() * j.rows(0, 3) + pair.proximity.normal.transpose() * &ju;
+        j.row_mut(3).copy_from(&w);
+    }
+    j
+}
+
+/// The dead point forces of the contact force f at `pair`: wᵢ f at each material point.
+pub(crate) fn point_forces(
+    pair: &Pair,
+    f: &Vector3<f64>,
+) -> Vec<(usize, Vector3<f64>, Vector3<f64>)> {
+    pair.points
+        .iter()
+        .flatten()
+        .map(|w| (w.proximal, w.point, f * w.weight))
+        .collect()
+}
+
+/// Adds dead point forces `forces` (proximal count e, point x, force f, in B) to `loads`:
+/// each is distal to the joints of elements 0 … e − 1, so for element k,
+/// Σ_{e > k} \[x × f; f\] joins the distal wrench and Σ_{e > k} f̂ Λ(x) the dead-force
+/// gradient (as the weight does, `LoadState::new`): the Newton matrix of `Tangent` then
+/// carries their K_J and K_F.
+pub(crate) fn add_point_forces(
+    loads: &mut LoadState,
+    forces: &[(usize, Vector3<f64>, Vector3<f64>)],
+) {
+    let elements = loads.distal_weight.len();
+    // per node, the wrench and gradient; then suffix sums over elements
+    let mut wrench_at = vec![nalgebra::Vector6::zeros(); elements + 1];
+    let mut gradient_at = vec![Matrix3x6::zeros(); elements + 1];
+    for (proximal, x, f) in forces {
+        wrench_at[*proximal] += stack(&x.cross(f), f);
+        gradient_at[*proximal] += hat(f) * point_velocity_map(x);
+    }
+    let mut wrench = nalgebra::Vector6::zeros();
+    let mut gradient = Matrix3x6::zeros();
+    for e in (0..elements).rev() {
+        // a point with proximal count e + 1 is distal to element e's joints
+        wrench += wrench_at[e + 1];
+        gradient += gradient_at[e + 1];
+        loads.distal_weight[e] += wrench;
+        loads.dead_gradient[e] += gradient;
+    }
+}

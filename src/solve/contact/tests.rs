@@ -1,0 +1,155 @@
+//! The contact iteration's analytic derivatives against central differences.
+
+use nalgebra::{DMatrix, DVector, Vector3};
+
+use super::eval::{evaluate, ContactState};
+use super::pairs::pair_rows;
+use crate::contact::{Environment, Obstacle};
+use crate::math::Wrench;
+use crate::rod::{ElementModel, Material, Rod, Section};
+use crate::solve::setup::system_of;
+use crate::solve::tangent::Tangent;
+use crate::solve::{LoadFrame, Problem, SolveParams, TipCondition};
+
+fn system(model: ElementModel) -> super::super::system::System {
+    let rod = Rod {
+        length: 1.0,
+        section: Section::circle(0.005),
+        material: Material::ALUMINIUM,
+    };
+    let tip = TipCondition::Load {
+        wrench: Wrench::new(Vector3::new(0.0, 3.0, 0.0), Vector3::new(20.0, 5.0, -3.0)),
+        frame: LoadFrame::World,
+    };
+    let mut p = Problem::new(rod, model, 8, tip);
+    p.gravity = Vector3::new(-2.0, 1.0, -9.81);
+    system_of(&p, &SolveParams::default()).expect("system")
+}
+
+/// A bent configuration near a sphere, a capsule and a plane, with forces on some pairs.
+fn state(sys: &super::super::system::System, obstacles: usize) -> ContactState {
+    let n = sys.chain(sys.rod.length).num_coordinates();
+    let q = DVector::from_fn(n, |i, _| 0.05 * ((i as f64) * 0.7).sin() + 0.02);
+    let mut x = ContactState::straight(sys, obstacles);
+    x.state.q = q;
+    for (k, l) in x.normal_forces.iter_mut().enumerate() {
+        *l = if k % 3 == 1 {
+            2.0 + k as f64 * 0.1
+        } else {
+            0.0
+        };
+    }
+    x
+}
+
+fn environment() -> Environment {
+    Environment::frictionless(
+        vec![
+            Obstacle::Sphere {
+                center: Vector3::new(0.3, 0.05, 0.5),
+                radius: 0.2,
+            },
+            Obstacle::Capsule {
+                a: Vector3::new(0.25, -1.0, 0.8),
+                b: Vector3::new(0.35, 1.0, 0.7),
+                radius: 0.15,
+            },
+            Obstacle::Plane {
+                point: Vector3::new(0.2, 0.0, 0.0),
+                normal: Vector3::new(-1.0, 0.1, 0.0).normalize(),
+            },
+        ],
+        0.005,
+    )
+}
+
+#[test]
+fn the_contact_newton_matrix_matches_central_differences_of_the_residual() {
+    // τ̃(θ) with the normal forces λ fixed: ∂τ̃/∂θ = K(loads with the contact forces as dead
+    // point loads) − Vᵀ D V. Central differences with h = 1e-6: truncation h²|τ'''| ~ 1e-10,
+    // rounding ε|τ|/h ~ 1e-9 relative to the largest entry.
+    for model in [ElementModel::Thin, ElementModel::ThinExtensible] {
+        let sys = system(model);
+        let env = environment();
+        let x = state(&sys, env.obstacles.len());
+        let ce = evaluate(&sys, &env, &x, 1.0);
+        let n = ce.ev.tau.len();
+        let dofs = sys.model.dofs();
+        let mut k = Tangent::new(&ce.ev.stiffness, &ce.ev.kin, &ce.ev.load_state).to_dense();
+        let mut sliding = 0;
+        for pair in &ce.pairs {
+            let lam = &x.normal_forces[pair.slot];
+            if *lam == 0.0 {
+                continue;
+            }
+            let v = pair_rows(&ce.ev.kin, pair, dofs);
+            let j = v.rows(0, 3);
+            k -= j.transpose() * pair.proximity.hessian * j * *lam;
+            if let Some(fss) = pair.sliding {
+                sliding += 1;
+                let w = v.row(3);
+                k += w.transpose() * w * (*lam / fss);
+            }
+        }
+        assert!(
+            sliding > 0,
+            "no contact slides along its curve: the w term is untested"
+        );
+        let h = 1e-6;
+        let mut fd = DMatrix::zeros(n, n);
+        for c in 0..n {
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp.state.q[c] += h;
+            xm.state.q[c] -= h;
+            let tp = evaluate(&sys, &env, &xp, 1.0).ev.tau;
+            let tm = evaluate(&sys, &env, &xm, 1.0).ev.tau;
+            fd.set_column(c, &((tp - tm) / (2.0 * h)));
+        }
+        let err = (&fd - &k).amax() / k.amax();
+        assert!(err < 1e-6, "{model}: relative error {err:.2e}");
+    }
+}
+
+#[test]
+fn gap_gradients_are_the_normal_through_the_point_jacobian() {
+    // ∂g/∂θ = nᵀ J_x (the closest point's own motion along the edge drops out: envelope).
+    let sys = system(ElementModel::Thin);
+    let env = environment();
+    let x = state(&sys, env.obstacles.len());
+    let ce = evaluate(&sys, &env, &x, 1.0);
+    let n = ce.ev.tau.len();
+    let dofs = sys.model.dofs();
+    let h = 1e-7;
+    let gap_of = |ce: &super::eval::ContactEval, slot: usize| {
+        ce.pairs.iter().find(|p| p.slot == slot).map(|p| p.gap)
+    };
+    let mut curves = 0;
+    for (index, pair) in ce.pairs.iter().enumerate() {
+        if matches!(pair.spot, super::pairs::Spot::Curve(..)) {
+            curves += 1;
+        }
+        let v = pair_rows(&ce.ev.kin, pair, dofs);
+        let grad = v.rows(0, 3).transpose() * pair.proximity.normal;
+        for c in 0..n {
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp.state.q[c] += h;
+            xm.state.q[c] -= h;
+            let (Some(gp), Some(gm)) = (
+                gap_of(&evaluate(&sys, &env, &xp, 1.0), pair.slot),
+                gap_of(&evaluate(&sys, &env, &xm, 1.0), pair.slot),
+            ) else {
+                panic!("pair {index} vanished under a perturbation of {h}");
+            };
+            let fd = (gp - gm) / (2.0 * h);
+            assert!(
+                (fd - grad[c]).abs() < 1e-7,
+                "pair {index}, coordinate {c}: {fd} vs {}",
+                grad[c]
+            );
+        }
+    }
+    assert!(
+        curves > 0,
+        "no contact on an element's curve: the curve Jacobian is untested"
+    );
+}

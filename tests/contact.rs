@@ -1,0 +1,12 @@
+//! Contact with rigid obstacles (issue 12), each claim against an independent reference of
+//! the `rodchain-reference` crate (elastica, shooting, beam theory) or a finite difference,
+//! never against the solver's own earlier output.
+
+mod common;
+
+#[path = "contact/cylinder.rs"]
+mod cylinder;
+#[path = "contact/support.rs"]
+mod support;
+#[path = "contact/wall.rs"]
+mod wall;
