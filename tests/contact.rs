@@ -6,7 +6,11 @@ mod common;
 
 #[path = "contact/cylinder.rs"]
 mod cylinder;
+#[path = "contact/floor.rs"]
+mod floor;
 #[path = "contact/support.rs"]
 mod support;
 #[path = "contact/wall.rs"]
 mod wall;
+#[path = "contact/wrap.rs"]
+mod wrap;

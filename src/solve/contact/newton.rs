@@ -31,6 +31,9 @@ pub(crate) struct Reached {
     pub(crate) most_active: usize,
 }
 
+/// Full steps the iteration may take after a failed line search before it gives up.
+const WATCHDOG: usize = 3;
+
 /// x + α δx for a contact state.
 fn advance_contact(x: &ContactState, dx: &ContactState, alpha: f64) -> ContactState {
     let state: State = advance(&x.state, &dx.state, alpha);
@@ -68,6 +71,8 @@ pub(crate) fn newton(
         budget,
     };
     let max_iterations = 2 * params.max_iterations;
+    // the watchdog: the state to beat, its merit, and the full steps left to beat it
+    let mut watchdog: Option<((ContactState, f64), usize)> = None;
     for iteration in 0..=max_iterations {
         if ce.converged(params.tolerance) {
             return Ok(Reached {
@@ -109,25 +114,60 @@ pub(crate) fn newton(
             }
             alpha *= 0.5;
         }
-        let Some((trial, te)) = accepted else {
-            if ce.norm <= params.stall_tolerance {
-                return Ok(Reached {
-                    state: x,
-                    eval: ce,
-                    iterations: iteration + 1,
-                    history,
-                    most_active,
-                });
+        let (trial, te) = match accepted {
+            Some(found) => {
+                watchdog = None;
+                found
             }
-            let reason = format!(
-                "the line search found no decrease of the residual ({:.1e}) with {active} contacts active",
-                ce.norm
-            );
-            return Err(fail(&ce, reason, false));
+            None => {
+                if ce.norm <= params.stall_tolerance {
+                    return Ok(Reached {
+                        state: x,
+                        eval: ce,
+                        iterations: iteration + 1,
+                        history,
+                        most_active,
+                    });
+                }
+                // a change of active set can make every damped step worse while the full
+                // one is right (the active set is then the solution's): take it, and go back
+                // to the best state if WATCHDOG steps do not beat it
+                let (best, left) = match watchdog.take() {
+                    None => ((x.clone(), ce.merit()), WATCHDOG),
+                    Some((best, left)) => (best, left),
+                };
+                if left == 0 {
+                    let reason = format!(
+                        "the line search found no decrease of the residual ({:.1e}) with {active} contacts active",
+                        ce.norm
+                    );
+                    return Err(fail(&ce, reason, false));
+                }
+                let full = advance_contact(
+                    &x,
+                    &dx,
+                    system.step_cap(&x.state, &dx.state, params.max_joint_step),
+                );
+                let te = evaluate(system, env, &full, lambda);
+                if !te.norm.is_finite() {
+                    return Err(fail(
+                        &ce,
+                        "a full step left the finite numbers".into(),
+                        false,
+                    ));
+                }
+                watchdog = Some((best, left - 1));
+                (full, te)
+            }
         };
         let _ = trial;
         x = te.state.clone();
         ce = te;
+        if let Some(((_, best_merit), _)) = &watchdog {
+            if ce.merit() < *best_merit {
+                watchdog = None;
+            }
+        }
         history.push(ce.norm);
     }
     let reason =

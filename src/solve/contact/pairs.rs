@@ -68,8 +68,8 @@ pub(crate) struct Pair {
     pub(crate) gap: f64,
     /// φ, n, H at x.
     pub(crate) proximity: Proximity,
-    /// Whether the pair is a constraint (a node next to a curve contact on either side is
-    /// implied by it: the node is on that curve, whose minimum is no larger).
+    /// Whether the pair is a constraint (a node next to a curve contact on either side
+    /// whose gap is no larger is implied by it: the node is on that curve).
     pub(crate) kept: bool,
 }
 
@@ -100,19 +100,23 @@ fn curve(c: &[(usize, Vector3<f64>); 3], u: f64) -> (Vector3<f64>, Vector3<f64>,
     (x, xu, xuu)
 }
 
-/// The relative curvature below which a curve contact does not slide (a flat-lying element:
-/// its minimum is not located, and the node pairs carry it): F_uu > 10⁻³ |x_u|²/L.
-const FLAT: f64 = 1e-3;
+/// The relative curvature (between the curve and the obstacle) below which an element's
+/// interior minimum is no candidate and its nodes carry the contact: F_uu > 0.1 |x_u|²/L, a
+/// radius of 10 L. A rod lying flat on a floor sags by q δ⁴/16EI between its nodes; with
+/// a lower threshold that sag makes a curve contact, whose support takes the sag away and
+/// the candidate with it, and the iteration cycles.
+const FLAT: f64 = 0.1;
 
-/// The interior minimum of φ along element e's curve, if there is one strictly inside and
-/// lower than both its ends: (u*, proximity, F_uu).
+/// The interior local minimum of φ along element e's curve, if there is one strictly
+/// inside where the curve bends towards the obstacle more than [`FLAT`]: (u*, proximity,
+/// F_uu). It need not be lower than the element's ends: a node and a curve minimum near
+/// it are two candidates until the curve's is the lower (then the node is implied).
 fn curve_minimum(
     ob: &Obstacle,
     c: &[(usize, Vector3<f64>); 3],
     length: f64,
 ) -> Option<(f64, Proximity, f64)> {
     let value = |u: f64| ob.proximity(&curve(c, u).0);
-    let ends = value(0.0).distance.min(value(1.0).distance);
     // the best of five samples, then Newton on F(u)
     let mut u = (1..4)
         .map(|k| 0.25 * f64::from(k))
@@ -139,8 +143,7 @@ fn curve_minimum(
     let (x, xu, xuu) = curve(c, u);
     let q = ob.proximity(&x);
     let fuu = xu.dot(&(q.hessian * xu)) + q.normal.dot(&xuu);
-    let lower = q.distance < ends - 1e-14 * length;
-    (fuu > FLAT * xu.norm_squared() / length && lower).then_some((u, q, fuu))
+    (fuu > FLAT * xu.norm_squared() / length).then_some((u, q, fuu))
 }
 
 /// Every candidate pair (see [`Pair`] for the order).
@@ -210,18 +213,22 @@ pub(crate) fn pairs(
             });
         }
     }
-    // a node next to a curve contact with the same obstacle is implied by it
-    let curves: Vec<(usize, usize)> = out
+    // a node next to a curve contact with the same obstacle whose gap is no larger is
+    // implied by it (the node is on that curve)
+    let curves: Vec<(usize, usize, f64)> = out
         .iter()
         .filter_map(|p| match p.spot {
-            Spot::Curve(e, _) => Some((e, p.obstacle)),
+            Spot::Curve(e, _) => Some((e, p.obstacle, p.gap)),
             Spot::Node(_) => None,
         })
         .collect();
-    for p in &mut out {
-        if let Spot::Node(e) = p.spot {
-            let next_to = |(c, o): &(usize, usize)| *o == p.obstacle && (*c + 1 == e || *c == e);
-            p.kept = !curves.iter().any(next_to);
+    for k in 0..out.len() {
+        if let Spot::Node(e) = out[k].spot {
+            let (o, gap) = (out[k].obstacle, out[k].gap);
+            let lower_curve = curves
+                .iter()
+                .any(|&(c, co, cg)| co == o && (c + 1 == e || c == e) && cg <= gap);
+            out[k].kept = !lower_curve;
         }
     }
     out

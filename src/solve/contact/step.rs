@@ -69,22 +69,58 @@ fn tip_rows(
     }
 }
 
-/// The Newton step at `ce` (full length; the caller damps it). Also returns |A|.
+/// How many times a step may drop the active pairs whose force it would make negative and
+/// solve again.
+const PASSES: usize = 8;
+
+/// The Newton step at `ce` (full length; the caller damps it), and |A|. The active set
+/// starts as {λ − κĝ > 0}; a pair to which the step would give a negative force leaves it
+/// and the step is solved again (at most [`PASSES`] times), so that the step is that of
+/// the linearised complementarity problem more nearly than of one guess of its active set
+/// (a rod pressed onto a drum along its whole length otherwise asks every node for a force
+/// of either sign, and no damping of that step lowers the residual).
 pub(crate) fn step(
     system: &System,
     x: &ContactState,
     ce: &ContactEval,
     lambda: f64,
 ) -> Result<(ContactState, usize), SingularMatrix> {
+    let (kappa, eps) = (force_scale(system), compliance(system));
+    let force = |k: usize| x.normal_forces[ce.pairs[k].slot];
+    let gap = |k: usize| ce.pairs[k].gap + eps * force(k);
+    let mut active: Vec<bool> = (0..ce.pairs.len())
+        .map(|k| ce.pairs[k].kept && force(k) - kappa * gap(k) > 0.0)
+        .collect();
+    let mut pass = 0;
+    loop {
+        let (dx, m) = step_with(system, x, ce, lambda, &active)?;
+        pass += 1;
+        let negative: Vec<usize> = (0..ce.pairs.len())
+            .filter(|&k| active[k] && force(k) + dx.normal_forces[ce.pairs[k].slot] < 0.0)
+            .collect();
+        if negative.is_empty() || pass == PASSES {
+            return Ok((dx, m));
+        }
+        for k in negative {
+            active[k] = false;
+        }
+    }
+}
+
+/// The step with a given active set.
+fn step_with(
+    system: &System,
+    x: &ContactState,
+    ce: &ContactEval,
+    lambda: f64,
+    active: &[bool],
+) -> Result<(ContactState, usize), SingularMatrix> {
     let ev = &ce.ev;
     let n = ev.tau.len();
-    let (kappa, eps) = (force_scale(system), compliance(system));
+    let eps = compliance(system);
     let dofs = system.model.dofs();
     let force = |k: usize| x.normal_forces[ce.pairs[k].slot];
     let gap = |k: usize| ce.pairs[k].gap + eps * force(k);
-    let active: Vec<bool> = (0..ce.pairs.len())
-        .map(|k| ce.pairs[k].kept && force(k) - kappa * gap(k) > 0.0)
-        .collect();
     let carried: Vec<usize> = (0..ce.pairs.len())
         .filter(|&k| active[k] || force(k) != 0.0)
         .collect();
