@@ -77,9 +77,11 @@ fn the_contact_newton_matrix_matches_central_differences_of_the_residual() {
         let dofs = sys.model.dofs();
         let mut k = Tangent::new(&ce.ev.stiffness, &ce.ev.kin, &ce.ev.load_state).to_dense();
         let mut sliding = 0;
+        // the forces evaluated: those of kept candidates (`evaluate` moves the others')
+        let x = ce.state.clone();
         for pair in &ce.pairs {
             let lam = &x.normal_forces[pair.slot];
-            if *lam == 0.0 {
+            if *lam == 0.0 || !pair.kept {
                 continue;
             }
             let v = pair_rows(&ce.ev.kin, pair, dofs);
