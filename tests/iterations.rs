@@ -11,7 +11,7 @@ use rodchain::case::{parse, solve_case, validate};
 use rodchain::solve::SolveParams;
 
 /// (case file, the most iterations it may take from the straight rod).
-const CASES: [(&str, usize); 16] = [
+const CASES: [(&str, usize); 18] = [
     ("examples/cases/cantilever-alpha-10.json", 5),
     ("examples/cases/clamped-pose-with-gravity.json", 13),
     ("examples/cases/guide-paper-mechanism.json", 9),
@@ -29,6 +29,9 @@ const CASES: [(&str, usize); 16] = [
     // (main's resolution measured on the energy-descent solver when the branches met)
     ("tests/data/tolerance-chooses-segments.json", 18),
     ("tests/data/tolerance-alpha-10-extrapolated.json", 11),
+    // with obstacles (the contact iteration's count)
+    ("tests/data/contact-tip-on-wall.json", 5),
+    ("tests/data/contact-heavy-rod-on-floor.json", 6),
     // rejected before any solve (unreachable): no iteration
     ("tests/data/pin-unreachable-1.5-length.json", 0),
 ];

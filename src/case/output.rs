@@ -5,7 +5,8 @@
 //! `estimated_error` (when n was chosen from `tolerance`; with neither `segments` nor
 //! `tolerance` the tolerance is [`super::validate::DEFAULT_TOLERANCE`] = 1e-4) and
 //! `extrapolated_from` (when that choice was a Richardson-extrapolated pair: the tip,
-//! wrenches, shape, effective length and end are then the extrapolated ones). No number
+//! wrenches, shape, effective length and end are then the extrapolated ones), `contacts`
+//! (with `obstacles`: each contact's obstacle, arc length, point, normal and force). No number
 //! is ever NaN or infinite: [`super::run::solve_case`] turns such a result into `diverged`,
 //! and a non-finite residual of a failure is left out.
 
@@ -69,6 +70,9 @@ pub struct CaseOutput {
     /// Stability of the equilibrium.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stability: Option<StabilityOutput>,
+    /// With `obstacles`: every contact that carries a force, base to tip.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contacts: Option<Vec<ContactOutput>>,
     /// Wall time of the solve alone \[s\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub solve_seconds: Option<f64>,
@@ -90,6 +94,23 @@ pub struct WrenchOutput {
     pub force: [f64; 3],
     /// m \[N·m\].
     pub moment: [f64; 3],
+}
+
+/// One contact: what obstacle `obstacle` (its index in the case's `obstacles`) applies to
+/// the rod, in W.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ContactOutput {
+    /// The obstacle's index in `obstacles`.
+    pub obstacle: usize,
+    /// s \[m\], the contact's arc length from the base.
+    pub arc_length: f64,
+    /// The touching point on the obstacle's surface \[m\] (the force's line passes through it
+    /// and the centreline).
+    pub position: [f64; 3],
+    /// The obstacle's unit normal there, out of it towards the rod.
+    pub normal: [f64; 3],
+    /// f \[N\], the force the obstacle applies to the rod.
+    pub force: [f64; 3],
 }
 
 /// Whether the equilibrium is stable (the smallest eigenvalue of the reduced energy Hessian).
@@ -121,8 +142,22 @@ impl CaseOutput {
             Ok(Solved {
                 solution,
                 resolution,
+                contacts,
             }) => {
-                let plain = Self::solution(solution);
+                let plain = Self {
+                    contacts: contacts.as_ref().map(|cs| {
+                        cs.iter()
+                            .map(|c| ContactOutput {
+                                obstacle: c.obstacle,
+                                arc_length: c.arc_length,
+                                position: c.position.into(),
+                                normal: c.normal.into(),
+                                force: c.force.into(),
+                            })
+                            .collect()
+                    }),
+                    ..Self::solution(solution)
+                };
                 let solved = match resolution.as_ref().and_then(|r| r.extrapolated.as_ref()) {
                     Some(e) => Self {
                         extrapolated_from: Some([e.segments.0, e.segments.1]),

@@ -5,7 +5,8 @@ use std::time::Instant;
 
 use super::validate::{Discretisation, ValidCase};
 use crate::solve::{
-    solve, solve_to_tolerance, Resolution, Solution, SolveError, SolveParams, Stability,
+    solve, solve_to_tolerance, solve_with_obstacles, ContactForce, Resolution, Solution,
+    SolveError, SolveParams, Stability,
 };
 
 /// A converged case.
@@ -15,6 +16,8 @@ pub struct Solved {
     pub solution: Solution,
     /// How n was chosen, when it was chosen from a tolerance.
     pub resolution: Option<Resolution>,
+    /// The contacts that carry a force, when the case has obstacles.
+    pub contacts: Option<Vec<ContactForce>>,
 }
 
 /// What solving a case gave, and how long it took.
@@ -31,15 +34,24 @@ pub struct Outcome {
 pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
     let start = Instant::now();
     let result = match case.discretisation {
+        Discretisation::Segments(_) if !case.environment.is_empty() => {
+            solve_with_obstacles(&case.problem, &case.environment, params, None).map(|c| Solved {
+                solution: c.solution,
+                resolution: None,
+                contacts: Some(c.contacts),
+            })
+        }
         Discretisation::Segments(_) => solve(&case.problem, params, None).map(|solution| Solved {
             solution,
             resolution: None,
+            contacts: None,
         }),
         Discretisation::Tolerance(tolerance) => {
             solve_to_tolerance(&case.problem, tolerance, params).map(|(solution, resolution)| {
                 Solved {
                     solution,
                     resolution: Some(resolution),
+                    contacts: None,
                 }
             })
         }
@@ -47,6 +59,14 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
     let solve_seconds = start.elapsed().as_secs_f64();
     let result = match result {
         Ok(solved) if !is_finite(&solved.solution) => Err(not_finite(&solved.solution)),
+        Ok(solved)
+            if solved.contacts.iter().flatten().any(|c| {
+                !(c.position.iter().chain(&c.normal).chain(&c.force)).all(|v| v.is_finite())
+                    || !c.arc_length.is_finite()
+            }) =>
+        {
+            Err(not_finite(&solved.solution))
+        }
         Ok(solved)
             if solved.resolution.as_ref().is_some_and(|r| {
                 !r.estimated_error.is_finite()

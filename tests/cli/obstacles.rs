@@ -182,3 +182,103 @@ fn obstacles_need_a_fixed_number_of_elements() {
     case.as_object_mut().expect("object").remove("segments");
     rejected(case, "segments", &["fixed number of elements"]);
 }
+
+/// Runs the built binary on a data file.
+fn solve_data(name: &str) -> Value {
+    let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rodchain"))
+        .args(["solve", &path])
+        .output()
+        .expect("rodchain runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
+fn v3(v: &Value) -> nalgebra::Vector3<f64> {
+    nalgebra::Vector3::from_iterator((0..3).map(|i| v[i].as_f64().expect("a number")))
+}
+
+#[test]
+fn solve_reports_contacts_and_the_statics_balance_with_them() {
+    // base + tip + weight + Σ contacts = 0, forces and moments about the base point: the
+    // printed contacts are the forces the equilibrium holds (base_wrench is the clamp's,
+    // from the same statics, so this checks the output's consistency; the contact forces
+    // themselves are checked against the references in tests/contact.rs)
+    for (file, weight) in [
+        ("contact-tip-on-wall.json", 0.0),
+        (
+            "contact-heavy-rod-on-floor.json",
+            1.0 * std::f64::consts::PI * 25e-6 * 2700.0 * 9330.0,
+        ),
+    ] {
+        let out = solve_data(file);
+        assert_eq!(out["status"], "converged", "{file}");
+        let contacts = out["contacts"].as_array().expect("contacts");
+        assert!(!contacts.is_empty(), "{file}");
+        let base = &out["base_wrench"];
+        let tip = &out["tip_wrench"];
+        let tip_point = v3(&out["tip"]["position"]);
+        let mut force = v3(&base["force"]) + v3(&tip["force"]);
+        let mut moment =
+            v3(&base["moment"]) + v3(&tip["moment"]) + tip_point.cross(&v3(&tip["force"]));
+        for c in contacts {
+            let (p, f) = (v3(&c["position"]), v3(&c["force"]));
+            force += f;
+            moment += p.cross(&f);
+            assert!(
+                (v3(&c["normal"]).dot(&f) - f.norm()).abs() < 1e-9 * f.norm(),
+                "{c}"
+            );
+            assert!(c["arc_length"]
+                .as_f64()
+                .is_some_and(|s| (0.0..=1.0).contains(&s)));
+        }
+        // the weight, ρ A L g along −z, acts at the centre of the lumped element masses
+        let shape: Vec<nalgebra::Vector3<f64>> = out["shape"]
+            .as_array()
+            .expect("shape")
+            .iter()
+            .map(v3)
+            .collect();
+        let n = shape.len() - 1;
+        let w = weight / n as f64;
+        for e in 0..n {
+            // each element's mass at its centre: on the chain's polyline, nearly the chord's
+            // midpoint (the kink moves it by δφ/4, under 1e-5 m here)
+            let c = (shape[e] + shape[e + 1]) * 0.5;
+            let f = nalgebra::Vector3::new(0.0, 0.0, -w);
+            force += f;
+            moment += c.cross(&f);
+        }
+        let scale = 1.0 + contacts.iter().map(|c| v3(&c["force"]).norm()).sum::<f64>();
+        assert!(
+            force.norm() < 1e-8 * scale,
+            "{file}: force balance {force:?}"
+        );
+        assert!(
+            moment.norm() < 2e-5 * scale,
+            "{file}: moment balance {moment:?}"
+        );
+    }
+}
+
+#[test]
+fn friction_is_refused_by_the_solve_until_it_is_solved() {
+    let mut case: Value = serde_json::from_str(
+        &std::fs::read_to_string(format!(
+            "{}/tests/data/contact-tip-on-wall.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .expect("file"),
+    )
+    .expect("json");
+    case["friction"] = json!(0.3);
+    let valid = check(&case).expect("friction is a valid field");
+    let outcome = rodchain::case::solve_case(&valid, &rodchain::solve::SolveParams::default());
+    let err = outcome.result.expect_err("not solved");
+    assert!(err.to_string().contains("friction"), "{err}");
+}

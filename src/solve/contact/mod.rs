@@ -99,6 +99,12 @@ pub fn solve_with_obstacles(
             message: "a guide cannot be combined with obstacles yet; hold the tip by a pose or pin, or give it a load".into(),
         });
     }
+    if environment.friction != 0.0 {
+        return Err(SolveError::Invalid {
+            field: "friction",
+            message: "Coulomb friction between the rod and obstacles is not solved yet: the contact solve is frictionless; give 0 or leave `friction` out".into(),
+        });
+    }
     let env = environment.transformed(&problem.world_from_base.inverse());
     let mut budget = Budget::new(params.max_total_iterations);
     let m = env.obstacles.len();
