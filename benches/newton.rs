@@ -1,15 +1,24 @@
 //! Cost of one Newton iteration: forward kinematics, joint residual, Newton matrix and the
 //! linear solve, for the O(N) structured path against the dense O(N³) oracle.
 //!
-//! `cargo bench --bench newton` prints the README's "One Newton iteration" table. `rodchain
-//! bench` measures whole solves instead: the time per iteration against one forward pass, and
-//! the structured path against the dense oracle, in one process.
+//! `cargo bench --bench newton` measures, then prints the README's "One Newton iteration"
+//! table from this run's medians. `rodchain bench` measures whole solves instead: the time
+//! per iteration against one forward pass, and the structured path against the dense oracle,
+//! in one process.
 
-use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+#[path = "support/medians.rs"]
+mod medians;
+
+use criterion::{black_box, BenchmarkId, Criterion};
 use nalgebra::{DMatrix, DVector, Vector3};
 use rodchain::rod::{Chain, ElementModel, Material, Rod, Section};
 use rodchain::solve::dense::{dense_solve, dense_tangent};
 use rodchain::solve::{joint_residual, LoadState, Loads, Tangent};
+
+/// The chains timed on the structured path.
+const SIZES: [usize; 7] = [25, 50, 100, 200, 400, 800, 1600];
+/// The chains also timed on the dense oracle (O(N³): the larger ones take seconds each).
+const DENSE_SIZES: [usize; 3] = [25, 50, 100];
 
 fn setup(n: usize) -> (Chain, Loads, DVector<f64>) {
     let rod = Rod {
@@ -55,7 +64,7 @@ fn dense_iteration(chain: &Chain, loads: &Loads, q: &DVector<f64>) -> DMatrix<f6
 
 fn newton_iteration(c: &mut Criterion) {
     let mut group = c.benchmark_group("newton_iteration_structured");
-    for n in [25, 50, 100, 200, 400, 800, 1600] {
+    for n in SIZES {
         let (chain, loads, q) = setup(n);
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             b.iter(|| structured_iteration(black_box(&chain), &loads, &q))
@@ -64,7 +73,7 @@ fn newton_iteration(c: &mut Criterion) {
     group.finish();
     let mut group = c.benchmark_group("newton_iteration_dense");
     group.sample_size(10);
-    for n in [25, 50, 100] {
+    for n in DENSE_SIZES {
         let (chain, loads, q) = setup(n);
         group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
             b.iter(|| dense_iteration(black_box(&chain), &loads, &q))
@@ -73,5 +82,46 @@ fn newton_iteration(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, newton_iteration);
-criterion_main!(benches);
+/// The structured and dense times of this run as the README's table, with the ratio of the
+/// longest to the shortest structured chain.
+fn print_table(medians: &std::collections::BTreeMap<String, f64>) {
+    let get = |path: &str, n: usize| {
+        medians
+            .get(&format!("newton_iteration_{path}/{n}"))
+            .copied()
+    };
+    println!();
+    println!("| n (elements) | N (coordinates) | structured | dense | dense / structured |");
+    println!("|---:|---:|---:|---:|---:|");
+    for n in SIZES {
+        let Some(s) = get("structured", n) else {
+            continue;
+        };
+        let dense = get("dense", n);
+        println!(
+            "| {n} | {} | {} | {} | {} |",
+            3 * n,
+            medians::format_seconds(s),
+            dense.map_or(String::new(), medians::format_seconds),
+            dense.map_or(String::new(), |d| format!("{:.0}", d / s)),
+        );
+    }
+    let (first, last) = (SIZES[0], SIZES[SIZES.len() - 1]);
+    if let (Some(a), Some(b)) = (get("structured", first), get("structured", last)) {
+        println!();
+        println!(
+            "t({last})/t({first}) = {:.0} for a {}× longer chain (a cubic method would give {}).",
+            b / a,
+            last / first,
+            (last / first).pow(3)
+        );
+    }
+}
+
+fn main() {
+    let run = medians::Run::start();
+    let mut c = run.criterion();
+    newton_iteration(&mut c);
+    c.final_summary();
+    print_table(&run.medians());
+}

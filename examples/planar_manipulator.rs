@@ -72,6 +72,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (mut world, mut rods, scene) = scene()?;
     let mut shapes: Vec<Vec<(f64, f64)>> = Vec::new();
     let mut trajectory = Vec::new();
+    let (mut worst_length, mut worst_torque) = (0.0_f64, 0.0_f64);
     println!("| q1 (rad) | l, rapier (mm) | l, closed form (mm) | error (µm) | guide force (N) | actuator torque (N·m) | virtual work (N·m) | relative difference |");
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
     for &target in &args.q1 {
@@ -104,17 +105,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .filter_map(|n| rods.by_name(n).and_then(|l| l.solution.as_ref()))
             .map(|s| s.tip_wrench.force.dot(&dp))
             .sum();
+        worst_length = worst_length.max((left.state.length - closed_form).abs());
         let relative = if virtual_work.abs() > 1e-6 {
+            worst_torque = worst_torque.max((torque - virtual_work).abs() / virtual_work.abs());
             format!("{:.1e}", (torque - virtual_work).abs() / virtual_work.abs())
         } else {
             "—".into()
         };
         println!(
-            "| {q1:.4} | {:.4} | {:.4} | {:.2} | {:.3} | {torque:.4} | {virtual_work:.4} | {relative} |",
+            "| {:.4} | {:.4} | {:.4} | {:.2} | {:.3} | {:.4} | {:.4} | {relative} |",
+            unsigned_zero(q1, 5e-5),
             1e3 * left.state.length,
             1e3 * closed_form,
             1e6 * (left.state.length - closed_form).abs(),
-            left.tip_wrench.force.x,
+            unsigned_zero(left.tip_wrench.force.x, 5e-4),
+            unsigned_zero(torque, 5e-5),
+            unsigned_zero(virtual_work, 5e-5),
         );
         let mut pts: Vec<(f64, f64)> = left.shape.iter().map(|p| (p.x, p.z)).collect();
         if let Some(end) = left.end {
@@ -123,6 +129,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         shapes.push(pts);
     }
+    println!(
+        "\nLargest |l − closed form|: {worst_length:.1e} m; largest relative difference of \
+         the motor torque from the virtual work: {worst_torque:.1e}."
+    );
     if let Some(file) = args.plot {
         plot(&file, &shapes, &trajectory)?;
         eprintln!("wrote {file}");
@@ -184,4 +194,13 @@ fn plot(
         .draw()?;
     root.present()?;
     Ok(())
+}
+
+/// `x`, or 0 where it would print as a signed zero at the table's precision (`below`).
+fn unsigned_zero(x: f64, below: f64) -> f64 {
+    if x.abs() < below {
+        0.0
+    } else {
+        x
+    }
 }

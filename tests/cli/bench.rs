@@ -46,6 +46,18 @@ fn check_files(dir: &Path) -> String {
             "the report shows {svg}"
         );
     }
+    // summary.md is the README's excerpt: the report's accuracy-against-cost table, verbatim,
+    // and one paragraph measured in the same run
+    let summary = std::fs::read_to_string(dir.join("summary.md")).expect("summary.md is written");
+    let table: Vec<&str> = summary.lines().filter(|l| l.starts_with('|')).collect();
+    assert!(table.len() > 2, "{summary}");
+    for line in &table {
+        assert!(
+            report.contains(line),
+            "the report has the summary's row {line}"
+        );
+    }
+    assert!(summary.contains("In the same run:"), "{summary}");
     report
 }
 

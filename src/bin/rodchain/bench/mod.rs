@@ -1,6 +1,7 @@
 //! `rodchain bench --out DIR [CASE.json]`: speed against error. Sweeps n for every element
 //! model of the reference problems (or of the user's case, against a high-n solve), and
-//! writes `report.md`, `results.json` and three SVG plots to DIR.
+//! writes `report.md`, `summary.md` (the README's excerpt), `results.json` and three SVG
+//! plots to DIR.
 //!
 //! One module per step: [`problems`] and [`case`] (what is solved, and its exact answer),
 //! [`sweep`] (solving and timing, on [`measure`]'s errors and clocks), [`report`] and
@@ -11,6 +12,7 @@ mod measure;
 mod plots;
 mod problems;
 mod report;
+mod summary;
 mod sweep;
 mod tables;
 
@@ -305,6 +307,7 @@ fn machine() -> String {
 fn write(dir: &Path, results: &Results) -> Result<(), Failure> {
     let mut files = vec![
         ("report.md".to_string(), report::report(results)),
+        ("summary.md".to_string(), summary::summary(results)),
         (
             "results.json".to_string(),
             serde_json::to_string_pretty(results).map_err(|e| Failure::Internal(e.to_string()))?,

@@ -3,7 +3,7 @@
 use std::fmt::Write;
 
 use super::plots::Figure;
-use super::sweep::Series;
+use super::summary::{accuracy_against_cost, cheapest, Range};
 use super::{tables, Claim, Results};
 
 /// `x` in a table: three significant digits in scientific notation.
@@ -119,74 +119,6 @@ fn claim_section(out: &mut String, c: &Claim) {
             "**the tolerance missed**"
         }
     );
-}
-
-/// The cheapest swept result with a headline error at or below `target`: (label, seconds).
-fn cheapest(series: &Series, target: f64, pairs: bool) -> Option<(String, f64)> {
-    series
-        .rows
-        .iter()
-        .filter_map(|r| {
-            if pairs {
-                let p = r.extrapolated.as_ref()?;
-                (p.errors.headline <= target)
-                    .then(|| (format!("({}, {})", p.segments.0, p.segments.1), p.seconds))
-            } else {
-                (r.errors.headline <= target).then(|| (r.n.to_string(), r.cold_seconds))
-            }
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-}
-
-/// The README's table: per problem (its first model), the cheapest plain solve and pair
-/// reaching 1e-4 and 1e-6, and what `tolerance` did.
-fn accuracy_against_cost(out: &mut String, r: &Results) {
-    let targets = [1e-4, 1e-6];
-    let _ = writeln!(out, "## Accuracy against cost\n");
-    let _ = writeln!(
-        out,
-        "Each problem's first model. *plain n*: the cheapest swept cold solve whose headline \
-         error is at most the target; *pair*: the cheapest Richardson pair (n, 2n); \
-         *tolerance*: what `solve_to_tolerance` (`rodchain solve` with `tolerance`) chose \
-         and took. Time in ms; — : not reached in the sweep.\n"
-    );
-    let mut head = "| problem | model |".to_string();
-    let mut rule = "|---|---|".to_string();
-    for t in targets {
-        let _ = write!(
-            head,
-            " {t:.0e}: plain n (ms) | {t:.0e}: pair (ms) | {t:.0e}: tolerance (ms) |"
-        );
-        rule.push_str("---:|---:|---:|");
-    }
-    let _ = writeln!(out, "{head}\n{rule}");
-    for p in &r.problems {
-        let Some(s) = p.series.first() else { continue };
-        let mut line = format!("| {} | {} |", p.name, s.model);
-        for t in targets {
-            for pairs in [false, true] {
-                let cell = cheapest(s, t, pairs)
-                    .map_or_else(|| "—".into(), |(n, secs)| format!("{n} ({})", ms(secs)));
-                let _ = write!(line, " {cell} |");
-            }
-            let run = p
-                .tolerance
-                .iter()
-                .find(|x| x.model == s.model && x.extrapolation_allowed && x.tolerance == t);
-            let cell = run.map_or_else(
-                || "—".into(),
-                |x| {
-                    let n = x
-                        .pair
-                        .map_or_else(|| x.segments.to_string(), |(a, b)| format!("({a}, {b})"));
-                    format!("{n} ({})", ms(x.seconds))
-                },
-            );
-            let _ = write!(line, " {cell} |");
-        }
-        let _ = writeln!(out, "{line}");
-    }
-    let _ = writeln!(out);
 }
 
 fn summary(out: &mut String, r: &Results) {
@@ -396,26 +328,4 @@ fn iteration(out: &mut String, r: &Results) {
          {:.0} % to {:.0} % of the cold solve's time.\n",
         ratios.lo, ratios.hi, iterations.lo, iterations.hi, share.lo, share.hi
     );
-}
-
-/// The smallest and largest of some values.
-struct Range {
-    lo: f64,
-    hi: f64,
-}
-
-impl Default for Range {
-    fn default() -> Self {
-        Self {
-            lo: f64::INFINITY,
-            hi: f64::NEG_INFINITY,
-        }
-    }
-}
-
-impl Range {
-    fn add(&mut self, x: f64) {
-        self.lo = self.lo.min(x);
-        self.hi = self.hi.max(x);
-    }
 }
