@@ -1,61 +1,144 @@
-//! Per-step cost of rod links in a rapier world, beside rapier's own step, after each scene
-//! has settled: one n = 50 steel cantilever clamping a 0.1 kg ball to a wall; the paper's
-//! manipulator from `urdf/planar_manipulator.urdf` (two guided planar rods, n = 50); the
-//! flexible arm from `urdf/flexible_arm.urdf` (one spatial rod, n = 40, between the elbow
-//! and the payload).
+//! Per-step cost of rod links in a moving rapier world, beside rapier's own step and beside one
+//! forward-kinematics pass of the same chain.
 //!
-//! `cargo bench --bench engine_step`
+//! Every scene keeps moving (a sinusoidal drive of period 2 s), so each measured step is the
+//! warm step of a running simulation, not a re-solve of a settled one:
+//! - `cantilever_xK_n50`: K = 1, 10, 100 steel cantilevers (n = 50, thin-extensible, implicit
+//!   coupling with its tip stiffness), each clamping a 0.1 kg ball to a wall that a kinematic
+//!   body moves ±1 cm;
+//! - `manipulator_2x_n50`: the paper's manipulator from `urdf/planar_manipulator.urdf` (two
+//!   guided planar rods, n = 50), q1 driven 0.4 ± 0.2 rad;
+//! - `flexible_arm_n40`: `urdf/flexible_arm.urdf` (one spatial rod, n = 40, between the elbow
+//!   and the 0.5 kg payload), shoulder and elbow driven ±0.2 rad.
+//!
+//! `cargo bench --bench engine_step` measures, then prints the table from this run's medians.
 
+#[path = "support/medians.rs"]
+mod medians;
+
+use std::collections::BTreeMap;
 use std::path::Path;
+use std::time::{Duration, Instant};
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{black_box, Criterion};
+use nalgebra::DVector;
 use rapier3d::prelude::*;
 use rodchain::rapier::{RodLinkBuilder, Rods};
-use rodchain::rod::{Material, Rod, Section};
-use rodchain::urdf::{load, UrdfLoadOptions};
+use rodchain::rod::{Chain, ElementModel, Material, Rod, Section};
+use rodchain::urdf::{load, UrdfLoadOptions, UrdfScene};
 
-/// A 0.1 m steel rod (r = 2 mm) along +x from a wall at x = −0.1, clamping a 0.1 kg ball at
-/// the origin, gravity −z.
-fn cantilever() -> (PhysicsWorld, Rods) {
-    let mut world = PhysicsWorld {
-        gravity: Vector::new(0.0, 0.0, -9.81),
-        ..PhysicsWorld::default()
-    };
-    let base = Pose::from_parts(
-        Vector::new(-0.1, 0.0, 0.0),
-        Rotation::from_rotation_y(std::f32::consts::FRAC_PI_2),
-    );
-    let wall = world.insert_body(RigidBodyBuilder::fixed().pose(base));
-    let (ball, _) = world.insert(
-        RigidBodyBuilder::dynamic().can_sleep(false),
-        ColliderBuilder::ball(0.01).mass(0.1),
-    );
-    let rod = Rod::new(
-        0.1,
-        Section::circle(2e-3),
-        Material {
-            density: 0.0,
-            ..Material::STEEL
-        },
-    );
-    let mut rods = Rods::new();
-    rods.insert(
-        &mut world,
-        RodLinkBuilder::clamp(rod, wall, ball).segments(50),
-    )
-    .expect("rod");
-    for _ in 0..120 {
-        rods.step(&mut world);
-    }
-    (world, rods)
+/// The time step of every scene \[s\].
+const DT: f64 = 1.0 / 60.0;
+/// The drive's period \[s\].
+const PERIOD: f64 = 2.0;
+/// The cantilever counts.
+const COUNTS: [usize; 3] = [1, 10, 100];
+
+/// Sets a scene's motor targets or kinematic poses for time t.
+type Drive = Box<dyn FnMut(&mut PhysicsWorld, f64)>;
+
+/// A scene and how it is driven at time t.
+struct Scene {
+    name: String,
+    world: PhysicsWorld,
+    rods: Rods,
+    drive: Drive,
+    t: f64,
+    /// n and model of its rods, for the forward-pass comparison.
+    chain: (usize, ElementModel),
+    count: usize,
 }
 
-/// A shipped scene at `simulate`'s settings, its motors at `targets`, settled for 300 steps.
-fn shipped(file: &str, targets: &[(&str, f64)]) -> (PhysicsWorld, Rods) {
+impl Scene {
+    /// One step of the running scene, in `Rods::step`'s order (drive, rods, world step) but
+    /// without its substeps: the time of the world step and of the rods' update.
+    fn step(&mut self) -> (Duration, Duration) {
+        self.t += DT;
+        (self.drive)(&mut self.world, self.t);
+        let start = Instant::now();
+        black_box(self.rods.update(&mut self.world));
+        let rods = start.elapsed();
+        let start = Instant::now();
+        self.world.step();
+        (start.elapsed(), rods)
+    }
+}
+
+fn phase(t: f64) -> f64 {
+    (2.0 * std::f64::consts::PI * t / PERIOD).sin()
+}
+
+/// K cantilevers 0.1 m long (steel, r = 2 mm) along +x from walls that move ±1 cm in z, each
+/// clamping a 0.1 kg ball; the pairs are 0.5 m apart, so that nothing else touches.
+fn cantilevers(count: usize) -> Scene {
     let mut world = PhysicsWorld {
         gravity: Vector::new(0.0, 0.0, -9.81),
         ..PhysicsWorld::default()
     };
+    world.integration_parameters.dt = DT as Real;
+    let mut rods = Rods::new();
+    let mut walls = Vec::new();
+    for k in 0..count {
+        let y = 0.5 * k as Real;
+        let wall_at = move |z: Real| {
+            Pose::from_parts(
+                Vector::new(-0.1, y, z),
+                Rotation::from_rotation_y(std::f32::consts::FRAC_PI_2),
+            )
+        };
+        let wall =
+            world.insert_body(RigidBodyBuilder::kinematic_position_based().pose(wall_at(0.0)));
+        let (ball, _) = world.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(0.0, y, 0.0))
+                .can_sleep(false),
+            ColliderBuilder::ball(0.01).mass(0.1),
+        );
+        let rod = Rod::new(
+            0.1,
+            Section::circle(2e-3),
+            Material {
+                density: 0.0,
+                ..Material::STEEL
+            },
+        );
+        rods.insert(
+            &mut world,
+            RodLinkBuilder::clamp(rod, wall, ball).segments(50),
+        )
+        .expect("a cantilever");
+        walls.push((wall, wall_at));
+    }
+    let drive = move |world: &mut PhysicsWorld, t: f64| {
+        for (wall, at) in &walls {
+            world.bodies[*wall].set_next_kinematic_position(at((0.01 * phase(t)) as Real));
+        }
+    };
+    Scene {
+        name: format!("cantilever_x{count}_n50"),
+        world,
+        rods,
+        drive: Box::new(drive),
+        t: 0.0,
+        chain: (50, ElementModel::ThinExtensible),
+        count,
+    }
+}
+
+/// A shipped scene at `simulate`'s settings (32 substeps × 8 sweeps), its motors driven by
+/// `drive(scene, world, t)`.
+fn shipped(
+    name: &str,
+    file: &str,
+    chain: (usize, ElementModel),
+    count: usize,
+    drive: impl Fn(&UrdfScene, &mut PhysicsWorld, f64) + 'static,
+) -> Scene {
+    let mut world = PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -9.81),
+        ..PhysicsWorld::default()
+    };
+    world.integration_parameters.dt = DT as Real;
     world.integration_parameters.num_solver_iterations = 32;
     world.integration_parameters.num_internal_pgs_iterations = 8;
     let mut rods = Rods::new();
@@ -64,38 +147,133 @@ fn shipped(file: &str, targets: &[(&str, f64)]) -> (PhysicsWorld, Rods) {
         .join(file);
     let scene =
         load(&path, &mut world, &mut rods, &UrdfLoadOptions::default()).expect("a shipped scene");
-    for (joint, target) in targets {
-        scene
-            .set_joint_target(&mut world, joint, *target)
-            .expect("a motor");
+    for body in world.bodies.iter_mut() {
+        body.1.activation_mut().normalized_linear_threshold = -1.0; // never asleep
     }
-    for _ in 0..300 {
-        rods.step(&mut world);
+    Scene {
+        name: name.into(),
+        world,
+        rods,
+        drive: Box::new(move |world, t| drive(&scene, world, t)),
+        t: 0.0,
+        chain,
+        count,
     }
-    (world, rods)
 }
 
-fn engine_step(c: &mut Criterion) {
+fn scenes() -> Vec<Scene> {
+    let mut out: Vec<Scene> = COUNTS.iter().map(|&k| cantilevers(k)).collect();
+    out.push(shipped(
+        "manipulator_2x_n50",
+        "planar_manipulator.urdf",
+        (50, ElementModel::Planar),
+        2,
+        |scene, world, t| {
+            let _ = scene.set_joint_target(world, "q1", 0.4 + 0.2 * phase(t));
+        },
+    ));
+    out.push(shipped(
+        "flexible_arm_n40",
+        "flexible_arm.urdf",
+        (40, ElementModel::ThinExtensible),
+        1,
+        |scene, world, t| {
+            let _ = scene.set_joint_target(world, "shoulder", -0.5 + 0.2 * phase(t));
+            let _ = scene.set_joint_target(world, "elbow", 1.0 + 0.2 * phase(t));
+        },
+    ));
+    out
+}
+
+/// What the table needs of a measured scene: its name, rod count, n and model.
+type Measured = (String, usize, (usize, ElementModel));
+
+fn engine_step(c: &mut Criterion) -> Vec<Measured> {
+    let mut measured: Vec<Measured> = Vec::new();
     let mut group = c.benchmark_group("engine_step");
-    let scenes = [
-        ("cantilever_n50", cantilever()),
-        (
-            "manipulator_2x_n50",
-            shipped("planar_manipulator.urdf", &[("q1", 0.4)]),
-        ),
-        (
-            "flexible_arm_n40",
-            shipped("flexible_arm.urdf", &[("shoulder", -0.5), ("elbow", 1.0)]),
-        ),
-    ];
-    for (name, (mut world, mut rods)) in scenes {
-        group.bench_function(format!("{name}/rods_update"), |b| {
-            b.iter(|| rods.update(&mut world))
-        });
-        group.bench_function(format!("{name}/rapier_step"), |b| b.iter(|| world.step()));
+    group.warm_up_time(Duration::from_secs(1));
+    for mut scene in scenes() {
+        // one second of motion first: past the start-up transient
+        for _ in 0..60 {
+            scene.step();
+        }
+        let name = scene.name.clone();
+        let scene = std::cell::RefCell::new(scene);
+        for (part, pick) in [("rods_update", 1), ("rapier_step", 0)] {
+            group.bench_function(format!("{name}/{part}"), |b| {
+                b.iter_custom(|iterations| {
+                    let mut scene = scene.borrow_mut();
+                    (0..iterations)
+                        .map(|_| {
+                            let (rapier, rods) = scene.step();
+                            if pick == 0 {
+                                rapier
+                            } else {
+                                rods
+                            }
+                        })
+                        .sum()
+                })
+            });
+        }
+        let (count, chain) = (scene.borrow().count, scene.borrow().chain);
+        if !measured.iter().any(|m| m.2 == chain) {
+            forward_pass(&mut group, chain.0, chain.1);
+        }
+        measured.push((name, count, chain));
     }
     group.finish();
+    measured
 }
 
-criterion_group!(benches, engine_step);
-criterion_main!(benches);
+/// One `Chain::forward` of an n-element chain at a bent configuration.
+fn forward_pass(
+    group: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>,
+    n: usize,
+    model: ElementModel,
+) {
+    let rod = Rod::new(0.1, Section::circle(2e-3), Material::STEEL);
+    let chain = Chain::new(rod, model, n);
+    let q = DVector::from_fn(chain.num_coordinates(), |i, _| {
+        0.3 * ((i as f64) * 0.7).sin() / n as f64
+    });
+    group.bench_function(format!("forward/{}_n{n}", model.name()), |b| {
+        b.iter(|| black_box(chain.forward(black_box(&q))))
+    });
+}
+
+/// The README's per-step table.
+fn print_table(measured: &[Measured], medians: &BTreeMap<String, f64>) {
+    println!(
+        "| scene | rods | Rods::update per step | per rod | per rod / one forward pass | \
+         rapier step | rods / rapier |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|");
+    for (name, count, (n, model)) in measured {
+        let get = |part: &str| medians.get(&format!("engine_step/{name}/{part}")).copied();
+        let forward = medians
+            .get(&format!("engine_step/forward/{}_n{n}", model.name()))
+            .copied();
+        let (Some(rods), Some(rapier)) = (get("rods_update"), get("rapier_step")) else {
+            continue;
+        };
+        let per_rod = rods / *count as f64;
+        println!(
+            "| {name} | {count} | {} | {} | {} | {} | {:.1} |",
+            medians::format_seconds(rods),
+            medians::format_seconds(per_rod),
+            forward.map_or(String::new(), |f| format!("{:.1}", per_rod / f)),
+            medians::format_seconds(rapier),
+            rods / rapier
+        );
+    }
+}
+
+fn main() {
+    let run = medians::Run::start();
+    let mut c = run.criterion();
+    let measured = engine_step(&mut c);
+    c.final_summary();
+    println!();
+    print_table(&measured, &run.medians());
+}

@@ -22,6 +22,12 @@ impl Rods {
     /// keeps the last good state and reports; 3. reset the touched bodies' user forces and
     /// apply each rod's negated end wrenches (force at the attachment point, torque about
     /// the centre of mass); 4. re-anchor the implicit springs; 5. place carried bodies.
+    ///
+    /// Call it before `world.step()`, as [`Rods::step`] does: the forces and springs it sets
+    /// act during the world step that follows. A world stepped before a rod's first update
+    /// moves its bodies with no rod at all (a held body falls freely for one step), and the
+    /// first update then meets that error at once. [`Rods::step`] also substeps fast
+    /// relative motion, which a loop of `update` and `world.step()` does not.
     pub fn update(&mut self, world: &mut PhysicsWorld) -> StepReport {
         let mut report = StepReport::default();
         let dt = f64::from(world.integration_parameters.dt);
