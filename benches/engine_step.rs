@@ -11,6 +11,9 @@
 //! - `flexible_arm_n40`: `urdf/flexible_arm.urdf` (one spatial rod, n = 40, between the elbow
 //!   and the 0.5 kg payload), shoulder and elbow driven ±0.2 rad.
 //!
+//! The rods' update is timed on every core (rayon's global pool, with the default `parallel`
+//! feature) and, for several rods, on one thread; the speed-up is their ratio in this run.
+//!
 //! `cargo bench --bench engine_step` measures, then prints the table from this run's medians.
 
 #[path = "support/medians.rs"]
@@ -53,10 +56,19 @@ impl Scene {
     /// One step of the running scene, in `Rods::step`'s order (drive, rods, world step) but
     /// without its substeps: the time of the world step and of the rods' update.
     fn step(&mut self) -> (Duration, Duration) {
+        self.step_on(None)
+    }
+
+    /// [`Scene::step`], the rods' update run inside `pool` if one is given.
+    fn step_on(&mut self, pool: Option<&rayon::ThreadPool>) -> (Duration, Duration) {
         self.t += DT;
         (self.drive)(&mut self.world, self.t);
+        let (rods, world) = (&mut self.rods, &mut self.world);
         let start = Instant::now();
-        black_box(self.rods.update(&mut self.world));
+        match pool {
+            Some(pool) => black_box(pool.install(|| rods.update(world))),
+            None => black_box(rods.update(world)),
+        };
         let rods = start.elapsed();
         let start = Instant::now();
         self.world.step();
@@ -199,24 +211,30 @@ fn engine_step(c: &mut Criterion) -> Vec<Measured> {
         }
         let name = scene.name.clone();
         let scene = std::cell::RefCell::new(scene);
-        for (part, pick) in [("rods_update", 1), ("rapier_step", 0)] {
+        // the rods' update on every core (rayon's global pool), on one thread, and the world
+        let one_thread = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("a thread pool");
+        let count = scene.borrow().count;
+        for part in ["rods_update", "rods_update_1_thread", "rapier_step"] {
+            if part == "rods_update_1_thread" && count == 1 {
+                continue; // one rod is solved on the calling thread either way
+            }
             group.bench_function(format!("{name}/{part}"), |b| {
                 b.iter_custom(|iterations| {
                     let mut scene = scene.borrow_mut();
                     (0..iterations)
-                        .map(|_| {
-                            let (rapier, rods) = scene.step();
-                            if pick == 0 {
-                                rapier
-                            } else {
-                                rods
-                            }
+                        .map(|_| match part {
+                            "rods_update_1_thread" => scene.step_on(Some(&one_thread)).1,
+                            "rods_update" => scene.step().1,
+                            _ => scene.step().0,
                         })
                         .sum()
                 })
             });
         }
-        let (count, chain) = (scene.borrow().count, scene.borrow().chain);
+        let chain = scene.borrow().chain;
         if !measured.iter().any(|m| m.2 == chain) {
             forward_pass(&mut group, chain.0, chain.1);
         }
@@ -246,9 +264,9 @@ fn forward_pass(
 fn print_table(measured: &[Measured], medians: &BTreeMap<String, f64>) {
     println!(
         "| scene | rods | Rods::update per step | per rod | per rod / one forward pass | \
-         rapier step | rods / rapier |"
+         on 1 thread | speed-up | rapier step | rods / rapier |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     for (name, count, (n, model)) in measured {
         let get = |part: &str| medians.get(&format!("engine_step/{name}/{part}")).copied();
         let forward = medians
@@ -258,11 +276,14 @@ fn print_table(measured: &[Measured], medians: &BTreeMap<String, f64>) {
             continue;
         };
         let per_rod = rods / *count as f64;
+        let single = get("rods_update_1_thread");
         println!(
-            "| {name} | {count} | {} | {} | {} | {} | {:.1} |",
+            "| {name} | {count} | {} | {} | {} | {} | {} | {} | {:.1} |",
             medians::format_seconds(rods),
             medians::format_seconds(per_rod),
             forward.map_or(String::new(), |f| format!("{:.1}", per_rod / f)),
+            single.map_or(String::new(), medians::format_seconds),
+            single.map_or(String::new(), |t| format!("{:.2}", t / rods)),
             medians::format_seconds(rapier),
             rods / rapier
         );

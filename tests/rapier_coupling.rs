@@ -245,3 +245,66 @@ fn a_removed_body_is_a_per_rod_error_naming_the_end() {
     );
     assert!(link.solution.is_some(), "the last good state is kept");
 }
+
+/// Six cantilevers on walls that move: the world stepped with the rods solved across
+/// threads ends bit for bit where the same world ends with them solved on one thread (each
+/// rod's solve reads only its own problem and warm state), and every solve converged.
+#[cfg(feature = "parallel")]
+#[test]
+fn rods_solved_across_threads_match_rods_solved_on_one_thread() {
+    use rapier3d::prelude::*;
+    use rodchain::rapier::{RodLinkBuilder, Rods};
+    use rodchain::rod::{Material, Rod, Section};
+
+    let run = |pool: &rayon::ThreadPool| {
+        let mut world = PhysicsWorld {
+            gravity: Vector::new(0.0, 0.0, -9.81),
+            ..PhysicsWorld::default()
+        };
+        let mut rods = Rods::new();
+        let mut walls = Vec::new();
+        for k in 0..6 {
+            let y = 0.5 * k as f32;
+            let at = move |z: f32| {
+                Pose::from_parts(
+                    Vector::new(-0.1, y, z),
+                    Rotation::from_rotation_y(std::f32::consts::FRAC_PI_2),
+                )
+            };
+            let wall =
+                world.insert_body(RigidBodyBuilder::kinematic_position_based().pose(at(0.0)));
+            let (ball, _) = world.insert(
+                RigidBodyBuilder::dynamic().translation(Vector::new(0.0, y, 0.0)),
+                ColliderBuilder::ball(0.01).mass(0.1),
+            );
+            let rod = Rod::new(0.1, Section::circle(2e-3), Material::STEEL);
+            rods.insert(
+                &mut world,
+                RodLinkBuilder::clamp(rod, wall, ball).segments(20),
+            )
+            .expect("a cantilever");
+            walls.push((wall, at, ball));
+        }
+        for step in 0..30 {
+            for (i, (wall, at, _)) in walls.iter().enumerate() {
+                let z = 0.01 * (0.1 * step as f32 + i as f32).sin();
+                world.bodies[*wall].set_next_kinematic_position(at(z));
+            }
+            let report = pool.install(|| rods.step(&mut world));
+            assert_eq!(report.failed, 0, "step {step}: {report:?}");
+        }
+        walls
+            .iter()
+            .map(|(_, _, ball)| world.bodies[*ball].translation())
+            .collect::<Vec<_>>()
+    };
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a pool");
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .expect("a pool");
+    assert_eq!(run(&one), run(&two));
+}

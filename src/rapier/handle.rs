@@ -120,6 +120,16 @@ impl<T> Arena<T> {
         self.slots.iter_mut().filter_map(|s| s.value.as_mut())
     }
 
+    /// Every stored value, mutably, across rayon's threads.
+    #[cfg(feature = "parallel")]
+    pub(crate) fn slots_par_mut(&mut self) -> impl rayon::iter::ParallelIterator<Item = &mut T> + '_
+    where
+        T: Send,
+    {
+        use rayon::prelude::*;
+        self.slots.par_iter_mut().filter_map(|s| s.value.as_mut())
+    }
+
     /// Every stored value, in slot order.
     pub(crate) fn values(&self) -> impl Iterator<Item = &T> {
         self.slots.iter().filter_map(|s| s.value.as_ref())

@@ -6,7 +6,7 @@ use rapier3d::prelude::{ImpulseJointHandle, RigidBodyHandle};
 use super::error::StepError;
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Rod};
-use crate::solve::{LoadFrame, Solution, State};
+use crate::solve::{LoadFrame, Problem, Solution, SolveParams, State};
 
 /// A frame fixed on a rigid body: `body_from_frame` is its pose in the body's local frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -127,6 +127,20 @@ pub struct RodLink {
     pub(crate) solved_relative: Option<Isometry3<f64>>,
     /// world_from_base of the last successful solve.
     pub(crate) solved_base: Option<Isometry3<f64>>,
+    /// The problem posed by this step's poses, until it is solved.
+    pub(crate) pending: Option<Pending>,
+}
+
+/// A problem posed from the world, waiting to be solved (apart from the world, so that the
+/// links can be solved in parallel).
+#[derive(Clone, Debug)]
+pub(crate) struct Pending {
+    /// The problem at this step's poses.
+    pub(crate) problem: Problem,
+    /// The parameters, with this step's iteration budget.
+    pub(crate) params: SolveParams,
+    /// base_from_tip at these poses.
+    pub(crate) relative: Option<Isometry3<f64>>,
 }
 
 impl RodLink {

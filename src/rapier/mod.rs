@@ -25,6 +25,7 @@ mod error;
 mod explicit;
 mod handle;
 mod link;
+mod parallel;
 mod problem;
 mod rods;
 mod shape;

@@ -44,6 +44,11 @@ pub struct StepReport {
 /// (rapier keeps user forces across steps, so they are reset, then every rod's reaction is
 /// added); add other user forces after [`Rods::update`].
 ///
+/// With the `parallel` feature (on by default) the rods of one update are solved across
+/// rayon's threads once their problems are posed (the world is read before and written
+/// after, on the calling thread); the results do not depend on the number of threads. Run
+/// [`Rods::update`] inside `rayon::ThreadPool::install` to choose the threads.
+///
 /// ```
 /// use rapier3d::prelude::*;
 /// use rodchain::rapier::{RodLinkBuilder, Rods};
@@ -62,7 +67,7 @@ pub struct StepReport {
 /// ```
 #[derive(Clone, Debug)]
 pub struct Rods {
-    links: Arena<RodLink>,
+    pub(crate) links: Arena<RodLink>,
     names: HashMap<String, RodHandle>,
     inserted: usize,
     /// Solver parameters for every rod (stability assessment is off by default here, and
@@ -227,6 +232,7 @@ impl Rods {
             last_relative: None,
             solved_relative: None,
             solved_base: None,
+            pending: None,
         });
         self.names.insert(name, handle);
         self.inserted += 1;

@@ -8,13 +8,13 @@ use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
 
 use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
 use super::error::StepError;
-use super::link::{Attachment, Coupling, LinkTip};
+use super::link::{Attachment, Coupling, LinkTip, Pending};
+use super::parallel;
 use super::problem::{bodies_of, problem_of};
 use super::rods::{Rods, StepReport};
 use super::spring;
 use super::substeps;
 use crate::math::Wrench;
-use crate::solve::solve;
 
 impl Rods {
     /// Solves every rod at the bodies' current poses and applies the results, without
@@ -37,7 +37,9 @@ impl Rods {
             self.max_step_motion,
             self.params,
         );
+        // 1. read poses and pose each link's problem (the world is read here only)
         for link in self.links_mut() {
+            link.pending = None;
             let relative = substeps::relative_pose(world, link);
             link.last_relative = relative.map(|g| (g, dt));
             let gone = bodies_of(&link.desc)
@@ -74,30 +76,19 @@ impl Rods {
             };
             params.tip_stiffness =
                 link.desc.coupling == Coupling::Implicit && link.desc.tip.body().is_some();
-            let start = Instant::now();
-            let result = solve(&problem, &params, link.warm.as_ref());
-            link.solve_seconds = start.elapsed().as_secs_f64();
-            report.solve_seconds += link.solve_seconds;
-            match result {
-                Ok(s) => {
-                    report.solved += 1;
-                    report.max_iterations = report.max_iterations.max(s.report.iterations);
-                    link.warm = Some(s.state.clone());
-                    link.solved_relative = relative;
-                    link.solved_base = Some(problem.world_from_base);
-                    link.solution = Some(s);
-                    link.last_error = None;
-                    link.failures = 0;
-                }
-                Err(e) => {
-                    report.failed += 1;
-                    link.failures += 1;
-                    link.total_failures += 1;
-                    link.last_error = Some(StepError::Solve(e));
-                }
-            }
+            link.pending = Some(Pending {
+                problem,
+                params,
+                relative,
+            });
         }
-        // reset every touched body once, then add every rod's reactions
+        // 2. solve, each link on its own (across threads with the `parallel` feature)
+        let solved = parallel::solve_pending(&mut self.links);
+        report.solved += solved.solved;
+        report.failed += solved.failed;
+        report.max_iterations = report.max_iterations.max(solved.max_iterations);
+        report.solve_seconds += solved.seconds;
+        // 3. reset every touched body once, then add every rod's reactions
         for link in self.links() {
             for h in [Some(link.desc.base.body), link.desc.tip.body()]
                 .into_iter()
