@@ -52,8 +52,8 @@ fn parse() -> Result<Args, String> {
 }
 
 /// The paper's mechanism without gravity, at 32 substeps × 32 sweeps: the loop of impulse
-/// joints is stiffer in rapier's iterative solve with more sweeps (at `simulate`'s 8, the
-/// q1 = 0.8 row was 72 µm and 7.7e-3 off instead of 30 µm and 6.6e-4).
+/// joints is stiffer in rapier's iterative solve with more sweeps (`examples/solver_settings.rs`
+/// measures how much).
 fn scene() -> Result<(PhysicsWorld, Rods, UrdfScene), Box<dyn std::error::Error>> {
     let mut world = PhysicsWorld {
         gravity: Vector::ZERO,
