@@ -4,7 +4,7 @@
 use nalgebra::{Isometry3, Vector3};
 use roxmltree::Node;
 
-use super::error::{UrdfError, XmlSite};
+use super::error::{list, UrdfError, XmlSite};
 use super::extension::NAMESPACE;
 use super::tree::xyz_rpy_pose;
 
@@ -50,12 +50,7 @@ impl<'a, 'input> Element<'a, 'input> {
 
     /// An [`UrdfError::Invalid`] at this element, for `attribute` if given.
     pub(crate) fn error(&self, attribute: Option<&str>, message: impl Into<String>) -> UrdfError {
-        UrdfError::Invalid {
-            file: self.file.to_string(),
-            site: self.site(),
-            attribute: attribute.map(str::to_string),
-            message: message.into(),
-        }
+        UrdfError::invalid(self.file, &self.site(), attribute, message)
     }
 
     /// Rejects attributes (without a namespace) that are not in `allowed`: a typo is never
@@ -235,24 +230,5 @@ impl<'a, 'input> Element<'a, 'input> {
         let xyz = self.vec3("xyz")?.unwrap_or_else(Vector3::zeros);
         let rpy = self.vec3("rpy")?.unwrap_or_else(Vector3::zeros);
         Ok(xyz_rpy_pose(&xyz, &rpy))
-    }
-}
-
-/// `a`, `b` or `c`, each in backquotes.
-pub(crate) fn list<S: AsRef<str>>(names: &[S]) -> String {
-    joined(names, "or")
-}
-
-/// `a`, `b` and `c`, each in backquotes.
-pub(crate) fn list_all<S: AsRef<str>>(names: &[S]) -> String {
-    joined(names, "and")
-}
-
-fn joined<S: AsRef<str>>(names: &[S], conjunction: &str) -> String {
-    let quoted: Vec<String> = names.iter().map(|n| format!("`{}`", n.as_ref())).collect();
-    match quoted.split_last() {
-        None => "(none)".to_string(),
-        Some((last, [])) => last.clone(),
-        Some((last, rest)) => format!("{} {conjunction} {last}", rest.join(", ")),
     }
 }

@@ -1,4 +1,6 @@
-//! Why a URDF file could not be loaded, or a joint of a loaded scene not driven.
+//! Why a URDF file could not be loaded, or a joint of a loaded scene not driven; and the
+//! wording every message shares. The foundation layer of `urdf`: it depends on nothing
+//! else in the module.
 
 use std::fmt;
 
@@ -92,9 +94,54 @@ pub enum UrdfError {
     },
 }
 
+impl UrdfError {
+    /// An [`UrdfError::Invalid`]: in `file`, the element at `site` is wrong (in `attribute`,
+    /// if one is at fault), for the reason `message`. Every invalid-input error is made here.
+    pub(crate) fn invalid(
+        file: &str,
+        site: &XmlSite,
+        attribute: Option<&str>,
+        message: impl Into<String>,
+    ) -> Self {
+        UrdfError::Invalid {
+            file: file.to_string(),
+            site: site.clone(),
+            attribute: attribute.map(str::to_string),
+            message: message.into(),
+        }
+    }
+
+    /// An [`UrdfError::Joint`]: the loaded scene's joint `joint` cannot do what was asked.
+    pub(crate) fn joint(joint: &str, message: impl Into<String>) -> Self {
+        UrdfError::Joint {
+            joint: joint.to_string(),
+            message: message.into(),
+        }
+    }
+}
+
 fn attribute_prefix(attribute: &Option<String>) -> String {
     match attribute {
         Some(a) => format!("attribute `{a}`: "),
         None => String::new(),
+    }
+}
+
+/// `a`, `b` or `c`, each in backquotes: the alternatives a message offers.
+pub(crate) fn list<S: AsRef<str>>(names: &[S]) -> String {
+    joined(names, "or")
+}
+
+/// `a`, `b` and `c`, each in backquotes: everything a message names.
+pub(crate) fn list_all<S: AsRef<str>>(names: &[S]) -> String {
+    joined(names, "and")
+}
+
+fn joined<S: AsRef<str>>(names: &[S], conjunction: &str) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("`{}`", n.as_ref())).collect();
+    match quoted.split_last() {
+        None => "(none)".to_string(),
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} {conjunction} {last}", rest.join(", ")),
     }
 }

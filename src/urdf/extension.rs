@@ -7,9 +7,9 @@
 use nalgebra::{Isometry3, Vector3};
 use roxmltree::{Document, Node};
 
-use super::attributes::{list, site_of, Element};
+use super::attributes::{site_of, Element};
 use super::elements::{flexible, loop_joint, motor};
-use super::error::{UrdfError, XmlSite};
+use super::error::{list, UrdfError, XmlSite};
 use crate::math::Wrench;
 use crate::rapier::{Coupling, RodResolution};
 use crate::rod::{ElementModel, Section};
@@ -215,16 +215,17 @@ pub(crate) fn parse_extension(doc: &Document<'_>, file: &str) -> Result<Extensio
     Ok(ext)
 }
 
+/// The element at `site` gives `attribute` the value the element at `first` gave it.
 fn duplicate(file: &str, site: &XmlSite, attribute: &str, first: &XmlSite) -> UrdfError {
-    UrdfError::Invalid {
-        file: file.to_string(),
-        site: site.clone(),
-        attribute: Some(attribute.to_string()),
-        message: format!(
+    UrdfError::invalid(
+        file,
+        site,
+        Some(attribute),
+        format!(
             "already given by {} at line {}; give one",
             first.element, first.line
         ),
-    }
+    )
 }
 
 /// The site of the first `<tag name="…">` directly under `<robot>` (for messages about

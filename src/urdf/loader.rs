@@ -147,11 +147,8 @@ pub fn insert(
     options: &UrdfLoadOptions,
 ) -> Result<UrdfScene, UrdfError> {
     let UrdfDescription { file, plan, .. } = desc;
-    let invalid = |site: &XmlSite, attribute: Option<&str>, message: String| UrdfError::Invalid {
-        file: file.clone(),
-        site: site.clone(),
-        attribute: attribute.map(str::to_string),
-        message,
+    let invalid = |site: &XmlSite, attribute: Option<&str>, message: String| {
+        UrdfError::invalid(&file, site, attribute, message)
     };
     for rod in &plan.rods {
         if rods.handle(&rod.name).is_some() {

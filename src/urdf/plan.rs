@@ -138,12 +138,7 @@ pub(crate) fn plan(
         carried.extend(planned.carried);
         rods.push(planned.rod);
     }
-    let invalid = |site: &XmlSite, message: String| UrdfError::Invalid {
-        file: file.to_string(),
-        site: site.clone(),
-        attribute: None,
-        message,
-    };
+    let invalid = |site: &XmlSite, message: String| UrdfError::invalid(file, site, None, message);
     for rod in &rods {
         let carries = |l: &str| carried.iter().any(|c| c == l);
         if let TipPlan::Guide {

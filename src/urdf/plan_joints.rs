@@ -16,11 +16,8 @@ pub(crate) fn check_loops(
     file: &str,
 ) -> Result<Vec<LoopJoint>, UrdfError> {
     for (i, l) in ext.loop_joints.iter().enumerate() {
-        let err = |attribute: &str, message: String| UrdfError::Invalid {
-            file: file.to_string(),
-            site: l.site.clone(),
-            attribute: Some(attribute.to_string()),
-            message,
+        let err = |attribute: &str, message: String| {
+            UrdfError::invalid(file, &l.site, Some(attribute), message)
         };
         if rigid.joints.iter().any(|j| j.name == l.name)
             || ext.loop_joints[..i].iter().any(|k| k.name == l.name)
@@ -67,7 +64,7 @@ pub(crate) fn check_motors(
     ext.motors
         .iter()
         .map(|m| {
-            let err = |message: String| UrdfError::Invalid { file: file.to_string(), site: m.site.clone(), attribute: Some("joint".into()), message };
+            let err = |message: String| UrdfError::invalid(file, &m.site, Some("joint"), message);
             let kind = if let Some(j) = rigid.joints.iter().find(|j| j.name == m.joint) {
                 joint_type_name(&j.joint_type)
             } else if let Some(l) = ext.loop_joints.iter().find(|l| l.name == m.joint) {

@@ -7,7 +7,7 @@ use nalgebra::Translation3;
 use rapier3d_urdf::urdf_rs::{Geometry, JointType, Link, Robot};
 use roxmltree::Document;
 
-use super::error::UrdfError;
+use super::error::{UrdfError, XmlSite};
 use super::extension::{urdf_site, FlexibleLink, TipKind};
 use super::plan::{RodPlan, TipPlan};
 use super::plan_joints::joint_type_name;
@@ -40,11 +40,8 @@ pub(crate) fn rod_plan(
     cx: &RodContext<'_, '_>,
     carried: &[String],
 ) -> Result<PlannedRod, UrdfError> {
-    let err = |attribute: Option<&str>, message: String| UrdfError::Invalid {
-        file: cx.file.to_string(),
-        site: f.site.clone(),
-        attribute: attribute.map(str::to_string),
-        message,
+    let err = |attribute: Option<&str>, message: String| {
+        UrdfError::invalid(cx.file, &f.site, attribute, message)
     };
     let line_of = |tag: &str, name: &str| urdf_site(cx.doc, tag, name).line;
     let Some(link) = cx.robot.links.iter().find(|l| l.name == f.link) else {
@@ -159,14 +156,8 @@ fn check_tip(
         return Ok(None);
     };
     let exists = |name: &str| cx.robot.links.iter().any(|l| l.name == name);
-    let tip_err = |attribute: &str, message: String| UrdfError::Invalid {
-        file: cx.file.to_string(),
-        site: f
-            .tip
-            .as_ref()
-            .map_or_else(|| f.site.clone(), |t| t.site.clone()),
-        attribute: Some(attribute.to_string()),
-        message,
+    let tip_err = |attribute: &str, message: String| {
+        UrdfError::invalid(cx.file, tip_site(f), Some(attribute), message)
     };
     if !exists(tip_link) {
         return Err(tip_err(
@@ -223,15 +214,8 @@ fn check_holds(
     child: Option<&str>,
     cx: &RodContext<'_, '_>,
 ) -> Result<(), UrdfError> {
-    let site = f
-        .tip
-        .as_ref()
-        .map_or_else(|| f.site.clone(), |t| t.site.clone());
-    let err = |site: &super::error::XmlSite, attribute: &str, message: String| UrdfError::Invalid {
-        file: cx.file.to_string(),
-        site: site.clone(),
-        attribute: Some(attribute.to_string()),
-        message,
+    let err = |site: &XmlSite, attribute: &str, message: String| {
+        UrdfError::invalid(cx.file, site, Some(attribute), message)
     };
     if let Some(child) = child {
         let held = tip.held().map(|(l, _)| l);
@@ -241,7 +225,7 @@ fn check_holds(
                 None => "is free".to_string(),
             };
             let attribute = if held.is_some() { "link" } else { "type" };
-            return Err(err(&site, attribute, format!("link `{}` has a child, `{child}`, but its tip {what}: the child would hang from nothing. Hold it (type=\"clamp\" link=\"{child}\", the default without a <rodchain:tip>) or remove its joint", f.link)));
+            return Err(err(tip_site(f), attribute, format!("link `{}` has a child, `{child}`, but its tip {what}: the child would hang from nothing. Hold it (type=\"clamp\" link=\"{child}\", the default without a <rodchain:tip>) or remove its joint", f.link)));
         }
     }
     let model_inextensible = f.model.is_some_and(|m| !m.is_extensible());
@@ -271,9 +255,15 @@ fn check_holds(
         ),
     };
     if distance > reach {
-        return Err(err(&site, attribute, format!("the tip frame on `{link}` is {distance:.6} m from the rod's base at load, beyond {what}, {reach:.6} m: the rod cannot reach it")));
+        return Err(err(tip_site(f), attribute, format!("the tip frame on `{link}` is {distance:.6} m from the rod's base at load, beyond {what}, {reach:.6} m: the rod cannot reach it")));
     }
     Ok(())
+}
+
+/// Where a message about the tip points: the `<rodchain:tip>`, or the `<rodchain:flexible>`
+/// when it has none.
+fn tip_site(f: &FlexibleLink) -> &XmlSite {
+    f.tip.as_ref().map_or(&f.site, |t| &t.site)
 }
 
 /// The axial strain a held tip may ask of the rod at load (as `SolveParams::max_axial_strain`

@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use nalgebra::Vector3;
 use rapier3d::prelude::{ImpulseJointHandle, JointAxis, PhysicsWorld, RigidBodyHandle};
 
-use super::error::UrdfError;
+use super::error::{list_all, UrdfError};
 use super::extension::MotorKind;
 use crate::rapier::convert::pose_to_na;
 use crate::rapier::RodHandle;
@@ -64,6 +64,15 @@ impl UrdfScene {
         names
     }
 
+    /// A motorised joint's handle, motor kind and coordinate.
+    fn motor(&self, name: &str) -> Option<(ImpulseJointHandle, MotorKind, JointDof)> {
+        Some((
+            *self.motors.get(name)?,
+            *self.motor_kinds.get(name)?,
+            *self.joint_dofs.get(name)?,
+        ))
+    }
+
     /// Sets the target of a joint's motor: a position (rad or m) for a position motor, a
     /// velocity (rad/s or m/s) for a velocity motor; stiffness and damping are kept. Wakes
     /// the joint's bodies.
@@ -73,34 +82,30 @@ impl UrdfScene {
         name: &str,
         target: f64,
     ) -> Result<(), UrdfError> {
-        let joint_error = |message: String| UrdfError::Joint {
-            joint: name.to_string(),
-            message,
-        };
-        let (Some(&handle), Some(kind), Some(dof)) = (
-            self.motors.get(name),
-            self.motor_kinds.get(name),
-            self.joint_dofs.get(name),
-        ) else {
+        let Some((handle, kind, dof)) = self.motor(name) else {
             let known = if self.joints.contains_key(name) {
                 "has no <rodchain:motor>"
             } else {
                 "is not a joint of the robot"
             };
-            return Err(joint_error(format!(
-                "{known}; the motorised joints are {}",
-                super::attributes::list_all(&self.motor_names())
-            )));
+            return Err(UrdfError::joint(
+                name,
+                format!(
+                    "{known}; the motorised joints are {}",
+                    list_all(&self.motor_names())
+                ),
+            ));
         };
         if !target.is_finite() {
-            return Err(joint_error(format!(
-                "the target must be a finite number, got {target}"
-            )));
+            return Err(UrdfError::joint(
+                name,
+                format!("the target must be a finite number, got {target}"),
+            ));
         }
         let joint = world
             .impulse_joints
             .get_mut(handle, true)
-            .ok_or_else(|| joint_error("is no longer in the world".into()))?;
+            .ok_or_else(|| UrdfError::joint(name, "is no longer in the world"))?;
         let axis = dof.axis();
         let motor = joint.data.motors[axis as usize];
         match kind {
@@ -121,24 +126,19 @@ impl UrdfScene {
     /// The current target of a joint's motor: a position (rad or m) for a position motor, a
     /// velocity (rad/s or m/s) for a velocity motor.
     pub fn joint_target(&self, world: &PhysicsWorld, name: &str) -> Result<f64, UrdfError> {
-        let joint_error = |message: String| UrdfError::Joint {
-            joint: name.to_string(),
-            message,
-        };
-        let (Some(&handle), Some(kind), Some(dof)) = (
-            self.motors.get(name),
-            self.motor_kinds.get(name),
-            self.joint_dofs.get(name),
-        ) else {
-            return Err(joint_error(format!(
-                "has no <rodchain:motor>; the motorised joints are {}",
-                super::attributes::list_all(&self.motor_names())
-            )));
+        let Some((handle, kind, dof)) = self.motor(name) else {
+            return Err(UrdfError::joint(
+                name,
+                format!(
+                    "has no <rodchain:motor>; the motorised joints are {}",
+                    list_all(&self.motor_names())
+                ),
+            ));
         };
         let joint = world
             .impulse_joints
             .get(handle)
-            .ok_or_else(|| joint_error("is no longer in the world".into()))?;
+            .ok_or_else(|| UrdfError::joint(name, "is no longer in the world"))?;
         let motor = joint.data.motors[dof.axis() as usize];
         Ok(f64::from(match kind {
             MotorKind::Position => motor.target_pos,

@@ -52,11 +52,13 @@ pub(crate) struct Tree {
 /// link has two parent joints and that there is no cycle (rapier3d-urdf would panic or
 /// misplace links otherwise).
 pub(crate) fn tree(robot: &Robot, doc: &Document<'_>, file: &str) -> Result<Tree, UrdfError> {
-    let invalid = |tag: &str, name: &str, attribute: &str, message: String| UrdfError::Invalid {
-        file: file.to_string(),
-        site: urdf_site(doc, tag, name),
-        attribute: Some(attribute.to_string()),
-        message,
+    let invalid = |joint: &str, attribute: &str, message: String| {
+        UrdfError::invalid(
+            file,
+            &urdf_site(doc, "joint", joint),
+            Some(attribute),
+            message,
+        )
     };
     let exists = |name: &str| robot.links.iter().any(|l| l.name == name);
     let mut parent_joint = HashMap::new();
@@ -64,7 +66,6 @@ pub(crate) fn tree(robot: &Robot, doc: &Document<'_>, file: &str) -> Result<Tree
         for (end, link) in [("parent", &joint.parent.link), ("child", &joint.child.link)] {
             if !exists(link) {
                 return Err(invalid(
-                    "joint",
                     &joint.name,
                     end,
                     format!("no <link name=\"{link}\"> in the robot"),
@@ -73,7 +74,6 @@ pub(crate) fn tree(robot: &Robot, doc: &Document<'_>, file: &str) -> Result<Tree
         }
         if let Some(first) = parent_joint.insert(joint.child.link.clone(), i) {
             return Err(invalid(
-                "joint",
                 &joint.name,
                 "child",
                 format!(
@@ -107,7 +107,6 @@ pub(crate) fn tree(robot: &Robot, doc: &Document<'_>, file: &str) -> Result<Tree
         .find(|j| !root_from_link.contains_key(&j.child.link))
     {
         return Err(invalid(
-            "joint",
             &joint.name,
             "parent",
             "this joint is part of a cycle of joints; URDF is a tree (close loops with <rodchain:loop_joint>)".into(),
