@@ -1,10 +1,11 @@
 //! The joints the extension adds after rapier3d-urdf has built the tree: loop closures
 //! and motors.
 
-use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use nalgebra::Isometry3;
 use rapier3d::prelude::{GenericJointBuilder, JointAxesMask, MotorModel, PhysicsWorld};
 
 use super::extension::{LoopJointKind, MotorKind};
+use super::frames::axis_basis;
 use super::plan::Plan;
 use super::scene::{JointDof, UrdfScene};
 use crate::rapier::convert::na_to_pose;
@@ -82,14 +83,4 @@ pub(crate) fn apply_motors(world: &mut PhysicsWorld, plan: &Plan, scene: &mut Ur
         scene.motors.insert(m.joint.clone(), handle);
         scene.motor_kinds.insert(m.joint.clone(), m.kind);
     }
-}
-
-/// The frame whose x axis is `axis`: the minimal rotation taking x to it, as rapier3d-urdf
-/// builds its joint frames (`GenericJoint::complete_ang_frame`).
-fn axis_basis(axis: &Vector3<f64>) -> Isometry3<f64> {
-    let rotation = UnitQuaternion::rotation_between(&Vector3::x(), axis).unwrap_or_else(|| {
-        // axis = −x: half a turn about z
-        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
-    });
-    Isometry3::from_parts(nalgebra::Translation3::identity(), rotation)
 }

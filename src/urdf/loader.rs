@@ -11,7 +11,7 @@ use rapier3d_urdf::urdf_rs::{self, Robot};
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfRobot};
 
 use super::error::{UrdfError, XmlSite};
-use super::extension::{parse_extension, Extension};
+use super::extension::{read_extension, Extension};
 use super::joints::{apply_motors, insert_loop_joints};
 use super::plan::{plan, Plan, TipPlan};
 use super::rod_links::insert_rods;
@@ -86,7 +86,7 @@ pub fn parse(text: &str, file: &str) -> Result<UrdfDescription, UrdfError> {
         column: e.pos().col,
         message: e.to_string(),
     })?;
-    let extension = parse_extension(&doc, file)?;
+    let extension = read_extension(&doc, file)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| UrdfError::Urdf {
         file: file.to_string(),
         message: e.to_string(),

@@ -19,10 +19,9 @@
 //! Loading has two phases: [`parse`] reads and checks the file into plain data, [`insert`]
 //! puts it into a world and hands back every handle; [`load`] and [`load_str`] do both.
 
-mod attributes;
-mod elements;
 pub mod error;
 pub mod extension;
+mod frames;
 mod joints;
 mod loader;
 mod plan;
@@ -32,6 +31,7 @@ mod rod_links;
 pub mod scene;
 mod statics;
 mod tree;
+mod xml;
 
 pub use error::{UrdfError, XmlSite};
 pub use extension::{Extension, NAMESPACE};

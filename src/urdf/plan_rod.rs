@@ -8,10 +8,11 @@ use rapier3d_urdf::urdf_rs::{Geometry, JointType, Link, Robot};
 use roxmltree::Document;
 
 use super::error::{UrdfError, XmlSite};
-use super::extension::{urdf_site, FlexibleLink, TipKind};
+use super::extension::{FlexibleLink, TipKind};
 use super::plan::{RodPlan, TipPlan};
 use super::plan_joints::joint_type_name;
 use super::tree::Tree;
+use super::xml::urdf_site;
 use crate::math::Wrench;
 use crate::rod::{Material, Rod, Section};
 use crate::solve::LoadFrame;

@@ -1,41 +1,23 @@
 //! The URDF tree in f64: link poses with every joint at zero, and the planarity rule.
 //!
 //! A joint's origin is the child link's frame in the parent link's frame (at zero joint
-//! coordinate): root_from_child = root_from_parent · parent_from_child. `rpy` are URDF's
-//! fixed-axis roll, pitch, yaw: R = R_z(yaw) R_y(pitch) R_x(roll), the convention
-//! rapier3d-urdf and urdf-rs use.
+//! coordinate): root_from_child = root_from_parent · parent_from_child (see `frames` for
+//! the `rpy` convention).
 
 use std::collections::HashMap;
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Vector3};
 use rapier3d_urdf::urdf_rs::{self, JointType, Robot};
 use roxmltree::Document;
 
 use super::error::UrdfError;
-use super::extension::urdf_site;
+use super::frames::origin_pose;
+use super::xml::urdf_site;
 
 /// How parallel or perpendicular two unit axes must be for the planarity rule: |a × b| or
 /// |a · b| below this. The axes come from f64 compositions of the file's numbers, so they
 /// are exact to ~1e-16 per rotation.
 pub(crate) const AXIS_TOLERANCE: f64 = 1e-9;
-
-/// The pose of `xyz` and fixed-axis roll-pitch-yaw `rpy` (rad).
-pub(crate) fn xyz_rpy_pose(xyz: &Vector3<f64>, rpy: &Vector3<f64>) -> Isometry3<f64> {
-    // nalgebra applies roll about x, then pitch about y, then yaw about z, all about fixed
-    // axes: R_z(yaw) R_y(pitch) R_x(roll), URDF's convention.
-    Isometry3::from_parts(
-        Translation3::from(*xyz),
-        UnitQuaternion::from_euler_angles(rpy.x, rpy.y, rpy.z),
-    )
-}
-
-/// A URDF `<origin>` as an isometry.
-pub(crate) fn origin_pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
-    xyz_rpy_pose(
-        &Vector3::new(p.xyz[0], p.xyz[1], p.xyz[2]),
-        &Vector3::new(p.rpy[0], p.rpy[1], p.rpy[2]),
-    )
-}
 
 /// The links of a robot arranged as a tree.
 #[derive(Clone, Debug)]
@@ -167,19 +149,6 @@ pub(crate) fn planar_axis(freedoms: &[Freedom]) -> Option<Vector3<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Vector3;
-
-    /// URDF's rpy is R_z(yaw) R_y(pitch) R_x(roll) (fixed axes, roll first); exact to
-    /// rounding (1e-15) for a generic triple.
-    #[test]
-    fn rpy_is_fixed_axis_roll_then_pitch_then_yaw() {
-        let (r, p, y) = (0.3, -0.7, 1.9);
-        let got = xyz_rpy_pose(&Vector3::zeros(), &Vector3::new(r, p, y)).rotation;
-        let want = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), y)
-            * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), p)
-            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), r);
-        assert!(got.angle_to(&want) < 1e-14, "{got} vs {want}");
-    }
 
     /// Rotations about parallel axes and translations across them are planar; a
     /// translation along the axis, or a second rotation direction, is not.

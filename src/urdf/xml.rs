@@ -1,12 +1,17 @@
-//! Reading one XML element's attributes, with errors that name the file, the element (and
-//! its line:column) and the attribute.
+//! Namespace-aware reading of the XML: the extension's namespace, where an element starts
+//! and how messages name it ([`XmlSite`]), and one element's attributes and children read
+//! with errors that name the file, the element (and its line:column) and the attribute.
+//! The first layer of `urdf` above the foundations (`error`, `frames`); it knows no
+//! rodchain element, only how to read one.
 
 use nalgebra::{Isometry3, Vector3};
-use roxmltree::Node;
+use roxmltree::{Document, Node};
 
 use super::error::{list, UrdfError, XmlSite};
-use super::extension::NAMESPACE;
-use super::tree::xyz_rpy_pose;
+use super::frames::xyz_rpy_pose;
+
+/// The extension's XML namespace, declared on `<robot>` as `xmlns:rodchain="…"`.
+pub const NAMESPACE: &str = "https://rodchain.dev/urdf/1";
 
 /// An element of the document being read, and the name of the file it came from.
 #[derive(Clone, Copy)]
@@ -40,6 +45,54 @@ pub(crate) fn site_of(node: Node<'_, '_>) -> XmlSite {
         line: pos.row,
         column: pos.col,
     }
+}
+
+/// The elements of [`NAMESPACE`] of `doc`, in order. They must sit directly under
+/// `<robot>`, and an element written with the `rodchain` prefix but bound to another
+/// namespace is an error (it would otherwise be ignored).
+pub(crate) fn rodchain_elements<'a, 'input>(
+    doc: &'a Document<'input>,
+    file: &'a str,
+) -> Result<Vec<Element<'a, 'input>>, UrdfError> {
+    let root = doc.root_element();
+    for node in root.descendants().filter(Node::is_element) {
+        let element = Element { node, file };
+        let tag = node.tag_name();
+        if let Some(ns) = tag.namespace() {
+            if ns != NAMESPACE && node.lookup_prefix(ns) == Some("rodchain") {
+                return Err(element.error(
+                    None,
+                    format!("the prefix `rodchain` is bound to `{ns}`; rodchain's namespace is `{NAMESPACE}`"),
+                ));
+            }
+        }
+        let nested = node
+            .parent_element()
+            .is_some_and(|p| p != root && p.tag_name().namespace() != Some(NAMESPACE));
+        if tag.namespace() == Some(NAMESPACE) && nested {
+            return Err(element.error(None, "rodchain elements go directly under <robot>"));
+        }
+    }
+    Ok(root
+        .children()
+        .filter(|n| n.is_element() && n.tag_name().namespace() == Some(NAMESPACE))
+        .map(|node| Element { node, file })
+        .collect())
+}
+
+/// The site of the first `<tag name="…">` directly under `<robot>` (for messages about
+/// URDF links and joints), or of `<robot>` itself.
+pub(crate) fn urdf_site(doc: &Document<'_>, tag: &str, name: &str) -> XmlSite {
+    let root = doc.root_element();
+    let node = root
+        .children()
+        .find(|n| {
+            n.tag_name().namespace().is_none()
+                && n.tag_name().name() == tag
+                && n.attribute("name") == Some(name)
+        })
+        .unwrap_or(root);
+    site_of(node)
 }
 
 impl<'a, 'input> Element<'a, 'input> {

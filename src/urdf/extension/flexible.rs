@@ -1,25 +1,85 @@
-//! Reading each rodchain element into its plain-data type (see [`super::extension`]).
-//! Every attribute not listed for an element is an error, so a typo is never ignored.
+//! `<rodchain:flexible>` with its `<rodchain:section>` and `<rodchain:tip>`: the plain data
+//! ([`FlexibleLink`], [`Tip`]) and their readers. Part of the `extension` layer (above
+//! `xml`): it reads one element and checks its attributes, not the robot.
 
 use nalgebra::{Isometry3, Vector3};
 
-use super::attributes::Element;
-use super::error::UrdfError;
-use super::extension::{
-    FlexibleLink, LoopJoint, LoopJointKind, Motor, MotorKind, Tip, TipKind, DEFAULT_SEGMENTS,
-    NAMESPACE,
-};
 use crate::math::Wrench;
 use crate::rapier::{Coupling, RodResolution};
 use crate::rod::{ElementModel, Section};
 use crate::solve::LoadFrame;
+use crate::urdf::error::{UrdfError, XmlSite};
+use crate::urdf::xml::{Element, NAMESPACE};
 
-fn required_positive(e: &Element<'_, '_>, name: &str) -> Result<f64, UrdfError> {
-    e.positive(name)?
-        .ok_or_else(|| e.error(Some(name), "is required (a positive number)"))
+/// The number of elements when a `<rodchain:flexible>` gives neither `segments` nor `tolerance`.
+pub const DEFAULT_SEGMENTS: usize = 50;
+
+/// `<rodchain:flexible link=…>`: the link is an elastic rod, not a rigid body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlexibleLink {
+    /// Where it is written.
+    pub site: XmlSite,
+    /// `link`: the URDF link that is the rod.
+    pub link: String,
+    /// `youngs_modulus`: E (Pa).
+    pub youngs_modulus: f64,
+    /// `shear_modulus`: G (Pa).
+    pub shear_modulus: f64,
+    /// `density`: ρ (kg/m³); required when `weight` is true, else 0 when absent.
+    pub density: f64,
+    /// `length` (m); `None`: the link's `<cylinder length>`.
+    pub length: Option<f64>,
+    /// `model`; `None` for `auto` (see `docs/urdf-extension.md` for the rule).
+    pub model: Option<ElementModel>,
+    /// `segments` or `tolerance`; default [`DEFAULT_SEGMENTS`] elements.
+    pub resolution: RodResolution,
+    /// `weight`: whether the rod carries its own weight (default true).
+    pub weight: bool,
+    /// `coupling`: `implicit` (default) or `explicit`.
+    pub coupling: Coupling,
+    /// `<rodchain:section>`; `None`: a solid circle of the link's `<cylinder radius>`.
+    pub section: Option<Section>,
+    /// `<rodchain:tip>`; `None`: clamped to the link's child link if it has one, else free
+    /// and unloaded.
+    pub tip: Option<Tip>,
 }
 
-pub(crate) fn flexible(e: &Element<'_, '_>) -> Result<FlexibleLink, UrdfError> {
+/// How a rod's tip is held (`<rodchain:tip type=…>`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TipKind {
+    /// `free`: an end carrying a load.
+    Free,
+    /// `clamp`: the tip frame is fixed to the tip link's frame.
+    Clamp,
+    /// `pin`: the tip point is held at the frame's origin, free to rotate.
+    Pin,
+    /// `guide`: the rod slides through the frame along its z axis.
+    Guide,
+}
+
+/// `<rodchain:tip>`: the rod's tip condition.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tip {
+    /// Where it is written.
+    pub site: XmlSite,
+    /// `type`.
+    pub kind: TipKind,
+    /// `link`: the body that holds the tip (not for `free`).
+    pub link: Option<String>,
+    /// `xyz`, `rpy`: the tip (or guide) frame in the tip link's frame (URDF conventions).
+    pub link_from_frame: Isometry3<f64>,
+    /// `total_length` (m) of a guided rod; `None`: the rod's length.
+    pub total_length: Option<f64>,
+    /// `carried`: a link carried at a guided rod's free end (made kinematic).
+    pub carried: Option<String>,
+    /// `force` (N) and `moment` (N·m, about the tip point) on a free tip.
+    pub load: Wrench,
+    /// `frame`: whose axes the load is fixed in, `world` (default) or `tip`.
+    pub load_frame: LoadFrame,
+}
+
+/// Reads a `<rodchain:flexible>` and its children.
+pub(crate) fn read(e: &Element<'_, '_>) -> Result<FlexibleLink, UrdfError> {
     e.check_attributes(&[
         "link",
         "youngs_modulus",
@@ -193,102 +253,8 @@ fn tip(e: &Element<'_, '_>) -> Result<Tip, UrdfError> {
     })
 }
 
-pub(crate) fn loop_joint(e: &Element<'_, '_>) -> Result<LoopJoint, UrdfError> {
-    e.check_attributes(&["name", "type", "parent", "child"])?;
-    let kinds = [
-        ("revolute", LoopJointKind::Revolute),
-        ("continuous", LoopJointKind::Continuous),
-        ("prismatic", LoopJointKind::Prismatic),
-        ("fixed", LoopJointKind::Fixed),
-        ("spherical", LoopJointKind::Spherical),
-    ];
-    let kind = e.choice("type", &kinds)?.ok_or_else(|| {
-        e.error(
-            Some("type"),
-            "is required: `revolute`, `continuous`, `prismatic`, `fixed` or `spherical`",
-        )
-    })?;
-    let children = e.children(&["origin", "axis"], None)?;
-    let parent_from_joint = match Element::find(&children, "origin") {
-        Some(o) => {
-            o.check_attributes(&["xyz", "rpy"])?;
-            o.xyz_rpy()?
-        }
-        None => Isometry3::identity(),
-    };
-    let axis = match Element::find(&children, "axis") {
-        Some(a) => {
-            a.check_attributes(&["xyz"])?;
-            let v = a
-                .vec3("xyz")?
-                .ok_or_else(|| a.error(Some("xyz"), "is required: the axis, e.g. \"0 1 0\""))?;
-            let n = v.norm();
-            if n < 1e-12 {
-                return Err(a.error(Some("xyz"), "the axis must not be zero"));
-            }
-            v / n
-        }
-        None => Vector3::x(),
-    };
-    Ok(LoopJoint {
-        site: e.site(),
-        name: e.required("name")?.to_string(),
-        kind,
-        parent: e.required("parent")?.to_string(),
-        child: e.required("child")?.to_string(),
-        parent_from_joint,
-        axis,
-    })
-}
-
-pub(crate) fn motor(e: &Element<'_, '_>) -> Result<Motor, UrdfError> {
-    e.check_attributes(&[
-        "joint",
-        "type",
-        "stiffness",
-        "damping",
-        "target",
-        "max_force",
-    ])?;
-    let kind = e
-        .choice(
-            "type",
-            &[
-                ("position", MotorKind::Position),
-                ("velocity", MotorKind::Velocity),
-            ],
-        )?
-        .unwrap_or(MotorKind::Position);
-    let (stiffness, damping) = match kind {
-        MotorKind::Position => {
-            let k = e.positive("stiffness")?.ok_or_else(|| {
-                e.error(
-                    Some("stiffness"),
-                    "is required for a position motor (N·m/rad or N/m, positive: rapier turns a zero-stiffness, zero-damping motor into a rigid lock)",
-                )
-            })?;
-            (k, e.non_negative("damping")?.unwrap_or(0.0))
-        }
-        MotorKind::Velocity => {
-            if e.text("stiffness").is_some() {
-                return Err(e.error(Some("stiffness"), "applies only to a position motor"));
-            }
-            let c = e.positive("damping")?.ok_or_else(|| {
-                e.error(
-                    Some("damping"),
-                    "is required for a velocity motor (N·m·s/rad or N·s/m, positive)",
-                )
-            })?;
-            (0.0, c)
-        }
-    };
-    Ok(Motor {
-        site: e.site(),
-        joint: e.required("joint")?.to_string(),
-        kind,
-        stiffness,
-        damping,
-        target: e.number("target")?.unwrap_or(0.0),
-        max_force: e.positive("max_force")?,
-    })
+/// A finite number > 0 that must be given.
+fn required_positive(e: &Element<'_, '_>, name: &str) -> Result<f64, UrdfError> {
+    e.positive(name)?
+        .ok_or_else(|| e.error(Some(name), "is required (a positive number)"))
 }
