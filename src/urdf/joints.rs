@@ -4,10 +4,11 @@
 use nalgebra::Isometry3;
 use rapier3d::prelude::{GenericJointBuilder, JointAxesMask, MotorModel, PhysicsWorld};
 
-use super::extension::{LoopJointKind, MotorKind};
+use super::extension::MotorKind;
 use super::frames::axis_basis;
+use super::joint_type::{loop_joint_type, mobility, JointDof, Mobility};
 use super::plan::Plan;
-use super::scene::{JointDof, UrdfScene};
+use super::scene::UrdfScene;
 use crate::rapier::convert::na_to_pose;
 
 /// Inserts every `<rodchain:loop_joint>` as an impulse joint from the parent link (body 1)
@@ -22,17 +23,13 @@ pub(crate) fn insert_loop_joints(
     // frame 1 = origin · axis basis, on the parent; frame 2 is the same frame seen from the
     // child at the assembled poses, so that the joint holds at load
     for l in &plan.loops {
-        let (mask, dof) = match l.kind {
-            LoopJointKind::Revolute | LoopJointKind::Continuous => (
-                JointAxesMask::LOCKED_REVOLUTE_AXES,
-                Some(JointDof::Revolute),
-            ),
-            LoopJointKind::Prismatic => (
-                JointAxesMask::LOCKED_PRISMATIC_AXES,
-                Some(JointDof::Prismatic),
-            ),
-            LoopJointKind::Fixed => (JointAxesMask::LOCKED_FIXED_AXES, None),
-            LoopJointKind::Spherical => (JointAxesMask::LOCKED_SPHERICAL_AXES, None),
+        let moves = mobility(&loop_joint_type(l.kind));
+        let mask = match moves {
+            Mobility::Fixed => JointAxesMask::LOCKED_FIXED_AXES,
+            Mobility::One(JointDof::Revolute) => JointAxesMask::LOCKED_REVOLUTE_AXES,
+            Mobility::One(JointDof::Prismatic) => JointAxesMask::LOCKED_PRISMATIC_AXES,
+            // the one loop joint type with several coordinates is `spherical`
+            Mobility::Several => JointAxesMask::LOCKED_SPHERICAL_AXES,
         };
         let parent_from_frame = l.parent_from_joint * axis_basis(&l.axis);
         let child_from_frame =
@@ -47,7 +44,7 @@ pub(crate) fn insert_loop_joints(
                 .impulse_joints
                 .insert(scene.links[&l.parent], scene.links[&l.child], joint, true);
         scene.joints.insert(l.name.clone(), h);
-        if let Some(dof) = dof {
+        if let Some(dof) = moves.dof() {
             scene.joint_dofs.insert(l.name.clone(), dof);
         }
     }

@@ -12,10 +12,11 @@ use rapier3d_urdf::{UrdfLoaderOptions, UrdfRobot};
 
 use super::error::{UrdfError, XmlSite};
 use super::extension::{read_extension, Extension};
+use super::joint_type::{mobility, JointDof};
 use super::joints::{apply_motors, insert_loop_joints};
 use super::plan::{plan, Plan, TipPlan};
 use super::rod_links::insert_rods;
-use super::scene::{JointDof, UrdfScene};
+use super::scene::UrdfScene;
 use crate::rapier::convert::na_to_pose;
 use crate::rapier::Rods;
 
@@ -250,15 +251,7 @@ pub fn insert(
     let joint_dofs: Vec<Option<JointDof>> = urdf
         .joints
         .iter()
-        .map(
-            |j| match plan.rigid.joints[j.source_urdf_joint_index()].joint_type {
-                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-                    Some(JointDof::Revolute)
-                }
-                urdf_rs::JointType::Prismatic => Some(JointDof::Prismatic),
-                _ => None,
-            },
-        )
+        .map(|j| mobility(&plan.rigid.joints[j.source_urdf_joint_index()].joint_type).dof())
         .collect();
     let handles = urdf.insert_using_impulse_joints(
         &mut world.bodies,

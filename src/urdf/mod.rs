@@ -22,6 +22,7 @@
 pub mod error;
 pub mod extension;
 mod frames;
+mod joint_type;
 mod joints;
 mod loader;
 mod plan;

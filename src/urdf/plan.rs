@@ -9,10 +9,10 @@ use rapier3d_urdf::urdf_rs::Robot;
 use roxmltree::Document;
 
 use super::error::{UrdfError, XmlSite};
-use super::extension::{Extension, LoopJoint, LoopJointKind, Motor};
+use super::extension::{Extension, LoopJoint, Motor};
+use super::joint_type::{loop_joint_type, mobility, JointDof};
 use super::plan_joints::{check_loops, check_motors};
 use super::plan_rod::{rod_plan, RodContext};
-use super::scene::JointDof;
 use super::tree::{freedom, planar_axis, tree, Freedom, Tree};
 use crate::math::Wrench;
 use crate::rapier::{Coupling, RodResolution};
@@ -176,12 +176,7 @@ pub(crate) fn plan(
     for l in &loops {
         let axis =
             tree.root_from_link[&l.parent].rotation * (l.parent_from_joint.rotation * l.axis);
-        freedoms.push(match l.kind {
-            LoopJointKind::Fixed => Freedom::None,
-            LoopJointKind::Revolute | LoopJointKind::Continuous => Freedom::Rotation(axis),
-            LoopJointKind::Prismatic => Freedom::Translation(axis),
-            LoopJointKind::Spherical => Freedom::Several,
-        });
+        freedoms.push(Freedom::of(mobility(&loop_joint_type(l.kind)), axis));
     }
     let held_by_rods_only = held_by_rods_only(&rigid, &loops, &tree.roots);
     Ok(Plan {

@@ -1,12 +1,12 @@
-//! The loop joints and motors checked against the rigid robot.
+//! The loop joints and motors checked against the rigid robot. Part of the `plan` layer.
 
 use std::collections::HashSet;
 
-use rapier3d_urdf::urdf_rs::{JointType, Robot};
+use rapier3d_urdf::urdf_rs::Robot;
 
-use super::error::UrdfError;
-use super::extension::{Extension, LoopJoint, LoopJointKind, Motor};
-use super::scene::JointDof;
+use crate::urdf::error::UrdfError;
+use crate::urdf::extension::{Extension, LoopJoint, Motor};
+use crate::urdf::joint_type::{loop_joint_type, mobility, type_name, JointDof};
 
 /// Checks each loop joint: a name of its own, rigid and distinct parent and child links.
 pub(crate) fn check_loops(
@@ -65,40 +65,19 @@ pub(crate) fn check_motors(
         .iter()
         .map(|m| {
             let err = |message: String| UrdfError::invalid(file, &m.site, Some("joint"), message);
-            let kind = if let Some(j) = rigid.joints.iter().find(|j| j.name == m.joint) {
-                joint_type_name(&j.joint_type)
+            let joint_type = if let Some(j) = rigid.joints.iter().find(|j| j.name == m.joint) {
+                j.joint_type.clone()
             } else if let Some(l) = ext.loop_joints.iter().find(|l| l.name == m.joint) {
-                match l.kind {
-                    LoopJointKind::Revolute => "revolute",
-                    LoopJointKind::Continuous => "continuous",
-                    LoopJointKind::Prismatic => "prismatic",
-                    LoopJointKind::Fixed => "fixed",
-                    LoopJointKind::Spherical => "spherical",
-                }
+                loop_joint_type(l.kind)
             } else if robot.joints.iter().any(|j| j.name == m.joint) {
                 return Err(err(format!("joint `{}` joins a flexible or carried link, which the loader removes; a motor drives a joint between rigid links", m.joint)));
             } else {
                 return Err(err(format!("no <joint name=\"{}\"> or <rodchain:loop_joint name=\"{}\"> in the robot", m.joint, m.joint)));
             };
-            let dof = match kind {
-                "revolute" | "continuous" => JointDof::Revolute,
-                "prismatic" => JointDof::Prismatic,
-                other => return Err(err(format!("joint `{}` is `{other}`; a motor needs a revolute, continuous or prismatic joint", m.joint))),
-            };
-            Ok((m.clone(), dof))
+            match mobility(&joint_type).dof() {
+                Some(dof) => Ok((m.clone(), dof)),
+                None => Err(err(format!("joint `{}` is `{}`; a motor needs a revolute, continuous or prismatic joint", m.joint, type_name(&joint_type)))),
+            }
         })
         .collect()
-}
-
-/// URDF's name of a joint type.
-pub(crate) fn joint_type_name(t: &JointType) -> &'static str {
-    match t {
-        JointType::Revolute => "revolute",
-        JointType::Continuous => "continuous",
-        JointType::Prismatic => "prismatic",
-        JointType::Fixed => "fixed",
-        JointType::Floating => "floating",
-        JointType::Planar => "planar",
-        JointType::Spherical => "spherical",
-    }
 }

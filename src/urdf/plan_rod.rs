@@ -9,8 +9,8 @@ use roxmltree::Document;
 
 use super::error::{UrdfError, XmlSite};
 use super::extension::{FlexibleLink, TipKind};
+use super::joint_type::type_name;
 use super::plan::{RodPlan, TipPlan};
-use super::plan_joints::joint_type_name;
 use super::tree::Tree;
 use super::xml::urdf_site;
 use crate::math::Wrench;
@@ -58,7 +58,7 @@ pub(crate) fn rod_plan(
     if parent.joint_type != JointType::Fixed {
         return Err(err(None, format!(
             "the parent joint of link `{}`, <joint name=\"{}\"> at line {}, is `{}`; a flexible link's parent joint must be `fixed` (its origin is the rod's base frame)",
-            f.link, parent.name, line_of("joint", &parent.name), joint_type_name(&parent.joint_type)
+            f.link, parent.name, line_of("joint", &parent.name), type_name(&parent.joint_type)
         )));
     }
     let base_link = parent.parent.link.as_str();
@@ -194,7 +194,7 @@ fn check_tip(
             .map(|&j| &cx.robot.joints[j])
             .filter(|j| !matches!(j.joint_type, JointType::Floating | JointType::Fixed))
             .map(|j| {
-                format!("the parent joint of link `{c}`, `{}`, is `{}`; a carried link must hang from a `floating` (or `fixed`) joint, which the loader removes", j.name, joint_type_name(&j.joint_type))
+                format!("the parent joint of link `{c}`, `{}`, is `{}`; a carried link must hang from a `floating` (or `fixed`) joint, which the loader removes", j.name, type_name(&j.joint_type))
             })
     };
     match reason {

@@ -1,35 +1,17 @@
-//! What a load hands back: every link, joint, rod and motor by name, and the joint readouts.
+//! What a load hands back: every link, joint, rod and motor by name, and the joint readouts
+//! (the static effort is in `statics`). The `scene` layer of `urdf`: what `insert` fills;
+//! it knows the extension's motor kinds and the joints' coordinates, not the plan.
 
 use std::collections::HashMap;
 
 use nalgebra::Vector3;
-use rapier3d::prelude::{ImpulseJointHandle, JointAxis, PhysicsWorld, RigidBodyHandle};
+use rapier3d::prelude::{ImpulseJointHandle, PhysicsWorld, RigidBodyHandle};
 
 use super::error::{list_all, UrdfError};
 use super::extension::MotorKind;
+pub use super::joint_type::JointDof;
 use crate::rapier::convert::pose_to_na;
 use crate::rapier::RodHandle;
-
-/// The one coordinate of a revolute, continuous or prismatic joint, in the rapier joint
-/// frame rapier3d-urdf builds: its x axis is the URDF `<axis>` (the minimal rotation taking
-/// x to the axis, on both bodies), so the coordinate is AngX or LinX.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum JointDof {
-    /// The angle (rad) of the child about the axis, right-handed, 0 at load.
-    Revolute,
-    /// The child's displacement (m) along the axis, 0 at load.
-    Prismatic,
-}
-
-impl JointDof {
-    /// The rapier joint axis of the coordinate.
-    pub fn axis(&self) -> JointAxis {
-        match self {
-            JointDof::Revolute => JointAxis::AngX,
-            JointDof::Prismatic => JointAxis::LinX,
-        }
-    }
-}
 
 /// A loaded robot: the rapier handles of everything in the file, by URDF name.
 ///

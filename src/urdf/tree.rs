@@ -7,11 +7,12 @@
 use std::collections::HashMap;
 
 use nalgebra::{Isometry3, Vector3};
-use rapier3d_urdf::urdf_rs::{self, JointType, Robot};
+use rapier3d_urdf::urdf_rs::{self, Robot};
 use roxmltree::Document;
 
 use super::error::UrdfError;
 use super::frames::origin_pose;
+use super::joint_type::{mobility, JointDof, Mobility};
 use super::xml::urdf_site;
 
 /// How parallel or perpendicular two unit axes must be for the planarity rule: |a × b| or
@@ -114,17 +115,24 @@ pub(crate) enum Freedom {
     Several,
 }
 
+impl Freedom {
+    /// What a joint of `mobility` lets move, about or along `axis` (unit, root frame).
+    pub(crate) fn of(mobility: Mobility, axis: Vector3<f64>) -> Self {
+        match mobility {
+            Mobility::Fixed => Freedom::None,
+            Mobility::One(JointDof::Revolute) => Freedom::Rotation(axis),
+            Mobility::One(JointDof::Prismatic) => Freedom::Translation(axis),
+            Mobility::Several => Freedom::Several,
+        }
+    }
+}
+
 /// What a URDF joint lets move, its axis in the root frame (`root_from_joint` is the joint
 /// frame, i.e. the child link's frame at zero).
 pub(crate) fn freedom(joint: &urdf_rs::Joint, root_from_joint: &Isometry3<f64>) -> Freedom {
     let axis = Vector3::new(joint.axis.xyz[0], joint.axis.xyz[1], joint.axis.xyz[2]);
     let world_axis = root_from_joint.rotation * axis.try_normalize(0.0).unwrap_or_else(Vector3::x);
-    match joint.joint_type {
-        JointType::Fixed => Freedom::None,
-        JointType::Revolute | JointType::Continuous => Freedom::Rotation(world_axis),
-        JointType::Prismatic => Freedom::Translation(world_axis),
-        JointType::Floating | JointType::Planar | JointType::Spherical => Freedom::Several,
-    }
+    Freedom::of(mobility(&joint.joint_type), world_axis)
 }
 
 /// The mechanism's plane normal a when it is planar: every rotation axis parallel to one
