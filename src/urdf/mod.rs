@@ -26,12 +26,10 @@ mod joint_type;
 mod joints;
 mod loader;
 mod plan;
-mod plan_joints;
-mod plan_rod;
+mod robot;
 mod rod_links;
 pub mod scene;
 mod statics;
-mod tree;
 mod xml;
 
 pub use error::{UrdfError, XmlSite};

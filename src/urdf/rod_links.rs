@@ -3,9 +3,8 @@
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::PhysicsWorld;
 
-use super::plan::{Plan, TipPlan};
+use super::plan::{Plan, TipPlan, AXIS_TOLERANCE};
 use super::scene::UrdfScene;
-use super::tree::AXIS_TOLERANCE;
 use crate::rapier::convert::vector_to_na;
 use crate::rapier::{Attachment, LinkError, LinkTip, RodLinkDesc, Rods};
 use crate::rod::ElementModel;

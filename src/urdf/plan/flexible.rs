@@ -1,21 +1,20 @@
-//! One `<rodchain:flexible>` checked against the robot: the rod, its base frame on the rigid
-//! link it is clamped to, and its tip.
+//! One `<rodchain:flexible>` checked against the robot and planned: its link and parent
+//! joint (the rod's base frame on the rigid link it is clamped to), its child, the links
+//! its tip names, and what the rod can hold at load. Part of the `plan` layer, above `rod`.
 
 use std::collections::HashSet;
 
-use nalgebra::Translation3;
-use rapier3d_urdf::urdf_rs::{Geometry, JointType, Link, Robot};
+use rapier3d_urdf::urdf_rs::{JointType, Robot};
 use roxmltree::Document;
 
-use super::error::{UrdfError, XmlSite};
-use super::extension::{FlexibleLink, TipKind};
-use super::joint_type::type_name;
-use super::plan::{RodPlan, TipPlan};
-use super::tree::Tree;
-use super::xml::urdf_site;
-use crate::math::Wrench;
-use crate::rod::{Material, Rod, Section};
-use crate::solve::LoadFrame;
+use super::rod::{rod_of, tip_plan, RodPlan, TipPlan};
+use crate::rod::Rod;
+use crate::solve::SolveParams;
+use crate::urdf::error::{UrdfError, XmlSite};
+use crate::urdf::extension::FlexibleLink;
+use crate::urdf::joint_type::type_name;
+use crate::urdf::robot::Tree;
+use crate::urdf::xml::urdf_site;
 
 /// What a rod is checked against.
 pub(crate) struct RodContext<'a, 'input> {
@@ -95,51 +94,11 @@ pub(crate) fn rod_plan(
             weight: f.weight,
             coupling: f.coupling,
             base_link: base_link.to_string(),
-            link_from_base: cx.tree.root_from_link[base_link].inverse()
-                * cx.tree.root_from_link[&f.link],
+            link_from_base: cx.tree.link_from_link(base_link, &f.link),
             tip,
         },
         orphan: orphan.map(str::to_string),
         carried: carried_link,
-    })
-}
-
-/// The rod of `f`: `length` or the `<cylinder length>`, `<rodchain:section>` or a circle of
-/// the `<cylinder radius>` (the first cylinder of the link's `<collision>`, then `<visual>`).
-fn rod_of(
-    f: &FlexibleLink,
-    link: &Link,
-    line: u32,
-    err: &dyn Fn(Option<&str>, String) -> UrdfError,
-) -> Result<Rod, UrdfError> {
-    let cylinder = link
-        .collision
-        .iter()
-        .map(|c| &c.geometry)
-        .chain(link.visual.iter().map(|v| &v.geometry))
-        .find_map(|g| match g {
-            Geometry::Cylinder { radius, length } => Some((*radius, *length)),
-            _ => None,
-        });
-    let length = match (f.length, cylinder) {
-        (Some(l), _) => l,
-        (None, Some((_, l))) if l > 0.0 && l.is_finite() => l,
-        (None, Some((_, l))) => return Err(err(Some("length"), format!("the <cylinder> of link `{}` has length {l}; give a positive `length`", f.link))),
-        (None, None) => return Err(err(Some("length"), format!("link `{}` (line {line}) has no <cylinder> in its <collision> or <visual> to take the length from; give `length` (m)", f.link))),
-    };
-    let section = match (f.section, cylinder) {
-        (Some(s), _) => s,
-        (None, Some((r, _))) if r > 0.0 && r.is_finite() => Section::circle(r),
-        _ => return Err(err(None, format!("link `{}` (line {line}) has no <cylinder> with a positive radius in its <collision> or <visual>; give <rodchain:section radius=\"…\"/> (or area, ixx, iyy, izz)", f.link))),
-    };
-    Ok(Rod {
-        length,
-        section,
-        material: Material {
-            youngs_modulus: f.youngs_modulus,
-            shear_modulus: f.shear_modulus,
-            density: f.density,
-        },
     })
 }
 
@@ -175,15 +134,12 @@ fn check_tip(
     if tip_link == base_link {
         return Err(tip_err("link", format!("link `{tip_link}` is the rod's base link; a rod cannot hold its tip on the body its base is clamped to")));
     }
-    let TipPlan::Guide {
-        carried: Some(c), ..
-    } = tip
-    else {
+    let Some(c) = tip.carried() else {
         return Ok(None);
     };
     let reason = if !exists(c) {
         Some(format!("no <link name=\"{c}\"> in the robot"))
-    } else if cx.flexible.contains(c.as_str()) || carried.contains(c) {
+    } else if cx.flexible.contains(c) || carried.iter().any(|k| k == c) {
         Some(format!(
             "link `{c}` is flexible or already carried by another rod"
         ))
@@ -199,15 +155,16 @@ fn check_tip(
     };
     match reason {
         Some(reason) => Err(tip_err("carried", reason)),
-        None => Ok(Some(c.clone())),
+        None => Ok(Some(c.to_string())),
     }
 }
 
 /// What a rod can hold, checked before anything is built: a child of the flexible link is
 /// held by the tip (else it would hang from nothing); an inextensible model does not hold a
 /// tip position between two bodies (its stiffness along the rod is infinite, which no spring
-/// carries); a held tip (clamp, pin) lies within the rod's reach at load, and a guide within
-/// its total length.
+/// carries); a held tip (clamp, pin) lies within the rod's reach at load (its length, plus
+/// the axial strain the solver allows by default, [`SolveParams::max_axial_strain`]), and a
+/// guide within its total length.
 fn check_holds(
     f: &FlexibleLink,
     rod: &Rod,
@@ -245,14 +202,17 @@ fn check_holds(
         .translation
         .vector)
         .norm();
+    let strain = SolveParams::default().max_axial_strain;
     let (reach, attribute, what) = match tip {
-        TipPlan::Guide { total_length, .. } => {
-            (*total_length, "total_length", "the rod's total length")
-        }
+        TipPlan::Guide { total_length, .. } => (
+            *total_length,
+            "total_length",
+            "the rod's total length".to_string(),
+        ),
         _ => (
-            rod.length * (1.0 + LOAD_STRAIN),
+            rod.length * (1.0 + strain),
             "xyz",
-            "the rod's length (+1 %)",
+            format!("the rod's length (+{} %)", 100.0 * strain),
         ),
     };
     if distance > reach {
@@ -265,62 +225,4 @@ fn check_holds(
 /// when it has none.
 fn tip_site(f: &FlexibleLink) -> &XmlSite {
     f.tip.as_ref().map_or(&f.site, |t| &t.site)
-}
-
-/// The axial strain a held tip may ask of the rod at load (as `SolveParams::max_axial_strain`
-/// by default).
-const LOAD_STRAIN: f64 = 0.01;
-
-/// The tip of `f`: its `<rodchain:tip>`, or by default a clamp to the link's child (at the
-/// rod's straight tip, so that the rod is unstressed at load), or a free, unloaded end.
-fn tip_plan(
-    f: &FlexibleLink,
-    rod: &Rod,
-    child: Option<&str>,
-    tree: &Tree,
-    err: &dyn Fn(Option<&str>, String) -> UrdfError,
-) -> Result<TipPlan, UrdfError> {
-    let Some(tip) = &f.tip else {
-        return Ok(match child {
-            Some(c) => {
-                // child_from_tip = child_from_rod · rod_from_tip, rod_from_tip = translation L along z
-                let rod_from_child =
-                    tree.root_from_link[&f.link].inverse() * tree.root_from_link[c];
-                TipPlan::Clamp {
-                    link: c.to_string(),
-                    link_from_frame: rod_from_child.inverse()
-                        * Translation3::new(0.0, 0.0, rod.length),
-                }
-            }
-            None => TipPlan::Free {
-                load: Wrench::default(),
-                frame: LoadFrame::World,
-            },
-        });
-    };
-    let link = || {
-        tip.link
-            .clone()
-            .ok_or_else(|| err(Some("link"), "the tip needs a link".into()))
-    };
-    Ok(match tip.kind {
-        TipKind::Free => TipPlan::Free {
-            load: tip.load,
-            frame: tip.load_frame,
-        },
-        TipKind::Clamp => TipPlan::Clamp {
-            link: link()?,
-            link_from_frame: tip.link_from_frame,
-        },
-        TipKind::Pin => TipPlan::Pin {
-            link: link()?,
-            link_from_frame: tip.link_from_frame,
-        },
-        TipKind::Guide => TipPlan::Guide {
-            link: link()?,
-            link_from_frame: tip.link_from_frame,
-            total_length: tip.total_length.unwrap_or(rod.length),
-            carried: tip.carried.clone(),
-        },
-    })
 }
