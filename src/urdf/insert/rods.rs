@@ -1,19 +1,24 @@
-//! The rods of a planned robot as rod links of the world, between the rigid links' bodies.
+//! The rods of a planned robot as rod links of the world, between the rigid links' bodies
+//! (step 5 of [`insert`](crate::urdf::insert())), with `model="auto"` resolved from the
+//! poses at load in f64 and the world's gravity. Part of the `insert` layer.
 
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::PhysicsWorld;
 
-use super::plan::{Plan, TipPlan, AXIS_TOLERANCE};
-use super::scene::UrdfScene;
 use crate::rapier::convert::vector_to_na;
 use crate::rapier::{Attachment, LinkError, LinkTip, RodLinkDesc, Rods};
 use crate::rod::ElementModel;
 use crate::solve::TipCondition;
+use crate::urdf::plan::{Plan, TipPlan, AXIS_TOLERANCE};
+use crate::urdf::scene::UrdfScene;
 
-/// Inserts every planned rod, with `model="auto"` resolved here (see docs/urdf-extension.md:
-/// planar when the mechanism keeps the rod in a plane, by [`ElementModel::least`]; the rod
-/// layer guesses a guide's starting length). The error is the rod's name and the rod
-/// layer's reason.
+/// Inserts every planned rod, with `model="auto"` resolved here (see
+/// `docs/urdf-extension.md`: planar when the mechanism keeps the rod in a plane, by
+/// [`ElementModel::least`]; the rod layer guesses a guide's starting length). The error is
+/// the rod's name and the rod layer's reason.
+///
+/// The tip condition is formed here from the plan's f64 poses, not by the rod layer from
+/// the bodies' f32 poses: the planarity tests compare axes to 1e-9, below f32's rounding.
 pub(crate) fn insert_rods(
     world: &mut PhysicsWorld,
     rods: &mut Rods,
@@ -75,10 +80,7 @@ pub(crate) fn insert_rods(
         };
         // a body held only by rods is not kept in the plane by any joint, and a floating
         // root lets the whole mechanism leave it
-        let in_plane = fixed_root
-            && std::iter::once(r.base_link.as_str())
-                .chain(r.tip.held().map(|(l, _)| l))
-                .all(|l| !plan.held_by_rods_only.contains(l));
+        let in_plane = fixed_root && r.end_links().all(|l| !plan.held_by_rods_only.contains(l));
         let gravity = if r.weight { gravity } else { Vector3::zeros() };
         let model = r.model.unwrap_or_else(|| {
             let planar = in_plane

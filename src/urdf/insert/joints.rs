@@ -1,15 +1,15 @@
-//! The joints the extension adds after rapier3d-urdf has built the tree: loop closures
-//! and motors.
+//! The joints the extension adds after rapier3d-urdf has built the tree (steps 3 and 4 of
+//! [`insert`](crate::urdf::insert())): loop closures and motors. Part of the `insert` layer.
 
 use nalgebra::Isometry3;
 use rapier3d::prelude::{GenericJointBuilder, JointAxesMask, MotorModel, PhysicsWorld};
 
-use super::extension::MotorKind;
-use super::frames::axis_basis;
-use super::joint_type::{loop_joint_type, mobility, JointDof, Mobility};
-use super::plan::Plan;
-use super::scene::UrdfScene;
 use crate::rapier::convert::na_to_pose;
+use crate::urdf::extension::MotorKind;
+use crate::urdf::frames::axis_basis;
+use crate::urdf::joint_type::{loop_joint_type, mobility, JointDof, Mobility};
+use crate::urdf::plan::Plan;
+use crate::urdf::scene::UrdfScene;
 
 /// Inserts every `<rodchain:loop_joint>` as an impulse joint from the parent link (body 1)
 /// to the child link (body 2).
