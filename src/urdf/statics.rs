@@ -1,12 +1,14 @@
 //! The static effort of a joint's motor, from the loads on everything it carries: the check
-//! of a motor's torque by statics (virtual work) at a settled state.
+//! of a motor's torque by statics (virtual work) at a settled state. Part of the `scene`
+//! layer of `urdf`: a readout of a loaded scene, [`UrdfScene::static_joint_effort`].
 
 use std::collections::HashSet;
 
 use nalgebra::{Point3, Vector3};
-use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
+use rapier3d::prelude::{ImpulseJointHandle, PhysicsWorld, RigidBodyHandle};
 
-use super::scene::{JointDof, UrdfScene};
+use super::joint_type::JointDof;
+use super::scene::UrdfScene;
 use crate::math::Wrench;
 use crate::rapier::convert::{pose_to_na, vector_to_na};
 use crate::rapier::{RodLink, Rods};
@@ -20,7 +22,7 @@ use crate::rapier::{RodLink, Rods};
 fn carried(
     world: &PhysicsWorld,
     rods: &Rods,
-    joint: rapier3d::prelude::ImpulseJointHandle,
+    joint: ImpulseJointHandle,
 ) -> Option<HashSet<RigidBodyHandle>> {
     let j = world.impulse_joints.get(joint)?;
     let (parent, child) = (j.body1(), j.body2());
@@ -60,31 +62,29 @@ fn carried(
     Some(set)
 }
 
-/// The wrench (W, moment about the world origin) of a force at a point and a couple.
-fn about_origin(
-    force: &Vector3<f64>,
-    moment_at_point: &Vector3<f64>,
-    point: &Point3<f64>,
-) -> Wrench {
-    Wrench::new(moment_at_point + point.coords.cross(force), *force)
+/// The sum of two wrenches about the same point.
+fn sum(a: Wrench, b: Wrench) -> Wrench {
+    Wrench::new(a.moment + b.moment, a.force + b.force)
 }
 
 /// The wrench the rod applies to the bodies of `set` that it touches, about W's origin: its
-/// reactions at the ends in the set (the negated end wrenches).
+/// reactions at the ends in the set.
 fn rod_on(link: &RodLink, set: &HashSet<RigidBodyHandle>) -> Wrench {
     let Some(s) = &link.solution else {
         return Wrench::default();
     };
     let mut total = Wrench::default();
-    if set.contains(&link.desc.base.body) {
+    if let Some(r) = link
+        .base_reaction()
+        .filter(|_| set.contains(&link.desc.base.body))
+    {
         let p = s.shape.first().copied().unwrap_or_else(Point3::origin);
-        let w = about_origin(&-s.base_wrench.force, &-s.base_wrench.moment, &p);
-        total = Wrench::new(total.moment + w.moment, total.force + w.force);
+        total = sum(total, Wrench::at_point(r.force, r.moment, &p.coords));
     }
-    if link.desc.tip.body().is_some_and(|t| set.contains(&t)) {
-        let p = Point3::from(s.tip.translation.vector);
-        let w = about_origin(&-s.tip_wrench.force, &-s.tip_wrench.moment, &p);
-        total = Wrench::new(total.moment + w.moment, total.force + w.force);
+    let tip_in_set = link.desc.tip.body().is_some_and(|t| set.contains(&t));
+    if let Some(r) = link.tip_reaction().filter(|_| tip_in_set) {
+        let p = s.tip.translation.vector;
+        total = sum(total, Wrench::at_point(r.force, r.moment, &p));
     }
     total
 }
@@ -112,7 +112,7 @@ impl UrdfScene {
         let body1 = world.bodies.get(joint.body1())?;
         let frame = pose_to_na(body1.position()) * pose_to_na(&joint.data.local_frame1);
         let axis = frame.rotation * Vector3::x();
-        let origin = Point3::from(frame.translation.vector);
+        let origin = frame.translation.vector;
         let set = carried(world, rods, handle)?;
         let gravity = vector_to_na(world.gravity);
         let mut load = Wrench::default();
@@ -120,18 +120,17 @@ impl UrdfScene {
             let Some(b) = world.bodies.get(*h) else {
                 continue;
             };
-            let com = Point3::from(vector_to_na(b.center_of_mass()));
-            let w = about_origin(&(gravity * f64::from(b.mass())), &Vector3::zeros(), &com);
-            load = Wrench::new(load.moment + w.moment, load.force + w.force);
+            let com = vector_to_na(b.center_of_mass());
+            let weight = gravity * f64::from(b.mass());
+            load = sum(load, Wrench::at_point(weight, Vector3::zeros(), &com));
         }
         for (_, link) in rods.iter() {
-            let w = rod_on(link, &set);
-            load = Wrench::new(load.moment + w.moment, load.force + w.force);
+            load = sum(load, rod_on(link, &set));
         }
         // the motor balances the loads: its effort on the child is minus their moment about
         // the axis (or their force along it)
         Some(match dof {
-            JointDof::Revolute => -axis.dot(&(load.moment - origin.coords.cross(&load.force))),
+            JointDof::Revolute => -axis.dot(&load.moment_about(&origin)),
             JointDof::Prismatic => -axis.dot(&load.force),
         })
     }
