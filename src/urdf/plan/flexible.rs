@@ -1,20 +1,20 @@
-//! One `<rodchain:flexible>` checked against the robot: the rod, its base frame on the rigid
-//! link it is clamped to, and its tip.
+//! One `<rodchain:flexible>` checked against the robot and planned: its link and parent
+//! joint (the rod's base frame on the rigid link it is clamped to), its child, the links
+//! its tip names, and what the rod can hold at load. Part of the `plan` layer, above `rod`.
 
 use std::collections::HashSet;
 
-use nalgebra::Translation3;
-use rapier3d_urdf::urdf_rs::{Geometry, JointType, Link, Robot};
+use rapier3d_urdf::urdf_rs::{JointType, Robot};
 use roxmltree::Document;
 
-use super::error::UrdfError;
-use super::extension::{urdf_site, FlexibleLink, TipKind};
-use super::plan::{RodPlan, TipPlan};
-use super::plan_joints::joint_type_name;
-use super::tree::Tree;
-use crate::math::Wrench;
-use crate::rod::{Material, Rod, Section};
-use crate::solve::LoadFrame;
+use super::rod::{rod_of, tip_plan, RodPlan, TipPlan};
+use crate::rod::Rod;
+use crate::solve::SolveParams;
+use crate::urdf::error::{UrdfError, XmlSite};
+use crate::urdf::extension::FlexibleLink;
+use crate::urdf::joint_type::type_name;
+use crate::urdf::robot::Tree;
+use crate::urdf::xml::urdf_site;
 
 /// What a rod is checked against.
 pub(crate) struct RodContext<'a, 'input> {
@@ -40,11 +40,8 @@ pub(crate) fn rod_plan(
     cx: &RodContext<'_, '_>,
     carried: &[String],
 ) -> Result<PlannedRod, UrdfError> {
-    let err = |attribute: Option<&str>, message: String| UrdfError::Invalid {
-        file: cx.file.to_string(),
-        site: f.site.clone(),
-        attribute: attribute.map(str::to_string),
-        message,
+    let err = |attribute: Option<&str>, message: String| {
+        UrdfError::invalid(cx.file, &f.site, attribute, message)
     };
     let line_of = |tag: &str, name: &str| urdf_site(cx.doc, tag, name).line;
     let Some(link) = cx.robot.links.iter().find(|l| l.name == f.link) else {
@@ -60,7 +57,7 @@ pub(crate) fn rod_plan(
     if parent.joint_type != JointType::Fixed {
         return Err(err(None, format!(
             "the parent joint of link `{}`, <joint name=\"{}\"> at line {}, is `{}`; a flexible link's parent joint must be `fixed` (its origin is the rod's base frame)",
-            f.link, parent.name, line_of("joint", &parent.name), joint_type_name(&parent.joint_type)
+            f.link, parent.name, line_of("joint", &parent.name), type_name(&parent.joint_type)
         )));
     }
     let base_link = parent.parent.link.as_str();
@@ -97,51 +94,11 @@ pub(crate) fn rod_plan(
             weight: f.weight,
             coupling: f.coupling,
             base_link: base_link.to_string(),
-            link_from_base: cx.tree.root_from_link[base_link].inverse()
-                * cx.tree.root_from_link[&f.link],
+            link_from_base: cx.tree.link_from_link(base_link, &f.link),
             tip,
         },
         orphan: orphan.map(str::to_string),
         carried: carried_link,
-    })
-}
-
-/// The rod of `f`: `length` or the `<cylinder length>`, `<rodchain:section>` or a circle of
-/// the `<cylinder radius>` (the first cylinder of the link's `<collision>`, then `<visual>`).
-fn rod_of(
-    f: &FlexibleLink,
-    link: &Link,
-    line: u32,
-    err: &dyn Fn(Option<&str>, String) -> UrdfError,
-) -> Result<Rod, UrdfError> {
-    let cylinder = link
-        .collision
-        .iter()
-        .map(|c| &c.geometry)
-        .chain(link.visual.iter().map(|v| &v.geometry))
-        .find_map(|g| match g {
-            Geometry::Cylinder { radius, length } => Some((*radius, *length)),
-            _ => None,
-        });
-    let length = match (f.length, cylinder) {
-        (Some(l), _) => l,
-        (None, Some((_, l))) if l > 0.0 && l.is_finite() => l,
-        (None, Some((_, l))) => return Err(err(Some("length"), format!("the <cylinder> of link `{}` has length {l}; give a positive `length`", f.link))),
-        (None, None) => return Err(err(Some("length"), format!("link `{}` (line {line}) has no <cylinder> in its <collision> or <visual> to take the length from; give `length` (m)", f.link))),
-    };
-    let section = match (f.section, cylinder) {
-        (Some(s), _) => s,
-        (None, Some((r, _))) if r > 0.0 && r.is_finite() => Section::circle(r),
-        _ => return Err(err(None, format!("link `{}` (line {line}) has no <cylinder> with a positive radius in its <collision> or <visual>; give <rodchain:section radius=\"…\"/> (or area, ixx, iyy, izz)", f.link))),
-    };
-    Ok(Rod {
-        length,
-        section,
-        material: Material {
-            youngs_modulus: f.youngs_modulus,
-            shear_modulus: f.shear_modulus,
-            density: f.density,
-        },
     })
 }
 
@@ -159,14 +116,8 @@ fn check_tip(
         return Ok(None);
     };
     let exists = |name: &str| cx.robot.links.iter().any(|l| l.name == name);
-    let tip_err = |attribute: &str, message: String| UrdfError::Invalid {
-        file: cx.file.to_string(),
-        site: f
-            .tip
-            .as_ref()
-            .map_or_else(|| f.site.clone(), |t| t.site.clone()),
-        attribute: Some(attribute.to_string()),
-        message,
+    let tip_err = |attribute: &str, message: String| {
+        UrdfError::invalid(cx.file, tip_site(f), Some(attribute), message)
     };
     if !exists(tip_link) {
         return Err(tip_err(
@@ -183,15 +134,12 @@ fn check_tip(
     if tip_link == base_link {
         return Err(tip_err("link", format!("link `{tip_link}` is the rod's base link; a rod cannot hold its tip on the body its base is clamped to")));
     }
-    let TipPlan::Guide {
-        carried: Some(c), ..
-    } = tip
-    else {
+    let Some(c) = tip.carried() else {
         return Ok(None);
     };
     let reason = if !exists(c) {
         Some(format!("no <link name=\"{c}\"> in the robot"))
-    } else if cx.flexible.contains(c.as_str()) || carried.contains(c) {
+    } else if cx.flexible.contains(c) || carried.iter().any(|k| k == c) {
         Some(format!(
             "link `{c}` is flexible or already carried by another rod"
         ))
@@ -202,20 +150,21 @@ fn check_tip(
             .map(|&j| &cx.robot.joints[j])
             .filter(|j| !matches!(j.joint_type, JointType::Floating | JointType::Fixed))
             .map(|j| {
-                format!("the parent joint of link `{c}`, `{}`, is `{}`; a carried link must hang from a `floating` (or `fixed`) joint, which the loader removes", j.name, joint_type_name(&j.joint_type))
+                format!("the parent joint of link `{c}`, `{}`, is `{}`; a carried link must hang from a `floating` (or `fixed`) joint, which the loader removes", j.name, type_name(&j.joint_type))
             })
     };
     match reason {
         Some(reason) => Err(tip_err("carried", reason)),
-        None => Ok(Some(c.clone())),
+        None => Ok(Some(c.to_string())),
     }
 }
 
 /// What a rod can hold, checked before anything is built: a child of the flexible link is
 /// held by the tip (else it would hang from nothing); an inextensible model does not hold a
 /// tip position between two bodies (its stiffness along the rod is infinite, which no spring
-/// carries); a held tip (clamp, pin) lies within the rod's reach at load, and a guide within
-/// its total length.
+/// carries); a held tip (clamp, pin) lies within the rod's reach at load (its length, plus
+/// the axial strain the solver allows by default, [`SolveParams::max_axial_strain`]), and a
+/// guide within its total length.
 fn check_holds(
     f: &FlexibleLink,
     rod: &Rod,
@@ -223,15 +172,8 @@ fn check_holds(
     child: Option<&str>,
     cx: &RodContext<'_, '_>,
 ) -> Result<(), UrdfError> {
-    let site = f
-        .tip
-        .as_ref()
-        .map_or_else(|| f.site.clone(), |t| t.site.clone());
-    let err = |site: &super::error::XmlSite, attribute: &str, message: String| UrdfError::Invalid {
-        file: cx.file.to_string(),
-        site: site.clone(),
-        attribute: Some(attribute.to_string()),
-        message,
+    let err = |site: &XmlSite, attribute: &str, message: String| {
+        UrdfError::invalid(cx.file, site, Some(attribute), message)
     };
     if let Some(child) = child {
         let held = tip.held().map(|(l, _)| l);
@@ -241,7 +183,7 @@ fn check_holds(
                 None => "is free".to_string(),
             };
             let attribute = if held.is_some() { "link" } else { "type" };
-            return Err(err(&site, attribute, format!("link `{}` has a child, `{child}`, but its tip {what}: the child would hang from nothing. Hold it (type=\"clamp\" link=\"{child}\", the default without a <rodchain:tip>) or remove its joint", f.link)));
+            return Err(err(tip_site(f), attribute, format!("link `{}` has a child, `{child}`, but its tip {what}: the child would hang from nothing. Hold it (type=\"clamp\" link=\"{child}\", the default without a <rodchain:tip>) or remove its joint", f.link)));
         }
     }
     let model_inextensible = f.model.is_some_and(|m| !m.is_extensible());
@@ -260,76 +202,27 @@ fn check_holds(
         .translation
         .vector)
         .norm();
+    let strain = SolveParams::default().max_axial_strain;
     let (reach, attribute, what) = match tip {
-        TipPlan::Guide { total_length, .. } => {
-            (*total_length, "total_length", "the rod's total length")
-        }
+        TipPlan::Guide { total_length, .. } => (
+            *total_length,
+            "total_length",
+            "the rod's total length".to_string(),
+        ),
         _ => (
-            rod.length * (1.0 + LOAD_STRAIN),
+            rod.length * (1.0 + strain),
             "xyz",
-            "the rod's length (+1 %)",
+            format!("the rod's length (+{} %)", 100.0 * strain),
         ),
     };
     if distance > reach {
-        return Err(err(&site, attribute, format!("the tip frame on `{link}` is {distance:.6} m from the rod's base at load, beyond {what}, {reach:.6} m: the rod cannot reach it")));
+        return Err(err(tip_site(f), attribute, format!("the tip frame on `{link}` is {distance:.6} m from the rod's base at load, beyond {what}, {reach:.6} m: the rod cannot reach it")));
     }
     Ok(())
 }
 
-/// The axial strain a held tip may ask of the rod at load (as `SolveParams::max_axial_strain`
-/// by default).
-const LOAD_STRAIN: f64 = 0.01;
-
-/// The tip of `f`: its `<rodchain:tip>`, or by default a clamp to the link's child (at the
-/// rod's straight tip, so that the rod is unstressed at load), or a free, unloaded end.
-fn tip_plan(
-    f: &FlexibleLink,
-    rod: &Rod,
-    child: Option<&str>,
-    tree: &Tree,
-    err: &dyn Fn(Option<&str>, String) -> UrdfError,
-) -> Result<TipPlan, UrdfError> {
-    let Some(tip) = &f.tip else {
-        return Ok(match child {
-            Some(c) => {
-                // child_from_tip = child_from_rod · rod_from_tip, rod_from_tip = translation L along z
-                let rod_from_child =
-                    tree.root_from_link[&f.link].inverse() * tree.root_from_link[c];
-                TipPlan::Clamp {
-                    link: c.to_string(),
-                    link_from_frame: rod_from_child.inverse()
-                        * Translation3::new(0.0, 0.0, rod.length),
-                }
-            }
-            None => TipPlan::Free {
-                load: Wrench::default(),
-                frame: LoadFrame::World,
-            },
-        });
-    };
-    let link = || {
-        tip.link
-            .clone()
-            .ok_or_else(|| err(Some("link"), "the tip needs a link".into()))
-    };
-    Ok(match tip.kind {
-        TipKind::Free => TipPlan::Free {
-            load: tip.load,
-            frame: tip.load_frame,
-        },
-        TipKind::Clamp => TipPlan::Clamp {
-            link: link()?,
-            link_from_frame: tip.link_from_frame,
-        },
-        TipKind::Pin => TipPlan::Pin {
-            link: link()?,
-            link_from_frame: tip.link_from_frame,
-        },
-        TipKind::Guide => TipPlan::Guide {
-            link: link()?,
-            link_from_frame: tip.link_from_frame,
-            total_length: tip.total_length.unwrap_or(rod.length),
-            carried: tip.carried.clone(),
-        },
-    })
+/// Where a message about the tip points: the `<rodchain:tip>`, or the `<rodchain:flexible>`
+/// when it has none.
+fn tip_site(f: &FlexibleLink) -> &XmlSite {
+    f.tip.as_ref().map_or(&f.site, |t| &t.site)
 }
