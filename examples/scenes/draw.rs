@@ -1,0 +1,108 @@
+//! Pictures of spatial scenes: polylines in world coordinates drawn in a 3-D projection
+//! (plotters' `Cartesian3d`, world z up) into an SVG file.
+#![allow(dead_code, reason = "shared by the examples; each uses part")]
+
+use std::ops::Range;
+
+use nalgebra::Point3;
+use plotters::prelude::*;
+
+/// A polyline in world coordinates \[m\].
+pub struct Line {
+    /// Its points, in order.
+    pub points: Vec<Point3<f64>>,
+    /// Its colour.
+    pub color: RGBColor,
+    /// Its width in pixels.
+    pub width: u32,
+    /// A legend entry, if any.
+    pub label: Option<String>,
+}
+
+impl Line {
+    /// A line without a legend entry.
+    pub fn new(points: Vec<Point3<f64>>, color: RGBColor, width: u32) -> Self {
+        Self {
+            points,
+            color,
+            width,
+            label: None,
+        }
+    }
+    /// The same line with a legend entry.
+    pub fn labelled(mut self, label: impl Into<String>) -> Self {
+        self.label = Some(label.into());
+        self
+    }
+}
+
+/// The world box a figure shows: x, y and z ranges \[m\].
+pub struct View {
+    /// World x.
+    pub x: Range<f64>,
+    /// World y.
+    pub y: Range<f64>,
+    /// World z (drawn vertical).
+    pub z: Range<f64>,
+    /// The projection's yaw (about the vertical) and pitch \[rad\].
+    pub yaw: f64,
+    /// See `yaw`.
+    pub pitch: f64,
+}
+
+/// The colour of the i-th of several snapshots (plotters' Palette99).
+pub fn snapshot_color(i: usize) -> RGBColor {
+    let c = Palette99::pick(i).to_rgba();
+    RGBColor(c.0, c.1, c.2)
+}
+
+/// Draws `lines` in the 3-D box `view` (world z up) into the SVG file `file`.
+pub fn figure(
+    file: &str,
+    title: &str,
+    view: &View,
+    lines: &[Line],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let root = SVGBackend::new(file, (760, 640)).into_drawing_area();
+    root.fill(&WHITE)?;
+    // plotters' 3-D charts draw their second axis vertical: pass (x, z, y)
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(10)
+        .build_cartesian_3d(view.x.clone(), view.z.clone(), view.y.clone())?;
+    chart.with_projection(|mut p| {
+        p.yaw = view.yaw;
+        p.pitch = view.pitch;
+        p.scale = 0.85;
+        p.into_matrix()
+    });
+    chart
+        .configure_axes()
+        .light_grid_style(BLACK.mix(0.08))
+        .max_light_lines(4)
+        .x_formatter(&|v| format!("x {v:.1}"))
+        .y_formatter(&|v| format!("z {v:.1}"))
+        .z_formatter(&|v| format!("y {v:.1}"))
+        .draw()?;
+    for line in lines {
+        let style = line.color.stroke_width(line.width);
+        let series = chart.draw_series(LineSeries::new(
+            line.points.iter().map(|p| (p.x, p.z, p.y)),
+            style,
+        ))?;
+        if let Some(label) = &line.label {
+            let c = line.color;
+            series
+                .label(label.as_str())
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], c.stroke_width(2)));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    root.present()?;
+    Ok(())
+}
