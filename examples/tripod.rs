@@ -1,0 +1,225 @@
+//! Loads `urdf/tripod.urdf` (three glass-fibre rods on lifted carriages holding a platform), moves the carriages along ramps, prints the platform's pose, checks the settled pose against an independent equilibrium by shooting, and measures the stepping envelope (`--envelope`).
+//!
+//! `cargo run --release --example tripod`: one JSON line every 0.25 s (the carriages'
+//! positions, the platform's position and rotation vector, the rods' Newton iterations), then
+//! the settled platform pose against the three rods' equilibrium with the platform's balance
+//! solved together by shooting. `--plot FILE.svg` draws the rods and platform before and after
+//! the move in 3-D projection. `--envelope [--steps N]` prints the stepping-envelope table
+//! (dt 1/60 and 1/240 s, step targets and 2 s ramps, 10⁴ steps a row by default).
+
+#[path = "scenes/draw.rs"]
+mod draw;
+#[path = "scenes/shooting.rs"]
+mod shooting;
+#[path = "scenes/tripod.rs"]
+mod tripod;
+
+use nalgebra::{Isometry3, Point3};
+use plotters::prelude::{RGBColor, BLACK};
+use rapier3d::prelude::{PhysicsWorld, Vector};
+use tripod::{Tripod, LIFTS, RODS};
+
+/// The carriages' move \[m\]: lift1 up, lift2 down, lift3 held.
+const MOVE: [f64; 3] = [0.03, -0.015, 0.0];
+/// The rods' length \[m\], the scale of the pose errors.
+const LENGTH: f64 = 0.4;
+
+fn world(dt: f64) -> PhysicsWorld {
+    let mut world = PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -9.81),
+        ..PhysicsWorld::default()
+    };
+    world.integration_parameters.dt = dt as f32;
+    world.integration_parameters.num_solver_iterations = 32;
+    world.integration_parameters.num_internal_pgs_iterations = 8;
+    world
+}
+
+/// The targets at time `t`: `ramp` seconds from 0 to [`MOVE`] (a step for 0).
+fn targets(ramp: f64, t: f64) -> [f64; 3] {
+    let s = if ramp > 0.0 { (t / ramp).min(1.0) } else { 1.0 };
+    MOVE.map(|m| m * s)
+}
+
+/// The platform pose's distance from the reference: |Δp|/L and the angle between them
+/// (rad; at the platform's radius 0.06 m an angle moves the tips by 0.15 L per rad).
+fn pose_error(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
+    (
+        (a.translation.vector - b.translation.vector).norm() / LENGTH,
+        (a.rotation.inverse() * b.rotation).angle(),
+    )
+}
+
+fn rotation_vector(p: &Isometry3<f64>) -> [f64; 3] {
+    let v = p.rotation.scaled_axis();
+    [v.x, v.y, v.z]
+}
+
+fn shapes(t: &Tripod) -> Vec<Vec<Point3<f64>>> {
+    RODS.iter()
+        .filter_map(|r| t.rods.by_name(r).and_then(|l| l.solution.as_ref()))
+        .map(|s| s.shape.clone())
+        .collect()
+}
+
+/// The platform's outline: its three clamps, closed.
+fn outline(t: &Tripod) -> Vec<Point3<f64>> {
+    let mut pts: Vec<Point3<f64>> = shapes(t).iter().filter_map(|s| s.last().copied()).collect();
+    if let Some(first) = pts.first().copied() {
+        pts.push(first);
+    }
+    pts
+}
+
+fn plot(file: &str, before: &Tripod, after: &Tripod) -> Result<(), Box<dyn std::error::Error>> {
+    let mut lines = Vec::new();
+    for (i, (t, name)) in [(before, "at load"), (after, "lift1 +30 mm, lift2 −15 mm")]
+        .iter()
+        .enumerate()
+    {
+        let c: RGBColor = draw::snapshot_color(i);
+        for (k, s) in shapes(t).into_iter().enumerate() {
+            let line = draw::Line::new(s, c, 3);
+            lines.push(if k == 0 { line.labelled(*name) } else { line });
+        }
+        lines.push(draw::Line::new(outline(t), c, 2));
+    }
+    for phi in [0.0_f64, 120.0, 240.0] {
+        let (x, y) = (0.15 * phi.to_radians().cos(), 0.15 * phi.to_radians().sin());
+        lines.push(draw::Line::new(
+            vec![Point3::new(x, y, 0.0), Point3::new(x, y, 0.3)],
+            BLACK,
+            2,
+        ));
+    }
+    let view = draw::View {
+        x: -0.2..0.2,
+        y: -0.2..0.2,
+        z: 0.0..0.6,
+        yaw: 0.5,
+        pitch: 0.25,
+    };
+    draw::figure(
+        file,
+        "The tripod: rods and platform before and after a move",
+        &view,
+        &lines,
+    )
+}
+
+/// One envelope row: `steps` steps at `dt` with a step (`ramp` 0) or a ramp.
+fn envelope_row(dt: f64, ramp: f64, steps: usize) -> Result<String, String> {
+    let mut t = Tripod::load(world(dt))?;
+    let (mut failed, mut iterations, mut bounded) = (0, Vec::with_capacity(steps), true);
+    let (mut rods_s, mut world_s) = (0.0, 0.0);
+    let start = t.platform().translation.vector;
+    for step in 0..steps {
+        let report = t.step(&targets(ramp, step as f64 * dt))?;
+        failed += report.failed;
+        iterations.push(report.max_iterations);
+        rods_s += report.solve_seconds;
+        world_s += report.world_seconds;
+        let p = t.platform().translation.vector;
+        bounded &= p.iter().all(|c| c.is_finite()) && (p - start).norm() < 0.2;
+        if !bounded {
+            break;
+        }
+    }
+    iterations.sort_unstable();
+    let (pose, _) = t.reference()?;
+    let (dp, angle) = pose_error(&t.platform(), &pose);
+    let n = iterations.len() as f64;
+    let drive = if ramp > 0.0 {
+        format!("ramp {ramp} s")
+    } else {
+        "step".into()
+    };
+    let options: Vec<String> = LIFTS
+        .iter()
+        .zip(MOVE)
+        .filter(|(_, m)| *m != 0.0)
+        .map(|(j, m)| {
+            if ramp > 0.0 {
+                format!("--ramp {j}={m}@{ramp}")
+            } else {
+                format!("--target {j}={m}")
+            }
+        })
+        .collect();
+    Ok(format!(
+        "| tripod | 1/{:.0} | {drive} | {} | {} | {failed} | {} | {} | {dp:.1e} / {angle:.1e} | {:.1e} | {:.0} | {:.0} | `rodchain simulate {} --dt {dt} --steps {steps} {}` |",
+        1.0 / dt,
+        iterations.len(),
+        if bounded { "yes" } else { "no" },
+        iterations.last().copied().unwrap_or(0),
+        iterations.get(iterations.len() / 2).copied().unwrap_or(0),
+        t.balance(),
+        1e6 * rods_s / n,
+        1e6 * world_s / n,
+        tripod::FILE,
+        options.join(" ")
+    ))
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let value = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .and_then(|i| args.get(i + 1))
+    };
+    if args.iter().any(|a| a == "--envelope") {
+        let steps = value("--steps")
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(10_000);
+        println!("| scene | dt (s) | drive | steps | bounded | failed rod steps | max iterations | median | settled pose − reference: \\|Δp\\|/L / angle (rad) | balance residual / weight | rods (µs/step) | rapier (µs/step) | reproduce with |");
+        println!("|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---|");
+        for dt in [1.0 / 60.0, 1.0 / 240.0] {
+            for ramp in [0.0, 2.0] {
+                println!("{}", envelope_row(dt, ramp, steps)?);
+            }
+        }
+        return Ok(());
+    }
+    let dt = 1.0 / 60.0;
+    let mut t = Tripod::load(world(dt))?;
+    let mut before = Tripod::load(world(dt))?;
+    before.step(&[0.0; 3])?;
+    let steps = (std::env::var("SECS")
+        .ok()
+        .and_then(|v| v.parse::<f64>().ok())
+        .unwrap_or(10.0)
+        / dt) as usize;
+    for step in 1..=steps {
+        let time = step as f64 * dt;
+        let report = t.step(&targets(2.0, time - 1.0).map(|v| if time < 1.0 { 0.0 } else { v }))?;
+        if report.failed > 0 {
+            eprintln!("tripod: a rod failed at step {step}");
+        }
+        if step % 15 == 0 {
+            let p = t.platform();
+            println!(
+                "{{\"time\": {time:.3}, \"lifts\": {:?}, \"platform\": {:?}, \"rotation_vector\": {:?}, \"iterations\": {}}}",
+                t.lifts(),
+                p.translation.vector.as_slice(),
+                rotation_vector(&p),
+                report.max_iterations
+            );
+        }
+    }
+    let (pose, residual) = t.reference()?;
+    let (dp, angle) = pose_error(&t.platform(), &pose);
+    println!(
+        "settled platform {:?}, rotation vector {:?}; the shooting reference {:?}, {:?} (residual {residual:.1e}): |Δp|/L = {dp:.2e}, angle {angle:.2e} rad; balance residual {:.1e} of the weight",
+        t.platform().translation.vector.as_slice(),
+        rotation_vector(&t.platform()),
+        pose.translation.vector.as_slice(),
+        rotation_vector(&pose),
+        t.balance()
+    );
+    if let Some(file) = value("--plot") {
+        plot(file, &before, &t)?;
+        eprintln!("wrote {file}");
+    }
+    Ok(())
+}
