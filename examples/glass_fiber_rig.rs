@@ -116,33 +116,26 @@ fn figure(
     )
     .labelled("stand")];
     let names = [
-        "load pose P0",
+        "P0: loaded, a planar bend",
         "P1: bent both ways",
-        "P2: twisted",
-        "P3: the paper's wrench",
-        "settled",
+        "P2: twisted by 0.7 rad",
+        "P3: the paper's pose",
     ];
     for (i, (shape, arm)) in shapes.iter().zip(arms).enumerate() {
         let c = draw::snapshot_color(i);
-        let light = plotters::prelude::RGBColor((u16::from(c.0) + 2 * 200) as u8 / 3 + 0, c.1, c.2);
-        let _ = light;
-        lines.push(draw::Line::new(arm.clone(), c, 2));
+        // P2's rod lies almost on P1's: P1 is drawn wider, under it
+        let width = if i == 1 { 6 } else { 3 };
+        lines.push(draw::Line::new(arm.clone(), c, 1));
         lines.push(
-            draw::Line::new(shape.clone(), c, 3).labelled(names.get(i).copied().unwrap_or("")),
+            draw::Line::new(shape.clone(), c, width).labelled(names.get(i).copied().unwrap_or("")),
         );
     }
     let view = draw::View {
         x: -0.2..1.3,
         y: -0.9..0.4,
         z: 0.0..1.3,
-        yaw: std::env::var("YAW")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(-0.5),
-        pitch: std::env::var("PITCH")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(0.3),
+        yaw: -0.7,
+        pitch: 0.4,
     };
     draw::figure(
         file,

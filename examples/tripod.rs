@@ -3,26 +3,26 @@
 //! `cargo run --release --example tripod`: one JSON line every 0.25 s (the carriages'
 //! positions, the platform's position and rotation vector, the rods' Newton iterations), then
 //! the settled platform pose against the three rods' equilibrium with the platform's balance
-//! solved together by shooting. `--plot FILE.svg` draws the rods and platform before and after
-//! the move in 3-D projection. `--envelope [--steps N]` prints the stepping-envelope table
-//! (dt 1/60 and 1/240 s, step targets and 2 s ramps, 10⁴ steps a row by default).
+//! solved together by shooting. `--envelope [--steps N]` prints the stepping-envelope table
+//! (dt 1/60 and 1/240 s, step targets and 2 s ramps, 10⁴ steps a row by default; and the
+//! step without the carriages' force limit). The picture: `examples/scene_picture.rs`.
 
-#[path = "scenes/draw.rs"]
-mod draw;
 #[path = "scenes/shooting.rs"]
 mod shooting;
 #[path = "scenes/tripod.rs"]
 mod tripod;
 
-use nalgebra::{Isometry3, Point3};
-use plotters::prelude::{RGBColor, BLACK};
+use nalgebra::Isometry3;
 use rapier3d::prelude::{PhysicsWorld, Vector};
-use tripod::{Tripod, LIFTS, RODS};
+use tripod::{Tripod, LIFTS};
 
 /// The carriages' move \[m\]: lift1 up, lift2 down, lift3 held.
 const MOVE: [f64; 3] = [0.03, -0.015, 0.0];
 /// The rods' length \[m\], the scale of the pose errors.
 const LENGTH: f64 = 0.4;
+/// A run is bounded while the platform stays this close to where it started \[m\] (a step
+/// target without the carriages' force limit whips it 0.28 m out before it settles).
+const BOUND: f64 = 0.5;
 
 fn world(dt: f64) -> PhysicsWorld {
     let mut world = PhysicsWorld {
@@ -55,61 +55,53 @@ fn rotation_vector(p: &Isometry3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-fn shapes(t: &Tripod) -> Vec<Vec<Point3<f64>>> {
-    RODS.iter()
-        .filter_map(|r| t.rods.by_name(r).and_then(|l| l.solution.as_ref()))
-        .map(|s| s.shape.clone())
-        .collect()
-}
-
-/// The platform's outline: its three clamps, closed.
-fn outline(t: &Tripod) -> Vec<Point3<f64>> {
-    let mut pts: Vec<Point3<f64>> = shapes(t).iter().filter_map(|s| s.last().copied()).collect();
-    if let Some(first) = pts.first().copied() {
-        pts.push(first);
-    }
-    pts
-}
-
-fn plot(file: &str, before: &Tripod, after: &Tripod) -> Result<(), Box<dyn std::error::Error>> {
-    let mut lines = Vec::new();
-    for (i, (t, name)) in [(before, "at load"), (after, "lift1 +30 mm, lift2 −15 mm")]
-        .iter()
-        .enumerate()
-    {
-        let c: RGBColor = draw::snapshot_color(i);
-        for (k, s) in shapes(t).into_iter().enumerate() {
-            let line = draw::Line::new(s, c, 3);
-            lines.push(if k == 0 { line.labelled(*name) } else { line });
-        }
-        lines.push(draw::Line::new(outline(t), c, 2));
-    }
-    for phi in [0.0_f64, 120.0, 240.0] {
-        let (x, y) = (0.15 * phi.to_radians().cos(), 0.15 * phi.to_radians().sin());
-        lines.push(draw::Line::new(
-            vec![Point3::new(x, y, 0.0), Point3::new(x, y, 0.3)],
-            BLACK,
-            2,
-        ));
-    }
-    let view = draw::View {
-        x: -0.2..0.2,
-        y: -0.2..0.2,
-        z: 0.0..0.6,
-        yaw: 0.5,
-        pitch: 0.25,
-    };
-    draw::figure(
-        file,
-        "The tripod: rods and platform before and after a move",
-        &view,
-        &lines,
-    )
+/// A variant of the shipped file.
+#[derive(Clone, Copy, PartialEq)]
+enum Variant {
+    Shipped,
+    /// The carriages' motors without `max_force`.
+    Unlimited,
+    /// The rods with `coupling="explicit"`.
+    Explicit,
 }
 
 /// One envelope row: `steps` steps at `dt` with a step (`ramp` 0) or a ramp.
-fn envelope_row(dt: f64, ramp: f64, steps: usize) -> Result<String, String> {
-    let mut t = Tripod::load(world(dt))?;
+fn envelope_row(dt: f64, ramp: f64, steps: usize, variant: Variant) -> Result<String, String> {
+    let shipped = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(tripod::FILE),
+    )
+    .map_err(|e| e.to_string())?;
+    let (label, text) = match variant {
+        Variant::Shipped => ("tripod", shipped),
+        Variant::Unlimited => (
+            "tripod, no force limit",
+            shipped.replace(" max_force=\"20\"", ""),
+        ),
+        Variant::Explicit => (
+            "tripod, explicit coupling",
+            shipped.replace("segments=\"50\"", "segments=\"50\" coupling=\"explicit\""),
+        ),
+    };
+    let drive = if ramp > 0.0 {
+        format!("ramp {ramp} s")
+    } else {
+        "step".into()
+    };
+    let mut w = world(dt);
+    let (rods, scene) = match Tripod::load_text(&mut w, Some(&text)) {
+        Ok(loaded) => loaded,
+        Err(e) => {
+            return Ok(format!(
+                "| {label} | 1/{:.0} | {drive} | — | refused at load: {e} | | | | | | | | |",
+                1.0 / dt
+            ))
+        }
+    };
+    let mut t = Tripod {
+        world: w,
+        rods,
+        scene,
+    };
     let (mut failed, mut iterations, mut bounded) = (0, Vec::with_capacity(steps), true);
     let (mut rods_s, mut world_s) = (0.0, 0.0);
     let start = t.platform().translation.vector;
@@ -120,14 +112,23 @@ fn envelope_row(dt: f64, ramp: f64, steps: usize) -> Result<String, String> {
         rods_s += report.solve_seconds;
         world_s += report.world_seconds;
         let p = t.platform().translation.vector;
-        bounded &= p.iter().all(|c| c.is_finite()) && (p - start).norm() < 0.2;
+        bounded &= p.iter().all(|c| c.is_finite()) && (p - start).norm() < BOUND;
         if !bounded {
             break;
         }
     }
     iterations.sort_unstable();
-    let (pose, _) = t.reference()?;
-    let (dp, angle) = pose_error(&t.platform(), &pose);
+    let settled = match t.reference() {
+        Ok((pose, _)) => {
+            let (dp, angle) = pose_error(&t.platform(), &pose);
+            format!("{dp:.1e} / {angle:.1e}")
+        }
+        Err(e) => format!(
+            "no reference: {e} (platform at {:.4?}, rotation vector {:.3?})",
+            t.platform().translation.vector.as_slice(),
+            rotation_vector(&t.platform())
+        ),
+    };
     let n = iterations.len() as f64;
     let drive = if ramp > 0.0 {
         format!("ramp {ramp} s")
@@ -146,8 +147,17 @@ fn envelope_row(dt: f64, ramp: f64, steps: usize) -> Result<String, String> {
             }
         })
         .collect();
+    let command = if variant == Variant::Shipped {
+        format!(
+            "`rodchain simulate {} --dt {dt} --steps {steps} {}`",
+            tripod::FILE,
+            options.join(" ")
+        )
+    } else {
+        "(a variant of the shipped file, made in this example)".into()
+    };
     Ok(format!(
-        "| tripod | 1/{:.0} | {drive} | {} | {} | {failed} | {} | {} | {dp:.1e} / {angle:.1e} | {:.1e} | {:.0} | {:.0} | `rodchain simulate {} --dt {dt} --steps {steps} {}` |",
+        "| {label} | 1/{:.0} | {drive} | {} | {} | {failed} | {} | {} | {settled} | {:.1e} | {:.0} | {:.0} | {command} |",
         1.0 / dt,
         iterations.len(),
         if bounded { "yes" } else { "no" },
@@ -156,8 +166,6 @@ fn envelope_row(dt: f64, ramp: f64, steps: usize) -> Result<String, String> {
         t.balance(),
         1e6 * rods_s / n,
         1e6 * world_s / n,
-        tripod::FILE,
-        options.join(" ")
     ))
 }
 
@@ -176,20 +184,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---|");
         for dt in [1.0 / 60.0, 1.0 / 240.0] {
             for ramp in [0.0, 2.0] {
-                println!("{}", envelope_row(dt, ramp, steps)?);
+                println!("{}", envelope_row(dt, ramp, steps, Variant::Shipped)?);
             }
         }
+        for dt in [1.0 / 60.0, 1.0 / 240.0] {
+            println!("{}", envelope_row(dt, 0.0, steps, Variant::Unlimited)?);
+        }
+        println!(
+            "{}",
+            envelope_row(1.0 / 60.0, 0.0, steps, Variant::Explicit)?
+        );
         return Ok(());
     }
     let dt = 1.0 / 60.0;
     let mut t = Tripod::load(world(dt))?;
-    let mut before = Tripod::load(world(dt))?;
-    before.step(&[0.0; 3])?;
-    let steps = (std::env::var("SECS")
-        .ok()
-        .and_then(|v| v.parse::<f64>().ok())
-        .unwrap_or(10.0)
-        / dt) as usize;
+    // 1 s at rest, the 2 s ramp, 7 s to settle (the platform's slowest mode decays in ~0.7 s)
+    let steps = (10.0 / dt) as usize;
     for step in 1..=steps {
         let time = step as f64 * dt;
         let report = t.step(&targets(2.0, time - 1.0).map(|v| if time < 1.0 { 0.0 } else { v }))?;
@@ -217,9 +227,5 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         rotation_vector(&pose),
         t.balance()
     );
-    if let Some(file) = value("--plot") {
-        plot(file, &before, &t)?;
-        eprintln!("wrote {file}");
-    }
     Ok(())
 }

@@ -36,7 +36,9 @@ impl Line {
     }
 }
 
-/// The world box a figure shows: x, y and z ranges \[m\].
+/// The world box a figure shows: x, y and z ranges \[m\]; every line also casts a grey
+/// shadow straight down onto the box's floor (z = `z.start`), which tells depth in the
+/// projection.
 pub struct View {
     /// World x.
     pub x: Range<f64>,
@@ -84,6 +86,13 @@ pub fn figure(
         .y_formatter(&|v| format!("z {v:.1}"))
         .z_formatter(&|v| format!("y {v:.1}"))
         .draw()?;
+    let floor = view.z.start;
+    for line in lines {
+        chart.draw_series(LineSeries::new(
+            line.points.iter().map(|p| (p.x, floor, p.y)),
+            BLACK.mix(0.18).stroke_width(line.width.min(2)),
+        ))?;
+    }
     for line in lines {
         let style = line.color.stroke_width(line.width);
         let series = chart.draw_series(LineSeries::new(

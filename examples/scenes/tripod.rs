@@ -191,11 +191,16 @@ impl Reference {
             .collect();
         let platform = tips[0].pose * self.platform_from_tip[0].inverse();
         let mut out = Vec::with_capacity(18);
-        for i in 1..3 {
+        for ((tip, rod), platform_from_tip) in tips
+            .iter()
+            .zip(&self.rods)
+            .zip(&self.platform_from_tip)
+            .skip(1)
+        {
             out.extend(pose_error(
-                &tips[i].pose,
-                &(platform * self.platform_from_tip[i]),
-                self.rods[i].rod.length,
+                &tip.pose,
+                &(platform * platform_from_tip),
+                rod.rod.length,
             ));
         }
         // the rods apply −n(L), −m(L) to the platform at their tips
