@@ -6,7 +6,8 @@
 //! `--steps N` (default: the path and 4 s of hold), `--every N` (print every N-th step),
 //! `--plot FILE.svg` (the deformed rod at each pose, with the arm, in 3-D projection),
 //! `--targets` (the motor targets of each pose, for the file and for `rodchain simulate
-//! --ramp`, then exit).
+//! --ramp`, then exit), `--other-wrist` (P3 with the wrist's other solution, which leaves the
+//! rod on another equilibrium at the same pose), `--hz N`, `--sweeps N`.
 
 #[path = "scenes/draw.rs"]
 mod draw;
@@ -29,6 +30,7 @@ struct Args {
     targets: bool,
     sweeps: usize,
     dt: f64,
+    other_wrist: bool,
 }
 
 fn parse() -> Result<Args, String> {
@@ -39,6 +41,7 @@ fn parse() -> Result<Args, String> {
         targets: false,
         sweeps: 8,
         dt: 1.0 / 60.0,
+        other_wrist: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
@@ -51,11 +54,12 @@ fn parse() -> Result<Args, String> {
             "--every" => args.every = number("--every")?.max(1),
             "--plot" => args.plot = Some(it.next().ok_or("--plot needs a file name")?),
             "--targets" => args.targets = true,
+            "--other-wrist" => args.other_wrist = true,
             "--sweeps" => args.sweeps = number("--sweeps")?,
             "--hz" => args.dt = 1.0 / number("--hz")? as f64,
             "-h" | "--help" => {
                 return Err(
-                    "usage: glass_fiber_rig [--steps N] [--every N] [--hz 60] [--sweeps 8] [--plot FILE.svg] [--targets]"
+                    "usage: glass_fiber_rig [--steps N] [--every N] [--hz 60] [--sweeps 8] [--plot FILE.svg] [--targets] [--other-wrist]"
                         .into(),
                 )
             }
@@ -164,6 +168,18 @@ fn settled_checks(rig: &Rig, mean_torque: &[f64]) -> Result<(), Box<dyn std::err
             rig_checks::relative(&w.wrench, &all[0].wrench)
         );
     }
+    if let [scene, _, fine, reissner, ..] = all.as_slice() {
+        let (a, b) = (&scene.wrench, &fine.wrench);
+        let richardson = rodchain::math::Wrench::new(
+            b.moment + (b.moment - a.moment) / 3.0,
+            b.force + (b.force - a.force) / 3.0,
+        );
+        println!(
+            "  the Richardson pair (n, 2n) against Reissner: {:.1e}; the scene's n against it: {:.1e}",
+            rig_checks::relative(&richardson, &reissner.wrench),
+            rig_checks::relative(a, &reissner.wrench)
+        );
+    }
     println!("The load problem: the tip under the sensor's wrench and the rod's weight:");
     let poses = rig_checks::tip_poses(rig)?;
     for p in &poses {
@@ -224,7 +240,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Ok(());
     }
     let dt = f64::from(rig.world.integration_parameters.dt);
-    let waypoints = rig.waypoints()?;
+    let waypoints = rig.waypoints_with(args.other_wrist)?;
     let steps = args
         .steps
         .unwrap_or(((3.0 * LEG_SECONDS + HOLD_SECONDS) / dt).round() as usize);

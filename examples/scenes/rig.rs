@@ -185,6 +185,11 @@ impl Rig {
     /// (a clamped rod's pose does not fix its equilibrium), which `solve` from the straight
     /// rod does not find.
     pub fn waypoints(&self) -> Result<[Vec<f64>; 4], String> {
+        self.waypoints_with(false)
+    }
+
+    /// [`Rig::waypoints`], or with `other_wrist` the wrist's other solution at P3.
+    pub fn waypoints_with(&self, other_wrist: bool) -> Result<[Vec<f64>; 4], String> {
         let p0 = vec![0.0; 6];
         let p1 = vec![0.4, 0.0, 0.25, 0.0, 0.0, 0.0];
         let p2 = vec![0.4, 0.0, 0.25, 0.0, 0.0, -0.7];
@@ -202,7 +207,7 @@ impl Rig {
         }
         // the spherical wrist's other solution; keep the one with a5 > 0 (see above)
         let wrap = |a: f64| (a + PI).rem_euclid(TAU) - PI;
-        let p3 = if q[4] > 0.0 {
+        let p3 = if (q[4] > 0.0) != other_wrist {
             q
         } else {
             vec![q[0], q[1], q[2], wrap(q[3] + PI), -q[4], wrap(q[5] + PI)]

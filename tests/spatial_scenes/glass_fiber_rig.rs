@@ -92,12 +92,13 @@ fn rig_settles_where_the_pose_case_shooting_and_virtual_work_put_it() {
         fine.moment + (fine.moment - scene.moment) / 3.0,
         fine.force + (fine.force - scene.force) / 3.0,
     );
+    // (measured 2.4e-6: the pair's error is fourth order, the shooting's ~1e-12)
     assert!(
-        relative(&extrapolated, reissner) < 0.1 * estimate,
+        relative(&extrapolated, reissner) < 5e-5,
         "Richardson {extrapolated:?} against Reissner {reissner:?}"
     );
     // inextensible (the paper's model) against extensible: the axial strain F/EA ~ 3e-6
-    // changes the wrench at this pose by 1.3e-4 (measured), far below the chain's n = 80
+    // changes the wrench at this pose by 2.4e-4 (measured), far below the chain's n = 80
     // error and the paper's measurement (eq. 23 differs from its prediction by 1e-1)
     assert!(
         relative(kirchhoff, reissner) < 1e-3,
