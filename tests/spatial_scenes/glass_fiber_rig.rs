@@ -71,7 +71,7 @@ fn rig_settles_where_the_pose_case_shooting_and_virtual_work_put_it() {
     let n = rig.rod().segments;
     // the pose case, solved cold at the poses rapier holds now: the same equilibrium (the
     // other wrist solution leaves the rod on another branch, and this fails at 2e0); the
-    // bodies' f32 jitter since the scene's last solve moves the wrench by ~5e-6 (measured)
+    // bodies' f32 jitter since the scene's last solve moves the wrench by ~1e-6 (measured)
     let same = wrench_named(&all, &format!("solve (thin-extensible, n = {n})"));
     assert!(
         relative(scene, same) < 1e-4,
@@ -121,15 +121,16 @@ fn rig_settles_where_the_pose_case_shooting_and_virtual_work_put_it() {
     let local = Wrench::new(axes * k.moment, axes * k.force);
     let (m, f) = PAPER_PREDICTED;
     let paper = Wrench::new(m.into(), f.into());
-    // F_p's three digits are 2e-3 of it; the arm's settled pose error ~1e-5 m adds ~1e-3
+    // P3 is defined by F_p's printed digits, so only the arm's settled pose error (the f32
+    // poses, the integral term's remainder: ~1e-5 m at the tip) separates them: 1.1e-4
     assert!(
-        relative(&local, &paper) < 5e-3,
+        relative(&local, &paper) < 1e-3,
         "{local:?} against F_p {paper:?}"
     );
     // the motors: rapier's torque (averaged over the hold's last 2 s: a step's readout
     // jitters by ~10 % of a1's 0.47 N·m) against −Jᵀ·W of the arm's own kinematics within
-    // 1 % (measured: 2e-3 on a1, below 6e-4 on the others), and the two statics against each
-    // other to 1e-5 (rapier's f32 poses against the file's f64 geometry)
+    // 1 % (measured: 1.0e-3 on a1, 3.1e-4 on a5, below 4e-5 on the others), and the two
+    // statics against each other to 1e-5 (rapier's f32 poses against the file's f64 geometry)
     for t in joint_torques(rig, &r.mean_torque).expect("torques") {
         assert!(
             (t.motor - t.virtual_work).abs() < 1e-2 * t.virtual_work.abs(),

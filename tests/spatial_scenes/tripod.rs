@@ -60,7 +60,8 @@ fn distance(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
 /// Step targets and 2 s ramps at 60 and 240 Hz. The platform settles (its slowest mode, the
 /// rods' bending under the springs' damping, decays with a time constant of ~0.7 s, so 8 s
 /// take a 3 cm move below 1e-5 m) at the pose of the independent equilibrium to 1e-4 L in
-/// position and 1e-4 rad in rotation (measured 2e-6 L and 2e-6 rad at n = 50; the chain's
+/// position and 1e-4 rad in rotation (measured 2e-6 to 5e-6 L and 5e-7 to 6e-6 rad at n = 50
+/// over the four runs; the chain's
 /// 1/n² error on rods bent by ~0.2 rad and the f32 poses, ~1e-7 m, are below that).
 #[test]
 fn tripod_platform_settles_at_the_rods_shooting_equilibrium_at_60_and_240_hz() {
