@@ -27,6 +27,7 @@ mod error;
 mod explicit;
 mod handle;
 mod link;
+mod parallel;
 mod problem;
 mod rods;
 mod shape;

@@ -1,13 +1,15 @@
-//! The joints the extension adds after rapier3d-urdf has built the tree: loop closures
-//! and motors.
+//! The joints the extension adds after rapier3d-urdf has built the tree (steps 3 and 4 of
+//! [`insert`](crate::urdf::insert())): loop closures and motors. Part of the `insert` layer.
 
-use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+use nalgebra::Isometry3;
 use rapier3d::prelude::{GenericJointBuilder, JointAxesMask, MotorModel, PhysicsWorld};
 
-use super::extension::{LoopJointKind, MotorKind};
-use super::plan::Plan;
-use super::scene::{JointDof, UrdfScene};
 use crate::rapier::convert::na_to_pose;
+use crate::urdf::extension::MotorKind;
+use crate::urdf::frames::axis_basis;
+use crate::urdf::joint_type::{loop_joint_type, mobility, JointDof, Mobility};
+use crate::urdf::plan::Plan;
+use crate::urdf::scene::UrdfScene;
 
 /// Inserts every `<rodchain:loop_joint>` as an impulse joint from the parent link (body 1)
 /// to the child link (body 2).
@@ -21,17 +23,13 @@ pub(crate) fn insert_loop_joints(
     // frame 1 = origin · axis basis, on the parent; frame 2 is the same frame seen from the
     // child at the assembled poses, so that the joint holds at load
     for l in &plan.loops {
-        let (mask, dof) = match l.kind {
-            LoopJointKind::Revolute | LoopJointKind::Continuous => (
-                JointAxesMask::LOCKED_REVOLUTE_AXES,
-                Some(JointDof::Revolute),
-            ),
-            LoopJointKind::Prismatic => (
-                JointAxesMask::LOCKED_PRISMATIC_AXES,
-                Some(JointDof::Prismatic),
-            ),
-            LoopJointKind::Fixed => (JointAxesMask::LOCKED_FIXED_AXES, None),
-            LoopJointKind::Spherical => (JointAxesMask::LOCKED_SPHERICAL_AXES, None),
+        let moves = mobility(&loop_joint_type(l.kind));
+        let mask = match moves {
+            Mobility::Fixed => JointAxesMask::LOCKED_FIXED_AXES,
+            Mobility::One(JointDof::Revolute) => JointAxesMask::LOCKED_REVOLUTE_AXES,
+            Mobility::One(JointDof::Prismatic) => JointAxesMask::LOCKED_PRISMATIC_AXES,
+            // the one loop joint type with several coordinates is `spherical`
+            Mobility::Several => JointAxesMask::LOCKED_SPHERICAL_AXES,
         };
         let parent_from_frame = l.parent_from_joint * axis_basis(&l.axis);
         let child_from_frame =
@@ -46,7 +44,7 @@ pub(crate) fn insert_loop_joints(
                 .impulse_joints
                 .insert(scene.links[&l.parent], scene.links[&l.child], joint, true);
         scene.joints.insert(l.name.clone(), h);
-        if let Some(dof) = dof {
+        if let Some(dof) = moves.dof() {
             scene.joint_dofs.insert(l.name.clone(), dof);
         }
     }
@@ -82,14 +80,4 @@ pub(crate) fn apply_motors(world: &mut PhysicsWorld, plan: &Plan, scene: &mut Ur
         scene.motors.insert(m.joint.clone(), handle);
         scene.motor_kinds.insert(m.joint.clone(), m.kind);
     }
-}
-
-/// The frame whose x axis is `axis`: the minimal rotation taking x to it, as rapier3d-urdf
-/// builds its joint frames (`GenericJoint::complete_ang_frame`).
-fn axis_basis(axis: &Vector3<f64>) -> Isometry3<f64> {
-    let rotation = UnitQuaternion::rotation_between(&Vector3::x(), axis).unwrap_or_else(|| {
-        // axis = −x: half a turn about z
-        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI)
-    });
-    Isometry3::from_parts(nalgebra::Translation3::identity(), rotation)
 }
