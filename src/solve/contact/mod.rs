@@ -68,6 +68,8 @@ pub struct ContactSolution {
     pub contacts: Vec<ContactForce>,
     /// The unknowns, for a warm start of the next solve.
     pub state: ContactState,
+    /// The most contacts active in one Newton step of the last iteration.
+    pub most_active: usize,
 }
 
 impl ContactSolution {
@@ -135,7 +137,7 @@ fn follow(
 ) -> Result<(Reached, usize), SolveError> {
     let mut x = ContactState::straight(system, env.obstacles.len());
     let (mut lambda, mut step, mut steps) = (0.0_f64, 1.0_f64, 0);
-    let mut last_failure = None;
+    let mut last_failure: Option<super::newton::Failure>;
     loop {
         let target = (lambda + step).min(1.0);
         match newton(system, env, target, x.clone(), params, budget) {
@@ -158,7 +160,7 @@ fn follow(
             }
         }
     }
-    let f = last_failure.map_or_else(
+    let f = last_failure.take().map_or_else(
         || ("no continuation step converged".to_string(), f64::MAX),
         |f| (f.reason, f.residual),
     );
@@ -237,6 +239,7 @@ fn finish(
     Ok(ContactSolution {
         solution,
         contacts,
+        most_active: reached.most_active,
         state: reached.state,
     })
 }

@@ -23,8 +23,6 @@ pub(crate) struct Reached {
     pub(crate) state: ContactState,
     /// Its evaluation.
     pub(crate) eval: ContactEval,
-    /// Iterations taken.
-    pub(crate) iterations: usize,
     /// ‖r‖∞ at every iteration.
     pub(crate) history: Vec<f64>,
     /// The largest number of active pairs in a step.
@@ -78,7 +76,6 @@ pub(crate) fn newton(
             return Ok(Reached {
                 state: x,
                 eval: ce,
-                iterations: iteration,
                 history,
                 most_active,
             });
@@ -124,7 +121,6 @@ pub(crate) fn newton(
                     return Ok(Reached {
                         state: x,
                         eval: ce,
-                        iterations: iteration + 1,
                         history,
                         most_active,
                     });
