@@ -4,6 +4,9 @@
 
 mod common;
 
+#[cfg(feature = "rapier")]
+#[path = "contact/ball.rs"]
+mod ball;
 #[path = "contact/cylinder.rs"]
 mod cylinder;
 #[path = "contact/floor.rs"]

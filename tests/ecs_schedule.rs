@@ -83,6 +83,7 @@ fn scene() -> Scene {
             body_from_frame: Isometry3::identity(),
         }),
         coupling: Coupling::Implicit,
+        contact: None,
     };
     let rod = spawn_rod_link(&mut world, desc).expect("the rod link inserts");
     let mut schedule = Schedule::new(PhysicsTick);

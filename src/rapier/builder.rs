@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Translation3};
 use rapier3d::prelude::{PhysicsWorld, Pose, RigidBodyHandle, Vector};
 
 use super::convert::{pose_to_na, vector_to_na};
-use super::link::{Attachment, Coupling, LinkTip, RodLinkDesc, RodResolution};
+use super::link::{Attachment, Coupling, LinkTip, RodContact, RodLinkDesc, RodResolution};
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Rod};
 use crate::solve::LoadFrame;
@@ -36,6 +36,7 @@ pub struct RodLinkBuilder {
     resolution: RodResolution,
     weight: bool,
     coupling: Coupling,
+    contact: Option<RodContact>,
 }
 
 impl RodLinkBuilder {
@@ -57,7 +58,23 @@ impl RodLinkBuilder {
             resolution: RodResolution::Segments(50),
             weight: true,
             coupling: Coupling::Implicit,
+            contact: None,
         }
+    }
+
+    /// The rod collides with the world's colliders (default: it does not): contact forces
+    /// from the colliders near it enter its equilibrium and go back to their bodies
+    /// (`docs/contact.md`). [`RodContact::for_section`] gives the defaults.
+    pub fn contact(mut self, contact: RodContact) -> Self {
+        self.contact = Some(contact);
+        self
+    }
+
+    /// [`RodLinkBuilder::contact`] with the defaults for the rod's section (`true`), or no
+    /// collision (`false`).
+    pub fn collides(mut self, on: bool) -> Self {
+        self.contact = on.then(|| RodContact::for_section(&self.rod.section));
+        self
     }
 
     /// A rod from `base` whose tip frame is clamped to `tip`.
@@ -217,6 +234,7 @@ impl RodLinkBuilder {
             },
             tip,
             coupling: self.coupling,
+            contact: self.contact,
         }
     }
 }

@@ -1,12 +1,13 @@
 //! A rod link: its description (plain data) and its state between steps.
 
 use nalgebra::Isometry3;
-use rapier3d::prelude::{ImpulseJointHandle, RigidBodyHandle};
+use rapier3d::prelude::{ColliderHandle, ImpulseJointHandle, InteractionGroups, RigidBodyHandle};
 
 use super::error::StepError;
+use crate::contact::Environment;
 use crate::math::Wrench;
-use crate::rod::{ElementModel, Rod};
-use crate::solve::{LoadFrame, Problem, Solution, SolveParams, State};
+use crate::rod::{ElementModel, Rod, Section};
+use crate::solve::{ContactForce, ContactState, LoadFrame, Problem, Solution, SolveParams, State};
 
 /// A frame fixed on a rigid body: `body_from_frame` is its pose in the body's local frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -98,6 +99,9 @@ pub struct RodLinkDesc {
     pub tip: LinkTip,
     /// How the wrench reaches the bodies ([`Coupling::default`] is [`Coupling::Implicit`]).
     pub coupling: Coupling,
+    /// Whether and how the rod collides with the world's colliders (`None`: it passes
+    /// through them; [`RodLinkBuilder`](super::RodLinkBuilder) leaves it off unless told).
+    pub contact: Option<RodContact>,
 }
 
 /// A rod link in a world: its description, resolved discretisation and last state.
@@ -129,6 +133,10 @@ pub struct RodLink {
     pub(crate) solved_base: Option<Isometry3<f64>>,
     /// The problem posed by this step's poses, until it is solved.
     pub(crate) pending: Option<Pending>,
+    /// The contacts of the last good solution (a colliding rod).
+    pub contacts: Vec<WorldContact>,
+    /// The colliders of the last contact solve, in order, and its unknowns.
+    pub(crate) contact_warm: Option<(Vec<ColliderHandle>, ContactState)>,
 }
 
 /// A problem posed from the world, waiting to be solved (apart from the world, so that the
@@ -141,6 +149,8 @@ pub(crate) struct Pending {
     pub(crate) params: SolveParams,
     /// base_from_tip at these poses.
     pub(crate) relative: Option<Isometry3<f64>>,
+    /// The colliders near a colliding rod, as obstacles.
+    pub(crate) surroundings: Option<Surroundings>,
 }
 
 impl RodLink {
@@ -161,4 +171,47 @@ impl RodLink {
     pub fn effective_length(&self) -> Option<f64> {
         self.solution.as_ref().map(|s| s.state.length)
     }
+}
+
+/// How a rod collides (`RodLinkBuilder::contact`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RodContact {
+    /// r \[m\], the radius of the tube the colliders see (default: the section's
+    /// equivalent radius 2√(I/A), a circle's own).
+    pub radius: f64,
+    /// The rod's collision groups, tested against each collider's (default: all).
+    pub groups: InteractionGroups,
+    /// How far from the tube a collider is looked for, as a fraction of the rod's length
+    /// (default 0.1): what the rod may move towards it in one step.
+    pub reach: f64,
+}
+
+impl RodContact {
+    /// The defaults for a rod of this section.
+    pub fn for_section(section: &Section) -> Self {
+        let radius = 2.0 * (section.ixx.max(section.iyy) / section.area).sqrt();
+        Self {
+            radius,
+            groups: InteractionGroups::all(),
+            reach: 0.1,
+        }
+    }
+}
+
+/// One contact of a rod with a collider, in W.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldContact {
+    /// The collider touched.
+    pub collider: ColliderHandle,
+    /// Its body, if it has one (the reaction −`force` goes to it).
+    pub body: Option<RigidBodyHandle>,
+    /// The contact as the solve found it (point, normal, the force on the rod).
+    pub contact: ContactForce,
+}
+
+/// The obstacles a colliding link sees at this step, with their colliders in order.
+#[derive(Clone, Debug)]
+pub(crate) struct Surroundings {
+    pub(crate) environment: Environment,
+    pub(crate) colliders: Vec<(ColliderHandle, Option<RigidBodyHandle>)>,
 }

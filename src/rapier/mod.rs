@@ -18,9 +18,11 @@
 //! | `split`, `spring`, `explicit`, `substeps` | the coupling |
 //! | `shape` | [`RodShape`], the deformed rod with its material frames |
 //! | `contact` | the colliders near a rod, as obstacles ([`contact::nearby`]) |
+//! | `collide` | a colliding rod's step: its obstacles, warm contact state, reactions on the touched bodies |
 //! | `convert` | rapier's f32 types and nalgebra's f64 (re-exported from `contact::parry`) |
 
 mod builder;
+mod collide;
 pub mod contact;
 pub mod convert;
 mod error;
@@ -39,7 +41,9 @@ mod update;
 pub use builder::{IntoRodLink, RodLinkBuilder};
 pub use error::{LinkError, StepError};
 pub use handle::RodHandle;
-pub use link::{Attachment, Coupling, LinkTip, RodLink, RodLinkDesc, RodResolution};
+pub use link::{
+    Attachment, Coupling, LinkTip, RodContact, RodLink, RodLinkDesc, RodResolution, WorldContact,
+};
 pub use rods::{Rods, StepReport};
 pub use shape::RodShape;
 

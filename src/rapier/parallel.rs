@@ -4,10 +4,11 @@
 
 use std::time::Instant;
 
+use super::collide;
 use super::error::StepError;
 use super::handle::Arena;
-use super::link::RodLink;
-use crate::solve::solve;
+use super::link::{RodLink, WorldContact};
+use crate::solve::{solve, solve_with_obstacles};
 
 /// What one round of solves did, summed over the links.
 #[derive(Clone, Copy, Debug, Default)]
@@ -58,14 +59,39 @@ fn solve_one(link: &mut RodLink) -> Solved {
         return Solved::default();
     };
     let start = Instant::now();
-    let result = solve(&pending.problem, &pending.params, link.warm.as_ref());
+    let result = match &pending.surroundings {
+        None => solve(&pending.problem, &pending.params, link.warm.as_ref()).map(|s| (s, None)),
+        Some(near) => {
+            let warm = collide::warm_for(link, near);
+            solve_with_obstacles(
+                &pending.problem,
+                &near.environment,
+                &pending.params,
+                warm.as_ref(),
+            )
+            .map(|c| (c.solution.clone(), Some((c, near.colliders.clone()))))
+        }
+    };
     link.solve_seconds = start.elapsed().as_secs_f64();
     let mut out = Solved {
         seconds: link.solve_seconds,
         ..Solved::default()
     };
     match result {
-        Ok(s) => {
+        Ok((s, contact)) => {
+            if let Some((c, colliders)) = contact {
+                link.contacts = c
+                    .contacts
+                    .iter()
+                    .map(|f| WorldContact {
+                        collider: colliders[f.obstacle].0,
+                        body: colliders[f.obstacle].1,
+                        contact: *f,
+                    })
+                    .collect();
+                link.contact_warm =
+                    Some((colliders.iter().map(|(h, _)| *h).collect(), c.state.clone()));
+            }
             out.solved = 1;
             out.max_iterations = s.report.iterations;
             link.warm = Some(s.state.clone());

@@ -233,6 +233,8 @@ impl Rods {
             solved_relative: None,
             solved_base: None,
             pending: None,
+            contacts: Vec::new(),
+            contact_warm: None,
         });
         self.names.insert(name, handle);
         self.inserted += 1;

@@ -6,6 +6,7 @@ use std::time::Instant;
 use nalgebra::Point3;
 use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
 
+use super::collide;
 use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
 use super::error::StepError;
 use super::link::{Attachment, Coupling, LinkTip, Pending};
@@ -76,10 +77,12 @@ impl Rods {
             };
             params.tip_stiffness =
                 link.desc.coupling == Coupling::Implicit && link.desc.tip.body().is_some();
+            let surroundings = collide::surroundings(world, link, &problem);
             link.pending = Some(Pending {
                 problem,
                 params,
                 relative,
+                surroundings,
             });
         }
         // 2. solve, each link on its own (across threads with the `parallel` feature)
@@ -93,6 +96,7 @@ impl Rods {
             for h in [Some(link.desc.base.body), link.desc.tip.body()]
                 .into_iter()
                 .flatten()
+                .chain(collide::touched(&link.contacts))
             {
                 if let Some(b) = world.bodies.get_mut(h) {
                     b.reset_forces(true);
@@ -103,6 +107,7 @@ impl Rods {
         let damping_ratio = self.damping_ratio;
         for link in self.links_mut() {
             let Some(s) = &link.solution else { continue };
+            collide::apply(world, &link.contacts);
             // each wrench acts at its attachment point where the body is now (an explicit
             // link was solved at predicted poses: its moments are about the material points,
             // which are here now)

@@ -103,6 +103,7 @@ pub(crate) fn insert_rods(
             base: attach(&r.base_link, &r.link_from_base),
             tip,
             coupling: r.coupling,
+            contact: None,
         };
         let handle = rods
             .insert(world, desc)

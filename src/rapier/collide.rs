@@ -1,0 +1,113 @@
+//! Rods that collide with the world's colliders (`docs/contact.md` §5).
+//!
+//! Each update, a colliding rod's tube (from its last solution) asks the world for the
+//! colliders near it ([`super::contact::nearby`]), the equilibrium is solved with them as
+//! obstacles ([`crate::solve::solve_with_obstacles`]), and each contact force goes back, equal
+//! and opposite, to the touched collider's body at the touching point, with the end
+//! wrenches. A dynamic obstacle's pose is taken half a step ahead (as explicit coupling
+//! takes the ends', `explicit`), so that the force held over rapier's substeps does not
+//! pump energy into it.
+
+use nalgebra::{Point3, Vector3};
+use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
+
+use super::contact::{nearby, ContactQuery};
+use super::convert::{na_to_vector, pose_to_na, vector_to_na};
+use super::explicit;
+use super::link::{RodLink, Surroundings, WorldContact};
+use super::problem::bodies_of;
+use crate::contact::{Environment, Tube};
+use crate::solve::{ContactState, Problem};
+
+/// The colliders near `link` at this step as obstacles in W (`None` for a rod that does
+/// not collide). The tube is the last solution's shape, or the straight rod of `problem`.
+pub(crate) fn surroundings(
+    world: &PhysicsWorld,
+    link: &RodLink,
+    problem: &Problem,
+) -> Option<Surroundings> {
+    let contact = link.desc.contact?;
+    let length = link.desc.rod.length;
+    let points: Vec<Vector3<f64>> = match &link.solution {
+        Some(s) => s.shape.iter().map(|p| p.coords).collect(),
+        None => (0..=link.segments)
+            .map(|i| {
+                let z = length * i as f64 / link.segments.max(1) as f64;
+                (problem.world_from_base * Point3::new(0.0, 0.0, z)).coords
+            })
+            .collect(),
+    };
+    let tube = Tube::new(points, contact.radius);
+    let query = ContactQuery {
+        groups: contact.groups,
+        margin: contact.reach * length,
+        exclude: bodies_of(&link.desc).into_iter().map(|(h, _)| h).collect(),
+    };
+    let mut env = Environment::frictionless(Vec::new(), contact.radius);
+    let mut colliders = Vec::new();
+    for o in nearby(world, &tube, &query).obstacles {
+        // a moving body's collider half a step ahead
+        let obstacle = match o.body.and_then(|b| world.bodies.get(b)) {
+            Some(b) if b.is_dynamic() && o.exact => {
+                let now = pose_to_na(b.position());
+                let ahead = explicit::predicted_pose(world, b);
+                o.obstacle.transformed(&(ahead * now.inverse()))
+            }
+            _ => o.obstacle,
+        };
+        env.obstacles.push(obstacle);
+        colliders.push((o.collider, o.body));
+    }
+    Some(Surroundings {
+        environment: env,
+        colliders,
+    })
+}
+
+/// The last contact state carried to this step's colliders: each collider's normal forces
+/// move to its new place in the list (a collider not seen before starts at zero).
+pub(crate) fn warm_for(link: &RodLink, now: &Surroundings) -> Option<ContactState> {
+    let (before, state) = link.contact_warm.as_ref()?;
+    let (m_old, m_new) = (before.len(), now.colliders.len());
+    let elements = link.segments;
+    let mut forces = vec![0.0; 2 * elements * m_new];
+    for (j, (c, _)) in now.colliders.iter().enumerate() {
+        let Some(i) = before.iter().position(|b| b == c) else {
+            continue;
+        };
+        for e in 0..elements {
+            for part in 0..2 {
+                let old = e * 2 * m_old + part * m_old + i;
+                if let Some(f) = state.normal_forces.get(old) {
+                    forces[e * 2 * m_new + part * m_new + j] = *f;
+                }
+            }
+        }
+    }
+    Some(ContactState {
+        state: state.state.clone(),
+        normal_forces: forces,
+    })
+}
+
+/// Adds each contact's reaction, −f at the touching point, to the touched dynamic bodies.
+pub(crate) fn apply(world: &mut PhysicsWorld, contacts: &[WorldContact]) {
+    for c in contacts {
+        let Some(b) = c.body.and_then(|h| world.bodies.get_mut(h)) else {
+            continue;
+        };
+        let f = -c.contact.force;
+        if !b.is_dynamic() || !f.iter().all(|v| v.is_finite()) {
+            continue;
+        }
+        let com = vector_to_na(b.center_of_mass());
+        let torque = (c.contact.position - com).cross(&f);
+        b.add_force(na_to_vector(&f), true);
+        b.add_torque(na_to_vector(&torque), true);
+    }
+}
+
+/// The bodies a link's contacts touched (their forces are reset with the ends' each update).
+pub(crate) fn touched(contacts: &[WorldContact]) -> impl Iterator<Item = RigidBodyHandle> + '_ {
+    contacts.iter().filter_map(|c| c.body)
+}

@@ -1,0 +1,128 @@
+//! In rapier: a ball resting on a horizontal flexible rod (contact, not a joint) settles
+//! where the cantilever with that point load puts it (the elastica of the loaded length,
+//! `rodchain_reference::elastica`), and the ball's weight is the rod's contact force.
+
+use rapier3d::prelude::*;
+use rodchain::rapier::{RodHandle, RodLinkBuilder, Rods};
+use rodchain::rod::{Material, Rod, Section};
+use rodchain_reference::elastica::cantilever_tip_force;
+
+/// The rod: aluminium, 0.5 m, r = 5 mm (EI = 34.4 N·m²), weightless, along W's +x from a
+/// wall at the origin.
+pub(crate) fn rod() -> Rod {
+    Rod {
+        length: 0.5,
+        section: Section::circle(0.005),
+        material: Material::ALUMINIUM,
+    }
+}
+
+/// Ball: radius 3 cm, 1.6 kg, at x = 0.4 m, free to move vertically only (its horizontal
+/// position and rotation locked: a frictionless contact would let it roll off the slope),
+/// damped to settle.
+pub(crate) const BALL_RADIUS: f64 = 0.03;
+pub(crate) const BALL_MASS: f64 = 1.6;
+pub(crate) const BALL_X: f64 = 0.4;
+
+/// The scene: the world, the rods, the rod and the ball.
+pub(crate) fn scene(n: usize) -> (PhysicsWorld, Rods, RodHandle, RigidBodyHandle) {
+    let mut world = PhysicsWorld::default();
+    world.gravity = Vector::new(0.0, 0.0, -9.81);
+    let wall = world.insert_body(RigidBodyBuilder::fixed());
+    let ball_body = RigidBodyBuilder::dynamic()
+        .translation(Vector::new(
+            BALL_X as f32,
+            0.0,
+            (0.005 + BALL_RADIUS + 1e-3) as f32,
+        ))
+        .locked_axes(
+            LockedAxes::TRANSLATION_LOCKED_X
+                | LockedAxes::TRANSLATION_LOCKED_Y
+                | LockedAxes::ROTATION_LOCKED,
+        )
+        .linear_damping(30.0)
+        .can_sleep(false);
+    let collider = ColliderBuilder::ball(BALL_RADIUS as f32).mass(BALL_MASS as f32);
+    let (ball, _) = world.insert(ball_body, collider);
+    // the rod's +z along W's +x: a quarter turn about y
+    let base = Pose::from_parts(
+        Vector::ZERO,
+        Rotation::from_axis_angle(Vector::Y, std::f32::consts::FRAC_PI_2),
+    );
+    let mut rods = Rods::new();
+    let handle = rods
+        .insert(
+            &mut world,
+            RodLinkBuilder::free(rod(), wall)
+                .base_frame(base)
+                .weight(false)
+                .segments(n)
+                .collides(true),
+        )
+        .expect("the rod is inserted");
+    (world, rods, handle, ball)
+}
+
+/// The ball's centre height where the cantilever under the ball's weight holds it: the
+/// contact at arc length s on the rod, its normal through the ball's centre, whose x is
+/// locked; the load is the contact force along the normal with vertical part m g.
+pub(crate) fn settled_height() -> (f64, f64) {
+    let (ei, w) = (rod().bending_stiffness_y(), BALL_MASS * 9.81);
+    let rho = BALL_RADIUS + 0.005;
+    let (mut s, mut theta) = (BALL_X, 0.0_f64);
+    let mut height = 0.0;
+    for _ in 0..50 {
+        // in the rod's frame: x_B down (W's −z), z_B along the rod (W's x)
+        let p = w / theta.cos();
+        let tip = cantilever_tip_force(s, ei, p * theta.cos(), -p * theta.sin()).expect("elastica");
+        theta = tip.angle;
+        // centre = point + ρ (sin θ, cos θ) in (x_W, z_W); its x_W is the locked BALL_X
+        s += BALL_X - (tip.position.z + rho * theta.sin());
+        height = -tip.position.x + rho * theta.cos();
+    }
+    (height, s)
+}
+
+#[test]
+fn a_ball_on_a_flexible_rod_settles_where_the_loaded_cantilever_puts_it() {
+    let (mut world, mut rods, handle, ball) = scene(50);
+    for step in 0..600 {
+        let report = rods.step(&mut world);
+        assert_eq!(
+            report.failed,
+            0,
+            "step {step}: {:?}",
+            rods.get(handle).and_then(|l| l.last_error.clone())
+        );
+    }
+    let (height, s) = settled_height();
+    let z = f64::from(world.bodies[ball].translation().z);
+    // f32 poses (ulp 4e-9 m here) and the tube about the rod's centreline: measured 1e-5 m
+    assert!(
+        (z - height).abs() < 1e-4,
+        "ball at z = {z}, the cantilever puts it at {height}"
+    );
+    let link = rods.get(handle).expect("the rod");
+    assert_eq!(link.contacts.len(), 1, "{:?}", link.contacts);
+    let c = link.contacts[0];
+    assert_eq!(c.body, Some(ball));
+    assert!(
+        (c.contact.arc_length - s).abs() < 2e-3,
+        "contact at s = {}, expected {s}",
+        c.contact.arc_length
+    );
+    // the rod carries the ball's weight: the contact force's vertical part is −m g
+    let w = BALL_MASS * 9.81;
+    assert!(
+        (c.contact.force.z + w).abs() < 1e-3 * w,
+        "contact force {:?}",
+        c.contact.force
+    );
+    // and the wall carries it in turn
+    let base = link.solution.as_ref().expect("solved").base_wrench;
+    assert!(
+        (base.force.z - w).abs() < 1e-3 * w,
+        "wall force {:?}",
+        base.force
+    );
+}
