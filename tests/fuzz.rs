@@ -27,7 +27,7 @@ fn base_case(tip: usize) -> Value {
     let tips = [
         json!({ "load": { "force": [0.1, 0.0, 0.0], "moment": [0.0, 0.01, 0.0], "frame": "world" } }),
         json!({ "pose": { "position": [0.3, 0.0, 0.9], "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]] } }),
-        json!({ "pose": { "position": [0.0, 0.0, 0.0], "rotation_vector": [0.0, 6.283185307179586, 0.0] } }),
+        json!({ "pose": { "position": [0.0, 0.0, 0.0], "rotation_vector": [0.0, std::f64::consts::TAU, 0.0] } }),
         json!({ "pin": { "position": [0.2, 0.1, 0.9] } }),
         json!({ "guide": { "position": [0.1, 0.0, 0.9], "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "total_length": 1.2 } }),
     ];
