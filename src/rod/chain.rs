@@ -42,13 +42,22 @@ impl Block {
     }
 }
 
-/// A rotation and a position: the pose of a frame in the base frame.
+/// A rotation and a position: the pose of a frame in the base frame (`Default`: B itself).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Frame {
     /// Columns are the frame's axes in the base frame.
     pub rotation: Matrix3<f64>,
     /// The frame's origin in the base frame \[m\].
     pub position: Vector3<f64>,
+}
+
+impl Default for Frame {
+    fn default() -> Self {
+        Self {
+            rotation: Matrix3::identity(),
+            position: Vector3::zeros(),
+        }
+    }
 }
 
 impl Frame {
@@ -69,8 +78,9 @@ impl Frame {
 }
 
 /// The chain evaluated at one configuration q: joint frames, current joint twists ξ′ (the
-/// columns of the spatial Jacobian, eq. 16), tip pose and centreline.
-#[derive(Clone, Debug)]
+/// columns of the spatial Jacobian, eq. 16), tip pose and centreline. `Default` is empty,
+/// to be filled by [`Chain::forward_into`].
+#[derive(Clone, Debug, Default)]
 pub struct Kinematics {
     /// ξ′_k for every coordinate, in the base frame: the tip's spatial velocity per unit q̇_k.
     pub columns: Vec<Vector6<f64>>,
@@ -111,6 +121,13 @@ impl Chain {
     /// The joint groups in chain order.
     pub fn blocks(&self) -> Vec<Block> {
         let mut out = Vec::with_capacity(self.segments * self.model.blocks().len());
+        self.blocks_into(&mut out);
+        out
+    }
+
+    /// [`Chain::blocks`] into `out`, reusing its storage.
+    pub fn blocks_into(&self, out: &mut Vec<Block>) {
+        out.clear();
         let mut start = 0;
         for element in 0..self.segments {
             for &kind in self.model.blocks() {
@@ -122,7 +139,6 @@ impl Chain {
                 start += kind.dim();
             }
         }
-        out
     }
 
     /// The joint stiffnesses K_θ (diagonal) and their derivatives ∂K_θ/∂l.
@@ -133,6 +149,19 @@ impl Chain {
     pub fn stiffness(&self) -> (DVector<f64>, DVector<f64>) {
         let n = self.num_coordinates();
         let (mut k, mut dk) = (DVector::zeros(n), DVector::zeros(n));
+        self.stiffness_into(&mut k, &mut dk);
+        (k, dk)
+    }
+
+    /// [`Chain::stiffness`] into `k` and `dk` (resized to N if needed).
+    pub fn stiffness_into(&self, k: &mut DVector<f64>, dk: &mut DVector<f64>) {
+        let n = self.num_coordinates();
+        if k.len() != n {
+            *k = DVector::zeros(n);
+        }
+        if dk.len() != n {
+            *dk = DVector::zeros(n);
+        }
         let delta = self.segment_length();
         let dl = 1.0 / self.segments as f64; // ∂δ/∂l
         let rod = &self.rod;
@@ -171,21 +200,37 @@ impl Chain {
                 }
             }
         }
-        (k, dk)
     }
 
     /// Forward kinematics at q (eqs. 14–16): each element is a δ/2 step along z, its
     /// rotation exp(φ̂) about the element centre, its strains as a translation δε in the
     /// rotated frame, and another δ/2 step.
     pub fn forward(&self, q: &DVector<f64>) -> Kinematics {
+        let mut out = Kinematics::default();
+        self.forward_into(q, &mut out);
+        out
+    }
+
+    /// [`Chain::forward`] into `out`, reusing its storage (no allocation once it has the
+    /// chain's size).
+    pub fn forward_into(&self, q: &DVector<f64>, out: &mut Kinematics) {
         let n = self.segments;
         let delta = self.segment_length();
         let half = Vector3::new(0.0, 0.0, 0.5 * delta);
-        let blocks = self.blocks();
-        let mut columns = vec![Vector6::zeros(); self.num_coordinates()];
-        let mut joint_frames = Vec::with_capacity(n);
-        let mut rotation_vectors = Vec::with_capacity(n);
-        let mut shape = Vec::with_capacity(n + 1);
+        let Kinematics {
+            columns,
+            blocks,
+            joint_frames,
+            rotation_vectors,
+            tip,
+            shape,
+        } = out;
+        self.blocks_into(blocks);
+        columns.clear();
+        columns.resize(self.num_coordinates(), Vector6::zeros());
+        joint_frames.clear();
+        rotation_vectors.clear();
+        shape.clear();
         let (mut r, mut p) = (Matrix3::identity(), Vector3::zeros());
         let mut block_iter = blocks.iter().peekable();
         for element in 0..n {
@@ -231,16 +276,9 @@ impl Chain {
             p += r * half;
         }
         shape.push(p);
-        Kinematics {
-            columns,
-            blocks,
-            joint_frames,
-            rotation_vectors,
-            tip: Frame {
-                rotation: r,
-                position: p,
-            },
-            shape,
-        }
+        *tip = Frame {
+            rotation: r,
+            position: p,
+        };
     }
 }

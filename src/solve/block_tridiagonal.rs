@@ -1,5 +1,5 @@
 //! Symmetric block-tridiagonal matrices: the energy Hessian in body coordinates
-//! (`docs/solver.md` §2), its block LDLᵀ factorisation, the inertia it reveals and solves.
+//! (`docs/solver.md` §2.1, §3.1), its block LDLᵀ factorisation, the inertia it reveals and solves.
 //!
 //! | symbol | identifier |
 //! |---|---|

@@ -58,8 +58,9 @@ pub fn point_velocity_map(x: &Vector3<f64>) -> Matrix3x6<f64> {
     m
 }
 
-/// The loads evaluated at one configuration.
-#[derive(Clone, Debug)]
+/// The loads evaluated at one configuration (`Default`: none, to be filled by
+/// [`LoadState::update`]).
+#[derive(Clone, Debug, Default)]
 pub struct LoadState {
     /// The total tip wrench (dead, couple, constant and follower), spatial, about B's origin.
     pub tip: Vector6<f64>,
@@ -79,6 +80,13 @@ impl LoadState {
     ///
     /// Each element's weight m_e g acts at its centre c_e (mid-point rule: second order).
     pub fn new(loads: &Loads, kin: &Kinematics, delta: f64) -> Self {
+        let mut out = Self::default();
+        out.update(loads, kin, delta);
+        out
+    }
+
+    /// [`LoadState::new`] into `self`, reusing its storage.
+    pub fn update(&mut self, loads: &Loads, kin: &Kinematics, delta: f64) {
         let tip = &kin.tip;
         let p = tip.position;
         let follower = follower_spatial(&loads.follower, tip);
@@ -90,29 +98,27 @@ impl LoadState {
         let w = loads.gravity * element_mass;
         let gh = hat(&loads.gravity);
         let tip_grad = hat(&loads.tip_force) * point_velocity_map(&p);
-        let mut distal_weight = vec![Vector6::zeros(); n];
-        let mut dead_gradient = vec![tip_grad; n];
+        self.distal_weight.clear();
+        self.distal_weight.resize(n, Vector6::zeros());
+        self.dead_gradient.clear();
+        self.dead_gradient.resize(n, tip_grad);
         let (mut acc, mut first_moment, mut mass) = (Vector6::zeros(), Vector3::zeros(), 0.0);
         for e in (0..n).rev() {
-            distal_weight[e] = acc;
+            self.distal_weight[e] = acc;
             // Σ_{i>e} m ĝ Λ(c_i) = ĝ [−Ŝ_e, M_e I], S_e = Σ m c_i, M_e = Σ m.
             let mut g = Matrix3x6::zeros();
             g.fixed_view_mut::<3, 3>(0, 0)
                 .copy_from(&(-gh * hat(&first_moment)));
             g.fixed_view_mut::<3, 3>(0, 3).copy_from(&(gh * mass));
-            dead_gradient[e] += g;
+            self.dead_gradient[e] += g;
             let c = kin.joint_frames[e].position;
             acc += stack(&c.cross(&w), &w);
             first_moment += c * element_mass;
             mass += element_mass;
         }
-        Self {
-            tip: total,
-            follower,
-            distal_weight,
-            dead_gradient,
-            element_mass,
-        }
+        self.tip = total;
+        self.follower = follower;
+        self.element_mass = element_mass;
     }
 
     /// F_e: the wrench on the joints of element e (tip loads plus the distal weight).

@@ -11,7 +11,7 @@
 
 use super::params::SolveParams;
 use super::report::State;
-use super::system::{advance, Eval, System};
+use super::system::{advance_into, Eval, System};
 
 /// Why one Newton run stopped without converging.
 #[derive(Clone, Debug)]
@@ -79,6 +79,7 @@ pub(crate) fn newton(
 ) -> Result<Converged, Failure> {
     let mut x = start;
     let mut ev: Eval = system.eval(&x, lambda);
+    let (mut trial, mut te) = (x.clone(), Eval::default());
     let mut history = vec![ev.norm];
     let finite_residual = |ev: &Eval| {
         if ev.norm.is_finite() {
@@ -129,23 +130,23 @@ pub(crate) fn newton(
         }
         let mut alpha = system.step_cap(&x, &dx, params.max_joint_step);
         let merit = ev.merit();
-        let mut accepted: Option<(State, Eval)> = None;
+        let mut accepted = false;
         for _ in 0..12 {
-            let trial = advance(&x, &dx, alpha);
-            let te = system.eval(&trial, lambda);
+            advance_into(&x, &dx, alpha, &mut trial);
+            system.eval_into(&trial, lambda, &mut te);
             // Armijo on ½‖r‖²: the Newton direction has slope −2·merit.
             if te.norm.is_finite() && te.merit() <= (1.0 - 1e-4 * alpha) * merit {
-                accepted = Some((trial, te));
+                accepted = true;
                 break;
             }
             alpha *= 0.5;
         }
-        let Some((trial, te)) = accepted else {
+        if !accepted {
             let reason = "the line search found no decrease of the residual: there may be no equilibrium near this path; check that the target is reachable, or solve a nearer problem first".to_string();
             return Err(fail(&ev, reason, false));
-        };
-        x = trial;
-        ev = te;
+        }
+        std::mem::swap(&mut x, &mut trial);
+        std::mem::swap(&mut ev, &mut te);
         history.push(ev.norm);
     }
     let reason = format!(

@@ -25,14 +25,30 @@ pub fn joint_residual(
     kin: &Kinematics,
     loads: &LoadState,
 ) -> DVector<f64> {
-    let mut tau = stiffness.component_mul(q);
+    let mut tau = DVector::zeros(q.len());
+    joint_residual_into(stiffness, q, kin, loads, &mut tau);
+    tau
+}
+
+/// [`joint_residual`] into `tau` (resized to N if needed).
+pub fn joint_residual_into(
+    stiffness: &DVector<f64>,
+    q: &DVector<f64>,
+    kin: &Kinematics,
+    loads: &LoadState,
+    tau: &mut DVector<f64>,
+) {
+    if tau.len() != q.len() {
+        *tau = DVector::zeros(q.len());
+    }
+    tau.copy_from(stiffness);
+    tau.component_mul_assign(q);
     for block in &kin.blocks {
         let f = loads.joint_wrench(block.element);
         for i in 0..block.dim() {
             tau[block.start + i] -= kin.columns[block.start + i].dot(&f);
         }
     }
-    tau
 }
 
 /// The generators of one block row and column of K (unused columns, for blocks of fewer

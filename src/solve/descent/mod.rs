@@ -122,6 +122,7 @@ fn descend<const D: usize>(
     let system = &objective.free;
     let mut x = start;
     let mut point = objective.evaluate(&x);
+    let mut next = Point::default();
     let mut history = vec![point.ev.norm];
     let size = x.q.len();
     let m = metric::elastic::<D>(&point.ev.chain);
@@ -131,6 +132,7 @@ fn descend<const D: usize>(
     let mut gradient = DVector::zeros(size);
     let mut region = TrustRegion::<D>::new(size);
     let mut trial = x.clone();
+    let mut step_buffer = DVector::zeros(size);
     let fail = |ev: &Eval, reason: String, budget: bool| Failure {
         residual: if ev.norm.is_finite() {
             ev.norm
@@ -178,8 +180,8 @@ fn descend<const D: usize>(
         objective.hessian::<D>(&point, &x.q, &mut curvature, &mut jacobian);
         body_gradient(system.model, &x.q, &point.ev.tau, &mut gradient);
         objective.restrict(&mut gradient);
-        let Some(step) = region.solve(&mut curvature, &m, &gradient, radius, DVector::zeros(size))
-        else {
+        let buffer = std::mem::replace(&mut step_buffer, DVector::zeros(0));
+        let Some(step) = region.solve(&mut curvature, &m, &gradient, radius, buffer) else {
             return Err(fail(
                 &point.ev,
                 "the energy Hessian is not finite".into(),
@@ -195,7 +197,7 @@ fn descend<const D: usize>(
             let reason = format!("the energy-descent step fell below rounding with the residual at {:.1e}: the equilibrium is singular here (a bifurcation or a limit point); move the load or target slightly", point.ev.norm);
             return Err(fail(&point.ev, reason, false));
         }
-        let next = objective.evaluate(&trial);
+        objective.evaluate_into(&trial, &mut next);
         // the energy change is below rounding near convergence: judge the step by the model
         let rounding = 1e3 * f64::EPSILON * (point.energy.abs() + next.energy.abs());
         let ratio = if step.predicted >= 0.0 && step.predicted.abs() > rounding {
@@ -217,9 +219,10 @@ fn descend<const D: usize>(
         }
         if ratio > 1e-4 && next.ev.norm.is_finite() {
             std::mem::swap(&mut x, &mut trial);
-            point = next;
+            std::mem::swap(&mut point, &mut next);
             history.push(point.ev.norm);
         }
+        step_buffer = step.s;
         if radius.is_nan() || radius <= 0.0 {
             return Err(fail(
                 &point.ev,

@@ -53,6 +53,7 @@ pub(crate) struct Objective {
 }
 
 /// The objective at one state.
+#[derive(Default)]
 pub(crate) struct Point {
     pub(crate) ev: Eval,
     pub(crate) energy: f64,
@@ -174,7 +175,15 @@ impl Objective {
 
     /// Evaluates the energy and residual at x.
     pub(crate) fn evaluate(&self, x: &State) -> Point {
-        let mut ev = self.free.eval(x, self.lambda);
+        let mut point = Point::default();
+        self.evaluate_into(x, &mut point);
+        point
+    }
+
+    /// [`Objective::evaluate`] into `point`, reusing its storage.
+    pub(crate) fn evaluate_into(&self, x: &State, point: &mut Point) {
+        self.free.eval_into(x, self.lambda, &mut point.ev);
+        let ev = &mut point.ev;
         let mut energy = potential_energy(&ev.chain, &ev.kin, &ev.stiffness, &x.q, &ev.loads);
         let mut rotation_error = Vector3::zeros();
         if let Some(spring) = &self.spring {
@@ -206,11 +215,8 @@ impl Objective {
                 - spring.couple.dot(&e_r);
             rotation_error = e_r;
         }
-        Point {
-            ev,
-            energy,
-            rotation_error,
-        }
+        point.energy = energy;
+        point.rotation_error = rotation_error;
     }
 
     /// The Hessian of the energy at `point` into `h` (block tridiagonal plus the spring's

@@ -30,6 +30,8 @@ pub(crate) struct Step {
 pub(crate) struct TrustRegion<const D: usize> {
     work: DVector<f64>,
     hs: DVector<f64>,
+    ms: DVector<f64>,
+    trial: DVector<f64>,
     /// The last μ > 0 that made H + μM positive definite (a start for the next search).
     mu_hint: f64,
 }
@@ -39,6 +41,8 @@ impl<const D: usize> TrustRegion<D> {
         Self {
             work: DVector::zeros(size),
             hs: DVector::zeros(size),
+            ms: DVector::zeros(size),
+            trial: DVector::zeros(size),
             mu_hint: 1.0,
         }
     }
@@ -103,8 +107,8 @@ impl<const D: usize> TrustRegion<D> {
         // 3. Newton's method on 1/‖s(μ)‖ = 1/Δ, μ kept above the floor; the factor is
         //    always that of H + μM for the current μ
         let mut n = self.norm(h, m, &s);
-        let mut ms = DVector::zeros(s.len());
-        let mut trial = s.clone();
+        let mut ms = std::mem::replace(&mut self.ms, DVector::zeros(0));
+        let mut trial = std::mem::replace(&mut self.trial, DVector::zeros(0));
         for _ in 0..12 {
             if (n - radius).abs() <= 0.1 * radius || (mu_floor > 0.0 && mu - mu_floor <= 1e-6 * mu)
             {
@@ -132,6 +136,8 @@ impl<const D: usize> TrustRegion<D> {
         if mu > 0.0 {
             self.mu_hint = mu;
         }
+        self.ms = ms;
+        self.trial = trial;
         // 4. the hard case: inside the region with μ at its floor (H indefinite); the
         //    completion along v lowers the model only there ((H + μM)v ≈ 0)
         if indefinite && n < 0.9 * radius {

@@ -1,5 +1,5 @@
 //! Moving the chain by a step in body coordinates, and its potential energy
-//! (`docs/solver.md` §2.1, §2.4).
+//! (`docs/solver.md` §1.1, §2.1).
 //!
 //! A step (ψ, ε) turns every body on the right, R_e → R_e exp(ψ̂_e), and adds to its
 //! strains. Joint e's new rotation vector is then log(exp(−ψ̂_{e−1}) exp(φ̂_e) exp(ψ̂_e))

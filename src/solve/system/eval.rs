@@ -4,13 +4,13 @@ use nalgebra::{DVector, Matrix3, Vector3, Vector6};
 
 use super::super::loads::{LoadState, Loads};
 use super::super::report::State;
-use super::super::tangent::joint_residual;
+use super::super::tangent::joint_residual_into;
 use super::{active_components, Kind, System, Target};
 use crate::math::se3;
 use crate::rod::chain::{Frame, Kinematics};
 use crate::rod::Chain;
 
-/// The system evaluated at one x.
+/// The system evaluated at one x (`Default`: empty, to be filled by `System::eval_into`).
 pub(crate) struct Eval {
     pub(crate) chain: Chain,
     pub(crate) kin: Kinematics,
@@ -46,9 +46,9 @@ fn rounding_floor(
     kin: &Kinematics,
     load_state: &LoadState,
     elements: usize,
-) -> DVector<f64> {
+    floor: &mut DVector<f64>,
+) {
     let c = floor_factor(elements) * f64::EPSILON;
-    let mut floor = DVector::zeros(q.len());
     for block in &kin.blocks {
         let f = load_state.joint_wrench(block.element).abs();
         for i in 0..block.dim() {
@@ -58,7 +58,33 @@ fn rounding_floor(
             floor[j] = c * magnitude / k;
         }
     }
-    floor
+}
+
+impl Default for Eval {
+    fn default() -> Self {
+        let rod = crate::rod::Rod {
+            length: 1.0,
+            section: crate::rod::Section::circle(1.0),
+            material: crate::rod::Material {
+                youngs_modulus: 1.0,
+                shear_modulus: 1.0,
+                density: 0.0,
+            },
+        };
+        Self {
+            chain: Chain::new(rod, crate::rod::ElementModel::Planar, 0),
+            kin: Kinematics::default(),
+            stiffness: DVector::zeros(0),
+            stiffness_dl: DVector::zeros(0),
+            loads: Loads::default(),
+            load_state: LoadState::default(),
+            tau: DVector::zeros(0),
+            constraint: DVector::zeros(0),
+            scaled: DVector::zeros(0),
+            norm: f64::INFINITY,
+            floor: DVector::zeros(0),
+        }
+    }
 }
 
 impl Eval {
@@ -78,8 +104,14 @@ impl Eval {
         } else {
             f64::INFINITY
         };
-        let floor = rounding_floor(&self.stiffness, q, &self.kin, &self.load_state, elements);
-        self.floor.rows_mut(0, floor.len()).copy_from(&floor);
+        rounding_floor(
+            &self.stiffness,
+            q,
+            &self.kin,
+            &self.load_state,
+            elements,
+            &mut self.floor,
+        );
     }
 
     /// ½‖scaled‖², the line-search merit.
@@ -114,9 +146,17 @@ impl System {
     /// Evaluates r(x) at continuation parameter λ (loads and gravity scaled by λ, a held
     /// tip tied to its target through [`System::spring`]).
     pub(crate) fn eval(&self, x: &State, lambda: f64) -> Eval {
+        let mut out = Eval::default();
+        self.eval_into(x, lambda, &mut out);
+        out
+    }
+
+    /// [`System::eval`] into `out`, reusing its storage (no allocation once it has this
+    /// system's size).
+    pub(crate) fn eval_into(&self, x: &State, lambda: f64, out: &mut Eval) {
         let chain = self.chain(x.length);
-        let (stiffness, stiffness_dl) = chain.stiffness();
-        let kin = chain.forward(&x.q);
+        chain.stiffness_into(&mut out.stiffness, &mut out.stiffness_dl);
+        chain.forward_into(&x.q, &mut out.kin);
         let scaled_loads = self.loads.scaled(lambda);
         let mut loads = Loads {
             gravity: scaled_loads.gravity,
@@ -139,12 +179,42 @@ impl System {
                 });
             }
         }
-        let load_state = LoadState::new(&loads, &kin, chain.segment_length());
-        let tau = joint_residual(&stiffness, &x.q, &kin, &load_state);
-        let mut constraint = DVector::zeros(self.constraint_rows());
+        out.chain = chain;
+        out.loads = loads;
+        out.load_state
+            .update(&loads, &out.kin, chain.segment_length());
+        joint_residual_into(
+            &out.stiffness,
+            &x.q,
+            &out.kin,
+            &out.load_state,
+            &mut out.tau,
+        );
+        let Eval {
+            kin,
+            stiffness,
+            load_state,
+            tau,
+            constraint,
+            scaled,
+            floor,
+            ..
+        } = out;
+        let rows = self.constraint_rows();
+        if constraint.len() != rows {
+            *constraint = DVector::zeros(rows);
+        }
+        let size = tau.len() + rows;
+        if scaled.len() != size {
+            *scaled = DVector::zeros(size);
+        }
+        if floor.len() != size {
+            *floor = DVector::zeros(size);
+        }
+        scaled.fill(0.0);
+        floor.fill(0.0);
         let spring = self.spring(lambda);
         let l = x.length;
-        let mut scaled = DVector::zeros(tau.len() + constraint.len());
         for i in 0..tau.len() {
             scaled[i] = tau[i] / stiffness[i];
         }
@@ -176,19 +246,12 @@ impl System {
             }
             _ => {}
         }
-        let norm = if scaled.iter().all(|v| v.is_finite()) {
+        out.norm = if scaled.iter().all(|v| v.is_finite()) {
             scaled.amax()
         } else {
             f64::INFINITY
         };
-        let mut floor = DVector::zeros(scaled.len());
-        floor.rows_mut(0, tau.len()).copy_from(&rounding_floor(
-            &stiffness,
-            &x.q,
-            &kin,
-            &load_state,
-            self.segments,
-        ));
+        rounding_floor(stiffness, &x.q, kin, load_state, self.segments, floor);
         let c = floor_factor(self.segments) * f64::EPSILON;
         for i in base..scaled.len() {
             // pose and pin errors are O(1) rotations and positions over l; the guide's force
@@ -198,19 +261,6 @@ impl System {
         if let Kind::Guide(..) = self.kind {
             let f = x.reaction.fixed_rows::<3>(3).norm();
             floor[base + 6] = c * f * l * l / self.reference_bending();
-        }
-        Eval {
-            chain,
-            kin,
-            stiffness,
-            stiffness_dl,
-            loads,
-            load_state,
-            tau,
-            constraint,
-            scaled,
-            norm,
-            floor,
         }
     }
 }

@@ -201,6 +201,15 @@ impl System {
 }
 
 /// x + α δx.
+pub(crate) fn advance_into(x: &State, dx: &State, alpha: f64, out: &mut State) {
+    out.q.copy_from(&x.q);
+    out.q.axpy(alpha, &dx.q, 1.0);
+    out.reaction = x.reaction + dx.reaction * alpha;
+    out.length = x.length + dx.length * alpha;
+    out.boundary = x.boundary;
+}
+
+/// x + α δx.
 pub(crate) fn advance(x: &State, dx: &State, alpha: f64) -> State {
     State {
         q: &x.q + &dx.q * alpha,
