@@ -12,7 +12,7 @@ use nalgebra::{Isometry3, Vector3};
 use rodchain::math::Wrench;
 use rodchain::rod::{ElementModel, Material, Rod, Section};
 use rodchain::solve::{
-    solve, LoadFrame, Problem, Solution, SolveParams, Stability, State, TipCondition,
+    solve, LoadFrame, Problem, Solution, SolveParams, Solver, Stability, State, TipCondition,
 };
 
 fn rod() -> Rod {
@@ -152,4 +152,30 @@ fn main() {
         t * 1e6,
         s.report.iterations
     );
+    // the same through a Solver: the kept equilibrium confirmed by one evaluation in place
+    for (name, problem, params) in [
+        ("free tip, thin, `Solver`", &load, &off),
+        ("clamped tip, thin-extensible, `Solver`", &clamp, &off),
+        (
+            "clamped tip, thin-extensible, with its tip stiffness, `Solver`",
+            &clamp,
+            &stiff,
+        ),
+    ] {
+        let mut solver = Solver::new();
+        solver.solve(problem, params).expect("cold");
+        let mut times = Vec::with_capacity(2000);
+        for _ in 0..2000 {
+            let start = Instant::now();
+            let iterations = solver
+                .solve(problem, params)
+                .expect("settled")
+                .report
+                .iterations;
+            times.push(start.elapsed().as_secs_f64());
+            assert_eq!(iterations, 0);
+        }
+        times.sort_by(f64::total_cmp);
+        println!("| {name} | {:.1} | 0 |", times[1000] * 1e6);
+    }
 }

@@ -171,33 +171,38 @@ impl Chain {
             rod.torsional_stiffness(),
         ];
         let ks = rod.shear_stiffness();
-        for block in self.blocks() {
-            let mut set = |i: usize, value: f64, d_ddelta: f64| {
-                k[block.start + i] = value;
-                dk[block.start + i] = d_ddelta * dl;
-            };
-            match block.kind {
-                BlockKind::RevoluteY => set(0, rot[1] / delta, -rot[1] / (delta * delta)),
-                BlockKind::Spherical => {
-                    for (i, s) in rot.iter().enumerate() {
-                        set(i, s / delta, -s / (delta * delta));
+        let d = self.model.dofs();
+        for element in 0..self.segments {
+            let mut start = element * d;
+            for &kind in self.model.blocks() {
+                let mut set = |i: usize, value: f64, d_ddelta: f64| {
+                    k[start + i] = value;
+                    dk[start + i] = d_ddelta * dl;
+                };
+                match kind {
+                    BlockKind::RevoluteY => set(0, rot[1] / delta, -rot[1] / (delta * delta)),
+                    BlockKind::Spherical => {
+                        for (i, s) in rot.iter().enumerate() {
+                            set(i, s / delta, -s / (delta * delta));
+                        }
                     }
-                }
-                BlockKind::Prismatic(axes) => {
-                    for (i, &axis) in axes.iter().enumerate() {
-                        match axis {
-                            2 => set(i, rod.axial_stiffness() * delta, rod.axial_stiffness()),
-                            _ => {
-                                // k = δ/(aδ² + b), a = 1/(12 EI), b = 1/(κGA);
-                                // dk/dδ = (b − aδ²)/(aδ² + b)².
-                                let ei = if axis == 0 { rot[1] } else { rot[0] };
-                                let (a, b) = (1.0 / (12.0 * ei), 1.0 / ks);
-                                let den = a * delta * delta + b;
-                                set(i, delta / den, (b - a * delta * delta) / (den * den));
+                    BlockKind::Prismatic(axes) => {
+                        for (i, &axis) in axes.iter().enumerate() {
+                            match axis {
+                                2 => set(i, rod.axial_stiffness() * delta, rod.axial_stiffness()),
+                                _ => {
+                                    // k = δ/(aδ² + b), a = 1/(12 EI), b = 1/(κGA);
+                                    // dk/dδ = (b − aδ²)/(aδ² + b)².
+                                    let ei = if axis == 0 { rot[1] } else { rot[0] };
+                                    let (a, b) = (1.0 / (12.0 * ei), 1.0 / ks);
+                                    let den = a * delta * delta + b;
+                                    set(i, delta / den, (b - a * delta * delta) / (den * den));
+                                }
                             }
                         }
                     }
                 }
+                start += kind.dim();
             }
         }
     }

@@ -4,19 +4,23 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3, Vector6
 
 use super::problem::{Problem, TipCondition};
 use super::report::{Report, Solution, State};
-use super::system::{Kind, System};
+use super::system::{Eval, Kind, System};
 use crate::math::Wrench;
 
-/// The results in W.
-pub(crate) fn express(
-    problem: &Problem,
-    system: &System,
-    x: &State,
-    report: Report,
-    stiffness: Option<nalgebra::Matrix6<f64>>,
-) -> Solution {
+/// The results of an evaluation at an equilibrium, in W: the tip frame, the wrenches at both
+/// ends, the weight, the end beyond a guide.
+struct Results {
+    tip: Isometry3<f64>,
+    tip_wrench: Wrench,
+    base_wrench: Wrench,
+    weight: Wrench,
+    end: Option<Isometry3<f64>>,
+    /// The tip force in B (for the stiffness at the tip point).
+    force_b: Vector3<f64>,
+}
+
+fn results(problem: &Problem, system: &System, x: &State, ev: &Eval) -> Results {
     let wb = problem.world_from_base;
-    let ev = system.eval(x, 1.0);
     let tip_b = ev.kin.tip;
     let p = tip_b.position;
     // the tip wrench in B: force and moment about the tip point
@@ -41,14 +45,11 @@ pub(crate) fn express(
         let w = Wrench::from_vector(w);
         Wrench::new(rot(w.moment), rot(w.force))
     };
-    let end = match (problem.tip, system.kind) {
-        (
-            TipCondition::Guide {
-                world_from_guide,
-                total_length,
-            },
-            _,
-        ) => Some(world_from_guide * Translation3::new(0.0, 0.0, total_length - x.length)),
+    let end = match problem.tip {
+        TipCondition::Guide {
+            world_from_guide,
+            total_length,
+        } => Some(world_from_guide * Translation3::new(0.0, 0.0, total_length - x.length)),
         _ => None,
     };
     let tip_iso = Isometry3::from_parts(
@@ -57,18 +58,66 @@ pub(crate) fn express(
             tip_b.rotation,
         )),
     );
-    Solution {
-        state: x.clone(),
-        chain: ev.chain,
+    Results {
         tip: wb * tip_iso,
         tip_wrench: Wrench::new(rot(moment_b), rot(force_b)),
         base_wrench: to_world(&base_b),
         weight: to_world(&weight_b),
-        shape: ev.kin.shape.iter().map(|s| wb * Point3::from(*s)).collect(),
         end,
-        tip_stiffness: stiffness.map(|k| stiffness_at_tip(&k, &p, &force_b, &wb)),
+        force_b,
+    }
+}
+
+/// The results in W.
+pub(crate) fn express(
+    problem: &Problem,
+    system: &System,
+    x: &State,
+    report: Report,
+    stiffness: Option<nalgebra::Matrix6<f64>>,
+) -> Solution {
+    let wb = problem.world_from_base;
+    let ev = system.eval(x, 1.0);
+    let r = results(problem, system, x, &ev);
+    let p = ev.kin.tip.position;
+    Solution {
+        state: x.clone(),
+        chain: ev.chain,
+        tip: r.tip,
+        tip_wrench: r.tip_wrench,
+        base_wrench: r.base_wrench,
+        weight: r.weight,
+        shape: ev.kin.shape.iter().map(|s| wb * Point3::from(*s)).collect(),
+        end: r.end,
+        tip_stiffness: stiffness.map(|k| stiffness_at_tip(&k, &p, &r.force_b, &wb)),
         report,
     }
+}
+
+/// The results of `ev` (an evaluation at `solution.state`, the equilibrium) written into
+/// `solution` in place: no allocation when its shape already has n + 1 points. The report
+/// and the state are the caller's.
+pub(crate) fn express_into(
+    problem: &Problem,
+    system: &System,
+    ev: &Eval,
+    stiffness: Option<nalgebra::Matrix6<f64>>,
+    solution: &mut Solution,
+) {
+    let wb = problem.world_from_base;
+    let r = results(problem, system, &solution.state, ev);
+    let p = ev.kin.tip.position;
+    solution.chain = ev.chain;
+    solution.tip = r.tip;
+    solution.tip_wrench = r.tip_wrench;
+    solution.base_wrench = r.base_wrench;
+    solution.weight = r.weight;
+    solution.end = r.end;
+    solution.shape.clear();
+    solution
+        .shape
+        .extend(ev.kin.shape.iter().map(|s| wb * Point3::from(*s)));
+    solution.tip_stiffness = stiffness.map(|k| stiffness_at_tip(&k, &p, &r.force_b, &wb));
 }
 
 impl Solution {

@@ -6,7 +6,7 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use super::loads::point_velocity_map;
 use super::params::LinearSolver;
 use super::report::State;
-use super::system::{active_components, Kind, System};
+use super::system::{active_components, Eval, Kind, System};
 use super::tangent::Tangent;
 use crate::math::se3::stack;
 
@@ -18,7 +18,12 @@ impl System {
     /// wrench block of the inverse of the bordered 7×7 matrix (zero along the guide axis).
     /// Inactive components (planar chains) are zero. `None` for a free tip.
     pub(crate) fn tip_stiffness(&self, x: &State) -> Option<nalgebra::Matrix6<f64>> {
-        let ev = self.eval(x, 1.0);
+        self.tip_stiffness_at(x, &self.eval(x, 1.0))
+    }
+
+    /// [`System::tip_stiffness`] from an evaluation `ev` at x already made (the one that
+    /// confirmed the equilibrium): no second forward-kinematics pass.
+    pub(crate) fn tip_stiffness_at(&self, x: &State, ev: &Eval) -> Option<nalgebra::Matrix6<f64>> {
         let n = x.q.len();
         let tangent = Tangent::new(&ev.stiffness, &ev.kin, &ev.load_state);
         let factored = match self.solver {
@@ -77,7 +82,7 @@ impl System {
                 let jt = DMatrix::from_fn(n, a, |i, j| ev.kin.columns[i][active[j]]);
                 let mut rhs = DMatrix::zeros(n, a + 1);
                 rhs.columns_mut(0, a).copy_from(&jt);
-                rhs.set_column(a, &self.length_derivative(x, &ev));
+                rhs.set_column(a, &self.length_derivative(x, ev));
                 let y = factored.solve(&rhs).ok()?;
                 let jy = jt.transpose() * &y;
                 let jl = stack(&Vector3::zeros(), &(ev.kin.tip.position / l));

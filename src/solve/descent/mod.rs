@@ -125,6 +125,23 @@ fn descend<const D: usize>(
     let mut next = Point::default();
     let mut history = vec![point.ev.norm];
     let size = x.q.len();
+    let done = |mut x: State, point: &Point, iterations: usize, history: Vec<f64>| {
+        if let Some(reaction) = objective.reaction(point) {
+            x.reaction = reaction;
+        }
+        Converged {
+            state: x,
+            iterations,
+            history,
+            residual: point.ev.norm,
+        }
+    };
+    // a warm start already at an equilibrium (an engine's settled step): the solve that
+    // found it judged it, so no Hessian is assembled to confirm it is a minimum
+    let warm = x.q.iter().any(|v| *v != 0.0);
+    if warm && point.ev.converged(params.tolerance) {
+        return Ok(done(x, &point, 0, history));
+    }
     let m = metric::elastic::<D>(&point.ev.chain);
     let mut radius = metric::initial_radius(&point.ev.chain);
     let mut curvature = Curvature::<D>::new(system.segments);
@@ -141,17 +158,6 @@ fn descend<const D: usize>(
         },
         reason,
         budget,
-    };
-    let done = |mut x: State, point: &Point, iterations: usize, history: Vec<f64>| {
-        if let Some(reaction) = objective.reaction(point) {
-            x.reaction = reaction;
-        }
-        Converged {
-            state: x,
-            iterations,
-            history,
-            residual: point.ev.norm,
-        }
     };
     // how often a stationary point was found to be a saddle and left
     let mut escapes = 0;
