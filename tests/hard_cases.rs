@@ -28,3 +28,5 @@ mod large_loads;
 mod second_variation;
 #[path = "hard_cases/shortening.rs"]
 mod shortening;
+#[path = "hard_cases/snap.rs"]
+mod snap;

@@ -72,11 +72,20 @@ pub fn solve(
         budget.used += warm_budget.used;
         result
     });
+    let warm_start_lost = matches!(warm_result, Some(Err(_)));
     let (converged, steps) = match warm_result {
         Some(Ok(found)) => found,
         _ => from_straight(&system, params, &mut budget).map_err(|s| diverged(s, &budget))?,
     };
-    finish(problem, &system, params, converged, steps, &mut budget)
+    let mut solution = finish(problem, &system, params, converged, steps, &mut budget);
+    match &mut solution {
+        Ok(s) => s.report.warm_start_lost = warm_start_lost,
+        Err(SolveError::Unstable { solution, .. }) => {
+            solution.report.warm_start_lost = warm_start_lost
+        }
+        Err(_) => {}
+    }
+    solution
 }
 
 /// Checks the converged state, assesses stability (seeking a stable branch if asked) and
@@ -144,6 +153,7 @@ fn finish(
         residual_history: converged.history,
         stability: assessment.stability.clone(),
         stable_branch_search: searched,
+        warm_start_lost: false,
     };
     let solution = express(problem, system, &converged.state, report, stiffness);
     if !solution.is_finite() {

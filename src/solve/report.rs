@@ -59,6 +59,11 @@ pub struct Report {
     pub stability: Stability,
     /// Whether the result came from a perturbed start after the first equilibrium was unstable.
     pub stable_branch_search: bool,
+    /// Whether a warm start was given and could not be followed, so that the equilibrium
+    /// came from the straight rod instead: between two nearby problems that is where the
+    /// warm state's branch ended (a limit point, where a displacement-driven arch snaps
+    /// through), and the result may lie on another branch.
+    pub warm_start_lost: bool,
 }
 
 /// A converged equilibrium.

@@ -135,6 +135,7 @@ impl Solver {
         report.residual_history.clear();
         report.residual_history.push(self.eval.norm);
         report.stable_branch_search = false;
+        report.warm_start_lost = false;
         if !params.assess_stability {
             report.stability = off;
         }

@@ -24,7 +24,7 @@ const MODELS: [ElementModel; 4] = [
 
 const CHORDS: [f64; 8] = [0.999, 0.99, 0.95, 0.9, 0.8, 0.7, 0.5, 0.3];
 
-fn strip() -> Rod {
+pub(super) fn strip() -> Rod {
     let i = PI * 1e-12 / 4.0;
     Rod {
         length: 1.0,
@@ -42,7 +42,7 @@ fn strip() -> Rod {
 /// (α the slope at the inflection points), the chord is D = L(2E(k)/K(k) − 1), the
 /// compressive force P = EI(4K(k)/L)², the clamp moment M = 2k√(EI·P) and the deflection at
 /// the middle w = kL/K(k). Returns (P, M, w) for the chord `d`·L.
-fn clamped_elastica(ei: f64, d: f64) -> (f64, f64, f64) {
+pub(super) fn clamped_elastica(ei: f64, d: f64) -> (f64, f64, f64) {
     let complete = |k: f64| complete_agm((1.0 - k * k).sqrt());
     let k = brent(
         |k| {
