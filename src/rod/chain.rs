@@ -237,6 +237,9 @@ impl Chain {
         rotation_vectors.clear();
         shape.clear();
         let (mut r, mut p) = (Matrix3::identity(), Vector3::zeros());
+        // a planar chain's rotations are all about y: R = R_y(Σθ), built from the running
+        // angle (no Rodrigues, no matrix product)
+        let mut angle = 0.0;
         let mut block_iter = blocks.iter().peekable();
         for element in 0..n {
             shape.push(p);
@@ -253,7 +256,9 @@ impl Chain {
                         phi = Vector3::new(0.0, q[s], 0.0);
                         let w = r.column(1).into_owned();
                         columns[s] = crate::math::se3::stack(&w, &p.cross(&w));
-                        r *= so3::exp(&phi).into_inner();
+                        angle += q[s];
+                        let (sin, cos) = angle.sin_cos();
+                        r = Matrix3::new(cos, 0.0, sin, 0.0, 1.0, 0.0, -sin, 0.0, cos);
                     }
                     BlockKind::Spherical => {
                         phi = Vector3::new(q[s], q[s + 1], q[s + 2]);

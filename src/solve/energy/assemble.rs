@@ -140,6 +140,9 @@ pub(crate) fn assemble_hessian<const D: usize>(
     q: &DVector<f64>,
     out: &mut BlockTridiagonal<D>,
 ) {
+    if chain.model.is_planar() {
+        return assemble_planar::<D>(chain, kin, stiffness, loads, q, out);
+    }
     let n = chain.segments;
     out.clear(n);
     let model = chain.model;
@@ -159,6 +162,46 @@ pub(crate) fn assemble_hessian<const D: usize>(
             joint = next_joint;
         }
         out.diagonal[e] = pick::<D>(model, &block);
+    }
+}
+
+/// [`assemble_hessian`] for a planar chain (one angle about y per body, and its axial
+/// strain): the formulas above with every rotation about y, F̃ = (F̃_x, 0, F̃_z) and the arm
+/// b = (0, 0, b_z): H_ψψ = k_e + k_{e+1} + F̃_z b_z, H_ψε = −δ F̃_x, H_εε = k_ε, and −k_e
+/// between neighbours.
+fn assemble_planar<const D: usize>(
+    chain: &Chain,
+    kin: &Kinematics,
+    stiffness: &DVector<f64>,
+    loads: &LoadState,
+    q: &DVector<f64>,
+    out: &mut BlockTridiagonal<D>,
+) {
+    let n = chain.segments;
+    out.clear(n);
+    let delta = chain.segment_length();
+    for e in 0..n {
+        let k = stiffness[e * D];
+        let k_next = if e + 1 < n {
+            stiffness[(e + 1) * D]
+        } else {
+            0.0
+        };
+        let strain = if D == 2 { q[e * D + 1] } else { 0.0 };
+        let halves = if e + 1 < n { 1.0 } else { 0.5 };
+        let arm = halves * delta + delta * strain;
+        let force: Vector3<f64> = loads.joint_wrench(e).fixed_rows::<3>(3).into();
+        let ft = body_rotation(kin, e).transpose() * force;
+        let block = &mut out.diagonal[e];
+        block[(0, 0)] = k + k_next + ft.z * arm;
+        if D == 2 {
+            block[(0, 1)] = -delta * ft.x;
+            block[(1, 0)] = -delta * ft.x;
+            block[(1, 1)] = stiffness[e * D + 1];
+        }
+        if e > 0 {
+            out.lower[e][(0, 0)] = -k;
+        }
     }
 }
 
