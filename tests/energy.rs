@@ -301,3 +301,135 @@ fn dense_inertia(chain: &Chain, loads: &Loads, q: &DVector<f64>) -> (usize, usiz
         .count();
     (neg, pos)
 }
+
+/// Random equilibria, free tips: dead tip forces and weight of random directions and sizes
+/// up to α = 30, solved (stable ones found by descent) and the straight columns above as
+/// saddles; at each, the body Hessian's LDLᵀ inertia equals the dense Newton matrix's.
+#[test]
+fn body_hessian_inertia_equals_the_dense_one_at_random_equilibria() {
+    use rodchain::solve::{solve, Problem, SolveParams, TipCondition};
+    let mut state = 7u64;
+    let mut next = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    for model in MODELS {
+        for _ in 0..4 {
+            let chain = Chain::new(rod(), model, 10);
+            let ei = rod().bending_stiffness_y();
+            let planar = model.is_planar();
+            let mut force =
+                Vector3::new(next(), if planar { 0.0 } else { next() }, next()) * 30.0 * ei;
+            if force.norm() < 1e-3 {
+                force.x = ei;
+            }
+            let gravity = Vector3::new(next(), if planar { 0.0 } else { next() }, next()) * 9.81;
+            let mut problem = Problem::new(
+                rod(),
+                model,
+                10,
+                TipCondition::Load {
+                    wrench: rodchain::math::Wrench::new(Vector3::zeros(), force),
+                    frame: rodchain::solve::LoadFrame::World,
+                },
+            );
+            problem.gravity = gravity;
+            let params = SolveParams {
+                assess_stability: false,
+                ..SolveParams::default()
+            };
+            let s = solve(&problem, &params, None).expect("solves");
+            let loads = Loads {
+                tip_force: force,
+                gravity,
+                mass_per_length: rod().mass_per_length(),
+                ..Loads::default()
+            };
+            let d = body_derivatives(&chain, &loads, &s.state.q);
+            let dense = dense_inertia(&chain, &loads, &s.state.q);
+            assert_eq!(
+                (d.inertia.negative, d.inertia.positive),
+                dense,
+                "{model}: force {force:?}, gravity {gravity:?}"
+            );
+        }
+    }
+}
+
+/// Held tips: the solver's verdict (negative eigenvalues of the Hessian reduced to the held
+/// directions, by Haynsworth on the bordered matrix) equals the dense count: the joint
+/// Hessian sym(K) under the reaction, projected on null(J) (PHP + μ(I − P) with μ above its
+/// spectrum), at clamped arcs of ½ and 1½ turns (stable, and unstable out of the plane) and
+/// at pins, for the spatial models.
+#[test]
+fn reduced_inertia_of_held_tips_equals_the_dense_projected_count() {
+    use rodchain::solve::loads::point_velocity_map;
+    use rodchain::solve::{solve, Problem, SolveError, SolveParams, Stability, TipCondition};
+    let params = SolveParams {
+        seek_stable_branch: false,
+        ..SolveParams::default()
+    };
+    let arc = |turns: f64| {
+        let th: f64 = 2.0 * std::f64::consts::PI * turns;
+        TipCondition::TurnedPose {
+            position: Vector3::new((1.0 - th.cos()) / th, 0.0, th.sin() / th),
+            rotation_vector: Vector3::new(0.0, th, 0.0),
+        }
+    };
+    let tips = [
+        ("arc ½", arc(0.5)),
+        ("arc 1½", arc(1.5)),
+        ("pin", TipCondition::Pin(Vector3::new(0.3, 0.2, 0.8))),
+        ("pin near", TipCondition::Pin(Vector3::new(0.05, 0.0, 0.3))),
+    ];
+    for model in [ElementModel::ThinExtensible, ElementModel::Full] {
+        for (name, tip) in tips {
+            let mut r = rod();
+            r.material.density = 0.0;
+            let s = match solve(&Problem::new(r, model, 12, tip), &params, None) {
+                Ok(s) => s,
+                Err(SolveError::Unstable { solution, .. }) => *solution,
+                Err(e) => panic!("{model} {name}: {e}"),
+            };
+            let negative = match s.report.stability {
+                Stability::Stable { .. } => 0,
+                Stability::Unstable { negative, .. } => negative,
+                ref other => panic!("{model} {name}: {other:?}"),
+            };
+            let chain = Chain::new(r, model, 12);
+            let (k, _) = chain.stiffness();
+            let kin = chain.forward(&s.state.q);
+            let mut loads = Loads::default();
+            let rows: DMatrix<f64> = if matches!(tip, TipCondition::Pin(_)) {
+                loads.tip_force = s.state.reaction.fixed_rows::<3>(3).into();
+                let lam = point_velocity_map(&kin.tip.position);
+                DMatrix::from_fn(3, k.len(), |i, j| (lam * kin.columns[j])[i])
+            } else {
+                loads.spatial_wrench = s.state.reaction;
+                DMatrix::from_fn(6, k.len(), |i, j| kin.columns[j][i])
+            };
+            let state = LoadState::new(&loads, &kin, chain.segment_length());
+            let kk = dense_tangent(&k, &kin, &loads, &state);
+            let h = (&kk + kk.transpose()) * 0.5;
+            let n = h.nrows();
+            let proj = DMatrix::identity(n, n)
+                - rows.transpose()
+                    * (&rows * rows.transpose()).try_inverse().expect("rank")
+                    * &rows;
+            let mu = 10.0 * h.amax() * n as f64;
+            let reduced = &proj * &h * &proj + (DMatrix::identity(n, n) - &proj) * mu;
+            let eig = reduced.symmetric_eigen().eigenvalues;
+            let scale = eig.amax();
+            let dense = eig.iter().filter(|&&v| v < -1e-10 * scale).count();
+            assert_eq!(
+                negative, dense,
+                "{model} {name}: solver {negative}, dense {dense}"
+            );
+            if name == "arc 1½" {
+                assert!(negative > 0, "{model}: the 1½-turn arc is unstable");
+            }
+        }
+    }
+}

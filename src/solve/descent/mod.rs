@@ -12,6 +12,8 @@
 //! | Δ, the trust radius in ‖·‖_M | `radius` |
 //! | ρ = ΔE / m(s) | `ratio` |
 
+#[cfg(test)]
+mod checks;
 mod curvature;
 mod metric;
 
