@@ -214,7 +214,7 @@ fn invert_symmetric<const D: usize>(
 }
 
 /// The eigenvalues and eigenvectors (columns) of a small symmetric matrix by cyclic Jacobi
-/// rotations (Golub & Van Loan, *Matrix Computations*, §8.5): each sweep zeroes every
+/// rotations (Golub & Van Loan, *Matrix Computations*, §8.5; REFERENCES.md GVL13): each sweep zeroes every
 /// off-diagonal entry once; convergence is quadratic, and the loop stops when the
 /// off-diagonal part is below ε of the whole (at most 30 sweeps).
 pub(crate) fn jacobi_eigen<const D: usize>(

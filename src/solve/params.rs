@@ -25,7 +25,7 @@ pub struct SolveParams {
     /// Newton iterations allowed for a whole solve (every continuation step, the warm path,
     /// the fall-back from the straight rod and the stable-branch search together); past
     /// it the solve stops with [`SolveError::Diverged`](super::SolveError::Diverged) and
-    /// says so. Default 1000.
+    /// says so. Default 400 (every hard case of the README takes under 120).
     pub max_total_iterations: usize,
     /// Of those, the iterations a warm start may spend (straight for the target, then along
     /// the boundaries between the warm state's problem and this one) before the solve falls
@@ -68,7 +68,7 @@ impl Default for SolveParams {
         Self {
             tolerance: 1e-10,
             max_iterations: 25,
-            max_total_iterations: 1000,
+            max_total_iterations: 400,
             max_warm_iterations: 100,
             stall_tolerance: 1e-7,
             max_joint_step: 0.5,

@@ -2,7 +2,7 @@
 //! min m(s) = gᵀs + ½ sᵀHs subject to ‖s‖_M ≤ Δ, in the elastic metric ‖s‖²_M = sᵀMs.
 //!
 //! The solution is s(μ) = −(H + μM)⁻¹g with μ ≥ 0, H + μM positive semidefinite and
-//! μ(‖s‖_M − Δ) = 0 (Moré & Sorensen 1983). μ = 0 when the Newton step is inside the
+//! μ(‖s‖_M − Δ) = 0 (Moré & Sorensen 1983, REFERENCES.md MS83). μ = 0 when the Newton step is inside the
 //! region and H positive definite; otherwise μ solves 1/‖s(μ)‖_M = 1/Δ by Newton's method,
 //! d‖s‖²_M/dμ = −2 (Ms)ᵀ(H + μM)⁻¹(Ms), each trial one O(N) factorisation (whose inertia
 //! says whether H + μM is positive definite). When g has no component along a direction of
