@@ -11,9 +11,8 @@ use rodchain::rod::{ElementModel, Material, Rod, Section};
 use rodchain::solve::{
     solve, LoadFrame, Problem, Solution, SolveError, SolveParams, Stability, TipCondition,
 };
+use rodchain_reference as reference;
 
-#[path = "../tests/reference/mod.rs"]
-mod reference;
 #[path = "../tests/hard_cases/second_variation.rs"]
 mod second_variation;
 

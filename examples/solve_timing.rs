@@ -72,13 +72,20 @@ fn main() {
         dead(Vector3::new(20.0 * ei, 0.0, 0.0)),
     );
     let (t, s) = time(&alpha20, &params, None, 400);
-    println!("| α = 20 planar cantilever, n = 50, cold, stability assessed | {:.3} ms | {} iterations | assessed: {} |", t * 1e3, s.report.iterations, assessed(&s));
+    println!("| α = 20 planar cantilever, n = 50, cold | time (ms) | iterations | assessed |");
+    println!("|---|---:|---:|---|");
+    println!(
+        "| stability assessed | {:.3} | {} | {} |",
+        t * 1e3,
+        s.report.iterations,
+        assessed(&s)
+    );
     let off = SolveParams {
         assess_stability: false,
         ..params
     };
     let (t_off, _) = time(&alpha20, &off, None, 400);
-    println!("| the same, stability off | {:.3} ms | | |", t_off * 1e3);
+    println!("| stability off | {:.3} | | |", t_off * 1e3);
 
     println!();
     println!("| n (thin, α = 2, cold, stability assessed) | time (ms) | t(n)/t(100) | iterations | assessed |");

@@ -2,13 +2,12 @@
 //! equilibrium unstable in 3-D is returned as stable, and failures say why.
 //!
 //! The references share no code with the solver: the elliptic-integral elastica and the
-//! Kirchhoff shooting of `tests/reference/`, closed forms, and two references of their own
+//! Kirchhoff shooting of the `rodchain-reference` crate (`reference/`), closed forms, and two references of their own
 //! here, each nalgebra only: a finite-element second variation of the Kirchhoff rod for the
 //! out-of-plane stability of arcs (`hard_cases/second_variation.rs`) and a shooting of the
 //! guided planar elastica (`hard_cases/guide_shooting.rs`).
 
-#[path = "reference/mod.rs"]
-mod reference;
+use rodchain_reference as reference;
 
 mod common;
 

@@ -2,11 +2,11 @@
 
 use nalgebra::Isometry3;
 use rapier3d::prelude::{ImpulseJointHandle, RigidBodyHandle};
-use thiserror::Error;
 
+use super::error::StepError;
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Rod};
-use crate::solve::{LoadFrame, Solution, SolveError, State};
+use crate::solve::{LoadFrame, Problem, Solution, SolveParams, State};
 
 /// A frame fixed on a rigid body: `body_from_frame` is its pose in the body's local frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,8 +65,11 @@ pub enum RodResolution {
 /// How the rod's wrench reaches the bodies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Coupling {
-    /// The end wrenches are applied as user forces, held for the whole step. Stable only
-    /// for soft rods: k·dt²/m < 4 with one substep, and never with several without damping.
+    /// The end wrenches are applied as user forces, held for the whole step, from the rod
+    /// solved at the bodies' poses predicted half a step ahead: stable for k·dt²/m < 4 and
+    /// accurate below 1, so [`Rods::insert`](super::Rods::insert) refuses it for a rod
+    /// whose k·dt²/m is 1 or more (soft rods on heavy bodies). Cheaper: no springs, no tip
+    /// stiffness.
     Explicit,
     /// The end wrenches are applied explicitly and the rod's tangent stiffness is carried
     /// implicitly by a joint-motor spring between the two bodies, re-anchored at the
@@ -84,7 +87,8 @@ pub struct RodLinkDesc {
     pub rod: Rod,
     /// The element model; `None` picks the least the boundary conditions need.
     pub model: Option<ElementModel>,
-    /// n, or a tolerance to choose it from. Default: 50 elements.
+    /// n, or a tolerance to choose it from ([`RodLinkBuilder`](super::RodLinkBuilder) sets
+    /// 50 elements unless told otherwise).
     pub resolution: RodResolution,
     /// Whether the rod carries its own weight (world gravity, `rod.material.density`).
     pub weight: bool,
@@ -92,32 +96,8 @@ pub struct RodLinkDesc {
     pub base: Attachment,
     /// The tip condition.
     pub tip: LinkTip,
-    /// How the wrench reaches the bodies. Default [`Coupling::Implicit`].
+    /// How the wrench reaches the bodies ([`Coupling::default`] is [`Coupling::Implicit`]).
     pub coupling: Coupling,
-}
-
-/// Why a link could not be inserted.
-#[derive(Clone, Debug, Error)]
-pub enum LinkError {
-    /// A body handle does not exist in the world.
-    #[error("rod link `{link}`: the {end} body does not exist in the world")]
-    MissingBody {
-        /// The link's name.
-        link: String,
-        /// "base" or "tip".
-        end: &'static str,
-    },
-    /// The name is already taken.
-    #[error("rod link `{0}`: a link of this name already exists")]
-    DuplicateName(String),
-    /// The initial solve failed (choosing n from a tolerance solves the rod once).
-    #[error("rod link `{link}`: {source}")]
-    Solve {
-        /// The link's name.
-        link: String,
-        /// The solver's error.
-        source: SolveError,
-    },
 }
 
 /// A rod link in a world: its description, resolved discretisation and last state.
@@ -132,13 +112,35 @@ pub struct RodLink {
     /// The last converged solution (shape, end wrenches, effective length, report).
     pub solution: Option<Solution>,
     /// The error of the last solve, if it failed (the last good solution is kept).
-    pub last_error: Option<SolveError>,
+    pub last_error: Option<StepError>,
     /// Solves that failed in a row.
     pub failures: usize,
+    /// Solves that failed since insertion.
+    pub total_failures: usize,
     /// Wall time of the last solve \[s\].
     pub solve_seconds: f64,
     pub(crate) warm: Option<State>,
     pub(crate) spring: Vec<ImpulseJointHandle>,
+    /// base_from_tip at the last update, and the time step that followed it \[s\].
+    pub(crate) last_relative: Option<(Isometry3<f64>, f64)>,
+    /// base_from_tip at the last successful solve.
+    pub(crate) solved_relative: Option<Isometry3<f64>>,
+    /// world_from_base of the last successful solve.
+    pub(crate) solved_base: Option<Isometry3<f64>>,
+    /// The problem posed by this step's poses, until it is solved.
+    pub(crate) pending: Option<Pending>,
+}
+
+/// A problem posed from the world, waiting to be solved (apart from the world, so that the
+/// links can be solved in parallel).
+#[derive(Clone, Debug)]
+pub(crate) struct Pending {
+    /// The problem at this step's poses.
+    pub(crate) problem: Problem,
+    /// The parameters, with this step's iteration budget.
+    pub(crate) params: SolveParams,
+    /// base_from_tip at these poses.
+    pub(crate) relative: Option<Isometry3<f64>>,
 }
 
 impl RodLink {

@@ -13,9 +13,11 @@
 //!    implicit spring exact, only where linear and angular rows decouple in the bodies'
 //!    inverse mass: at the point c with Σ_b (c − com_b)^ I_b⁻¹ = 0. For a body held by a
 //!    fixed or kinematic base that is the body's centre of mass; for two free bodies of equal
-//!    inertia, the middle. Anchored 1 mm off it, a stiff steel rod on a 10 kg ball blew up.
-//!    A body that other joints also hold (a link of an arm) counts as immovable here: its
-//!    own inertia is not what its rows see.
+//!    inertia, the middle. Anchored elsewhere (the rod's middle or base with a fixed base, the
+//!    tip between two free bodies), the springs blew up within 5 to 71 steps at rapier's
+//!    default 4 substeps × 1 sweep (`examples/coupling_anchor.rs`). A body that other joints
+//!    also hold (a link of an arm) counts as immovable here: its own inertia is not what its
+//!    rows see.
 //! 2. **The axial spring turns with the rod.** A joint's linear motors act along axes fixed
 //!    in the first body. A rod's axial stiffness (EA/L, often 10⁶ N/m and more) along such
 //!    an axis lets its tip swing sideways at constant axial coordinate, which the real rod
@@ -49,6 +51,16 @@ const AXIAL_DOMINANCE: f64 = 10.0;
 const ANGULAR: [JointAxis; 3] = [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ];
 const LINEAR: [JointAxis; 3] = [JointAxis::LinX, JointAxis::LinY, JointAxis::LinZ];
 
+/// Whether joints other than the rods' springs hold a body (an impulse joint, or a place in
+/// a multibody).
+pub(crate) fn held_by_joints(world: &PhysicsWorld, handle: RigidBodyHandle) -> bool {
+    world
+        .impulse_joints
+        .attached_joints(handle)
+        .any(|(_, _, _, j)| j.data.user_data != SPRING_TAG)
+        || world.multibody_joints.rigid_body_link(handle).is_some()
+}
+
 /// A body's world inverse inertia tensor as the spring rows see it: zero for a fixed or
 /// kinematic body and for one that joints other than the rods' springs also hold.
 fn row_inverse_inertia(
@@ -56,12 +68,7 @@ fn row_inverse_inertia(
     handle: RigidBodyHandle,
     b: &RigidBody,
 ) -> Matrix3<f64> {
-    let held = world
-        .impulse_joints
-        .attached_joints(handle)
-        .any(|(_, _, _, j)| j.data.user_data != SPRING_TAG)
-        || world.multibody_joints.rigid_body_link(handle).is_some();
-    if !b.is_dynamic() || held {
+    if !b.is_dynamic() || held_by_joints(world, handle) {
         return Matrix3::zeros();
     }
     let local = b

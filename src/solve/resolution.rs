@@ -1,38 +1,102 @@
-//! Choosing n from a requested accuracy \[design §8\].
+//! Choosing n, and whether to extrapolate, from a requested accuracy.
 //!
-//! The chain is a second-order discretisation: the centreline error falls as C/n². Two
-//! coarse solves at n₁ and n₂ = 2n₁ estimate it by Richardson's rule, e(n₂) ≈ |x(n₁) − x(n₂)|/3
-//! (the shape compared at the n₁ + 1 points the two chains share, and for a guide the
-//! effective length too), and n = ⌈1.2 · n₂ √(e(n₂)/tol)⌉ meets the tolerance.
+//! | symbol | identifier |
+//! |---|---|
+//! | tol (a fraction of L) | `tolerance` |
+//! | e(x) (error of a result) | [`Resolution::estimated_error`] |
+//! | x_n (the plain solution at n), R(n, 2n) (extrapolated) | [`Solution`], [`Extrapolated`] |
+//! | d(a, b) | `distance`: the largest distance between the points two results share, over L |
+//!
+//! A result's error e is the distance of its tip position from the continuum rod's, over L.
+//! Where the tip position is prescribed it has no error, and e measures the next thing a
+//! user reads: for a guide, the free end beyond it (|δl|); for a pose or a pin, the largest
+//! distance of the centreline points the two results share.
+//!
+//! Errors follow power laws, e(x_n) ≈ C n⁻ᵖ: p = 2 for the chain (its element is
+//! symmetric); for a pair p = 4 where the error expansion has no odd terms and about 3 where
+//! the shear joints add one, so the pairs' order is measured, not assumed:
+//!
+//! 1. **Measure.** Solve at n = 8 (from the straight rod, with the caller's parameters: this
+//!    solve picks the branch and checks its stability), then 16, 32 and, when extrapolation
+//!    is allowed, 64, each from the last one [`prolong`]ed (a few Newton iterations). From
+//!    the last two plain results b, c at 2n, 4n: e(c) = d(b, c)/(2ᵖ − 1), p = 2 (Richardson's
+//!    rule). From the pairs a, b, c = R(8, 16), R(16, 32), R(32, 64):
+//!    p = log₂(d(a, b)/d(b, c)), clamped to \[2, 6\], and e(c) = d(b, c)/(2ᵖ − 1).
+//! 2. **Choose** the cheaper of a plain n = 1.2·n_c·(e(c)/tol)^{1/p} and a pair (m, 2m) from
+//!    its own law, both rounded up to multiples of 16 so that every result shares points
+//!    with the measured ones. The cost of a warm solve is proportional to n (the O(N) Newton
+//!    step, a few iterations): n against m + 2m; a result already in hand costs nothing.
+//! 3. **Solve** it, from the last state, and estimate its error a posteriori over the gap
+//!    to the finest measured result c at n_c: e(x_n) ≈ d(c, x_n)/((n/n_c)ᵖ − 1). If that
+//!    is still above the tolerance, choose again from it (at most twice).
+
+use nalgebra::Point3;
 
 use super::driver::solve;
 use super::error::SolveError;
 use super::params::SolveParams;
-use super::problem::Problem;
+use super::problem::{Problem, TipCondition};
+use super::prolong::prolong;
 use super::report::Solution;
+use super::richardson::{extrapolate, Extrapolated};
 
-/// How n was chosen.
+/// How n was chosen, and the result's estimated error.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Resolution {
-    /// The n of the returned solution.
+    /// The n of the returned solution (for an extrapolated result, the finer n of its pair).
     pub segments: usize,
-    /// The estimated centreline error of the returned solution, as a fraction of the length.
+    /// The estimated error of the result (of the extrapolated one when there is one): its
+    /// tip position's distance from the continuum rod's, as a fraction of the length (for a
+    /// guide, the free end's; for a pose or a pin, whose tip is exact, the centreline's
+    /// largest; see the module documentation).
     pub estimated_error: f64,
     /// The requested tolerance, as a fraction of the length.
     pub tolerance: f64,
+    /// The Richardson-extrapolated result on (n/2, n), when that was the cheaper way to meet
+    /// the tolerance; the returned [`Solution`] is then the one at n, its fine half.
+    pub extrapolated: Option<Extrapolated>,
 }
 
-/// The coarse n₁ of the Richardson estimate.
+/// Whether [`solve_to_tolerance_with`] may answer with an extrapolated result.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Extrapolation {
+    /// Plain or extrapolated, whichever is estimated to cost less (default).
+    #[default]
+    Allowed,
+    /// Plain solutions only: for a caller that goes on solving at the chosen n (an engine
+    /// stepping a rod), where the tolerance must hold without extrapolation.
+    Never,
+}
+
+/// The coarse n of the error measurement (then 2n, 4n and 8n).
 pub const COARSE_SEGMENTS: usize = 8;
 /// The largest n chosen.
 pub const MAX_SEGMENTS: usize = 4000;
+/// Chosen n are multiples of this, so that every result shares its chain's points.
+const GRID: usize = 2 * COARSE_SEGMENTS;
+/// The margin on the predicted n.
+const SAFETY: f64 = 1.2;
+/// How many times n may be chosen again after an estimate above the tolerance.
+const ROUNDS: usize = 2;
 
-/// Solves `problem` (ignoring its `segments`) with n chosen so that the centreline error is
-/// below `tolerance`·L.
+/// Solves `problem` (ignoring its `segments`) so that its error is below `tolerance`·L,
+/// choosing n and whether to extrapolate (see the module documentation). The returned
+/// solution's [`Report::iterations`](super::Report::iterations) counts the Newton
+/// iterations of every solve this took.
 pub fn solve_to_tolerance(
     problem: &Problem,
     tolerance: f64,
     params: &SolveParams,
+) -> Result<(Solution, Resolution), SolveError> {
+    solve_to_tolerance_with(problem, tolerance, params, Extrapolation::Allowed)
+}
+
+/// [`solve_to_tolerance`], with extrapolation allowed or not.
+pub fn solve_to_tolerance_with(
+    problem: &Problem,
+    tolerance: f64,
+    params: &SolveParams,
+    extrapolation: Extrapolation,
 ) -> Result<(Solution, Resolution), SolveError> {
     if !(tolerance.is_finite() && tolerance > 0.0) {
         return Err(SolveError::Invalid {
@@ -40,40 +104,275 @@ pub fn solve_to_tolerance(
             message: format!("must be a positive fraction of the length, got {tolerance}"),
         });
     }
-    let at = |segments: usize| {
-        solve(
+    // Intermediate solves are warm and on the branch of the first: stability is assessed on
+    // the first and on the returned one only.
+    let quiet = SolveParams {
+        assess_stability: false,
+        ..*params
+    };
+    let iterations = std::cell::Cell::new(0);
+    let at = |segments: usize, params: &SolveParams, from: &Solution| {
+        let warm = prolong(&from.state, problem.model, segments);
+        let solution = solve(
             &Problem {
                 segments,
                 ..*problem
             },
             params,
-            None,
-        )
+            warm.as_ref(),
+        )?;
+        iterations.set(iterations.get() + solution.report.iterations);
+        Ok::<_, SolveError>(solution)
     };
-    let (n1, n2) = (COARSE_SEGMENTS, 2 * COARSE_SEGMENTS);
-    let coarse = at(n1)?;
-    let fine = at(n2)?;
+    let measure = Measure::of(&problem.tip);
     let length = problem.rod.length;
-    let mut diff = coarse
-        .shape
-        .iter()
-        .enumerate()
-        .map(|(i, p)| (p - fine.shape[2 * i]).norm())
-        .fold(0.0, f64::max);
-    if coarse.end.is_some() {
-        diff = diff.max((coarse.state.length - fine.state.length).abs());
-    }
-    let e2 = diff / 3.0 / length;
-    let wanted = (1.2 * n2 as f64 * (e2 / tolerance).sqrt()).ceil();
-    let segments = (wanted as usize).clamp(n2, MAX_SEGMENTS);
-    let estimated_error = e2 * (n2 as f64 / segments as f64).powi(2);
-    let solution = if segments == n2 { fine } else { at(segments)? };
-    Ok((
-        solution,
-        Resolution {
-            segments,
-            estimated_error,
-            tolerance,
+    let distance = |a: &Points, b: &Points| measure.distance(a, b) / length;
+    let allowed = extrapolation == Extrapolation::Allowed;
+    // 1. measure: plain results at 8, 16, 32 (and 64), and the pairs between them
+    let first = solve(
+        &Problem {
+            segments: COARSE_SEGMENTS,
+            ..*problem
         },
-    ))
+        params,
+        None,
+    )?;
+    iterations.set(first.report.iterations);
+    let mut levels = vec![first];
+    while levels.len() < if allowed { 4 } else { 3 } {
+        let last = &levels[levels.len() - 1];
+        let next = at(2 * last.chain.segments, &quiet, last)?;
+        levels.push(next);
+    }
+    let pairs = levels
+        .windows(2)
+        .map(|w| extrapolate(&w[0], &w[1]))
+        .collect::<Result<Vec<_>, _>>()?;
+    let k = levels.len();
+    let plain_law = Law::fit(
+        distance(&plain(&levels[k - 3]), &plain(&levels[k - 2])),
+        distance(&plain(&levels[k - 2]), &plain(&levels[k - 1])),
+        levels[k - 1].chain.segments,
+        // second order: a property of the symmetric element (tests/accuracy.rs); fitting p
+        // at n ≤ 64 would catch the pre-asymptotic O(h³) of the shear joints instead
+        (2.0, 2.0, 2.0),
+    );
+    let pair_law = (pairs.len() >= 3).then(|| {
+        let j = pairs.len();
+        Law::fit(
+            distance(&richardson(&pairs[j - 3]), &richardson(&pairs[j - 2])),
+            distance(&richardson(&pairs[j - 2]), &richardson(&pairs[j - 1])),
+            pairs[j - 1].segments.0,
+            (2.0, 6.0, 4.0),
+        )
+    });
+    // 2. choose
+    let n_plain = plain_law.segments_for(tolerance, MAX_SEGMENTS);
+    let pair_choice = pair_law
+        .as_ref()
+        .map(|law| law.segments_for(tolerance, MAX_SEGMENTS / 2));
+    let plain_cost = plain_law.cost(n_plain, 1);
+    let use_pair = match (&pair_law, pair_choice) {
+        (Some(law), Some(m)) => {
+            let pair_cost = law.cost(m, 3);
+            pair_cost < plain_cost
+                || (pair_cost == plain_cost && law.base_error < plain_law.base_error)
+        }
+        _ => false,
+    };
+    // 3. solve, estimate a posteriori, and choose again if the estimate is above tolerance
+    let (solution, estimated_error, extrapolated) = match (use_pair, &pair_law, pair_choice) {
+        (true, Some(law), Some(mut m)) => {
+            let base = &pairs[pairs.len() - 1];
+            let mut from = levels[k - 1].clone();
+            let mut rounds = ROUNDS;
+            loop {
+                let (coarse, fine, result) = if m == law.base_n {
+                    // the pair in hand, its fine half solved again with the caller's parameters
+                    let fine = at(2 * m, params, &levels[k - 1])?;
+                    (levels[k - 2].clone(), fine, base.clone())
+                } else {
+                    let coarse = at(m, &quiet, &from)?;
+                    let fine = at(2 * m, params, &coarse)?;
+                    let result = extrapolate(&coarse, &fine)?;
+                    (coarse, fine, result)
+                };
+                let estimate = law.posteriori(m, distance(&richardson(base), &richardson(&result)));
+                match law.next(m, estimate, tolerance, MAX_SEGMENTS / 2) {
+                    Some(bigger) if rounds > 0 => {
+                        (rounds, m, from) = (rounds - 1, bigger, coarse);
+                    }
+                    _ => break (fine, estimate, Some(result)),
+                }
+            }
+        }
+        _ => {
+            let base = &levels[k - 1];
+            let (mut n, mut from) = (n_plain, base.clone());
+            let mut rounds = ROUNDS;
+            loop {
+                let solution = at(n, params, &from)?;
+                let estimate = plain_law.posteriori(n, distance(&plain(base), &plain(&solution)));
+                match plain_law.next(n, estimate, tolerance, MAX_SEGMENTS) {
+                    Some(bigger) if rounds > 0 => {
+                        (rounds, n, from) = (rounds - 1, bigger, solution);
+                    }
+                    _ => break (solution, estimate, None),
+                }
+            }
+        }
+    };
+    // the report counts the Newton iterations of every solve above
+    let mut solution = solution;
+    solution.report.iterations = iterations.get();
+    let resolution = Resolution {
+        segments: solution.chain.segments,
+        estimated_error,
+        tolerance,
+        extrapolated,
+    };
+    Ok((solution, resolution))
+}
+
+/// A measured power law e(n) ≈ C n⁻ᵖ of a sequence of results at n, 2n, 4n = `base_n`.
+struct Law {
+    /// p, measured and clamped to the range given to [`Law::fit`].
+    order: f64,
+    /// The n of the finest result measured.
+    base_n: usize,
+    /// Its estimated error (over L).
+    base_error: f64,
+}
+
+impl Law {
+    /// From d(a, b) and d(b, c) of three results at n, 2n, 4n = `base_n`: p = log₂ of their
+    /// ratio, clamped to \[lo, hi\] (the default where a difference vanishes), and
+    /// e(c) = d(b, c)/(2ᵖ − 1).
+    fn fit(d_ab: f64, d_bc: f64, base_n: usize, (lo, hi, default): (f64, f64, f64)) -> Self {
+        let order = if d_ab > 0.0 && d_bc > 0.0 {
+            (d_ab / d_bc).log2().clamp(lo, hi)
+        } else {
+            default
+        };
+        Self {
+            order,
+            base_n,
+            base_error: d_bc / (order.exp2() - 1.0),
+        }
+    }
+
+    /// 1.2·n_c·(e(c)/tol)^{1/p}, rounded up to a multiple of 16, from n_c to `most`.
+    fn segments_for(&self, tolerance: f64, most: usize) -> usize {
+        let n = SAFETY * self.base_n as f64 * (self.base_error / tolerance).powf(1.0 / self.order);
+        round(n, self.base_n, most)
+    }
+
+    /// The cost of a result at n (`per_n` solves' worth of elements per n); zero in hand.
+    fn cost(&self, n: usize, per_n: usize) -> usize {
+        if n == self.base_n {
+            0
+        } else {
+            per_n * n
+        }
+    }
+
+    /// e(x_n) from d(c, x_n): d/((n/n_c)ᵖ − 1), or e(c) itself at n = n_c.
+    fn posteriori(&self, n: usize, d: f64) -> f64 {
+        if n <= self.base_n {
+            self.base_error
+        } else {
+            d / ((n as f64 / self.base_n as f64).powf(self.order) - 1.0)
+        }
+    }
+
+    /// The next n when `estimate` at n is above the tolerance and n below `most`.
+    fn next(&self, n: usize, estimate: f64, tolerance: f64, most: usize) -> Option<usize> {
+        if estimate <= tolerance || n >= most {
+            return None;
+        }
+        let bigger = SAFETY * n as f64 * (estimate / tolerance).powf(1.0 / self.order);
+        Some(round(bigger, n + GRID, most))
+    }
+}
+
+/// n rounded up to a multiple of 16, from `least` to `most` (`most` if not finite).
+fn round(n: f64, least: usize, most: usize) -> usize {
+    let n = if n.is_finite() {
+        n.ceil() as usize
+    } else {
+        most
+    };
+    (n.div_ceil(GRID) * GRID).clamp(least, most)
+}
+
+/// The points a result's error is measured on: its centreline (the tip last) and a guide's
+/// free end.
+struct Points<'a> {
+    shape: &'a [Point3<f64>],
+    end: Option<Point3<f64>>,
+}
+
+fn plain(s: &Solution) -> Points<'_> {
+    Points {
+        shape: &s.shape,
+        end: s.end.map(|e| Point3::from(e.translation.vector)),
+    }
+}
+
+fn richardson(r: &Extrapolated) -> Points<'_> {
+    Points {
+        shape: &r.shape,
+        end: r.end.map(|e| Point3::from(e.translation.vector)),
+    }
+}
+
+/// What a result's error is measured on (see the module documentation).
+#[derive(Clone, Copy)]
+enum Measure {
+    /// The tip position (a tip load).
+    Tip,
+    /// The free end beyond a guide.
+    End,
+    /// The centreline points two results share (a pose or a pin).
+    Centreline,
+}
+
+impl Measure {
+    fn of(tip: &TipCondition) -> Self {
+        match tip {
+            TipCondition::Load { .. } => Measure::Tip,
+            TipCondition::Guide { .. } => Measure::End,
+            TipCondition::Pose(_) | TipCondition::TurnedPose { .. } | TipCondition::Pin(_) => {
+                Measure::Centreline
+            }
+        }
+    }
+
+    /// d(a, b) \[m\]. Two centrelines of n_a and n_b elements share the g + 1 points at the
+    /// multiples of 1/g of the length, g = gcd(n_a, n_b).
+    fn distance(self, a: &Points, b: &Points) -> f64 {
+        let last = |p: &Points| p.shape[p.shape.len() - 1];
+        match self {
+            Measure::Tip => (last(a) - last(b)).norm(),
+            Measure::End => match (a.end, b.end) {
+                (Some(p), Some(q)) => (p - q).norm(),
+                _ => (last(a) - last(b)).norm(),
+            },
+            Measure::Centreline => {
+                let (na, nb) = (a.shape.len() - 1, b.shape.len() - 1);
+                let g = gcd(na, nb).max(1);
+                (0..=g)
+                    .map(|i| (a.shape[i * na / g] - b.shape[i * nb / g]).norm())
+                    .fold(0.0, f64::max)
+            }
+        }
+    }
+}
+
+fn gcd(a: usize, b: usize) -> usize {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
 }

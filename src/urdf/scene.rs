@@ -1,35 +1,17 @@
-//! What a load hands back: every link, joint, rod and motor by name, and the joint readouts.
+//! What a load hands back: every link, joint, rod and motor by name, and the joint readouts
+//! (the static effort is in `statics`). The `scene` layer of `urdf`: what `insert` fills;
+//! it knows the extension's motor kinds and the joints' coordinates, not the plan.
 
 use std::collections::HashMap;
 
 use nalgebra::Vector3;
-use rapier3d::prelude::{ImpulseJointHandle, JointAxis, PhysicsWorld, RigidBodyHandle};
+use rapier3d::prelude::{ImpulseJointHandle, PhysicsWorld, RigidBodyHandle};
 
-use super::error::UrdfError;
+use super::error::{list_all, UrdfError};
 use super::extension::MotorKind;
+pub use super::joint_type::JointDof;
 use crate::rapier::convert::pose_to_na;
 use crate::rapier::RodHandle;
-
-/// The one coordinate of a revolute, continuous or prismatic joint, in the rapier joint
-/// frame rapier3d-urdf builds: its x axis is the URDF `<axis>` (the minimal rotation taking
-/// x to the axis, on both bodies), so the coordinate is AngX or LinX.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum JointDof {
-    /// The angle (rad) of the child about the axis, right-handed, 0 at load.
-    Revolute,
-    /// The child's displacement (m) along the axis, 0 at load.
-    Prismatic,
-}
-
-impl JointDof {
-    /// The rapier joint axis of the coordinate.
-    pub fn axis(&self) -> JointAxis {
-        match self {
-            JointDof::Revolute => JointAxis::AngX,
-            JointDof::Prismatic => JointAxis::LinX,
-        }
-    }
-}
 
 /// A loaded robot: the rapier handles of everything in the file, by URDF name.
 ///
@@ -64,6 +46,15 @@ impl UrdfScene {
         names
     }
 
+    /// A motorised joint's handle, motor kind and coordinate.
+    fn motor(&self, name: &str) -> Option<(ImpulseJointHandle, MotorKind, JointDof)> {
+        Some((
+            *self.motors.get(name)?,
+            *self.motor_kinds.get(name)?,
+            *self.joint_dofs.get(name)?,
+        ))
+    }
+
     /// Sets the target of a joint's motor: a position (rad or m) for a position motor, a
     /// velocity (rad/s or m/s) for a velocity motor; stiffness and damping are kept. Wakes
     /// the joint's bodies.
@@ -73,34 +64,30 @@ impl UrdfScene {
         name: &str,
         target: f64,
     ) -> Result<(), UrdfError> {
-        let joint_error = |message: String| UrdfError::Joint {
-            joint: name.to_string(),
-            message,
-        };
-        let (Some(&handle), Some(kind), Some(dof)) = (
-            self.motors.get(name),
-            self.motor_kinds.get(name),
-            self.joint_dofs.get(name),
-        ) else {
+        let Some((handle, kind, dof)) = self.motor(name) else {
             let known = if self.joints.contains_key(name) {
                 "has no <rodchain:motor>"
             } else {
                 "is not a joint of the robot"
             };
-            return Err(joint_error(format!(
-                "{known}; the motorised joints are {}",
-                super::attributes::list_all(&self.motor_names())
-            )));
+            return Err(UrdfError::joint(
+                name,
+                format!(
+                    "{known}; the motorised joints are {}",
+                    list_all(&self.motor_names())
+                ),
+            ));
         };
         if !target.is_finite() {
-            return Err(joint_error(format!(
-                "the target must be a finite number, got {target}"
-            )));
+            return Err(UrdfError::joint(
+                name,
+                format!("the target must be a finite number, got {target}"),
+            ));
         }
         let joint = world
             .impulse_joints
             .get_mut(handle, true)
-            .ok_or_else(|| joint_error("is no longer in the world".into()))?;
+            .ok_or_else(|| UrdfError::joint(name, "is no longer in the world"))?;
         let axis = dof.axis();
         let motor = joint.data.motors[axis as usize];
         match kind {
@@ -116,6 +103,29 @@ impl UrdfScene {
             }
         }
         Ok(())
+    }
+
+    /// The current target of a joint's motor: a position (rad or m) for a position motor, a
+    /// velocity (rad/s or m/s) for a velocity motor.
+    pub fn joint_target(&self, world: &PhysicsWorld, name: &str) -> Result<f64, UrdfError> {
+        let Some((handle, kind, dof)) = self.motor(name) else {
+            return Err(UrdfError::joint(
+                name,
+                format!(
+                    "has no <rodchain:motor>; the motorised joints are {}",
+                    list_all(&self.motor_names())
+                ),
+            ));
+        };
+        let joint = world
+            .impulse_joints
+            .get(handle)
+            .ok_or_else(|| UrdfError::joint(name, "is no longer in the world"))?;
+        let motor = joint.data.motors[dof.axis() as usize];
+        Ok(f64::from(match kind {
+            MotorKind::Position => motor.target_pos,
+            MotorKind::Velocity => motor.target_vel,
+        }))
     }
 
     /// The joint's coordinate (see [`JointDof`]): the relative pose of the joint frames on
@@ -147,14 +157,39 @@ impl UrdfScene {
     /// applies +J to body 1 and −J to body 2) and n = `num_solver_iterations` substeps of
     /// dt. A body's `additional_solver_iterations` is not accounted for. `None` for a joint
     /// without a motor, or when dt = 0.
+    ///
+    /// This is the torque that acted in the step's last substep, whatever the convergence
+    /// of rapier's iterative solver. In a chain of motors it differs from the motor law
+    /// k·(target − q) − c·q̇ evaluated at the joint's state (rapier's joint rows have not
+    /// converged to it), so read the torque from here, not from the law; it is the step's
+    /// mean torque when the motion is steady over the step (a settled scene) and an
+    /// instantaneous value otherwise. After a [`Rods::step`](crate::rapier::Rods::step)
+    /// that divided the step into substeps, use [`UrdfScene::joint_motor_effort`] with the
+    /// report's `substep_dt`.
     pub fn joint_motor_torque(&self, world: &PhysicsWorld, name: &str) -> Option<f64> {
+        self.joint_motor_effort(world, name, f64::from(world.integration_parameters.dt))
+    }
+
+    /// [`UrdfScene::joint_motor_torque`] for a last world step of `step_dt` seconds (a
+    /// substep of [`Rods::step`](crate::rapier::Rods::step): its report's `substep_dt`).
+    pub fn joint_motor_effort(
+        &self,
+        world: &PhysicsWorld,
+        name: &str,
+        step_dt: f64,
+    ) -> Option<f64> {
         let dof = self.joint_dofs.get(name)?;
         let joint = world.impulse_joints.get(*self.motors.get(name)?)?;
-        let params = &world.integration_parameters;
-        if params.dt <= 0.0 {
+        if step_dt.is_nan() || step_dt <= 0.0 {
             return None;
         }
+        let substeps = world.integration_parameters.num_solver_iterations as f64;
         let impulse = f64::from(joint.data.motors[dof.axis() as usize].impulse);
-        Some(-impulse * params.num_solver_iterations as f64 / f64::from(params.dt))
+        Some(-impulse * substeps / step_dt)
+    }
+
+    /// Whether a joint is prismatic (its coordinate is a length, its motor effort a force).
+    pub fn is_prismatic(&self, name: &str) -> bool {
+        matches!(self.joint_dofs.get(name), Some(JointDof::Prismatic))
     }
 }

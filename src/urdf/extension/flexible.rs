@@ -1,0 +1,260 @@
+//! `<rodchain:flexible>` with its `<rodchain:section>` and `<rodchain:tip>`: the plain data
+//! ([`FlexibleLink`], [`Tip`]) and their readers. Part of the `extension` layer (above
+//! `xml`): it reads one element and checks its attributes, not the robot.
+
+use nalgebra::{Isometry3, Vector3};
+
+use crate::math::Wrench;
+use crate::rapier::{Coupling, RodResolution};
+use crate::rod::{ElementModel, Section};
+use crate::solve::LoadFrame;
+use crate::urdf::error::{UrdfError, XmlSite};
+use crate::urdf::xml::{Element, NAMESPACE};
+
+/// The number of elements when a `<rodchain:flexible>` gives neither `segments` nor `tolerance`.
+pub const DEFAULT_SEGMENTS: usize = 50;
+
+/// `<rodchain:flexible link=…>`: the link is an elastic rod, not a rigid body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FlexibleLink {
+    /// Where it is written.
+    pub site: XmlSite,
+    /// `link`: the URDF link that is the rod.
+    pub link: String,
+    /// `youngs_modulus`: E (Pa).
+    pub youngs_modulus: f64,
+    /// `shear_modulus`: G (Pa).
+    pub shear_modulus: f64,
+    /// `density`: ρ (kg/m³); required when `weight` is true, else 0 when absent.
+    pub density: f64,
+    /// `length` (m); `None`: the link's `<cylinder length>`.
+    pub length: Option<f64>,
+    /// `model`; `None` for `auto` (see `docs/urdf-extension.md` for the rule).
+    pub model: Option<ElementModel>,
+    /// `segments` or `tolerance`; default [`DEFAULT_SEGMENTS`] elements.
+    pub resolution: RodResolution,
+    /// `weight`: whether the rod carries its own weight (default true).
+    pub weight: bool,
+    /// `coupling`: `implicit` (default) or `explicit`.
+    pub coupling: Coupling,
+    /// `<rodchain:section>`; `None`: a solid circle of the link's `<cylinder radius>`.
+    pub section: Option<Section>,
+    /// `<rodchain:tip>`; `None`: clamped to the link's child link if it has one, else free
+    /// and unloaded.
+    pub tip: Option<Tip>,
+}
+
+/// How a rod's tip is held (`<rodchain:tip type=…>`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TipKind {
+    /// `free`: an end carrying a load.
+    Free,
+    /// `clamp`: the tip frame is fixed to the tip link's frame.
+    Clamp,
+    /// `pin`: the tip point is held at the frame's origin, free to rotate.
+    Pin,
+    /// `guide`: the rod slides through the frame along its z axis.
+    Guide,
+}
+
+/// `<rodchain:tip>`: the rod's tip condition.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tip {
+    /// Where it is written.
+    pub site: XmlSite,
+    /// `type`.
+    pub kind: TipKind,
+    /// `link`: the body that holds the tip (not for `free`).
+    pub link: Option<String>,
+    /// `xyz`, `rpy`: the tip (or guide) frame in the tip link's frame (URDF conventions).
+    pub link_from_frame: Isometry3<f64>,
+    /// `total_length` (m) of a guided rod; `None`: the rod's length.
+    pub total_length: Option<f64>,
+    /// `carried`: a link carried at a guided rod's free end (made kinematic).
+    pub carried: Option<String>,
+    /// `force` (N) and `moment` (N·m, about the tip point) on a free tip.
+    pub load: Wrench,
+    /// `frame`: whose axes the load is fixed in, `world` (default) or `tip`.
+    pub load_frame: LoadFrame,
+}
+
+/// Reads a `<rodchain:flexible>` and its children.
+pub(crate) fn read(e: &Element<'_, '_>) -> Result<FlexibleLink, UrdfError> {
+    e.check_attributes(&[
+        "link",
+        "youngs_modulus",
+        "shear_modulus",
+        "density",
+        "length",
+        "model",
+        "segments",
+        "tolerance",
+        "weight",
+        "coupling",
+    ])?;
+    let link = e.required("link")?.to_string();
+    let youngs_modulus = required_positive(e, "youngs_modulus")?;
+    let shear_modulus = required_positive(e, "shear_modulus")?;
+    let weight = e.boolean("weight")?.unwrap_or(true);
+    let density = match e.non_negative("density")? {
+        Some(d) => d,
+        None if weight => return Err(e.error(
+            Some("density"),
+            "is required (kg/m³) when the rod carries its weight (`weight`, default true); give it, or set weight=\"false\"",
+        )),
+        None => 0.0,
+    };
+    let mut models = vec![("auto", None)];
+    for m in [
+        ElementModel::Planar,
+        ElementModel::PlanarExtensible,
+        ElementModel::Thin,
+        ElementModel::ThinExtensible,
+        ElementModel::Full,
+    ] {
+        models.push((m.name(), Some(m)));
+    }
+    let model = e.choice("model", &models)?.flatten();
+    let resolution = match (e.count("segments")?, e.positive("tolerance")?) {
+        (Some(_), Some(_)) => {
+            return Err(e.error(
+                Some("tolerance"),
+                "give either `segments` or `tolerance`, not both",
+            ))
+        }
+        (Some(n), None) => RodResolution::Segments(n),
+        (None, Some(t)) if t < 1.0 => RodResolution::Tolerance(t),
+        (None, Some(t)) => {
+            return Err(e.error(
+                Some("tolerance"),
+                format!("expected a fraction of the rod length between 0 and 1, got `{t}`"),
+            ))
+        }
+        (None, None) => RodResolution::Segments(DEFAULT_SEGMENTS),
+    };
+    let coupling = e
+        .choice(
+            "coupling",
+            &[
+                ("implicit", Coupling::Implicit),
+                ("explicit", Coupling::Explicit),
+            ],
+        )?
+        .unwrap_or_default();
+    let children = e.children(&["section", "tip"], Some(NAMESPACE))?;
+    let section = Element::find(&children, "section")
+        .map(section)
+        .transpose()?;
+    let tip = Element::find(&children, "tip").map(tip).transpose()?;
+    Ok(FlexibleLink {
+        site: e.site(),
+        link,
+        youngs_modulus,
+        shear_modulus,
+        density,
+        length: e.positive("length")?,
+        model,
+        resolution,
+        weight,
+        coupling,
+        section,
+        tip,
+    })
+}
+
+fn section(e: &Element<'_, '_>) -> Result<Section, UrdfError> {
+    e.check_attributes(&["radius", "area", "ixx", "iyy", "izz"])?;
+    let general = ["area", "ixx", "iyy", "izz"];
+    if let Some(r) = e.positive("radius")? {
+        if let Some(g) = general.iter().find(|g| e.text(g).is_some()) {
+            return Err(e.error(
+                Some(g),
+                "give either `radius` or `area`, `ixx`, `iyy` and `izz`, not both",
+            ));
+        }
+        return Ok(Section::circle(r));
+    }
+    let mut v = [0.0; 4];
+    for (value, name) in v.iter_mut().zip(general) {
+        *value = e.positive(name)?.ok_or_else(|| {
+            e.error(
+                Some(name),
+                "is required (give `radius`, or all of `area` (m²), `ixx`, `iyy` and `izz` (m⁴))",
+            )
+        })?;
+    }
+    Ok(Section::general(v[0], v[1], v[2], v[3]))
+}
+
+fn tip(e: &Element<'_, '_>) -> Result<Tip, UrdfError> {
+    e.check_attributes(&[
+        "type",
+        "link",
+        "xyz",
+        "rpy",
+        "total_length",
+        "carried",
+        "force",
+        "moment",
+        "frame",
+    ])?;
+    let kinds = [
+        ("free", TipKind::Free),
+        ("clamp", TipKind::Clamp),
+        ("pin", TipKind::Pin),
+        ("guide", TipKind::Guide),
+    ];
+    let kind = e.choice("type", &kinds)?.ok_or_else(|| {
+        e.error(
+            Some("type"),
+            "is required: `free`, `clamp`, `pin` or `guide`",
+        )
+    })?;
+    let only = |names: &[&str], applies: &str| -> Result<(), UrdfError> {
+        match names.iter().find(|n| e.text(n).is_some()) {
+            Some(n) => Err(e.error(Some(n), format!("applies only to a {applies} tip"))),
+            None => Ok(()),
+        }
+    };
+    if kind != TipKind::Free {
+        only(&["force", "moment", "frame"], "`free`")?;
+    }
+    if kind != TipKind::Guide {
+        only(&["total_length", "carried"], "`guide`")?;
+    }
+    let link = match (kind, e.text("link")) {
+        (TipKind::Free, Some(_)) => return Err(e.error(
+            Some("link"),
+            "a free tip is held by no link; use type=\"clamp\", \"pin\" or \"guide\" to hold it",
+        )),
+        (TipKind::Free, None) => None,
+        (_, Some(l)) => Some(l.to_string()),
+        (_, None) => return Err(e.error(Some("link"), "is required: the link that holds the tip")),
+    };
+    let load = Wrench::new(
+        e.vec3("moment")?.unwrap_or_else(Vector3::zeros),
+        e.vec3("force")?.unwrap_or_else(Vector3::zeros),
+    );
+    let load_frame = e
+        .choice(
+            "frame",
+            &[("world", LoadFrame::World), ("tip", LoadFrame::Tip)],
+        )?
+        .unwrap_or(LoadFrame::World);
+    Ok(Tip {
+        site: e.site(),
+        kind,
+        link,
+        link_from_frame: e.xyz_rpy()?,
+        total_length: e.positive("total_length")?,
+        carried: e.text("carried").map(str::to_string),
+        load,
+        load_frame,
+    })
+}
+
+/// A finite number > 0 that must be given.
+fn required_positive(e: &Element<'_, '_>, name: &str) -> Result<f64, UrdfError> {
+    e.positive(name)?
+        .ok_or_else(|| e.error(Some(name), "is required (a positive number)"))
+}
