@@ -148,7 +148,7 @@ fn run(row: &Row) -> String {
             p.iter().all(|c| c.is_finite()) && (p - p0).norm() < 2.0
         });
         if let (Some(payload), true) = (row.payload, step + last_second >= row.steps) {
-            let s = rods.iter().next().and_then(|(_, l)| l.solution.as_ref());
+            let s = rods.iter().next().and_then(|(_, l)| l.solution());
             if let (Some(s), Some(&h)) = (s, scene.links.get(payload)) {
                 let weight = vector_to_na(w.gravity) * f64::from(w.bodies[h].mass());
                 let axis = s.tip.rotation * Vector3::z();

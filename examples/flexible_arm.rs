@@ -64,7 +64,7 @@ fn main() {
             })
             .collect();
         let payload = vector_to_na(world.bodies[scene.links["payload"]].translation());
-        let rod = rods.by_name("forearm").and_then(|l| l.solution.as_ref());
+        let rod = rods.by_name("forearm").and_then(|l| l.solution());
         let force = rod.map_or([f64::NAN; 3], |s| {
             let f = s.tip_wrench.force;
             [f.x, f.y, f.z]
@@ -94,7 +94,7 @@ fn main() {
     }
     let payload = &world.bodies[scene.links["payload"]];
     let weight = vector_to_na(world.gravity) * f64::from(payload.mass());
-    if let Some(s) = rods.by_name("forearm").and_then(|l| l.solution.as_ref()) {
+    if let Some(s) = rods.by_name("forearm").and_then(|l| l.solution()) {
         // the payload hangs on the rod alone: the rod's tip force is its weight
         println!(
             "forearm tip force {:?} N against the payload's weight {:?} N: |difference| / |weight| = {:.1e}",

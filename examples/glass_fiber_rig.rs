@@ -262,7 +262,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // snapshots at the end of each leg and at the end
         let at_pose = (1..=3).any(|leg| (t - leg as f64 * LEG_SECONDS).abs() < 0.5 * dt);
         if at_pose || step == 1 {
-            if let Some(s) = rig.rod().solution.as_ref() {
+            if let Some(s) = rig.rod().solution() {
                 shapes.push(s.shape.clone());
                 arms.push(rig.arm_polyline());
             }

@@ -86,7 +86,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .ok_or("no q1 torque")?;
         let left = rods
             .by_name("rod_left")
-            .and_then(|l| l.solution.as_ref())
+            .and_then(|l| l.solution())
             .ok_or("rod_left did not converge")?;
         // the guide point relative to its clamp, as the file's header derives it
         let (x, z) = (R0 * q1.sin(), H0 - R0 * (1.0 - q1.cos()));
@@ -102,7 +102,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let dp = Vector3::new(R0 * q1.cos(), 0.0, -R0 * q1.sin());
         let virtual_work: f64 = ["rod_left", "rod_right"]
             .iter()
-            .filter_map(|n| rods.by_name(n).and_then(|l| l.solution.as_ref()))
+            .filter_map(|n| rods.by_name(n).and_then(|l| l.solution()))
             .map(|s| s.tip_wrench.force.dot(&dp))
             .sum();
         worst_length = worst_length.max((left.state.length - closed_form).abs());

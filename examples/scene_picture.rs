@@ -126,7 +126,7 @@ fn lines(
     let origin = |p: nalgebra::Isometry3<f64>| Point3::from(p.translation.vector);
     let mut out: Vec<Vec<Point3<f64>>> = rods
         .iter()
-        .filter_map(|(_, l)| l.solution.as_ref().map(|s| s.shape.clone()))
+        .filter_map(|(_, l)| l.solution().map(|s| s.shape.clone()))
         .collect();
     for j in joints {
         match (pose(&j.parent), pose(&j.child), j.prismatic_axis) {
@@ -139,7 +139,7 @@ fn lines(
         }
     }
     for (_, link) in rods.iter() {
-        let Some(s) = link.solution.as_ref() else {
+        let Some(s) = link.solution() else {
             continue;
         };
         let body_origin =

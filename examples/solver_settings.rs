@@ -88,7 +88,7 @@ fn manipulator_row(
     let dp = Vector3::new(R0 * q1.cos(), 0.0, -R0 * q1.sin());
     let virtual_work: f64 = ["rod_left", "rod_right"]
         .iter()
-        .filter_map(|n| rods.by_name(n).and_then(|l| l.solution.as_ref()))
+        .filter_map(|n| rods.by_name(n).and_then(|l| l.solution()))
         .map(|s| s.tip_wrench.force.dot(&dp))
         .sum();
     let failed: usize = rods.iter().map(|(_, l)| l.total_failures).sum();

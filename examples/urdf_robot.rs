@@ -41,7 +41,7 @@ fn main() {
             .unwrap_or(f64::NAN);
         let tip = rods
             .by_name("forearm")
-            .and_then(|rod| rod.solution.as_ref())
+            .and_then(|rod| rod.solution())
             .map(|s| s.tip.translation.vector);
         let tip = match tip {
             Some(p) => format!("[{:.6}, {:.6}, {:.6}]", p.x, p.y, p.z),

@@ -55,7 +55,7 @@ fn main() {
                 format!("\"{j}\": [{q:.5}, {tau:.4}]")
             })
             .collect();
-        if let Some(s) = rods.by_name("rod").and_then(|l| l.solution.as_ref()) {
+        if let Some(s) = rods.by_name("rod").and_then(|l| l.solution()) {
             let (p, m) = (s.tip.translation.vector, s.tip_wrench.moment);
             println!(
                 "{{\"time\": {t:.3}, {}, \"tip\": [{:.5}, {:.5}, {:.5}], \"tip_moment\": [{:.4}, {:.4}, {:.4}], \"iterations\": {}}}",

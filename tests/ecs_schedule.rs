@@ -327,7 +327,7 @@ fn rod_entity_is_found_by_name_and_handle_and_its_state_queried() {
         .0
         .get(handle)
         .expect("link of handle");
-    let solution = link.solution.as_ref().expect("the link has a solution");
+    let solution = link.solution().expect("the link has a solution");
     assert_eq!(Some(summary.tip_reaction), link.tip_reaction());
     assert_eq!(Some(summary.base_reaction), link.base_reaction());
     assert_eq!(summary.shape, solution.shape);

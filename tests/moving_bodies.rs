@@ -151,7 +151,7 @@ fn arm_settles_where_statics_and_a_kirchhoff_rod_put_it() {
     );
     assert_motors_match_statics(&w, &rods, &scene, "arm");
     let link = rods.by_name("forearm").expect("the forearm");
-    let s = link.solution.as_ref().expect("solved");
+    let s = link.solution().expect("solved");
     let payload = &w.bodies[scene.links["payload"]];
     let weight = vector_to_na(w.gravity) * f64::from(payload.mass());
     // the rod's axial direction at the tip is its tangent there
@@ -282,7 +282,7 @@ fn hub_payloads_over_four_decades_of_mass_converge_and_settle_at_their_weight() 
                 rods.step(&mut w);
                 let s = rods
                     .by_name("rod")
-                    .and_then(|l| l.solution.as_ref())
+                    .and_then(|l| l.solution())
                     .expect("solved");
                 let axis = s.tip.rotation * Vector3::z();
                 let error = s.tip_wrench.force - weight;
@@ -318,7 +318,7 @@ fn wrist_twist_settles_where_statics_and_a_kirchhoff_rod_put_it() {
     );
     assert_motors_match_statics(&w, &rods, &scene, "wrist");
     let link = rods.by_name("rod").expect("the rod");
-    let s = link.solution.as_ref().expect("solved");
+    let s = link.solution().expect("solved");
     let rod = link.desc.rod;
     let base =
         pose_to_na(w.bodies[scene.links["stand"]].position()) * link.desc.base.body_from_frame;

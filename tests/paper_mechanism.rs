@@ -26,7 +26,7 @@ fn manipulator_matches_fixed_guided_closed_form_and_virtual_work_over_q1() {
         let mut virtual_work = 0.0;
         for (i, h) in m.rod_handles.clone().into_iter().enumerate() {
             let link = m.rods.get(h).expect("rod");
-            let s = link.solution.as_ref().unwrap_or_else(|| {
+            let s = link.solution().unwrap_or_else(|| {
                 panic!(
                     "q1 = {target}: rod {i} never converged: {:?}",
                     link.last_error
@@ -123,7 +123,7 @@ fn shipped_urdf_manipulator_matches_closed_form_and_virtual_work() {
                 "q1 = {target}: {name}: {:?}",
                 link.last_error
             );
-            let s = link.solution.as_ref().expect("solution");
+            let s = link.solution().expect("solution");
             let guide = s.tip;
             let (x, z) = (guide.translation.x, guide.translation.z);
             assert!(

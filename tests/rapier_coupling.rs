@@ -120,7 +120,7 @@ fn failed_solve_keeps_the_last_good_state_reports_and_recovers() {
     );
     let good = rods
         .get(h)
-        .and_then(|l| l.solution.clone())
+        .and_then(|l| l.solution().cloned())
         .expect("a solution");
     let bad = step_to(&mut world, &mut rods, 0.5);
     assert_eq!(
@@ -137,7 +137,7 @@ fn failed_solve_keeps_the_last_good_state_reports_and_recovers() {
         "{:?}",
         link.last_error
     );
-    let kept = link.solution.as_ref().expect("kept solution");
+    let kept = link.solution().expect("kept solution");
     assert_eq!(kept.state, good.state, "the failed solve changed the state");
     assert!(kept.is_finite());
     let back = step_to(&mut world, &mut rods, 0.01);
@@ -243,7 +243,7 @@ fn a_removed_body_is_a_per_rod_error_naming_the_end() {
         "{:?}",
         link.last_error
     );
-    assert!(link.solution.is_some(), "the last good state is kept");
+    assert!(link.solution().is_some(), "the last good state is kept");
 }
 
 /// Six cantilevers on walls that move: the world stepped with the rods solved across

@@ -353,7 +353,7 @@ fn the_motor_torque_is_the_torque_on_the_child_about_the_joint_axis() {
     let mut torque: Vector3<f64> = (com - shoulder).cross(&(0.5 * gravity));
     let s = rods
         .by_name("forearm")
-        .and_then(|l| l.solution.clone())
+        .and_then(|l| l.solution().cloned())
         .expect("solved");
     // the rod's wrench on the arm is minus the base's wrench on the rod, at the base point
     let base_point = s.shape[0];

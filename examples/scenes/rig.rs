@@ -237,7 +237,7 @@ impl Rig {
     /// flange as the sensor reads it now), so that the arm does not sag under them.
     pub fn targets_for(&self, q: &[f64]) -> Vec<f64> {
         let g = Vector3::new(0.0, 0.0, -9.81);
-        let (point, reaction) = match (self.rod().solution.as_ref(), self.rod().tip_reaction()) {
+        let (point, reaction) = match (self.rod().solution(), self.rod().tip_reaction()) {
             (Some(s), Some(w)) => (Point3::from(s.tip.translation.vector), w),
             _ => (
                 Point3::from(self.tip_at(q).translation.vector),
@@ -287,7 +287,7 @@ impl Rig {
     /// What the sensor reads: the wrench the rod applies to the flange, in S's axes, moment
     /// about S's origin.
     pub fn sensor(&self) -> Option<Wrench> {
-        let s = self.rod().solution.as_ref()?;
+        let s = self.rod().solution()?;
         let w = self.rod().tip_reaction()?;
         let sensor = self.world_from_sensor();
         let lever = s.tip.translation.vector - sensor.translation.vector;

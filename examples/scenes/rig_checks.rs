@@ -55,7 +55,7 @@ pub fn tip_wrenches(rig: &Rig, weight: bool) -> Result<Vec<TipWrench>, String> {
     };
     let mut out = Vec::new();
     if weight {
-        let s = link.solution.as_ref().ok_or("the rod has no solution")?;
+        let s = link.solution().ok_or("the rod has no solution")?;
         out.push(TipWrench {
             name: format!("scene ({}, n = {})", link.model.name(), link.segments),
             wrench: s.tip_wrench,
@@ -122,7 +122,7 @@ pub struct TipPose {
 /// rapier holds.
 pub fn tip_poses(rig: &Rig) -> Result<Vec<TipPose>, String> {
     let link = rig.rod();
-    let s = link.solution.as_ref().ok_or("the rod has no solution")?;
+    let s = link.solution().ok_or("the rod has no solution")?;
     let (base, tip) = poses(rig);
     let gravity = vector_to_na(rig.world.gravity);
     let mut out = vec![TipPose {
@@ -201,7 +201,7 @@ pub struct JointTorque {
 /// virtual work.
 pub fn joint_torques(rig: &Rig, motor: &[f64]) -> Result<Vec<JointTorque>, String> {
     let link = rig.rod();
-    let s = link.solution.as_ref().ok_or("the rod has no solution")?;
+    let s = link.solution().ok_or("the rod has no solution")?;
     let reaction = link.tip_reaction().ok_or("no reaction")?;
     let q = rig.joint_positions();
     let vw = rig.arm.static_torques(

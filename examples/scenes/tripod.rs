@@ -155,8 +155,7 @@ impl Reference {
                 weight_per_length: gravity * rod.mass_per_length(),
             };
             let s = link
-                .solution
-                .as_ref()
+                .solution()
                 .ok_or_else(|| format!("`{name}` has no solution"))?;
             guess.extend(shot.unknowns_of(&s.base_wrench.force, &s.base_wrench.moment));
             rods.push(shot);

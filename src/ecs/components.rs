@@ -66,7 +66,7 @@ pub struct RodSummary {
 impl RodSummary {
     /// The summary of a link's last converged solution, if it has one.
     pub fn of(link: &RodLink) -> Option<Self> {
-        let s = link.solution.as_ref()?;
+        let s = link.solution()?;
         Some(Self {
             effective_length: s.state.length,
             world_from_tip: s.tip,

@@ -6,7 +6,7 @@ use rapier3d::prelude::{ImpulseJointHandle, RigidBodyHandle};
 use super::error::StepError;
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Rod};
-use crate::solve::{LoadFrame, Problem, Solution, SolveParams, State};
+use crate::solve::{LoadFrame, Problem, Solution, SolveParams, Solver};
 
 /// A frame fixed on a rigid body: `body_from_frame` is its pose in the body's local frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -109,8 +109,6 @@ pub struct RodLink {
     pub model: ElementModel,
     /// n in use.
     pub segments: usize,
-    /// The last converged solution (shape, end wrenches, effective length, report).
-    pub solution: Option<Solution>,
     /// The error of the last solve, if it failed (the last good solution is kept).
     pub last_error: Option<StepError>,
     /// Solves that failed in a row.
@@ -119,7 +117,9 @@ pub struct RodLink {
     pub total_failures: usize,
     /// Wall time of the last solve \[s\].
     pub solve_seconds: f64,
-    pub(crate) warm: Option<State>,
+    /// The rod's solver: its last converged solution (the next step's warm start) and its
+    /// workspace.
+    pub(crate) solver: Solver,
     pub(crate) spring: Vec<ImpulseJointHandle>,
     /// base_from_tip at the last update, and the time step that followed it \[s\].
     pub(crate) last_relative: Option<(Isometry3<f64>, f64)>,
@@ -144,21 +144,24 @@ pub(crate) struct Pending {
 }
 
 impl RodLink {
+    /// The last converged solution (shape, end wrenches, effective length, report); a failed
+    /// solve keeps the one before it.
+    pub fn solution(&self) -> Option<&Solution> {
+        self.solver.solution()
+    }
     /// The wrench the rod applies to its base body at the base point (W axes, moment about
     /// the base point), from the last good solution.
     pub fn base_reaction(&self) -> Option<Wrench> {
-        self.solution
-            .as_ref()
+        self.solution()
             .map(|s| Wrench::new(-s.base_wrench.moment, -s.base_wrench.force))
     }
     /// The wrench the rod applies to its tip body at the tip point (W axes).
     pub fn tip_reaction(&self) -> Option<Wrench> {
-        self.solution
-            .as_ref()
+        self.solution()
             .map(|s| Wrench::new(-s.tip_wrench.moment, -s.tip_wrench.force))
     }
     /// The effective length l (base to guide) for a guide, else the rod length.
     pub fn effective_length(&self) -> Option<f64> {
-        self.solution.as_ref().map(|s| s.state.length)
+        self.solution().map(|s| s.state.length)
     }
 }

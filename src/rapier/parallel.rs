@@ -7,7 +7,6 @@ use std::time::Instant;
 use super::error::StepError;
 use super::handle::Arena;
 use super::link::RodLink;
-use crate::solve::solve;
 
 /// What one round of solves did, summed over the links.
 #[derive(Clone, Copy, Debug, Default)]
@@ -33,8 +32,9 @@ impl Solved {
     }
 }
 
-/// Solves every link with a pending problem, warm-started from its last state; a success
-/// becomes the link's solution, a failure its `last_error` (the last good state stays).
+/// Solves every link with a pending problem with the link's own [`crate::solve::Solver`]
+/// (warm-started from its last solution; a settled rod is confirmed by one evaluation); a
+/// failure becomes its `last_error`, and the last good solution stays.
 pub(crate) fn solve_pending(links: &mut Arena<RodLink>) -> Solved {
     #[cfg(feature = "parallel")]
     {
@@ -58,20 +58,21 @@ fn solve_one(link: &mut RodLink) -> Solved {
         return Solved::default();
     };
     let start = Instant::now();
-    let result = solve(&pending.problem, &pending.params, link.warm.as_ref());
+    let result = link
+        .solver
+        .solve(&pending.problem, &pending.params)
+        .map(|s| s.report.iterations);
     link.solve_seconds = start.elapsed().as_secs_f64();
     let mut out = Solved {
         seconds: link.solve_seconds,
         ..Solved::default()
     };
     match result {
-        Ok(s) => {
+        Ok(iterations) => {
             out.solved = 1;
-            out.max_iterations = s.report.iterations;
-            link.warm = Some(s.state.clone());
+            out.max_iterations = iterations;
             link.solved_relative = pending.relative;
             link.solved_base = Some(pending.problem.world_from_base);
-            link.solution = Some(s);
             link.last_error = None;
             link.failures = 0;
         }

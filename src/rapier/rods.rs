@@ -14,7 +14,7 @@ use super::handle::{Arena, RodHandle};
 use super::link::{Coupling, LinkTip, RodLink, RodLinkDesc, RodResolution};
 use super::problem::bodies_of;
 use crate::rod::ElementModel;
-use crate::solve::{solve_to_tolerance_with, Extrapolation, Problem, SolveParams};
+use crate::solve::{solve_to_tolerance_with, Extrapolation, Problem, SolveParams, Solver};
 
 /// What one update (or step) did.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -217,17 +217,16 @@ impl Rods {
             }
         };
         let name = desc.name.clone();
-        let warm = solution.as_ref().map(|s| s.state.clone());
+        let solver = solution.map_or_else(Solver::new, Solver::with_solution);
         let handle = self.links.insert(RodLink {
             desc,
             model,
             segments,
-            solution,
             last_error: None,
             failures: 0,
             total_failures: 0,
             solve_seconds: 0.0,
-            warm,
+            solver,
             spring: Vec::new(),
             last_relative: None,
             solved_relative: None,

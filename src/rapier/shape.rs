@@ -23,7 +23,7 @@ impl RodLink {
     /// is the one that enters element k (the base frame for k = 0) and the tip frame at the
     /// end.
     pub fn shape(&self) -> Option<RodShape> {
-        let s = self.solution.as_ref()?;
+        let s = self.solution()?;
         let world_from_base = self.solved_base?;
         let kin = s.chain.forward(&s.state.q);
         let to_world = |f: &Frame| {

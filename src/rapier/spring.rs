@@ -164,7 +164,7 @@ fn frame_at(point: &Vector3<f64>, axes: &Matrix3<f64>) -> Isometry3<f64> {
 /// only after a successful solve: after a failed one the springs keep their frames, so
 /// that they pull the bodies back towards the last good configuration.
 pub(crate) fn update(world: &mut PhysicsWorld, link: &mut RodLink, damping_ratio: f64) {
-    let (Some(solution), Some(tip_body)) = (&link.solution, link.desc.tip.body()) else {
+    let (Some(solution), Some(tip_body)) = (link.solution(), link.desc.tip.body()) else {
         return;
     };
     let Some(k) = solution.tip_stiffness else {

@@ -102,7 +102,7 @@ impl Rods {
         }
         let damping_ratio = self.damping_ratio;
         for link in self.links_mut() {
-            let Some(s) = &link.solution else { continue };
+            let Some(s) = link.solution() else { continue };
             // each wrench acts at its attachment point where the body is now (an explicit
             // link was solved at predicted poses: its moments are about the material points,
             // which are here now)

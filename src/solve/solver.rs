@@ -57,10 +57,29 @@ impl std::fmt::Debug for Solver {
     }
 }
 
+impl Clone for Solver {
+    /// The kept solution; the evaluation buffers are workspace and start empty.
+    fn clone(&self) -> Self {
+        Self {
+            solution: self.solution.clone(),
+            eval: Eval::default(),
+        }
+    }
+}
+
 impl Solver {
     /// A solver with nothing solved yet (the first solve is cold).
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A solver whose next solve is warm-started from `solution` (solved elsewhere, e.g. at
+    /// another step's n chosen from a tolerance).
+    pub fn with_solution(solution: Solution) -> Self {
+        Self {
+            solution: Some(solution),
+            eval: Eval::default(),
+        }
     }
 
     /// The last solution, if any.

@@ -70,7 +70,7 @@ fn sum(a: Wrench, b: Wrench) -> Wrench {
 /// The wrench the rod applies to the bodies of `set` that it touches, about W's origin: its
 /// reactions at the ends in the set.
 fn rod_on(link: &RodLink, set: &HashSet<RigidBodyHandle>) -> Wrench {
-    let Some(s) = &link.solution else {
+    let Some(s) = link.solution() else {
         return Wrench::default();
     };
     let mut total = Wrench::default();

@@ -102,7 +102,7 @@ fn rod_record<'a>(name: &'a str, link: &RodLink, with_shape: bool) -> RodRecord<
         solve_seconds: link.solve_seconds,
         shape: None,
     };
-    match (&link.solution, &link.last_error) {
+    match (link.solution(), &link.last_error) {
         (_, Some(error)) => {
             record.status = error.status();
             record.message = Some(error.to_string());

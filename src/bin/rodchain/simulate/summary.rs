@@ -76,7 +76,7 @@ impl Summary {
                 );
                 r.first_failure.get_or_insert((step, message));
             }
-            match (&link.last_error, &link.solution) {
+            match (&link.last_error, link.solution()) {
                 (Some(e), _) => r.last_status = e.status(),
                 (None, Some(s)) if link.failures == 0 => {
                     r.iterations.push(s.report.iterations);
