@@ -2,7 +2,7 @@
 //! equilibrium unstable in 3-D is returned as stable, and failures say why.
 //!
 //! The references share no code with the solver: the elliptic-integral elastica and the
-//! Kirchhoff shooting of the `rodchain-reference` crate, closed forms, and two references of their own
+//! Kirchhoff shooting of the `rodchain-reference` crate (`reference/`), closed forms, and two references of their own
 //! here, each nalgebra only: a finite-element second variation of the Kirchhoff rod for the
 //! out-of-plane stability of arcs (`hard_cases/second_variation.rs`) and a shooting of the
 //! guided planar elastica (`hard_cases/guide_shooting.rs`).
@@ -27,3 +27,5 @@ mod large_loads;
 mod second_variation;
 #[path = "hard_cases/shortening.rs"]
 mod shortening;
+#[path = "hard_cases/snap.rs"]
+mod snap;

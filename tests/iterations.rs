@@ -25,10 +25,10 @@ const CASES: [(&str, usize); 18] = [
     ("tests/data/pose-glass-fibre-paper.json", 13),
     ("tests/data/pose-inextensible-elastica-alpha-3.json", 10),
     ("tests/data/pose-one-loop-by-rotation-vector.json", 14),
-    // n chosen for a tolerance: the solves at several n and a Richardson pair together
-    // (main's resolution measured on the energy-descent solver when the branches met)
-    ("tests/data/tolerance-chooses-segments.json", 18),
+    // a tolerance run counts every solve it takes: one from the straight rod at n = 8,
+    // then each finer n warm from the last one prolonged
     ("tests/data/tolerance-alpha-10-extrapolated.json", 11),
+    ("tests/data/tolerance-chooses-segments.json", 18),
     // with obstacles (the contact iteration's count)
     ("tests/data/contact-tip-on-wall.json", 5),
     ("tests/data/contact-heavy-rod-on-floor.json", 6),

@@ -14,10 +14,10 @@ use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
 use super::contact::{nearby, ContactQuery};
 use super::convert::{na_to_vector, pose_to_na, vector_to_na};
 use super::explicit;
-use super::link::{RodLink, Surroundings, WorldContact};
+use super::link::{Pending, RodLink, Surroundings, WorldContact};
 use super::problem::bodies_of;
 use crate::contact::{Environment, Tube};
-use crate::solve::{ContactState, Problem};
+use crate::solve::{solve_with_obstacles, ContactState, Problem, SolveError, Solver};
 
 /// The colliders near `link` at this step as obstacles in W (`None` for a rod that does
 /// not collide). The tube is the last solution's shape, or the straight rod of `problem`.
@@ -28,7 +28,7 @@ pub(crate) fn surroundings(
 ) -> Option<Surroundings> {
     let contact = link.desc.contact?;
     let length = link.desc.rod.length;
-    let points: Vec<Vector3<f64>> = match &link.solution {
+    let points: Vec<Vector3<f64>> = match link.solution() {
         Some(s) => s.shape.iter().map(|p| p.coords).collect(),
         None => (0..=link.segments)
             .map(|i| {
@@ -64,13 +64,58 @@ pub(crate) fn surroundings(
     })
 }
 
+/// The contact solve of a pending problem, `None` when the link does not collide or nothing
+/// is near it (then its own [`Solver`] solves, and its contacts are cleared). On success the
+/// solution becomes the solver's (the next step's warm start either way), the contacts the
+/// link's, with their colliders; the number of Newton iterations is returned.
+pub(crate) fn solve(link: &mut RodLink, pending: &Pending) -> Option<Result<usize, SolveError>> {
+    let near = match &pending.surroundings {
+        Some(near) if !near.environment.is_empty() => near,
+        _ => {
+            link.contacts.clear();
+            link.contact_warm = None;
+            return None;
+        }
+    };
+    let warm = warm_for(link, near);
+    let found = solve_with_obstacles(
+        &pending.problem,
+        &near.environment,
+        &pending.params,
+        warm.as_ref(),
+    );
+    Some(found.map(|c| {
+        link.contacts = c
+            .contacts
+            .iter()
+            .map(|f| WorldContact {
+                collider: near.colliders[f.obstacle].0,
+                body: near.colliders[f.obstacle].1,
+                contact: *f,
+            })
+            .collect();
+        let handles = near.colliders.iter().map(|(h, _)| *h).collect();
+        link.contact_warm = Some((handles, c.state));
+        let iterations = c.solution.report.iterations;
+        link.solver = Solver::with_solution(c.solution);
+        iterations
+    }))
+}
+
 /// The last contact state carried to this step's colliders: each collider's normal forces
-/// move to its new place in the list (a collider not seen before starts at zero).
+/// move to its new place in the list (a collider not seen before starts at zero); a rod
+/// that touched nothing last starts from its last solution with every force zero.
 pub(crate) fn warm_for(link: &RodLink, now: &Surroundings) -> Option<ContactState> {
-    let (before, state) = link.contact_warm.as_ref()?;
-    let (m_old, m_new) = (before.len(), now.colliders.len());
     let elements = link.segments;
+    let m_new = now.colliders.len();
     let mut forces = vec![0.0; 2 * elements * m_new];
+    let Some((before, state)) = link.contact_warm.as_ref() else {
+        return link.solution().map(|s| ContactState {
+            state: s.state.clone(),
+            normal_forces: forces,
+        });
+    };
+    let m_old = before.len();
     for (j, (c, _)) in now.colliders.iter().enumerate() {
         let Some(i) = before.iter().position(|b| b == c) else {
             continue;

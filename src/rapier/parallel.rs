@@ -7,8 +7,7 @@ use std::time::Instant;
 use super::collide;
 use super::error::StepError;
 use super::handle::Arena;
-use super::link::{RodLink, WorldContact};
-use crate::solve::{solve, solve_with_obstacles};
+use super::link::RodLink;
 
 /// What one round of solves did, summed over the links.
 #[derive(Clone, Copy, Debug, Default)]
@@ -34,8 +33,9 @@ impl Solved {
     }
 }
 
-/// Solves every link with a pending problem, warm-started from its last state; a success
-/// becomes the link's solution, a failure its `last_error` (the last good state stays).
+/// Solves every link with a pending problem with the link's own [`crate::solve::Solver`]
+/// (warm-started from its last solution; a settled rod is confirmed by one evaluation); a
+/// failure becomes its `last_error`, and the last good solution stays.
 pub(crate) fn solve_pending(links: &mut Arena<RodLink>) -> Solved {
     #[cfg(feature = "parallel")]
     {
@@ -59,45 +59,23 @@ fn solve_one(link: &mut RodLink) -> Solved {
         return Solved::default();
     };
     let start = Instant::now();
-    let result = match &pending.surroundings {
-        None => solve(&pending.problem, &pending.params, link.warm.as_ref()).map(|s| (s, None)),
-        Some(near) => {
-            let warm = collide::warm_for(link, near);
-            solve_with_obstacles(
-                &pending.problem,
-                &near.environment,
-                &pending.params,
-                warm.as_ref(),
-            )
-            .map(|c| (c.solution.clone(), Some((c, near.colliders.clone()))))
-        }
-    };
+    // a colliding rod with colliders near it: the contact solve; otherwise the link's solver
+    let result = collide::solve(link, &pending).unwrap_or_else(|| {
+        link.solver
+            .solve(&pending.problem, &pending.params)
+            .map(|s| s.report.iterations)
+    });
     link.solve_seconds = start.elapsed().as_secs_f64();
     let mut out = Solved {
         seconds: link.solve_seconds,
         ..Solved::default()
     };
     match result {
-        Ok((s, contact)) => {
-            if let Some((c, colliders)) = contact {
-                link.contacts = c
-                    .contacts
-                    .iter()
-                    .map(|f| WorldContact {
-                        collider: colliders[f.obstacle].0,
-                        body: colliders[f.obstacle].1,
-                        contact: *f,
-                    })
-                    .collect();
-                link.contact_warm =
-                    Some((colliders.iter().map(|(h, _)| *h).collect(), c.state.clone()));
-            }
+        Ok(iterations) => {
             out.solved = 1;
-            out.max_iterations = s.report.iterations;
-            link.warm = Some(s.state.clone());
+            out.max_iterations = iterations;
             link.solved_relative = pending.relative;
             link.solved_base = Some(pending.problem.world_from_base);
-            link.solution = Some(s);
             link.last_error = None;
             link.failures = 0;
         }

@@ -119,7 +119,7 @@ fn a_ball_on_a_flexible_rod_settles_where_the_loaded_cantilever_puts_it() {
         c.contact.force
     );
     // and the wall carries it in turn
-    let base = link.solution.as_ref().expect("solved").base_wrench;
+    let base = link.solution().expect("solved").base_wrench;
     assert!(
         (base.force.z - w).abs() < 1e-3 * w,
         "wall force {:?}",

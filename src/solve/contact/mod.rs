@@ -189,6 +189,7 @@ fn finish(
             "with obstacles: the contact problem's stability is not assessed",
         ),
         stable_branch_search: false,
+        warm_start_lost: false,
     };
     let mut solution = express(problem, system, &reached.state.state, report, None);
     let wb = problem.world_from_base;
