@@ -1,12 +1,14 @@
 //! The rods of a planned robot as rod links of the world, between the rigid links' bodies
 //! (step 5 of [`insert`](crate::urdf::insert())), with `model="auto"` resolved from the
-//! poses at load in f64 and the world's gravity. Part of the `insert` layer.
+//! poses at load in f64 and the world's gravity; a rod whose flexible link has a
+//! `<collision>` collides with the world's colliders (`docs/contact.md`). Part of the
+//! `insert` layer.
 
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::PhysicsWorld;
 
 use crate::rapier::convert::vector_to_na;
-use crate::rapier::{Attachment, LinkError, LinkTip, RodLinkDesc, Rods};
+use crate::rapier::{Attachment, LinkError, LinkTip, RodContact, RodLinkDesc, Rods};
 use crate::rod::ElementModel;
 use crate::solve::TipCondition;
 use crate::urdf::plan::{Plan, TipPlan, AXIS_TOLERANCE};
@@ -25,6 +27,7 @@ pub(crate) fn insert_rods(
     plan: &Plan,
     world_from_root: &Isometry3<f64>,
     fixed_root: bool,
+    collisions: bool,
     scene: &mut UrdfScene,
 ) -> Result<(), (String, LinkError)> {
     let world_from = |link: &str| plan.world_from(world_from_root, link);
@@ -103,7 +106,15 @@ pub(crate) fn insert_rods(
             base: attach(&r.base_link, &r.link_from_base),
             tip,
             coupling: r.coupling,
-            contact: None,
+            // a flexible link with a <collision> collides with the world (when collisions
+            // become colliders at all)
+            contact: r
+                .contact_radius
+                .filter(|_| collisions)
+                .map(|radius| RodContact {
+                    radius,
+                    ..RodContact::for_section(&r.rod.section)
+                }),
         };
         let handle = rods
             .insert(world, desc)

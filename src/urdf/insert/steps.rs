@@ -53,6 +53,7 @@ pub fn insert(
         &plan,
         &options.world_from_root,
         options.fixed_root,
+        options.collision_shapes,
         &mut scene,
     )
     .map_err(|(rod, source)| UrdfError::Rod { file, rod, source })?;

@@ -82,6 +82,9 @@ pub(crate) struct RodPlan {
     /// The rod's base frame in the base link (the flexible link's parent joint origin).
     pub(crate) link_from_base: Isometry3<f64>,
     pub(crate) tip: TipPlan,
+    /// The radius of the tube the world's colliders see, when the flexible link has a
+    /// `<collision>` (its cylinder's radius, else the section's): the rod then collides.
+    pub(crate) contact_radius: Option<f64>,
 }
 
 impl RodPlan {
@@ -128,6 +131,19 @@ pub(crate) fn rod_of(
             density: f.density,
         },
     })
+}
+
+/// The contact radius of a flexible link with a `<collision>`: its first `<cylinder>`'s
+/// radius, else the section's outer radius (`RodContact::for_section`); `None` without one.
+pub(crate) fn contact_radius_of(link: &Link, rod: &Rod) -> Option<f64> {
+    if link.collision.is_empty() {
+        return None;
+    }
+    let cylinder = link.collision.iter().find_map(|c| match c.geometry {
+        Geometry::Cylinder { radius, .. } if radius > 0.0 && radius.is_finite() => Some(radius),
+        _ => None,
+    });
+    Some(cylinder.unwrap_or_else(|| crate::rapier::RodContact::for_section(&rod.section).radius))
 }
 
 /// The tip of `f`: its `<rodchain:tip>`, or by default a clamp to the link's child (at the
