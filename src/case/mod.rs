@@ -15,6 +15,7 @@
 //! [`crate::solve::SolveError`] with its [`crate::solve::SolveError::status`].
 
 pub mod error;
+mod fields;
 pub mod input;
 mod json_path;
 pub mod obstacles;

@@ -14,9 +14,10 @@
 //! | `segments` / `tolerance` | [`Discretisation`] |
 //! | `obstacles`, `friction`, `rod.contact_radius` | [`ValidCase::environment`] (`case::obstacles`) |
 
-use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, Vector3};
 
 use super::error::CaseError;
+use super::fields::{positive, rotation, vector};
 use super::input::{
     BaseInput, Case, FrameChoice, ModelChoice, RodInput, Rows3, SectionInput, TipInput, Vec3,
 };
@@ -30,8 +31,7 @@ use crate::solve::{LoadFrame, Problem, TipCondition};
 pub const DEFAULT_TOLERANCE: f64 = 1e-4;
 /// The largest `segments` a case may ask for.
 pub const MAX_SEGMENTS: u64 = 100_000;
-/// How far a given rotation may be from orthonormal with det +1: ‖RᵀR − I‖_F and |det R − 1|.
-pub const ROTATION_TOLERANCE: f64 = 1e-6;
+pub use super::fields::ROTATION_TOLERANCE;
 /// The relative tolerance of the planarity check for `model: "planar"` (as `auto` uses).
 pub const PLANAR_TOLERANCE: f64 = 1e-12;
 
@@ -262,60 +262,4 @@ fn isometry(field: &str, position: &Vec3, rows: &Rows3) -> Result<Isometry3<f64>
     let p = vector(&format!("{field}.position"), position)?;
     let r = rotation(&format!("{field}.rotation"), rows)?;
     Ok(Isometry3::from_parts(Translation3::from(p), r))
-}
-
-/// A rotation from its row-major rows, checked to be orthonormal with det +1 within
-/// [`ROTATION_TOLERANCE`], then projected onto SO(3) (R = UVᵀ of its SVD) so that the
-/// solver sees an exact rotation.
-pub(super) fn rotation(field: &str, rows: &Rows3) -> Result<UnitQuaternion<f64>, CaseError> {
-    let m = Matrix3::from_fn(|i, j| rows[i][j]);
-    let expected = "must be a rotation matrix: 3 rows of 3 numbers, row-major, whose columns are the frame's axes in W (orthonormal, determinant +1";
-    if !m.iter().all(|x| x.is_finite()) {
-        return Err(CaseError::invalid(
-            field,
-            format!("{expected}); it has a non-finite entry"),
-        ));
-    }
-    let orthonormality = (m.transpose() * m - Matrix3::identity()).norm();
-    let det = m.determinant();
-    if orthonormality > ROTATION_TOLERANCE || (det - 1.0).abs() > ROTATION_TOLERANCE {
-        return Err(CaseError::invalid(
-            field,
-            format!(
-                "{expected}, each within {ROTATION_TOLERANCE:e}); got ‖RᵀR − I‖ = {orthonormality:.3e}, det R = {det:.6}"
-            ),
-        ));
-    }
-    let svd = m.svd(true, true);
-    match (svd.u, svd.v_t) {
-        (Some(u), Some(v_t)) => Ok(UnitQuaternion::from_rotation_matrix(
-            &Rotation3::from_matrix_unchecked(u * v_t),
-        )),
-        _ => Err(CaseError::invalid(
-            field,
-            format!("{expected}); its singular value decomposition failed"),
-        )),
-    }
-}
-
-pub(super) fn vector(field: &str, v: &Vec3) -> Result<Vector3<f64>, CaseError> {
-    if v.iter().all(|x| x.is_finite()) {
-        Ok(Vector3::from(*v))
-    } else {
-        Err(CaseError::invalid(
-            field,
-            format!("must be 3 finite numbers, got {v:?}"),
-        ))
-    }
-}
-
-pub(super) fn positive(field: &str, value: f64, unit: &str) -> Result<f64, CaseError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(CaseError::invalid(
-            field,
-            format!("must be a positive finite number [{unit}], got {value}"),
-        ))
-    }
 }
