@@ -72,7 +72,12 @@ fn main() {
             eprintln!("contact_finger: no rod `finger`");
             std::process::exit(2);
         };
-        let force = finger.contacts.iter().map(|c| c.contact.force.z).sum::<f64>() + 0.0;
+        let force = finger
+            .contacts
+            .iter()
+            .map(|c| c.contact.force.z)
+            .sum::<f64>()
+            + 0.0;
         if !finger.contacts.is_empty() {
             pressed += 1;
         }

@@ -13,8 +13,8 @@
 use nalgebra::{Isometry3, Translation3};
 
 use super::error::CaseError;
-use super::input::{Case, ObstacleInput, SectionInput};
 use super::fields::{positive, rotation, vector};
+use super::input::{Case, ObstacleInput, SectionInput};
 use crate::contact::{Environment, Obstacle};
 
 /// The environment of `case`, whose base frame is `world_from_base`: empty without

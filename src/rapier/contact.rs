@@ -5,7 +5,7 @@
 //! collision groups, sensors excluded, and the bodies the rod is attached to excluded (a rod
 //! does not collide with what holds it). Static, kinematic and dynamic colliders all count.
 //! Balls, cuboids, capsules and half-spaces become the obstacle they are
-//! ([`contact::parry::obstacle_of`]); any other convex shape its tangent plane at parry3d's
+//! ([`crate::contact::parry::obstacle_of`]); any other convex shape its tangent plane at parry3d's
 //! closest points ([`ShapeContact::tangent_plane`], first order, refreshed every query);
 //! non-convex shapes are listed in [`Nearby::unsupported`] and not touched.
 

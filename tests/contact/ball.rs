@@ -26,8 +26,10 @@ pub(crate) const BALL_X: f64 = 0.4;
 
 /// The scene: the world, the rods, the rod and the ball.
 pub(crate) fn scene(n: usize) -> (PhysicsWorld, Rods, RodHandle, RigidBodyHandle) {
-    let mut world = PhysicsWorld::default();
-    world.gravity = Vector::new(0.0, 0.0, -9.81);
+    let mut world = PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -9.81),
+        ..PhysicsWorld::default()
+    };
     let wall = world.insert_body(RigidBodyBuilder::fixed());
     let ball_body = RigidBodyBuilder::dynamic()
         .translation(Vector::new(

@@ -222,13 +222,13 @@ pub(crate) fn pairs(
             Spot::Node(_) => None,
         })
         .collect();
-    for k in 0..out.len() {
-        if let Spot::Node(e) = out[k].spot {
-            let (o, gap) = (out[k].obstacle, out[k].gap);
+    for pair in &mut out {
+        if let Spot::Node(e) = pair.spot {
+            let (o, gap) = (pair.obstacle, pair.gap);
             let lower_curve = curves
                 .iter()
                 .any(|&(c, co, cg)| co == o && (c + 1 == e || c == e) && cg <= gap);
-            out[k].kept = !lower_curve;
+            pair.kept = !lower_curve;
         }
     }
     out
