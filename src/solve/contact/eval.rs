@@ -5,7 +5,7 @@
 //! | symbol | identifier |
 //! |---|---|
 //! | τ̃ = τ − Σ_c J_cᵀ λ_c n_c | `ContactEval::ev.tau` |
-//! | C_c = min(λ_c/(κL), (g_c + ελ_c)/L), κ = 3EI/L³, ε = 10⁻⁹/κ | `ContactEval::scaled` (last rows), [`compliance`] |
+//! | C_c = min(λ_c/(κL), (g_c + ελ_c)/L), κ = 3EI/L³, ε = 10⁻⁶/κ | `ContactEval::scaled` (last rows), [`compliance`] |
 
 use nalgebra::{DVector, Vector3};
 
@@ -53,10 +53,10 @@ pub(crate) fn force_scale(system: &System) -> f64 {
     3.0 * ei / (l * l * l)
 }
 
-/// ε = 10⁻⁹/κ \[m/N\]: each contact is given this compliance, g + ελ ≥ 0 in place of g ≥ 0,
+/// ε = 10⁻⁶/κ \[m/N\]: each contact is given this compliance, g + ελ ≥ 0 in place of g ≥ 0,
 /// so that two pairs at one point (neighbouring edges meeting at a vertex) share its force
-/// instead of making the Newton system singular. The gap it leaves is 10⁻⁹ λ/κ, below
-/// 10⁻⁹ of the deflection the force would cause at the tip.
+/// instead of making the Newton system singular. The gap it leaves is 10⁻⁶ λ/κ, below
+/// 10⁻⁶ of the deflection the force would cause at the tip.
 pub(crate) fn compliance(system: &System) -> f64 {
     1e-6 / force_scale(system)
 }
