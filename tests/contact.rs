@@ -11,6 +11,8 @@ mod ball;
 mod cylinder;
 #[path = "contact/floor.rs"]
 mod floor;
+#[path = "contact/friction.rs"]
+mod friction;
 #[path = "contact/support.rs"]
 mod support;
 #[path = "contact/wall.rs"]

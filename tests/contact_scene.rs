@@ -89,3 +89,23 @@ fn the_finger_presses_the_table_and_lifts_off_for_ten_thousand_steps_without_a_f
     assert!(r.weakest_push > 0.0, "{r:?}");
     assert!(r.deepest < 2e-4, "{r:?}");
 }
+
+#[test]
+fn only_flexible_links_with_a_collision_collide_and_only_when_collisions_are_colliders() {
+    let load_finger = |options: &UrdfLoadOptions, file: &str, rod: &str| {
+        let mut world = PhysicsWorld::default();
+        let mut rods = Rods::new();
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+        load(&path, &mut world, &mut rods, options).expect("the scene loads");
+        rods.by_name(rod).expect("the rod").desc.contact
+    };
+    let defaults = UrdfLoadOptions::default();
+    assert!(load_finger(&defaults, "urdf/contact_finger.urdf", "finger").is_some());
+    // the cantilever arm's forearm has a <visual> only
+    assert!(load_finger(&defaults, "urdf/cantilever_arm.urdf", "forearm").is_none());
+    let no_colliders = UrdfLoadOptions {
+        collision_shapes: false,
+        ..UrdfLoadOptions::default()
+    };
+    assert!(load_finger(&no_colliders, "urdf/contact_finger.urdf", "finger").is_none());
+}
