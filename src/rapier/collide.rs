@@ -152,6 +152,18 @@ pub(crate) fn apply(world: &mut PhysicsWorld, contacts: &[WorldContact]) {
     }
 }
 
+/// Clears the forces the last contacts put on their bodies (at the start of an update, so
+/// that a body the rod no longer touches does not keep its reaction; the bodies touched
+/// again are reset and given theirs with the ends' wrenches).
+pub(crate) fn release(world: &mut PhysicsWorld, contacts: &[WorldContact]) {
+    for h in touched(contacts) {
+        if let Some(b) = world.bodies.get_mut(h) {
+            b.reset_forces(true);
+            b.reset_torques(true);
+        }
+    }
+}
+
 /// The bodies a link's contacts touched (their forces are reset with the ends' each update).
 pub(crate) fn touched(contacts: &[WorldContact]) -> impl Iterator<Item = RigidBodyHandle> + '_ {
     contacts.iter().filter_map(|c| c.body)

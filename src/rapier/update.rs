@@ -41,6 +41,7 @@ impl Rods {
         // 1. read poses and pose each link's problem (the world is read here only)
         for link in self.links_mut() {
             link.pending = None;
+            collide::release(world, &link.contacts);
             let relative = substeps::relative_pose(world, link);
             link.last_relative = relative.map(|g| (g, dt));
             let gone = bodies_of(&link.desc)

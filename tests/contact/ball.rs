@@ -128,3 +128,25 @@ fn a_ball_on_a_flexible_rod_settles_where_the_loaded_cantilever_puts_it() {
         base.force
     );
 }
+
+#[test]
+fn a_ball_lifted_off_the_rod_no_longer_feels_its_reaction() {
+    let (mut world, mut rods, handle, ball) = scene(20);
+    for _ in 0..300 {
+        rods.step(&mut world);
+    }
+    assert_eq!(rods.get(handle).expect("the rod").contacts.len(), 1);
+    assert!(
+        world.bodies[ball].user_force().z > 0.0,
+        "the rod holds the ball up"
+    );
+    // lifted 0.2 m, beyond the rod's reach (0.1·L = 5 cm); the world's colliders and broad
+    // phase follow at its next step, then the rod touches nothing and pushes nothing
+    let lifted = world.bodies[ball].translation() + Vector::new(0.0, 0.0, 0.2);
+    world.bodies[ball].set_translation(lifted, true);
+    rods.step(&mut world);
+    rods.update(&mut world);
+    assert!(rods.get(handle).expect("the rod").contacts.is_empty());
+    assert_eq!(world.bodies[ball].user_force(), Vector::ZERO);
+    assert_eq!(world.bodies[ball].user_torque(), Vector::ZERO);
+}
