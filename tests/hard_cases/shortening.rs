@@ -187,3 +187,52 @@ fn twisted_and_shortened_rods_buckle_out_of_the_plane() {
         }
     }
 }
+
+/// A round rod (the fair case the strip avoids): its planar arch bulging in the plane of a
+/// 1 cm clamp offset is a saddle in 3-D (the arch turned about the clamps' axis lowers the
+/// energy, by O(offset²)), and the stable equilibrium is the arch turned a quarter turn, in
+/// the plane across the offset (the offset taken by a small S in its own plane). Every
+/// spatial model, from cold: stable; the elastica's compression within 1 %; the arch's
+/// middle deflection, now along y, within 2 % of the elastica's; along the offset within
+/// three offsets (the S that takes the offset; the in-plane saddle reaches the arch's height).
+#[test]
+fn a_round_rod_with_an_offset_clamp_turns_its_arch_across_the_offset() {
+    let rod = Rod {
+        section: Section::circle(1e-3),
+        ..strip()
+    };
+    let ei = rod.bending_stiffness_y();
+    for d in [0.99, 0.9, 0.7, 0.5] {
+        let (p, _, w) = clamped_elastica(ei, d);
+        for model in [
+            ElementModel::Thin,
+            ElementModel::ThinExtensible,
+            ElementModel::Full,
+        ] {
+            let what = format!("round rod, chord {d}, offset 1 cm, {model}");
+            let s = solve(
+                &Problem::new(rod, model, 60, clamp_at(0.01, d, 0.0)),
+                &SolveParams::default(),
+                None,
+            )
+            .unwrap_or_else(|e| panic!("{what}: {e}"));
+            assert!(
+                matches!(s.report.stability, Stability::Stable { .. }),
+                "{what}: {:?}",
+                s.report.stability
+            );
+            let force = -s.tip_wrench.force.z;
+            assert!(
+                (force - p).abs() < 1e-2 * p,
+                "{what}: compression {force} vs {p}"
+            );
+            let middle = s.shape[30].y.abs();
+            assert!(
+                (middle - w).abs() < 2e-2 * w,
+                "{what}: middle deflection across the offset {middle} vs {w}"
+            );
+            let along = s.shape.iter().map(|q| q.x.abs()).fold(0.0, f64::max);
+            assert!(along < 0.03, "{what}: reaches {along} along the offset");
+        }
+    }
+}

@@ -3,14 +3,15 @@
 //! amplitudes, and keep the stable equilibrium of least energy. An imperfection that
 //! favours one side is honoured that way: its branch has the lower energy.
 
-use nalgebra::DVector;
+use nalgebra::{DVector, Rotation3, Vector3};
 
 use super::super::energy::retract_into;
-use super::super::newton::{Budget, Converged};
+use super::super::newton::{newton, Budget, Converged};
 use super::super::params::SolveParams;
 use super::super::report::{Stability, State};
-use super::super::system::System;
+use super::super::system::{Kind, System};
 use super::{assess, Assessment};
+use crate::rod::BlockKind;
 
 /// The largest body rotation of the restarts \[rad\] along an unstable direction: the first
 /// amplitude that yields a stable equilibrium on either side ends the search.
@@ -34,6 +35,50 @@ pub(crate) fn mirrored(system: &System, state: &State) -> State {
     out
 }
 
+/// The turns about B's z axis tried from an unstable equilibrium of a spatial chain with a
+/// held tip (see [`turned`]).
+const TURNS: [f64; 3] = [
+    std::f64::consts::FRAC_PI_2,
+    -std::f64::consts::FRAC_PI_2,
+    std::f64::consts::PI,
+];
+
+/// A spatial state turned by γ about B's z axis (the straight rod's axis): every element's
+/// frame R_e → R_z(γ) R_e R_z(γ)ᵀ. Each joint rotation log(R_{e−1}ᵀ R_e) then turns by
+/// R_z(γ), so does a shear strain (x, y) in the element's frame, and the axial strain keeps;
+/// the centreline turns about the axis while the end frames' axes along it keep, and the
+/// reaction turns with it. For an isotropic section the energy is unchanged: when the held tip
+/// lies on (or near) the axis, as for a rod shortened between coaxial clamps, this is (nearly)
+/// a symmetry, and its flat direction is one a local search crosses only in hundreds of
+/// steps; the turned state starts Newton next to the equilibrium a quarter or half turn away.
+pub(crate) fn turned(system: &System, state: &State, gamma: f64) -> State {
+    let turn = Rotation3::from_axis_angle(&Vector3::z_axis(), gamma);
+    let d = system.model.dofs();
+    let mut out = state.clone();
+    for e in 0..system.segments {
+        let mut at = e * d;
+        for block in system.model.blocks() {
+            match block {
+                BlockKind::Spherical => {
+                    let v = turn * Vector3::new(state.q[at], state.q[at + 1], state.q[at + 2]);
+                    out.q.fixed_rows_mut::<3>(at).copy_from(&v);
+                }
+                BlockKind::Prismatic(axes) if axes.len() == 3 => {
+                    let v = turn * Vector3::new(state.q[at], state.q[at + 1], state.q[at + 2]);
+                    out.q.fixed_rows_mut::<3>(at).copy_from(&v);
+                }
+                BlockKind::Prismatic(_) | BlockKind::RevoluteY => {}
+            }
+            at += block.dim();
+        }
+    }
+    let moment = turn * state.reaction.fixed_rows::<3>(0);
+    let force = turn * state.reaction.fixed_rows::<3>(3);
+    out.reaction.fixed_rows_mut::<3>(0).copy_from(&moment);
+    out.reaction.fixed_rows_mut::<3>(3).copy_from(&force);
+    out
+}
+
 /// Looks for a stable equilibrium near the unstable `converged` along `direction` (body
 /// coordinates); `solve` runs the equilibrium iteration from a start. Returns the stable
 /// equilibrium of least energy found at the first amplitude that gives one.
@@ -54,6 +99,38 @@ pub(crate) fn seek_stable_branch(
             if matches!(a.stability, Stability::Stable { .. }) {
                 return Some((c, a));
             }
+        }
+    }
+    // a spatial chain with a held tip: the unstable equilibrium turned about the axis (a
+    // near-symmetry of a round rod between coaxial clamps), solved by the exact iteration
+    // from there (patiently: the turned state's tip is off its target along the flat
+    // direction, which the damped iteration crosses in tens of steps); the stable one of
+    // least energy
+    if !system.model.is_planar() && matches!(system.kind, Kind::Pose(_) | Kind::Pin(_)) {
+        let patient = SolveParams {
+            max_iterations: 4 * params.max_iterations,
+            ..*params
+        };
+        let mut best: Option<(f64, Converged, Assessment)> = None;
+        for gamma in TURNS {
+            if budget.exhausted() {
+                break;
+            }
+            let start = turned(system, &converged.state, gamma);
+            let Ok(c) = newton(system, 1.0, start, &patient, budget) else {
+                continue;
+            };
+            let a = assess(system, &c.state, params);
+            if !matches!(a.stability, Stability::Stable { .. }) {
+                continue;
+            }
+            let energy = system.energy(&c.state);
+            if best.as_ref().is_none_or(|(e, _, _)| energy < *e) {
+                best = Some((energy, c, a));
+            }
+        }
+        if let Some((_, c, a)) = best {
+            return Some((c, a));
         }
     }
     for &amplitude in amplitudes {
