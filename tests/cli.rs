@@ -411,3 +411,25 @@ fn a_result_that_cannot_be_written_exits_1() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("cannot write"), "{stderr}");
 }
+
+#[test]
+fn auto_leaves_the_plane_when_the_planar_equilibrium_is_unstable_out_of_it() {
+    // a round rod shortened to 0.7·L between clamps offset 1 cm in the x–z plane: `auto`
+    // picks planar-extensible, whose arch (bulging along x) is a saddle in 3-D; the stable
+    // arch turns across the offset (along y), which the spatial model solves
+    let run = rodchain(&[&data("pose-round-rod-offset-arch-auto.json")], None);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let out = &run.output;
+    assert_eq!(out["model"], "thin-extensible");
+    assert_eq!(out["stability"]["stable"], true);
+    let reach = |axis: usize| {
+        out["shape"]
+            .as_array()
+            .expect("shape")
+            .iter()
+            .map(|p| p[axis].as_f64().expect("coordinate").abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(reach(1) > 0.3, "the arch across the offset: {}", reach(1));
+    assert!(reach(0) < 0.03, "along the offset: {}", reach(0));
+}

@@ -4,8 +4,9 @@
 use std::time::Instant;
 
 use super::validate::{Discretisation, ValidCase};
+use crate::rod::ElementModel;
 use crate::solve::{
-    solve, solve_to_tolerance, Resolution, Solution, SolveError, SolveParams, Stability,
+    solve, solve_to_tolerance, Problem, Resolution, Solution, SolveError, SolveParams, Stability,
 };
 
 /// A converged case.
@@ -27,23 +28,29 @@ pub struct Outcome {
     pub solve_seconds: f64,
 }
 
-/// Solves `case` with `params`.
+/// Solves `case` with `params`. With the model chosen by `auto`, a planar case whose planar
+/// equilibrium is unstable (judged in 3-D: out of its plane) and has no stable planar
+/// neighbour is solved again with the spatial model `auto` would pick off the plane (thin,
+/// or thin-extensible for a held tip): the stable equilibrium may leave the plane, as the
+/// arch of a round rod shortened between clamps offset in the plane turns across it. The
+/// output's `model` says which model answered.
 pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
     let start = Instant::now();
-    let result = match case.discretisation {
-        Discretisation::Segments(_) => solve(&case.problem, params, None).map(|solution| Solved {
-            solution,
-            resolution: None,
-        }),
-        Discretisation::Tolerance(tolerance) => {
-            solve_to_tolerance(&case.problem, tolerance, params).map(|(solution, resolution)| {
-                Solved {
-                    solution,
-                    resolution: Some(resolution),
-                }
-            })
+    let mut result = solve_with(&case.problem, case.discretisation, params);
+    if let (true, true, Err(SolveError::Unstable { solution, .. })) =
+        (case.auto_model, case.problem.model.is_planar(), &result)
+    {
+        let planar_iterations = solution.report.iterations;
+        let spatial = Problem {
+            model: ElementModel::least(false, case.problem.model.is_extensible()),
+            ..case.problem
+        };
+        if let Ok(mut solved) = solve_with(&spatial, case.discretisation, params) {
+            // the output counts every iteration spent
+            solved.solution.report.iterations += planar_iterations;
+            result = Ok(solved);
         }
-    };
+    }
     let solve_seconds = start.elapsed().as_secs_f64();
     let result = match result {
         Ok(solved) if !is_finite(&solved.solution) => Err(not_finite(&solved.solution)),
@@ -63,6 +70,25 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
     Outcome {
         result,
         solve_seconds,
+    }
+}
+
+fn solve_with(
+    problem: &Problem,
+    discretisation: Discretisation,
+    params: &SolveParams,
+) -> Result<Solved, SolveError> {
+    match discretisation {
+        Discretisation::Segments(_) => solve(problem, params, None).map(|solution| Solved {
+            solution,
+            resolution: None,
+        }),
+        Discretisation::Tolerance(tolerance) => {
+            solve_to_tolerance(problem, tolerance, params).map(|(solution, resolution)| Solved {
+                solution,
+                resolution: Some(resolution),
+            })
+        }
     }
 }
 

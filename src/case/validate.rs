@@ -49,6 +49,9 @@ pub struct ValidCase {
     pub problem: Problem,
     /// Fixed n or a tolerance.
     pub discretisation: Discretisation,
+    /// Whether the model was chosen by `auto` (then a planar state found unstable out of
+    /// its plane is solved again with the spatial model, [`super::solve_case`]).
+    pub auto_model: bool,
 }
 
 /// Checks `case` and builds its problem. The model is resolved here (`auto` →
@@ -82,6 +85,7 @@ pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
     Ok(ValidCase {
         problem,
         discretisation,
+        auto_model: matches!(case.model, ModelChoice::Auto),
     })
 }
 
