@@ -95,12 +95,16 @@ pub struct WrenchOutput {
 /// Whether the equilibrium is stable (the smallest eigenvalue of the reduced energy Hessian).
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct StabilityOutput {
-    /// Whether stability was assessed (it is not for large n or non-conservative loads).
+    /// Whether stability was assessed (it is not for non-conservative loads, sliding guides
+    /// or a singular Hessian).
     pub assessed: bool,
     /// Whether the equilibrium is stable; null when not assessed.
     pub stable: Option<bool>,
     /// The smallest eigenvalue; null when not assessed.
     pub min_eigenvalue: Option<f64>,
+    /// Why stability was not assessed; absent when it was.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<&'static str>,
 }
 
 impl CaseOutput {
@@ -210,16 +214,19 @@ fn stability(s: &Stability) -> StabilityOutput {
             assessed: true,
             stable: Some(true),
             min_eigenvalue: Some(*min_eigenvalue),
+            reason: None,
         },
         Stability::Unstable { min_eigenvalue, .. } => StabilityOutput {
             assessed: true,
             stable: Some(false),
             min_eigenvalue: Some(*min_eigenvalue),
+            reason: None,
         },
-        Stability::NotAssessed(_) => StabilityOutput {
+        Stability::NotAssessed(reason) => StabilityOutput {
             assessed: false,
             stable: None,
             min_eigenvalue: None,
+            reason: Some(reason),
         },
     }
 }

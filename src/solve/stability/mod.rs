@@ -220,7 +220,7 @@ fn verdict_of<const D: usize>(system: &System, x: &State) -> Result<Verdict, &'s
             }
             Count::Singular => continue,
             Count::Degenerate => {
-                return Err("the held directions are not independent here (the constraint Jacobian has lost rank), so the reduced Hessian is undefined")
+                return Err("the held tip's Schur complement is singular here: the constraints are dependent (a rod straight along its held axis) or the energy has a neutral direction (a round rod's arch between coaxial clamps, free to turn about their axis), so the verdict would be marginal")
             }
         }
     }
