@@ -6,7 +6,7 @@
 use nalgebra::Isometry3;
 use rapier3d::prelude::{PhysicsWorld, Vector};
 
-use crate::tripod::{Tripod, LIFTS};
+use super::tripod::{Tripod, LIFTS};
 
 /// The carriages' move \[m\]: lift1 up, lift2 down, lift3 held.
 const MOVE: [f64; 3] = [0.03, -0.015, 0.0];
@@ -101,7 +101,7 @@ fn tripod_platform_settles_at_the_rods_shooting_equilibrium_at_60_and_240_hz() {
             // the platform's coordinates times the rods' axial stiffness EA/L (docs/coupling.md)
             let ulp = f64::from(f32::EPSILON) * platform.translation.vector.norm();
             let weight = 9.81 * f64::from(t.world.bodies[t.scene.links["platform"]].mass());
-            let f32_bound: f64 = crate::tripod::RODS
+            let f32_bound: f64 = super::tripod::RODS
                 .iter()
                 .map(|r| {
                     let rod = t.rods.by_name(r).expect("a rod").desc.rod;

@@ -4,21 +4,22 @@
 //! (`urdf/tripod.urdf`: three rods on carriages holding a platform). The scenes' support
 //! code (the arm's kinematics, the rig's path, shooting) is shared with their examples.
 //!
-//! The 10⁴-step runs are ignored tests: `cargo test --test spatial_scenes -- --ignored`.
+//! The 10⁴-step runs are ignored tests:
+//! `cargo test --release --test engine spatial_scenes -- --ignored`.
 #![cfg(feature = "urdf")]
 
-#[path = "../examples/scenes/rig.rs"]
+#[path = "../../examples/scenes/rig.rs"]
 mod rig;
-#[path = "../examples/scenes/rig_checks.rs"]
+#[path = "../../examples/scenes/rig_checks.rs"]
 mod rig_checks;
-#[path = "../examples/scenes/serial_arm.rs"]
+#[path = "../../examples/scenes/serial_arm.rs"]
 mod serial_arm;
-#[path = "../examples/scenes/shooting.rs"]
+#[path = "../../examples/scenes/shooting.rs"]
 mod shooting;
 
 #[path = "spatial_scenes/glass_fiber_rig.rs"]
 mod glass_fiber_rig;
-#[path = "../examples/scenes/tripod.rs"]
+#[path = "../../examples/scenes/tripod.rs"]
 mod tripod;
 
 #[path = "spatial_scenes/tripod.rs"]

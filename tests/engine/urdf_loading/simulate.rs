@@ -183,7 +183,7 @@ fn simulate_ramps_a_target_and_summarises_the_run() {
     // settled (t = 4 s): within the sag of the target. The motor law q = target − τ/k holds
     // only to ~5e-3 rad here: at 32 × 8 rapier's joint rows in the chain have not converged
     // to it, which is why the torque is read from the motor's impulse (the settled torque
-    // matches statics to ~1e-5 when they have, tests/moving_bodies.rs)
+    // matches statics to ~1e-5 when they have, tests/engine/moving_bodies.rs)
     let (q, tau) = (
         shoulder(&records[239], "position"),
         shoulder(&records[239], "torque"),

@@ -1,7 +1,7 @@
 //! Coupling a stiff rod to a light body at dt = 1/60: the default (implicit) coupling stays
 //! bounded and settles to the static solution of the solver; the explicit one does not.
 
-#[path = "common/stiff_rod.rs"]
+#[path = "../common/stiff_rod.rs"]
 mod stiff_rod;
 
 use rodchain::rapier::{Coupling, LinkError};

@@ -3,8 +3,8 @@
 //! pose case's and a Reissner/Kirchhoff rod's, the inextensible chain under that wrench comes
 //! back to the pose, and the motors' torques are the virtual work of the arm's loads.
 
-use crate::rig::{Rig, AVERAGE_SECONDS, HOLD_SECONDS, LEG_SECONDS, PAPER_PREDICTED};
-use crate::rig_checks::{joint_torques, pose_distance, relative, tip_poses, tip_wrenches};
+use super::rig::{Rig, AVERAGE_SECONDS, HOLD_SECONDS, LEG_SECONDS, PAPER_PREDICTED};
+use super::rig_checks::{joint_torques, pose_distance, relative, tip_poses, tip_wrenches};
 use rodchain::math::Wrench;
 
 /// How a run went.
@@ -45,7 +45,7 @@ fn run(hz: f64, sweeps: usize, hold: f64) -> Run {
     }
 }
 
-fn wrench_named<'a>(all: &'a [crate::rig_checks::TipWrench], prefix: &str) -> &'a Wrench {
+fn wrench_named<'a>(all: &'a [super::rig_checks::TipWrench], prefix: &str) -> &'a Wrench {
     &all.iter()
         .find(|w| w.name.starts_with(prefix))
         .unwrap_or_else(|| panic!("no wrench `{prefix}` in {all:?}"))

@@ -5,7 +5,7 @@
 
 use rodchain_reference as reference;
 
-#[path = "common/manipulator.rs"]
+#[path = "../common/manipulator.rs"]
 mod manipulator;
 
 use manipulator::{build, rod, H0, L0, R0};

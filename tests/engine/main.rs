@@ -1,0 +1,19 @@
+//! The engine tests: rods in rapier worlds, in URDF scenes and in bevy_ecs schedules, each
+//! module one concern, all in one binary so that rapier and bevy are linked once.
+//!
+//! `cargo test --release --test engine` runs them all; a module's name filters them, e.g.
+//! `cargo test --release --test engine spatial_scenes`. The solver's own tests are the other
+//! binaries in `tests/`.
+
+/// The rod systems on a bare bevy_ecs `World` and `Schedule`.
+mod ecs_schedule;
+/// Rods between moving bodies: an arm's flexible forearm, a hub's payloads, a wrist.
+mod moving_bodies;
+/// The paper's compliant parallel manipulator against the fixed–guided closed form.
+mod paper_mechanism;
+/// A stiff rod on a light body: implicit coupling bounded and settled, explicit refused.
+mod rapier_coupling;
+/// The paper's glass-fibre rig and the tripod against shooting and virtual work.
+mod spatial_scenes;
+/// The URDF extension: loading, other tools' reading, rejections, `rodchain simulate`.
+mod urdf_loading;
