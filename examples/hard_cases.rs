@@ -13,9 +13,6 @@ use rodchain::solve::{
 };
 use rodchain_reference as reference;
 
-#[path = "../tests/hard_cases/second_variation.rs"]
-mod second_variation;
-
 fn glass(length: f64) -> Rod {
     Rod {
         length,
@@ -102,7 +99,8 @@ fn main() {
         let a = column;
         reference::brent(|t| k_of(t) - a.sqrt(), 1e-6, PI - 1e-6, 1e-14, "θ₀").expect("θ₀")
     };
-    let critical = second_variation::critical_arc_angle(1.0, ei, gj, 120, PI, 3.0 * PI);
+    let critical = reference::second_variation::critical_arc_angle(1.0, ei, gj, 120, PI, 3.0 * PI)
+        .expect("Θ_c");
     let arc = |turns: f64| {
         let th = 2.0 * PI * turns;
         TipCondition::TurnedPose {

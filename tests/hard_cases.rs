@@ -1,11 +1,11 @@
 //! Hard cases (issue 10): each against an independent reference, from a cold start; no
 //! equilibrium unstable in 3-D is returned as stable, and failures say why.
 //!
-//! The references share no code with the solver: the elliptic-integral elastica and the
-//! Kirchhoff shooting of the `rodchain-reference` crate (`reference/`), closed forms, and two references of their own
-//! here, each nalgebra only: a finite-element second variation of the Kirchhoff rod for the
-//! out-of-plane stability of arcs (`hard_cases/second_variation.rs`) and a shooting of the
-//! guided planar elastica (`hard_cases/guide_shooting.rs`).
+//! The references share no code with the solver: the elliptic-integral elastica, the
+//! Kirchhoff shooting and the finite-element second variation of the Kirchhoff rod (the
+//! out-of-plane stability of arcs) of the `rodchain-reference` crate (`reference/`), closed
+//! forms, and a shooting of the guided planar elastica of its own here, nalgebra only
+//! (`hard_cases/guide_shooting.rs`).
 
 use rodchain_reference as reference;
 
@@ -23,8 +23,6 @@ mod guides;
 mod held;
 #[path = "hard_cases/large_loads.rs"]
 mod large_loads;
-#[path = "hard_cases/second_variation.rs"]
-mod second_variation;
 #[path = "hard_cases/shortening.rs"]
 mod shortening;
 #[path = "hard_cases/snap.rs"]

@@ -33,6 +33,8 @@
 //!   the multiple-shooting Newton engine in [`shooting`].
 //! * [`guided`] – planar fixed–guided rod by antisymmetry.
 //! * [`helix`] – exact helical solution for a tip couple on an isotropic rod.
+//! * [`second_variation`] – the out-of-plane stability of a clamped circular arc from the
+//!   finite-element second variation of the Kirchhoff rod (its critical angle).
 
 #![warn(missing_docs)]
 
@@ -41,6 +43,7 @@ pub mod elliptic;
 pub mod guided;
 pub mod helix;
 pub mod kirchhoff;
+pub mod second_variation;
 pub mod shooting;
 
 #[cfg(test)]

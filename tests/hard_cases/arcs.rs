@@ -8,7 +8,7 @@ use rodchain::rod::ElementModel;
 use rodchain::solve::{solve, Problem, Solution, SolveError, SolveParams, Stability, TipCondition};
 
 use super::common::paper_rod;
-use super::second_variation::critical_arc_angle;
+use rodchain_reference::second_variation::critical_arc_angle;
 
 /// The pose of the end of a circular arc of angle Θ (length 1, in the x–z plane), with its
 /// turns: the target a pure moment EIΘ/L about y bends the rod to.
@@ -38,7 +38,7 @@ fn out_of_plane(s: &Solution) -> f64 {
 fn clamped_arcs_are_judged_in_3d_as_the_second_variation_says() {
     let rod = paper_rod(1.0, 0.0);
     let (ei, gj) = (rod.bending_stiffness_y(), rod.torsional_stiffness());
-    let critical = critical_arc_angle(1.0, ei, gj, 120, PI, 3.0 * PI);
+    let critical = critical_arc_angle(1.0, ei, gj, 120, PI, 3.0 * PI).expect("Θ_c");
     assert!(
         (critical / (2.0 * PI) - 1.0).abs() < 1e-3,
         "Θ_c = {} turns",

@@ -10,6 +10,7 @@ mod elastica;
 mod elliptic;
 mod kirchhoff;
 mod reissner;
+mod second_variation;
 
 /// Rod length (m) of the checks: not 1, so that a missing factor of L shows.
 pub(crate) const L: f64 = 0.7;

@@ -1,6 +1,6 @@
-//! Reference: the out-of-plane stability of a circular arc clamped at both ends, from the
-//! second variation of the inextensible Kirchhoff rod, discretised by finite elements.
-//! Uses nalgebra only (no solver code).
+//! The out-of-plane stability of a circular arc clamped at both ends, from the second
+//! variation of the inextensible Kirchhoff rod, discretised by finite elements (a conjugate
+//! point test: the arc is stable while the second variation is positive definite).
 //!
 //! The arc of length L and curvature k (angle Θ = kL) is the equilibrium of a rod held at
 //! its tip pose by a pure moment M = EI k and no force. Turn the director frame on the right,
@@ -17,12 +17,29 @@
 //! The arc is stable out of the plane iff E₂ is positive definite there. Linear elements,
 //! two-point Gauss quadrature (exact for the quadratic integrand), the constraint by
 //! projection, a dense symmetric eigenvalue solve: second order in 1/N.
+//!
+//! Checked (`selfcheck::second_variation`) against the exact spectrum of the straight rod's
+//! discrete operator and against the closed form's critical angle of one full turn.
 
 use nalgebra::{DMatrix, DVector, SVector};
 
+use crate::{RefResult, ReferenceError};
+
 /// The smallest eigenvalue of E₂'s matrix on the admissible nodal values (interior a, c;
-/// Euclidean metric), for an arc of angle `theta` [rad] and `elements` linear elements.
-pub fn arc_out_of_plane_lowest(theta: f64, length: f64, ei: f64, gj: f64, elements: usize) -> f64 {
+/// Euclidean metric), for an arc of angle `theta` \[rad\], length `length` \[m\], bending
+/// and torsional stiffnesses `ei`, `gj` \[N·m²\] and `elements` linear elements (at least 2).
+pub fn arc_out_of_plane_lowest(
+    theta: f64,
+    length: f64,
+    ei: f64,
+    gj: f64,
+    elements: usize,
+) -> RefResult<f64> {
+    if elements < 2 || !(length > 0.0 && ei > 0.0 && gj > 0.0 && theta.is_finite()) {
+        return Err(ReferenceError::InvalidInput(
+            "second variation: elements ≥ 2, length, EI, GJ > 0, finite angle",
+        ));
+    }
     let k = theta / length;
     let h = length / elements as f64;
     let n = 2 * (elements - 1);
@@ -70,30 +87,41 @@ pub fn arc_out_of_plane_lowest(theta: f64, length: f64, ei: f64, gj: f64, elemen
     let p = DMatrix::identity(n, n) - &unit * unit.transpose();
     let mu = 10.0 * q.amax() * n as f64;
     let reduced = &p * &q * &p + (DMatrix::identity(n, n) - &p) * mu;
-    reduced
+    Ok(reduced
         .symmetric_eigen()
         .eigenvalues
         .iter()
         .copied()
-        .fold(f64::INFINITY, f64::min)
+        .fold(f64::INFINITY, f64::min))
 }
 
 /// The first arc angle at which the clamped arc loses out-of-plane stability, by bisection
-/// on the sign of the lowest eigenvalue in (lo, hi) [rad].
-pub fn critical_arc_angle(length: f64, ei: f64, gj: f64, elements: usize, lo: f64, hi: f64) -> f64 {
-    let stable = |theta: f64| arc_out_of_plane_lowest(theta, length, ei, gj, elements) > 0.0;
-    assert!(
-        stable(lo) && !stable(hi),
-        "no stability change in ({lo}, {hi})"
-    );
+/// on the sign of the lowest eigenvalue in (`lo`, `hi`) \[rad\] to a relative 1e-5; the arc
+/// must be stable at `lo` and unstable at `hi`.
+pub fn critical_arc_angle(
+    length: f64,
+    ei: f64,
+    gj: f64,
+    elements: usize,
+    lo: f64,
+    hi: f64,
+) -> RefResult<f64> {
+    let stable = |theta: f64| -> RefResult<bool> {
+        Ok(arc_out_of_plane_lowest(theta, length, ei, gj, elements)? > 0.0)
+    };
+    if !(stable(lo)? && !stable(hi)?) {
+        return Err(ReferenceError::NoBracket(
+            "critical arc angle: stable at lo and unstable at hi",
+        ));
+    }
     let (mut lo, mut hi) = (lo, hi);
     while hi - lo > 1e-5 * hi {
         let mid = 0.5 * (lo + hi);
-        if stable(mid) {
+        if stable(mid)? {
             lo = mid;
         } else {
             hi = mid;
         }
     }
-    0.5 * (lo + hi)
+    Ok(0.5 * (lo + hi))
 }
