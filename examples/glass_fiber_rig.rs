@@ -2,12 +2,14 @@
 //!
 //! `cargo run --release --example glass_fiber_rig` prints one JSON line per step (time, the
 //! joints' coordinates and motor torques, the sensor's force and moment in its frame, the
-//! rod's Newton iterations), then the settled checks at the last pose. Options:
+//! rod's Newton iterations), then the settled checks at the last pose as Markdown tables.
+//! Options:
 //! `--steps N` (default: the path and 4 s of hold), `--every N` (print every N-th step),
 //! `--plot FILE.svg` (the deformed rod at each pose, with the arm, in 3-D projection),
 //! `--targets` (the motor targets of each pose, for the file and for `rodchain simulate
 //! --ramp`, then exit), `--other-wrist` (P3 with the wrist's other solution, which leaves the
-//! rod on another equilibrium at the same pose), `--hz N`, `--sweeps N`.
+//! rod on another equilibrium at the same pose), `--summary` (no step lines: only the
+//! settled checks, the tables of `docs/scenes.md`), `--hz N`, `--sweeps N`.
 
 #[path = "scenes/draw.rs"]
 mod draw;
@@ -31,6 +33,7 @@ struct Args {
     sweeps: usize,
     dt: f64,
     other_wrist: bool,
+    summary: bool,
 }
 
 fn parse() -> Result<Args, String> {
@@ -42,6 +45,7 @@ fn parse() -> Result<Args, String> {
         sweeps: 8,
         dt: 1.0 / 60.0,
         other_wrist: false,
+        summary: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
@@ -55,11 +59,12 @@ fn parse() -> Result<Args, String> {
             "--plot" => args.plot = Some(it.next().ok_or("--plot needs a file name")?),
             "--targets" => args.targets = true,
             "--other-wrist" => args.other_wrist = true,
+            "--summary" => args.summary = true,
             "--sweeps" => args.sweeps = number("--sweeps")?,
             "--hz" => args.dt = 1.0 / number("--hz")? as f64,
             "-h" | "--help" => {
                 return Err(
-                    "usage: glass_fiber_rig [--steps N] [--every N] [--hz 60] [--sweeps 8] [--plot FILE.svg] [--targets] [--other-wrist]"
+                    "usage: glass_fiber_rig [--steps N] [--every N] [--hz 60] [--sweeps 8] [--plot FILE.svg] [--targets] [--other-wrist] [--summary]"
                         .into(),
                 )
             }
@@ -149,79 +154,123 @@ fn figure(
     )
 }
 
-/// The settled state against `solve`, shooting, the paper's wrench, statics and virtual work.
+/// A vector as `(x, y, z)` with `digits` decimals.
+fn triple(v: &Vector3<f64>, digits: usize) -> String {
+    format!("({:.digits$}, {:.digits$}, {:.digits$})", v.x, v.y, v.z)
+}
+
+/// The settled state against `solve`, shooting, the paper's wrench, statics and virtual
+/// work, as Markdown tables.
 fn settled_checks(rig: &Rig, mean_torque: &[f64]) -> Result<(), Box<dyn std::error::Error>> {
+    use rig_checks::relative;
+    let link = rig.rod();
+    let rod = link.desc.rod;
+    let params = &rig.world.integration_parameters;
+    println!(
+        "Settled at the last pose ({:.0} Hz, {} substeps × {} sweeps; the rod {}, n = {}, {:.1} g):\n",
+        1.0 / f64::from(params.dt),
+        params.num_solver_iterations,
+        params.num_internal_pgs_iterations,
+        link.model.name(),
+        link.segments,
+        1e3 * rod.mass_per_length() * rod.length
+    );
     let all = rig_checks::tip_wrenches(rig, true)?;
-    let show = |w: &rodchain::math::Wrench| {
-        format!(
-            "moment {} N·m, force {} N",
-            list(w.moment.as_slice(), 6),
-            list(w.force.as_slice(), 6)
-        )
-    };
-    println!("The flange's wrench on the rod at the tip (world axes, about the tip):");
-    for w in &all {
+    println!("| the flange's wrench on the rod (world axes, about the tip) | m (N·m) | f (N) | relative difference from the scene (\\|Δm\\|/\\|m\\| + \\|Δf\\|/\\|f\\|) |");
+    println!("|---|---|---|---:|");
+    for (i, w) in all.iter().enumerate() {
+        let difference = relative(&w.wrench, &all[0].wrench);
         println!(
-            "  {:<32} {}  (relative to the first {:.1e})",
+            "| {} | {} | {} | {} |",
             w.name,
-            show(&w.wrench),
-            rig_checks::relative(&w.wrench, &all[0].wrench)
+            triple(&w.wrench.moment, 5),
+            triple(&w.wrench.force, 4),
+            if i == 0 {
+                "—".into()
+            } else {
+                format!("{difference:.1e}")
+            }
         );
     }
-    if let [scene, _, fine, reissner, ..] = all.as_slice() {
+    if let [scene, _, fine, reissner, kirchhoff, ..] = all.as_slice() {
         let (a, b) = (&scene.wrench, &fine.wrench);
         let richardson = rodchain::math::Wrench::new(
             b.moment + (b.moment - a.moment) / 3.0,
             b.force + (b.force - a.force) / 3.0,
         );
-        println!(
-            "  the Richardson pair (n, 2n) against Reissner: {:.1e}; the scene's n against it: {:.1e}",
-            rig_checks::relative(&richardson, &reissner.wrench),
-            rig_checks::relative(a, &reissner.wrench)
-        );
+        println!("\n| against Reissner's extensible rod | relative difference |\n|---|---:|");
+        for (name, w) in [
+            (scene.name.as_str(), a),
+            ("the Richardson pair (n, 2n)", &richardson),
+            ("Kirchhoff's inextensible rod", &kirchhoff.wrench),
+        ] {
+            println!("| {name} | {:.1e} |", relative(w, &reissner.wrench));
+        }
     }
-    println!("The load problem: the tip under the sensor's wrench and the rod's weight:");
+    println!("\n| the load problem: the tip under the sensor's wrench and the rod's weight | position (m) | tangent | \\|Δp\\|/L + angle from rapier's |");
+    println!("|---|---|---|---:|");
     let poses = rig_checks::tip_poses(rig)?;
-    for p in &poses {
+    for (i, p) in poses.iter().enumerate() {
         let r = p.pose.rotation.to_rotation_matrix();
+        let distance = rig_checks::pose_distance(&p.pose, &poses[0].pose, rod.length);
         println!(
-            "  {:<32} position {} m, tangent {}  (|Δp|/L + angle from the first {:.1e})",
+            "| {} | {} | {} | {} |",
             p.name,
-            list(p.pose.translation.vector.as_slice(), 6),
-            list(r.matrix().column(2).as_slice(), 6),
-            rig_checks::pose_distance(&p.pose, &poses[0].pose, rig.rod().desc.rod.length)
+            triple(&p.pose.translation.vector, 6),
+            triple(&r.matrix().column(2).into_owned(), 6),
+            if i == 0 {
+                "—".into()
+            } else {
+                format!("{distance:.1e}")
+            }
         );
     }
-    println!("Without the rod's weight, in the rod's base axes, against the paper's (eq. 23):");
     let axes = rig.world_from_base.rotation.inverse();
     let (mp, fp) = rig::PAPER_PREDICTED;
     let (mm, fm) = rig::PAPER_MEASURED;
-    let paper = [
-        (
-            "paper, predicted F_p",
-            rodchain::math::Wrench::new(mp.into(), fp.into()),
-        ),
-        (
-            "paper, measured F_m",
-            rodchain::math::Wrench::new(mm.into(), fm.into()),
-        ),
-    ];
-    for w in rig_checks::tip_wrenches(rig, false)?.iter() {
-        let local = rodchain::math::Wrench::new(axes * w.wrench.moment, axes * w.wrench.force);
-        println!(
-            "  {:<32} {}  (relative to F_p {:.1e})",
-            w.name,
-            show(&local),
-            rig_checks::relative(&local, &paper[0].1)
+    let predicted = rodchain::math::Wrench::new(mp.into(), fp.into());
+    let mut rows: Vec<(String, rodchain::math::Wrench)> = rig_checks::tip_wrenches(rig, false)?
+        .into_iter()
+        .map(|w| {
+            let local = rodchain::math::Wrench::new(axes * w.wrench.moment, axes * w.wrench.force);
+            (w.name, local)
+        })
+        .collect();
+    let weightless = rows.first().map(|r| r.1);
+    let mut weight_effect = String::new();
+    if let (Some(with), Some(without)) = (all.get(1), weightless) {
+        let local =
+            rodchain::math::Wrench::new(axes * with.wrench.moment, axes * with.wrench.force);
+        rows.push((format!("{}, with the rod's weight", with.name), local));
+        let part = |a: &Vector3<f64>, b: &Vector3<f64>| (a - b).norm() / b.norm();
+        weight_effect = format!(
+            "\nThe rod's weight changes the chain's wrench by {:.1e} in moment and {:.1e} in force (\\|Δm\\|/\\|m\\|, \\|Δf\\|/\\|f\\|).",
+            part(&local.moment, &without.moment),
+            part(&local.force, &without.force)
         );
     }
-    for (name, w) in &paper {
-        println!("  {name:<32} {}", show(w));
+    rows.push(("the paper's prediction F_p (eq. 23)".into(), predicted));
+    rows.push((
+        "the paper's measurement F_m (eq. 23)".into(),
+        rodchain::math::Wrench::new(mm.into(), fm.into()),
+    ));
+    println!("\n| without the rod's weight (the rod's base axes) | m (N·m) | f (N) | \\|Δm\\|/\\|m_p\\| | \\|Δf\\|/\\|f_p\\| |");
+    println!("|---|---|---|---:|---:|");
+    for (name, w) in &rows {
+        println!(
+            "| {name} | {} | {} | {:.1e} | {:.1e} |",
+            triple(&w.moment, 4),
+            triple(&w.force, 4),
+            (w.moment - predicted.moment).norm() / predicted.moment.norm(),
+            (w.force - predicted.force).norm() / predicted.force.norm()
+        );
     }
-    println!("Joint torques (N·m; the motor's averaged over the last {AVERAGE_SECONDS} s): motor, statics, virtual work −Jᵀ·W:");
+    println!("{weight_effect}");
+    println!("\n| joint | motor, mean of the last {AVERAGE_SECONDS} s (N·m) | statics (N·m) | virtual work −Jᵀ·W (N·m) | (motor − Jᵀ·W) / Jᵀ·W |");
+    println!("|---|---:|---:|---:|---:|");
     for t in rig_checks::joint_torques(rig, mean_torque)? {
         println!(
-            "  {}: {:>10.5} {:>10.5} {:>10.5}  (motor − virtual work) / virtual work = {:.1e}",
+            "| {} | {:.5} | {:.5} | {:.5} | {:.1e} |",
             t.joint,
             t.motor,
             t.statics,
@@ -273,7 +322,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 *m += t / last_second as f64;
             }
         }
-        if step % args.every != 0 && step != steps {
+        if args.summary || (step % args.every != 0 && step != steps) {
             continue;
         }
         let q = rig.joint_positions();

@@ -3,7 +3,8 @@
 //! `cargo run --release --example tripod`: one JSON line every 0.25 s (the carriages'
 //! positions, the platform's position and rotation vector, the rods' Newton iterations), then
 //! the settled platform pose against the three rods' equilibrium with the platform's balance
-//! solved together by shooting. `--envelope [--steps N]` prints the stepping-envelope table
+//! solved together by shooting, as a Markdown table (`--summary`: the table alone).
+//! `--envelope [--steps N]` prints the stepping-envelope table
 //! (dt 1/60 and 1/240 s, step targets and 2 s ramps, 10⁴ steps a row by default; and the
 //! step without the carriages' force limit). The picture: `examples/scene_picture.rs`.
 
@@ -196,17 +197,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         return Ok(());
     }
+    let summary = args.iter().any(|a| a == "--summary");
     let dt = 1.0 / 60.0;
     let mut t = Tripod::load(world(dt))?;
+    let start = t.platform();
+    let (mut failed, mut max_iterations) = (0, 0);
     // 1 s at rest, the 2 s ramp, 7 s to settle (the platform's slowest mode decays in ~0.7 s)
     let steps = (10.0 / dt) as usize;
     for step in 1..=steps {
         let time = step as f64 * dt;
         let report = t.step(&targets(2.0, time - 1.0).map(|v| if time < 1.0 { 0.0 } else { v }))?;
+        failed += report.failed;
+        max_iterations = max_iterations.max(report.max_iterations);
         if report.failed > 0 {
             eprintln!("tripod: a rod failed at step {step}");
         }
-        if step % 15 == 0 {
+        if !summary && step % 15 == 0 {
             let p = t.platform();
             println!(
                 "{{\"time\": {time:.3}, \"lifts\": {:?}, \"platform\": {:?}, \"rotation_vector\": {:?}, \"iterations\": {}}}",
@@ -219,13 +225,28 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let (pose, residual) = t.reference()?;
     let (dp, angle) = pose_error(&t.platform(), &pose);
+    let (moved, tilted) = pose_error(&start, &t.platform());
+    let show = |p: &Isometry3<f64>| {
+        let v = p.translation.vector;
+        let r = rotation_vector(p);
+        format!(
+            "({:.5}, {:.5}, {:.5}) m, rotation vector ({:.5}, {:.5}, {:.5})",
+            v.x, v.y, v.z, r[0], r[1], r[2]
+        )
+    };
+    println!("| the platform, lift1 +30 mm and lift2 −15 mm over 2 s, settled 7 s (1/60 s steps) | value |");
+    println!("|---|---|");
+    println!("| settled pose | {} |", show(&t.platform()));
     println!(
-        "settled platform {:?}, rotation vector {:?}; the shooting reference {:?}, {:?} (residual {residual:.1e}): |Δp|/L = {dp:.2e}, angle {angle:.2e} rad; balance residual {:.1e} of the weight",
-        t.platform().translation.vector.as_slice(),
-        rotation_vector(&t.platform()),
-        pose.translation.vector.as_slice(),
-        rotation_vector(&pose),
-        t.balance()
+        "| the shooting reference (residual {residual:.1e}) | {} |",
+        show(&pose)
     );
+    println!(
+        "| moved from its start \\|Δp\\| / tilted | {:.4} m / {tilted:.4} rad |",
+        moved * LENGTH
+    );
+    println!("| settled − reference: \\|Δp\\|/L / angle | {dp:.1e} / {angle:.1e} rad |");
+    println!("| balance residual / weight | {:.1e} |", t.balance());
+    println!("| rod steps failed / max Newton iterations | {failed} / {max_iterations} |");
     Ok(())
 }
