@@ -14,3 +14,8 @@ pub mod ecs;
 pub mod rapier;
 #[cfg(feature = "urdf")]
 pub mod urdf;
+
+/// `docs/from-rust.md`, compiled and run as a doc test (the README is the crate's page).
+#[cfg(doctest)]
+#[doc = include_str!("../docs/from-rust.md")]
+pub struct FromRustPage;
