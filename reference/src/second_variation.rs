@@ -109,7 +109,7 @@ pub fn critical_arc_angle(
     let stable = |theta: f64| -> RefResult<bool> {
         Ok(arc_out_of_plane_lowest(theta, length, ei, gj, elements)? > 0.0)
     };
-    if !(stable(lo)? && !stable(hi)?) {
+    if !stable(lo)? || stable(hi)? {
         return Err(ReferenceError::NoBracket(
             "critical arc angle: stable at lo and unstable at hi",
         ));
