@@ -22,7 +22,8 @@ fn urdf(name: &str) -> PathBuf {
         .join(name)
 }
 
-/// A world with z-up gravity and 8 substeps × 4 sweeps (the `simulate` defaults).
+/// A world with z-up gravity and 8 substeps × 4 sweeps, fewer than `rodchain simulate`'s
+/// default 32 × 8: enough for the one-rod arms stepped here.
 fn world() -> PhysicsWorld {
     let mut world = PhysicsWorld {
         gravity: Vector::new(0.0, 0.0, -9.81),
