@@ -238,6 +238,70 @@ fn simulate_exits_4_when_a_rod_ends_failed_and_fail_fast_stops_at_the_first() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A prismatic joint's motor applies a force, not a torque: its records name it `force`
+/// (N), in JSON and in the CSV header, beside a revolute joint's `torque`.
+#[test]
+fn a_prismatic_motor_reports_a_force_and_a_revolute_one_a_torque() {
+    let text = r#"<?xml version="1.0"?>
+<robot name="slide" xmlns:rodchain="https://rodchain.dev/urdf/1">
+  <link name="stand"><inertial><mass value="5"/><inertia ixx="1e-2" ixy="0" ixz="0" iyy="1e-2" iyz="0" izz="1e-2"/></inertial></link>
+  <link name="rod"><visual><origin xyz="0 0 0.2"/><geometry><cylinder radius="0.002" length="0.4"/></geometry></visual></link>
+  <joint name="clamp" type="fixed"><parent link="stand"/><child link="rod"/></joint>
+  <link name="carriage"><inertial><mass value="0.5"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial></link>
+  <joint name="slide" type="prismatic"><parent link="stand"/><child link="carriage"/><origin xyz="0 0 0.4"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1e6" velocity="1"/></joint>
+  <rodchain:motor joint="slide" type="position" stiffness="1e5" damping="1e3" target="0"/>
+  <link name="hand"><inertial><mass value="0.5"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial></link>
+  <joint name="roll" type="revolute"><parent link="carriage"/><child link="hand"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1e3" velocity="1"/></joint>
+  <rodchain:motor joint="roll" type="position" stiffness="1e3" damping="10" target="0"/>
+  <rodchain:flexible link="rod" youngs_modulus="200e9" shear_modulus="80e9" weight="false">
+    <rodchain:tip type="clamp" link="hand"/>
+  </rodchain:flexible>
+</robot>"#;
+    let dir = std::env::temp_dir().join(format!("rodchain-slide-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let path = dir.join("slide.urdf");
+    std::fs::write(&path, text).expect("writable");
+    let file = path.to_str().expect("UTF-8");
+    let (code, stdout, stderr) = simulate(&[file, "--steps", "2"]);
+    assert_eq!(code, 0, "{stderr}");
+    let record: Value =
+        serde_json::from_str(stdout.lines().last().expect("a record")).expect("a JSON record");
+    let joints = record["joints"].as_array().expect("joints");
+    let joint = |name: &str| {
+        joints
+            .iter()
+            .find(|j| j["name"] == name)
+            .unwrap_or_else(|| panic!("no `{name}` in {record}"))
+    };
+    let (slide, roll) = (joint("slide"), joint("roll"));
+    assert!(
+        slide.get("force").is_some() && slide.get("torque").is_none(),
+        "{slide}"
+    );
+    assert!(
+        roll.get("torque").is_some() && roll.get("force").is_none(),
+        "{roll}"
+    );
+    let (code, stdout, stderr) = simulate(&[file, "--steps", "1", "--format", "csv"]);
+    assert_eq!(code, 0, "{stderr}");
+    let header: Vec<&str> = stdout
+        .lines()
+        .next()
+        .expect("a header")
+        .split(',')
+        .collect();
+    for column in [
+        "slide.position",
+        "slide.force",
+        "roll.position",
+        "roll.torque",
+    ] {
+        assert!(header.contains(&column), "no `{column}` in {header:?}");
+    }
+    assert!(!header.contains(&"slide.torque"), "{header:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// `--shape`: each rod's record carries its n + 1 centreline points and material frames;
 /// the wrist's roll twists the rod, so the frames' x axes turn along it, from the base's to
 /// the hand's (the tip frame's x axis is turned about z by the roll joint's angle).
