@@ -1,4 +1,4 @@
-//! Measures the stepping envelope of the shipped scenes with rods between moving bodies (scene × dt × drive × coupling), and prints it as the README's table.
+//! Measures the stepping envelope of the shipped scenes with rods between moving bodies (scene × dt × drive × coupling), and prints it as the table of docs/coupling.md ("What the shipped scenes show").
 //!
 //! `cargo run --release --example coupling_envelope` (10⁵ steps per arm row, a few minutes;
 //! `-- --steps N` for a shorter run). Each row: whether every body stayed bounded, the rod
