@@ -270,10 +270,23 @@ fn main() {
         }),
         reference: "elliptic elastica",
     });
+    let guide_tip = elastica(5.0, 0.0);
+    let (guided, _) = reference::guide_shooting::guided_length(
+        ei,
+        guide_tip.position.x,
+        guide_tip.position.z,
+        guide_tip.angle,
+        Vector3::new(
+            5.0 * ei * guide_tip.angle.cos(),
+            5.0 * ei * guide_tip.position.z,
+            1.0,
+        ),
+    )
+    .expect("guide shooting");
     rows.push(Row {
         case: "guide at the α = 5 tip pose (L₀ = 1.2 m)",
         problem: {
-            let t = elastica(5.0, 0.0);
+            let t = guide_tip;
             Problem::new(
                 rod,
                 ElementModel::Thin,
@@ -287,7 +300,7 @@ fn main() {
                 },
             )
         },
-        check: Box::new(|s| ("effective length (m)".into(), 1.009807, s.state.length)),
+        check: Box::new(move |s| ("effective length (m)".into(), guided, s.state.length)),
         reference: "guided-elastica shooting",
     });
     rows.push(Row {

@@ -2,10 +2,9 @@
 //! equilibrium unstable in 3-D is returned as stable, and failures say why.
 //!
 //! The references share no code with the solver: the elliptic-integral elastica, the
-//! Kirchhoff shooting and the finite-element second variation of the Kirchhoff rod (the
-//! out-of-plane stability of arcs) of the `rodchain-reference` crate (`reference/`), closed
-//! forms, and a shooting of the guided planar elastica of its own here, nalgebra only
-//! (`hard_cases/guide_shooting.rs`).
+//! Kirchhoff shooting, the shooting of the guided planar elastica and the finite-element
+//! second variation of the Kirchhoff rod (the out-of-plane stability of arcs) of the
+//! `rodchain-reference` crate (`reference/`), and closed forms.
 
 use rodchain_reference as reference;
 
@@ -15,8 +14,6 @@ mod common;
 mod arcs;
 #[path = "hard_cases/columns.rs"]
 mod columns;
-#[path = "hard_cases/guide_shooting.rs"]
-mod guide_shooting;
 #[path = "hard_cases/guides.rs"]
 mod guides;
 #[path = "hard_cases/held.rs"]

@@ -32,6 +32,7 @@
 //!   boundary-value problem (RK4 + Richardson, quaternion attitude), with
 //!   the multiple-shooting Newton engine in [`shooting`].
 //! * [`guided`] – planar fixed–guided rod by antisymmetry.
+//! * [`guide_shooting`] – a planar rod through a guide at any axis angle, by shooting.
 //! * [`helix`] – exact helical solution for a tip couple on an isotropic rod.
 //! * [`second_variation`] – the out-of-plane stability of a clamped circular arc from the
 //!   finite-element second variation of the Kirchhoff rod (its critical angle).
@@ -40,6 +41,7 @@
 
 pub mod elastica;
 pub mod elliptic;
+pub mod guide_shooting;
 pub mod guided;
 pub mod helix;
 pub mod kirchhoff;

@@ -6,8 +6,8 @@ use rodchain::rod::ElementModel;
 use rodchain::solve::{solve, Problem, SolveParams, TipCondition};
 
 use super::common::paper_rod;
-use super::guide_shooting::guided_length;
 use super::reference::elastica::cantilever_tip_force;
+use super::reference::guide_shooting::guided_length;
 
 /// The guide (total length 1.2 m) placed where the α = PL²/EI = 3 and 5 cantilevers put
 /// their tips: the cantilever's force is not perpendicular to the guide, so the rod slides
@@ -27,7 +27,8 @@ fn guides_at_cantilever_tip_poses_find_their_effective_length() {
             alpha * ei * tip.position.z,
             1.0,
         );
-        let (exact, _) = guided_length(ei, tip.position.x, tip.position.z, tip.angle, guess);
+        let (exact, _) = guided_length(ei, tip.position.x, tip.position.z, tip.angle, guess)
+            .expect("guide shooting");
         let guide = TipCondition::Guide {
             world_from_guide: Isometry3::from_parts(
                 Translation3::from(tip.position),

@@ -147,3 +147,27 @@ fn fixed_guided_through_recovers_effective_length() {
     }
     assert!(fixed_guided_through(EI, 0.1, -0.2).is_err());
 }
+
+/// The guide shooting with the guide's axis along +z is the fixed–guided problem: its
+/// effective length and lateral force against the antisymmetry closed form, for a small and
+/// a large offset, from linear-theory guesses (f = 12EI x/z³, m₀ = 6EI x/z², l = z).
+#[test]
+fn guide_shooting_with_an_upright_guide_is_the_fixed_guided_closed_form() {
+    use crate::guide_shooting::guided_length;
+    for (x, z) in [(0.01, 0.69), (0.3, 0.55)] {
+        let exact = fixed_guided_through(EI, x, z).unwrap();
+        let guess = Vector3::new(12.0 * EI * x / z.powi(3), 6.0 * EI * x / (z * z), z);
+        let (l, f) = guided_length(EI, x, z, 0.0, guess).unwrap();
+        assert!(
+            rel(l, exact.effective_length) < 1e-9,
+            "x = {x}: l = {l}, closed form {}",
+            exact.effective_length
+        );
+        assert!(
+            rel(f, exact.lateral_force) < 1e-7,
+            "x = {x}: f = {f}, closed form {}",
+            exact.lateral_force
+        );
+    }
+    assert!(guided_length(EI, 0.1, 0.5, 0.0, Vector3::new(1.0, 1.0, -1.0)).is_err());
+}

@@ -1,5 +1,5 @@
-//! Reference: a planar rod through a frictionless guide, by shooting on the elastica.
-//! Uses nalgebra only (no solver code).
+//! A planar rod through a frictionless guide at any axis angle, by shooting on the
+//! elastica (the closed form in [`crate::guided`] is the case of a guide axis along +z).
 //!
 //! The inextensible planar rod of effective length l, clamped at the origin along +z,
 //! passes through a guide at (x_g, z_g) with axis angle θ_g (the rod's tangent there); the
@@ -12,8 +12,12 @@
 //! from x = z = θ = 0, m = m₀. The unknowns (f, m₀, l) solve x(l) = x_g, z(l) = z_g,
 //! θ(l) = θ_g: Newton's method with a central-difference Jacobian, RK4 with 4000 steps
 //! (error ~ (l/4000)⁴·|θ''''|, far below 1e-10).
+//!
+//! Checked (`selfcheck::closed_forms`) against [`crate::guided::fixed_guided_through`].
 
 use nalgebra::{Matrix3, Vector3};
+
+use crate::{RefResult, ReferenceError};
 
 /// The end (x, z, θ) of the shot with force amplitude f, base moment m₀ and length l.
 fn shoot(ei: f64, theta_g: f64, f: f64, m0: f64, l: f64) -> Vector3<f64> {
@@ -45,9 +49,24 @@ fn shoot(ei: f64, theta_g: f64, f: f64, m0: f64, l: f64) -> Vector3<f64> {
     Vector3::new(y[0], y[1], y[2])
 }
 
-/// The effective length l and the guide's lateral force f for a guide at (x_g, z_g) with
-/// axis angle θ_g, from the initial guess (f, m₀, l) = `guess`.
-pub fn guided_length(ei: f64, x_g: f64, z_g: f64, theta_g: f64, guess: Vector3<f64>) -> (f64, f64) {
+/// The effective length l \[m\] and the guide's force f \[N\] on the rod along
+/// n_g = (cos θ_g, 0, −sin θ_g), for a guide at (x_g, z_g) \[m\] with axis angle θ_g \[rad\]
+/// and bending stiffness `ei` \[N·m²\], from the initial guess (f, m₀, l) = `guess`.
+pub fn guided_length(
+    ei: f64,
+    x_g: f64,
+    z_g: f64,
+    theta_g: f64,
+    guess: Vector3<f64>,
+) -> RefResult<(f64, f64)> {
+    if !(ei > 0.0 && x_g.is_finite() && z_g.is_finite() && theta_g.is_finite())
+        || !guess.iter().all(|g| g.is_finite())
+        || guess.z <= 0.0
+    {
+        return Err(ReferenceError::InvalidInput(
+            "guide shooting: EI > 0, a finite guide pose and guess, a positive length",
+        ));
+    }
     let target = Vector3::new(x_g, z_g, theta_g);
     let residual = |u: &Vector3<f64>| shoot(ei, theta_g, u.x, u.y, u.z) - target;
     let mut u = guess;
@@ -64,11 +83,14 @@ pub fn guided_length(ei: f64, x_g: f64, z_g: f64, theta_g: f64, guess: Vector3<f
             um[j] -= h;
             jac.set_column(j, &((residual(&up) - residual(&um)) / (2.0 * h)));
         }
-        u -= jac.lu().solve(&r).expect("regular Jacobian");
+        let step = jac.lu().solve(&r).ok_or(ReferenceError::NoConvergence(
+            "guide shooting: singular Jacobian",
+        ))?;
+        u -= step;
     }
-    assert!(
-        residual(&u).norm() < 1e-10,
-        "guide shooting did not converge"
-    );
-    (u.z, u.x)
+    if residual(&u).norm() < 1e-10 {
+        Ok((u.z, u.x))
+    } else {
+        Err(ReferenceError::NoConvergence("guide shooting"))
+    }
 }
