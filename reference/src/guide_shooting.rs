@@ -59,10 +59,8 @@ pub fn guided_length(
     theta_g: f64,
     guess: Vector3<f64>,
 ) -> RefResult<(f64, f64)> {
-    if !(ei > 0.0 && x_g.is_finite() && z_g.is_finite() && theta_g.is_finite())
-        || !guess.iter().all(|g| g.is_finite())
-        || guess.z <= 0.0
-    {
+    let finite = x_g.is_finite() && z_g.is_finite() && theta_g.is_finite();
+    if !(ei > 0.0 && finite && guess.iter().all(|g| g.is_finite()) && guess.z > 0.0) {
         return Err(ReferenceError::InvalidInput(
             "guide shooting: EI > 0, a finite guide pose and guess, a positive length",
         ));
