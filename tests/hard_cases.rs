@@ -1,11 +1,10 @@
 //! Hard cases (issue 10): each against an independent reference, from a cold start; no
 //! equilibrium unstable in 3-D is returned as stable, and failures say why.
 //!
-//! The references share no code with the solver: the elliptic-integral elastica and the
-//! Kirchhoff shooting of the `rodchain-reference` crate (`reference/`), closed forms, and two references of their own
-//! here, each nalgebra only: a finite-element second variation of the Kirchhoff rod for the
-//! out-of-plane stability of arcs (`hard_cases/second_variation.rs`) and a shooting of the
-//! guided planar elastica (`hard_cases/guide_shooting.rs`).
+//! The references share no code with the solver: the elliptic-integral elastica, the
+//! Kirchhoff shooting, the shooting of the guided planar elastica and the finite-element
+//! second variation of the Kirchhoff rod (the out-of-plane stability of arcs) of the
+//! `rodchain-reference` crate (`reference/`), and closed forms.
 
 use rodchain_reference as reference;
 
@@ -15,16 +14,12 @@ mod common;
 mod arcs;
 #[path = "hard_cases/columns.rs"]
 mod columns;
-#[path = "hard_cases/guide_shooting.rs"]
-mod guide_shooting;
 #[path = "hard_cases/guides.rs"]
 mod guides;
 #[path = "hard_cases/held.rs"]
 mod held;
 #[path = "hard_cases/large_loads.rs"]
 mod large_loads;
-#[path = "hard_cases/second_variation.rs"]
-mod second_variation;
 #[path = "hard_cases/shortening.rs"]
 mod shortening;
 #[path = "hard_cases/snap.rs"]
