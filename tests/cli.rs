@@ -417,7 +417,7 @@ fn auto_leaves_the_plane_when_the_planar_equilibrium_is_unstable_out_of_it() {
     // a round rod shortened to 0.7·L between clamps offset 1 cm in the x–z plane: `auto`
     // picks planar-extensible, whose arch (bulging along x) is a saddle in 3-D; the stable
     // arch turns across the offset (along y), which the spatial model solves
-    let run = rodchain(&[&data("pose-round-rod-offset-arch-auto.json")], None);
+    let run = rodchain(&[&data("hard/pose-round-rod-offset-arch-auto.json")], None);
     assert_eq!(run.code, 0, "{}", run.stderr);
     let out = &run.output;
     assert_eq!(out["model"], "thin-extensible");

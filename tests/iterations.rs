@@ -4,6 +4,8 @@
 //!
 //! Counts: Newton (or energy-descent) iterations of the whole solve, every continuation
 //! step, spring stage and stable-branch restart included (`Report::iterations`).
+//! The hard cases (`tests/data/hard/`, `tests/hard_cases/`) are not reference cases: they may
+//! take a stable-branch search of hundreds of iterations, bounded by the solve's budget.
 
 use std::path::Path;
 
