@@ -242,6 +242,25 @@ fn main() {
         check: Box::new(move |s| ("middle deflection / L".into(), w7, s.shape[30].x.abs())),
         reference: "clamped–clamped elastica (no offset)",
     });
+    let round = glass(1.0);
+    let (_, w7_round) = clamped_elastica(round.bending_stiffness_y(), 0.7);
+    rows.push(Row {
+        case: "round rod clamped at 0.7·L, 1 cm offset",
+        problem: Problem::new(
+            round,
+            ElementModel::ThinExtensible,
+            60,
+            pose(Vector3::new(0.01, 0.0, 0.7), 0.0),
+        ),
+        check: Box::new(move |s| {
+            (
+                "middle deflection across the offset / L".into(),
+                w7_round,
+                s.shape[30].y.abs(),
+            )
+        }),
+        reference: "clamped–clamped elastica (no offset)",
+    });
     rows.push(Row {
         case: "strip clamped at 0.3·L, inextensible",
         problem: Problem::new(
