@@ -26,8 +26,8 @@ pub(crate) enum Command {
     ///
     /// Exit codes: 0 every rod's last solve converged (a rod that failed in some steps and
     /// recovered is reported in its records and the summary), 4 some rod ended failed (or
-    /// failed at all, with --fail-fast), 2 invalid input (the URDF file, a --target or a
-    /// --ramp), 1 the output could not be written.
+    /// failed at all, with --fail-fast), 2 invalid input (the URDF file, a --target, a
+    /// --ramp or the --trajectory file), 1 the output could not be written.
     #[cfg(feature = "urdf")]
     Simulate(SimulateArgs),
     /// Measure speed against error: sweep n for every element model of the reference
@@ -108,6 +108,10 @@ pub(crate) struct SimulateArgs {
     /// at t = 0 to value at that time) or joint=value@start..end; repeatable (one per joint).
     #[arg(long = "ramp", value_parser = crate::simulate::parse_ramp)]
     pub(crate) ramps: Vec<crate::simulate::Ramp>,
+    /// Motor targets from a CSV table: a header `time,joint,…`, then one line per waypoint
+    /// (seconds, then one target per joint); linear between waypoints, held outside them.
+    #[arg(long)]
+    pub(crate) trajectory: Option<PathBuf>,
     /// Stop at the first step in which a rod fails to solve (exit code 4).
     #[arg(long)]
     pub(crate) fail_fast: bool,

@@ -351,3 +351,53 @@ fn simulate_shape_gives_the_rods_points_and_frames_showing_the_twist() {
         x_angle(&rotations[20])
     );
 }
+
+/// A trajectory table drives the flexible arm's shoulder out and back (waypoints at 0, 1 and
+/// 2 s; the motor lags by ~c/k = 0.05 s and the weight sags it by ~0.01 rad): at 1 s near the
+/// middle waypoint, settled at the last; a table with a bad line exits 2 naming file and line
+/// before any record.
+#[test]
+fn simulate_follows_a_trajectory_table_and_rejects_a_bad_one() {
+    let dir = std::env::temp_dir().join(format!("rodchain-trajectory-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let table = dir.join("shoulder.csv");
+    std::fs::write(
+        &table,
+        "# out and back\ntime,shoulder\n0,0\n1,-0.4\n2,-0.2\n",
+    )
+    .expect("written");
+    let file = urdf("flexible_arm.urdf");
+    let file = file.to_str().expect("UTF-8");
+    let (code, stdout, stderr) = simulate(&[
+        file,
+        "--steps",
+        "240",
+        "--trajectory",
+        table.to_str().expect("UTF-8"),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    let records: Vec<Value> = stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("JSON"))
+        .collect();
+    let shoulder = |r: &Value| {
+        r["joints"]
+            .as_array()
+            .and_then(|j| j.iter().find(|j| j["name"] == "shoulder"))
+            .and_then(|j| j["position"].as_f64())
+            .expect("shoulder")
+    };
+    let at_one = shoulder(&records[59]);
+    assert!((at_one + 0.4).abs() < 0.05, "t = 1 s: {at_one}");
+    let settled = shoulder(&records[239]);
+    assert!((settled + 0.2).abs() < 0.015, "t = 4 s: {settled}");
+    std::fs::write(&table, "time,shoulder\n0,0\n1,oops\n").expect("written");
+    let (code, stdout, stderr) = simulate(&[file, "--trajectory", table.to_str().expect("UTF-8")]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stdout.is_empty(), "{stdout}");
+    assert!(
+        stderr.contains("shoulder.csv:3: `oops` in column `shoulder`"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

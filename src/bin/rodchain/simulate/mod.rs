@@ -1,5 +1,5 @@
 //! `rodchain simulate ROBOT.urdf`: load a URDF robot with flexible links into a rapier
-//! world, set (or ramp) motor targets, step it, print one record per printed step and a
+//! world, set motor targets (fixed, ramped, or from a `--trajectory` table), step it, print one record per printed step and a
 //! summary of the run on stderr.
 //!
 //! A record (JSON line, or CSV row) holds `step` (1-based), `time` (s, after the step),
@@ -32,6 +32,7 @@
 mod ramp;
 mod record;
 mod summary;
+mod trajectory;
 
 use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
@@ -47,6 +48,7 @@ use crate::args::{Format, SimulateArgs};
 pub(crate) use ramp::{parse_ramp, Ramp};
 use record::{csv_header, csv_row, record, Sources};
 use summary::Summary;
+use trajectory::{read_trajectory, Trajectory};
 
 /// Why a run stopped early, or ended badly.
 enum Failure {
@@ -58,12 +60,14 @@ enum Failure {
     Rod,
     /// Options that do not go together.
     Usage(&'static str),
+    /// The `--trajectory` file is invalid (the message names the file and line).
+    Trajectory(String),
 }
 
 /// The one mapping from failures to exit codes.
 fn exit_code(failure: &Failure) -> u8 {
     match failure {
-        Failure::Input(_) | Failure::Usage(_) => 2,
+        Failure::Input(_) | Failure::Usage(_) | Failure::Trajectory(_) => 2,
         Failure::Output(_) => 1,
         Failure::Rod => 4,
     }
@@ -79,6 +83,7 @@ pub(crate) fn run(args: &SimulateArgs) -> ExitCode {
                 Failure::Output(error) => eprintln!("rodchain: cannot write the records: {error}"),
                 Failure::Rod => {}
                 Failure::Usage(message) => eprintln!("rodchain: invalid: {message}"),
+                Failure::Trajectory(message) => eprintln!("rodchain: invalid: {message}"),
             }
             ExitCode::from(exit_code(&failure))
         }
@@ -151,12 +156,42 @@ fn apply_ramps(
     Ok(())
 }
 
+/// The targets of a trajectory at time `t`.
+fn apply_trajectory(
+    trajectory: Option<&Trajectory>,
+    scene: &UrdfScene,
+    world: &mut PhysicsWorld,
+    t: f64,
+) -> Result<(), UrdfError> {
+    if let Some(trajectory) = trajectory {
+        for (j, joint) in trajectory.joints.iter().enumerate() {
+            scene.set_joint_target(world, joint, trajectory.at(j, t))?;
+        }
+    }
+    Ok(())
+}
+
 /// Loads, sets the targets, steps and writes the records and the summary.
 fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
     if args.shape && args.format == Format::Csv {
         return Err(Failure::Usage(
             "--shape adds nested arrays to the records: use it with --format jsonl",
         ));
+    }
+    let trajectory = args
+        .trajectory
+        .as_deref()
+        .map(read_trajectory)
+        .transpose()
+        .map_err(Failure::Trajectory)?;
+    if let Some(t) = &trajectory {
+        if let Some(joint) = t.joints.iter().find(|j| {
+            args.ramps.iter().any(|r| &r.joint == *j) || args.targets.iter().any(|(n, _)| n == *j)
+        }) {
+            return Err(Failure::Trajectory(format!(
+                "joint `{joint}` has a --target or --ramp and a column in the --trajectory: give it one"
+            )));
+        }
     }
     let [gx, gy, gz] = args.gravity;
     let mut world = PhysicsWorld {
@@ -189,6 +224,8 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
             Ok((r.clone(), from))
         })
         .collect::<Result<_, Failure>>()?;
+    // an unknown joint in the table fails here, before any record is written
+    apply_trajectory(trajectory.as_ref(), &scene, &mut world, 0.0).map_err(Failure::Input)?;
     let mut out: Box<dyn Write> = match &args.output {
         Some(path) => {
             let file = File::create(path).map_err(|e| {
@@ -214,6 +251,7 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
     for step in 1..=args.steps {
         let t0 = (step - 1) as f64 * args.dt;
         apply_ramps(&ramps, &scene, &mut world, t0).map_err(Failure::Input)?;
+        apply_trajectory(trajectory.as_ref(), &scene, &mut world, t0).map_err(Failure::Input)?;
         let report = rods.step(&mut world);
         progress.step(step);
         let failed = summary.add(step, &report, &rods);
