@@ -13,9 +13,6 @@ use rodchain::solve::{
 };
 use rodchain_reference as reference;
 
-#[path = "../tests/hard_cases/second_variation.rs"]
-mod second_variation;
-
 fn glass(length: f64) -> Rod {
     Rod {
         length,
@@ -102,7 +99,8 @@ fn main() {
         let a = column;
         reference::brent(|t| k_of(t) - a.sqrt(), 1e-6, PI - 1e-6, 1e-14, "θ₀").expect("θ₀")
     };
-    let critical = second_variation::critical_arc_angle(1.0, ei, gj, 120, PI, 3.0 * PI);
+    let critical = reference::second_variation::critical_arc_angle(1.0, ei, gj, 120, PI, 3.0 * PI)
+        .expect("Θ_c");
     let arc = |turns: f64| {
         let th = 2.0 * PI * turns;
         TipCondition::TurnedPose {
@@ -244,6 +242,25 @@ fn main() {
         check: Box::new(move |s| ("middle deflection / L".into(), w7, s.shape[30].x.abs())),
         reference: "clamped–clamped elastica (no offset)",
     });
+    let round = glass(1.0);
+    let (_, w7_round) = clamped_elastica(round.bending_stiffness_y(), 0.7);
+    rows.push(Row {
+        case: "round rod clamped at 0.7·L, 1 cm offset",
+        problem: Problem::new(
+            round,
+            ElementModel::ThinExtensible,
+            60,
+            pose(Vector3::new(0.01, 0.0, 0.7), 0.0),
+        ),
+        check: Box::new(move |s| {
+            (
+                "middle deflection across the offset / L".into(),
+                w7_round,
+                s.shape[30].y.abs(),
+            )
+        }),
+        reference: "clamped–clamped elastica (no offset)",
+    });
     rows.push(Row {
         case: "strip clamped at 0.3·L, inextensible",
         problem: Problem::new(
@@ -272,10 +289,23 @@ fn main() {
         }),
         reference: "elliptic elastica",
     });
+    let guide_tip = elastica(5.0, 0.0);
+    let (guided, _) = reference::guide_shooting::guided_length(
+        ei,
+        guide_tip.position.x,
+        guide_tip.position.z,
+        guide_tip.angle,
+        Vector3::new(
+            5.0 * ei * guide_tip.angle.cos(),
+            5.0 * ei * guide_tip.position.z,
+            1.0,
+        ),
+    )
+    .expect("guide shooting");
     rows.push(Row {
         case: "guide at the α = 5 tip pose (L₀ = 1.2 m)",
         problem: {
-            let t = elastica(5.0, 0.0);
+            let t = guide_tip;
             Problem::new(
                 rod,
                 ElementModel::Thin,
@@ -289,7 +319,7 @@ fn main() {
                 },
             )
         },
-        check: Box::new(|s| ("effective length (m)".into(), 1.009807, s.state.length)),
+        check: Box::new(move |s| ("effective length (m)".into(), guided, s.state.length)),
         reference: "guided-elastica shooting",
     });
     rows.push(Row {

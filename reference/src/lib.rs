@@ -32,18 +32,23 @@
 //!   boundary-value problem (RK4 + Richardson, quaternion attitude), with
 //!   the multiple-shooting Newton engine in [`shooting`].
 //! * [`guided`] – planar fixed–guided rod by antisymmetry.
+//! * [`guide_shooting`] – a planar rod through a guide at any axis angle, by shooting.
 //! * [`helix`] – exact helical solution for a tip couple on an isotropic rod.
 //! * [`contact`] – planar rods against a wall (frictionless, and Coulomb stick/slip), a
 //!   cylinder (point contact at an unknown location) and a floor (a heavy rod's touchdown).
+//! * [`second_variation`] – the out-of-plane stability of a clamped circular arc from the
+//!   finite-element second variation of the Kirchhoff rod (its critical angle).
 
 #![warn(missing_docs)]
 
 pub mod contact;
 pub mod elastica;
 pub mod elliptic;
+pub mod guide_shooting;
 pub mod guided;
 pub mod helix;
 pub mod kirchhoff;
+pub mod second_variation;
 pub mod shooting;
 
 #[cfg(test)]

@@ -4,9 +4,11 @@
 use std::time::Instant;
 
 use super::validate::{Discretisation, ValidCase};
+use crate::contact::Environment;
+use crate::rod::ElementModel;
 use crate::solve::{
-    solve, solve_to_tolerance, solve_with_obstacles, ContactForce, Resolution, Solution,
-    SolveError, SolveParams, Stability,
+    solve, solve_to_tolerance, solve_with_obstacles, ContactForce, Problem, Resolution,
+    Solution, SolveError, SolveParams, Stability,
 };
 
 /// A converged case.
@@ -30,32 +32,29 @@ pub struct Outcome {
     pub solve_seconds: f64,
 }
 
-/// Solves `case` with `params`.
+/// Solves `case` with `params`. With the model chosen by `auto`, a planar case whose planar
+/// equilibrium is unstable (judged in 3-D: out of its plane) and has no stable planar
+/// neighbour is solved again with the spatial model `auto` would pick off the plane (thin,
+/// or thin-extensible for a held tip): the stable equilibrium may leave the plane, as the
+/// arch of a round rod shortened between clamps offset in the plane turns across it. The
+/// output's `model` says which model answered.
 pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
     let start = Instant::now();
-    let result = match case.discretisation {
-        Discretisation::Segments(_) if !case.environment.is_empty() => {
-            solve_with_obstacles(&case.problem, &case.environment, params, None).map(|c| Solved {
-                solution: c.solution,
-                resolution: None,
-                contacts: Some(c.contacts),
-            })
+    let mut result = solve_with(&case.problem, case.discretisation, &case.environment, params);
+    if let (true, true, Err(SolveError::Unstable { solution, .. })) =
+        (case.auto_model, case.problem.model.is_planar(), &result)
+    {
+        let planar_iterations = solution.report.iterations;
+        let spatial = Problem {
+            model: ElementModel::least(false, case.problem.model.is_extensible()),
+            ..case.problem
+        };
+        if let Ok(mut solved) = solve_with(&spatial, case.discretisation, &case.environment, params) {
+            // the output counts every iteration spent
+            solved.solution.report.iterations += planar_iterations;
+            result = Ok(solved);
         }
-        Discretisation::Segments(_) => solve(&case.problem, params, None).map(|solution| Solved {
-            solution,
-            resolution: None,
-            contacts: None,
-        }),
-        Discretisation::Tolerance(tolerance) => {
-            solve_to_tolerance(&case.problem, tolerance, params).map(|(solution, resolution)| {
-                Solved {
-                    solution,
-                    resolution: Some(resolution),
-                    contacts: None,
-                }
-            })
-        }
-    };
+    }
     let solve_seconds = start.elapsed().as_secs_f64();
     let result = match result {
         Ok(solved) if !is_finite(&solved.solution) => Err(not_finite(&solved.solution)),
@@ -83,6 +82,35 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
     Outcome {
         result,
         solve_seconds,
+    }
+}
+
+fn solve_with(
+    problem: &Problem,
+    discretisation: Discretisation,
+    environment: &Environment,
+    params: &SolveParams,
+) -> Result<Solved, SolveError> {
+    match discretisation {
+        Discretisation::Segments(_) if !environment.is_empty() => {
+            solve_with_obstacles(problem, environment, params, None).map(|c| Solved {
+                solution: c.solution,
+                resolution: None,
+                contacts: Some(c.contacts),
+            })
+        }
+        Discretisation::Segments(_) => solve(problem, params, None).map(|solution| Solved {
+            solution,
+            resolution: None,
+            contacts: None,
+        }),
+        Discretisation::Tolerance(tolerance) => {
+            solve_to_tolerance(problem, tolerance, params).map(|(solution, resolution)| Solved {
+                solution,
+                resolution: Some(resolution),
+                contacts: None,
+            })
+        }
     }
 }
 

@@ -53,6 +53,9 @@ pub struct ValidCase {
     pub discretisation: Discretisation,
     /// The obstacles the rod may touch, in W (empty without `obstacles`).
     pub environment: Environment,
+    /// Whether the model was chosen by `auto` (then a planar state found unstable out of
+    /// its plane is solved again with the spatial model, [`super::solve_case`]).
+    pub auto_model: bool,
 }
 
 /// Checks `case` and builds its problem. The model is resolved here (`auto` →
@@ -94,6 +97,7 @@ pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
         problem,
         discretisation,
         environment,
+        auto_model: matches!(case.model, ModelChoice::Auto),
     })
 }
 
