@@ -7,8 +7,8 @@ use super::validate::{Discretisation, ValidCase};
 use crate::contact::Environment;
 use crate::rod::ElementModel;
 use crate::solve::{
-    solve, solve_to_tolerance, solve_with_obstacles, ContactForce, Problem, Resolution,
-    Solution, SolveError, SolveParams, Stability,
+    solve, solve_to_tolerance, solve_with_obstacles, ContactForce, Problem, Resolution, Solution,
+    SolveError, SolveParams, Stability,
 };
 
 /// A converged case.
@@ -40,7 +40,12 @@ pub struct Outcome {
 /// output's `model` says which model answered.
 pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
     let start = Instant::now();
-    let mut result = solve_with(&case.problem, case.discretisation, &case.environment, params);
+    let mut result = solve_with(
+        &case.problem,
+        case.discretisation,
+        &case.environment,
+        params,
+    );
     if let (true, true, Err(SolveError::Unstable { solution, .. })) =
         (case.auto_model, case.problem.model.is_planar(), &result)
     {
@@ -49,7 +54,8 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
             model: ElementModel::least(false, case.problem.model.is_extensible()),
             ..case.problem
         };
-        if let Ok(mut solved) = solve_with(&spatial, case.discretisation, &case.environment, params) {
+        if let Ok(mut solved) = solve_with(&spatial, case.discretisation, &case.environment, params)
+        {
             // the output counts every iteration spent
             solved.solution.report.iterations += planar_iterations;
             result = Ok(solved);
