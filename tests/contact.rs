@@ -1,12 +1,10 @@
 //! Contact with rigid obstacles (issue 12), each claim against an independent reference of
 //! the `rodchain-reference` crate (elastica, shooting, beam theory) or a finite difference,
-//! never against the solver's own earlier output.
+//! never against the solver's own earlier output. The contacts in rapier are engine tests
+//! (`tests/engine/contact/`).
 
 mod common;
 
-#[cfg(feature = "rapier")]
-#[path = "contact/ball.rs"]
-mod ball;
 #[path = "contact/cylinder.rs"]
 mod cylinder;
 #[path = "contact/floor.rs"]

@@ -1,0 +1,7 @@
+//! Rods colliding with a rapier world's colliders (`docs/contact.md` §5).
+
+/// A ball resting on a horizontal cantilever against the loaded elastica; its reaction
+/// gone once it is lifted off.
+mod ball;
+/// The contact scene `urdf/contact_finger.urdf`: 10⁴ steps, and which rods collide.
+mod scene;
