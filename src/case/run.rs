@@ -54,11 +54,25 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
             model: ElementModel::least(false, case.problem.model.is_extensible()),
             ..case.problem
         };
-        if let Ok(mut solved) = solve_with(&spatial, case.discretisation, &case.environment, params)
-        {
-            // the output counts every iteration spent
-            solved.solution.report.iterations += planar_iterations;
-            result = Ok(solved);
+        // the output counts every iteration spent; a spatial state unstable too is the
+        // answer (judged in the model that can leave the plane), any other spatial failure
+        // leaves the planar verdict
+        match solve_with(&spatial, case.discretisation, &case.environment, params) {
+            Ok(mut solved) => {
+                solved.solution.report.iterations += planar_iterations;
+                result = Ok(solved);
+            }
+            Err(SolveError::Unstable {
+                min_eigenvalue,
+                mut solution,
+            }) => {
+                solution.report.iterations += planar_iterations;
+                result = Err(SolveError::Unstable {
+                    min_eigenvalue,
+                    solution,
+                });
+            }
+            Err(_) => {}
         }
     }
     let solve_seconds = start.elapsed().as_secs_f64();

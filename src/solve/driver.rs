@@ -102,7 +102,7 @@ fn finish(
         let l = converged.state.length;
         if l > total_length * (1.0 + 1e-12) || l <= 0.0 {
             return Err(SolveError::Unreachable {
-                distance: t.position.norm(),
+                distance: if l > 0.0 { l } else { t.position.norm() },
                 reach: total_length,
             });
         }

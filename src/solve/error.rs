@@ -16,9 +16,11 @@ pub enum SolveError {
         message: String,
     },
     /// The prescribed tip position is farther from the base than the rod reaches.
-    #[error("tip target unreachable: it is {distance:.6} m from the base, but the rod reaches at most {reach:.6} m")]
+    #[error("tip target unreachable: it needs {distance:.6} m of rod from the base, but the rod reaches at most {reach:.6} m")]
     Unreachable {
-        /// |p_target − p_base| \[m\].
+        /// The length the target needs \[m\]: |p_target − p_base| for a pose or pin, the
+        /// effective length l up to the guide for a guide whose equilibrium needs more rod
+        /// than it has.
         distance: f64,
         /// The reach: the rod length (times 1 + the allowed axial strain for an extensible rod) \[m\].
         reach: f64,

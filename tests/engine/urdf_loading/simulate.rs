@@ -355,7 +355,7 @@ fn simulate_shape_gives_the_rods_points_and_frames_showing_the_twist() {
 /// A trajectory table drives the flexible arm's shoulder out and back (waypoints at 0, 1 and
 /// 2 s; the motor lags by ~c/k = 0.05 s and the weight sags it by ~0.01 rad): at 1 s near the
 /// middle waypoint, settled at the last; a table with a bad line exits 2 naming file and line
-/// before any record.
+/// before any record, and so do two ramps of one joint.
 #[test]
 fn simulate_follows_a_trajectory_table_and_rejects_a_bad_one() {
     let dir = std::env::temp_dir().join(format!("rodchain-trajectory-{}", std::process::id()));
@@ -397,6 +397,12 @@ fn simulate_follows_a_trajectory_table_and_rejects_a_bad_one() {
     assert!(stdout.is_empty(), "{stdout}");
     assert!(
         stderr.contains("shoulder.csv:3: `oops` in column `shoulder`"),
+        "{stderr}"
+    );
+    let (code, _, stderr) = simulate(&[file, "--ramp", "shoulder=1@1", "--ramp", "shoulder=2@2"]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(
+        stderr.contains("`shoulder` has two --ramp options"),
         "{stderr}"
     );
     std::fs::remove_dir_all(&dir).ok();

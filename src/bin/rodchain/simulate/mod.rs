@@ -60,14 +60,15 @@ enum Failure {
     Rod,
     /// Options that do not go together.
     Usage(&'static str),
-    /// The `--trajectory` file is invalid (the message names the file and line).
-    Trajectory(String),
+    /// The `--trajectory` file or the ramps are invalid (the message names the file and
+    /// line, or the joint).
+    Invalid(String),
 }
 
 /// The one mapping from failures to exit codes.
 fn exit_code(failure: &Failure) -> u8 {
     match failure {
-        Failure::Input(_) | Failure::Usage(_) | Failure::Trajectory(_) => 2,
+        Failure::Input(_) | Failure::Usage(_) | Failure::Invalid(_) => 2,
         Failure::Output(_) => 1,
         Failure::Rod => 4,
     }
@@ -83,7 +84,7 @@ pub(crate) fn run(args: &SimulateArgs) -> ExitCode {
                 Failure::Output(error) => eprintln!("rodchain: cannot write the records: {error}"),
                 Failure::Rod => {}
                 Failure::Usage(message) => eprintln!("rodchain: invalid: {message}"),
-                Failure::Trajectory(message) => eprintln!("rodchain: invalid: {message}"),
+                Failure::Invalid(message) => eprintln!("rodchain: invalid: {message}"),
             }
             ExitCode::from(exit_code(&failure))
         }
@@ -178,17 +179,24 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
             "--shape adds nested arrays to the records: use it with --format jsonl",
         ));
     }
+    let twice = |(k, r): &(usize, &Ramp)| args.ramps[..*k].iter().any(|o| o.joint == r.joint);
+    if let Some((_, r)) = args.ramps.iter().enumerate().find(twice) {
+        return Err(Failure::Invalid(format!(
+            "joint `{}` has two --ramp options: give one per joint (or a --trajectory table)",
+            r.joint
+        )));
+    }
     let trajectory = args
         .trajectory
         .as_deref()
         .map(read_trajectory)
         .transpose()
-        .map_err(Failure::Trajectory)?;
+        .map_err(Failure::Invalid)?;
     if let Some(t) = &trajectory {
         if let Some(joint) = t.joints.iter().find(|j| {
             args.ramps.iter().any(|r| &r.joint == *j) || args.targets.iter().any(|(n, _)| n == *j)
         }) {
-            return Err(Failure::Trajectory(format!(
+            return Err(Failure::Invalid(format!(
                 "joint `{joint}` has a --target or --ramp and a column in the --trajectory: give it one"
             )));
         }
