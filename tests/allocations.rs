@@ -1,28 +1,38 @@
 //! A warm solve of a settled problem allocates nothing: `Solver` confirms the kept
-//! equilibrium with one evaluation into its buffers and rewrites its solution in place.
-//! Counted by a global allocator that tallies the allocations of the measuring thread.
+//! equilibrium with one evaluation into its buffers and rewrites its solution in place; and
+//! so does a warm `Rods::update` of settled rods with their tip stiffness, in a rapier world.
+//! Counted by a global allocator that tallies the allocations of the measuring thread and of
+//! rayon's workers while a test counts (not the test harness's other threads); the tests of
+//! this binary take turns.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rapier3d::prelude::{PhysicsWorld, Pose, RigidBodyBuilder, Rotation, Vector};
 use rodchain::math::Wrench;
+use rodchain::rapier::{RodLinkBuilder, Rods};
 use rodchain::rod::{ElementModel, Material, Rod, Section};
 use rodchain::solve::{LoadFrame, Problem, SolveParams, Solver, TipCondition};
 
 thread_local! {
+    /// Whether this thread's allocations count.
     static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<usize> = const { Cell::new(0) };
 }
+static COUNT: AtomicUsize = AtomicUsize::new(0);
+/// One test counts at a time (the count is global).
+static TURN: Mutex<()> = Mutex::new(());
 
 struct Counting;
 
-// SAFETY: forwards to the system allocator; the bookkeeping touches const-initialised
-// thread-locals only, which do not allocate.
+// SAFETY: forwards to the system allocator; the bookkeeping touches an atomic and a
+// const-initialised thread-local only, which do not allocate.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         if COUNTING.with(Cell::get) {
-            COUNT.with(|c| c.set(c.get() + 1));
+            COUNT.fetch_add(1, Ordering::Relaxed);
         }
         // SAFETY: the caller's layout, passed on unchanged.
         unsafe { System.alloc(layout) }
@@ -33,7 +43,7 @@ unsafe impl GlobalAlloc for Counting {
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         if COUNTING.with(Cell::get) {
-            COUNT.with(|c| c.set(c.get() + 1));
+            COUNT.fetch_add(1, Ordering::Relaxed);
         }
         // SAFETY: as for alloc and dealloc.
         unsafe { System.realloc(ptr, layout, new_size) }
@@ -43,13 +53,16 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOCATOR: Counting = Counting;
 
-/// The allocations `f` makes on this thread.
+/// The allocations made while `f` runs on this thread and on rayon's global pool.
 fn allocations(f: impl FnOnce()) -> usize {
-    COUNT.with(|c| c.set(0));
+    rayon::broadcast(|_| COUNTING.with(|c| c.set(true)));
     COUNTING.with(|c| c.set(true));
+    COUNT.store(0, Ordering::SeqCst);
     f();
     COUNTING.with(|c| c.set(false));
-    COUNT.with(Cell::get)
+    let count = COUNT.load(Ordering::SeqCst);
+    rayon::broadcast(|_| COUNTING.with(|c| c.set(false)));
+    count
 }
 
 fn rod() -> Rod {
@@ -69,6 +82,7 @@ fn rod() -> Rod {
 /// and once more, then ten more warm solves of the settled problem allocate nothing.
 #[test]
 fn a_warm_solve_of_a_settled_problem_allocates_nothing() {
+    let _turn = TURN.lock().unwrap_or_else(|e| e.into_inner());
     let ei = rod().bending_stiffness_y();
     let mut free = Problem::new(
         rod(),
@@ -122,5 +136,67 @@ fn a_warm_solve_of_a_settled_problem_allocates_nothing() {
             count, 0,
             "{name}: {count} allocations in ten settled warm solves"
         );
+    }
+}
+
+/// A rapier world with a clamped spatial rod (thin-extensible, weight on) and a guided planar
+/// rod (the paper mechanism's), n = 50, both coupled implicitly with their tip stiffness,
+/// between kinematic bodies that stay put: after warm-up, ten `Rods::update`s (the solves
+/// on rayon's threads, the wrenches, the springs re-anchored) allocate nothing; the world
+/// steps between them, uncounted.
+#[test]
+fn a_warm_rods_update_of_settled_rods_allocates_nothing() {
+    let _turn = TURN.lock().unwrap_or_else(|e| e.into_inner());
+    let mut world = PhysicsWorld::default();
+    let mut rods = Rods::new();
+    let fixed = |world: &mut PhysicsWorld, pose: Pose| {
+        world.insert_body(RigidBodyBuilder::kinematic_position_based().pose(pose))
+    };
+    let wall = fixed(
+        &mut world,
+        Pose::from_rotation(Rotation::from_rotation_y(0.3)),
+    );
+    let holder = fixed(
+        &mut world,
+        Pose::from_parts(
+            Vector::new(0.35, 0.1, 0.85),
+            Rotation::from_scaled_axis(Vector::new(0.1, 0.6, 0.05)),
+        ),
+    );
+    let clamp = RodLinkBuilder::clamp(rod(), wall, holder)
+        .segments(50)
+        .model(ElementModel::ThinExtensible);
+    let base = fixed(&mut world, Pose::IDENTITY);
+    let guide = fixed(
+        &mut world,
+        Pose::from_translation(Vector::new(0.029, 0.0, 0.074)),
+    );
+    let short = Rod {
+        length: 0.115,
+        ..rod()
+    };
+    let guided = RodLinkBuilder::guide(short, base, guide)
+        .segments(50)
+        .model(ElementModel::Planar);
+    rods.insert(&mut world, clamp).expect("a clamped rod");
+    rods.insert(&mut world, guided).expect("a guided rod");
+    for _ in 0..3 {
+        let report = rods.update(&mut world);
+        assert_eq!(report.failed, 0, "warm-up: {report:?}");
+        world.step();
+    }
+    let mut count = 0;
+    for _ in 0..10 {
+        count += allocations(|| {
+            let report = rods.update(&mut world);
+            assert_eq!((report.solved, report.max_iterations), (2, 0));
+        });
+        // rapier's own step (not counted) empties the lists of modified joints that the
+        // springs' re-anchoring appends to
+        world.step();
+    }
+    assert_eq!(count, 0, "{count} allocations in ten warm updates");
+    for (_, link) in rods.iter() {
+        assert!(link.solution().is_some_and(|s| s.tip_stiffness.is_some()));
     }
 }

@@ -195,6 +195,53 @@ fn a_solve_that_cannot_converge_reports_diverged_with_a_finite_residual() {
     }
 }
 
+/// No error value carries a NaN or an infinity: loads so large that the evaluation
+/// overflows (1e300·EI), non-finite targets and loads, and a budget too small to converge,
+/// on free, clamped and guided tips. Every error's numbers (and an unstable one's solution)
+/// are finite.
+#[test]
+fn no_error_carries_a_nan_or_an_infinity() {
+    let rod = paper_rod(1.0, 0.0);
+    let ei = rod.bending_stiffness_y();
+    let tight = SolveParams {
+        max_iterations: 2,
+        min_continuation_step: 0.3,
+        ..SolveParams::default()
+    };
+    let huge = dead(Vector3::new(1e300 * ei, 0.0, 1e300 * ei), Vector3::zeros());
+    let nan = dead(Vector3::new(f64::NAN, 0.0, 0.0), Vector3::zeros());
+    let far = Isometry3::translation(f64::INFINITY, 0.0, 0.5);
+    let cases: Vec<(&str, TipCondition, SolveParams)> = vec![
+        ("overflowing load", huge, SolveParams::default()),
+        ("NaN load", nan, SolveParams::default()),
+        (
+            "infinite clamp target",
+            TipCondition::Pose(far),
+            SolveParams::default(),
+        ),
+        (
+            "infinite guide",
+            TipCondition::Guide {
+                world_from_guide: far,
+                total_length: 1.2,
+            },
+            SolveParams::default(),
+        ),
+        (
+            "tight budget",
+            dead(Vector3::new(40.0 * ei, 0.0, 0.0), Vector3::zeros()),
+            tight,
+        ),
+    ];
+    for (name, tip, params) in cases {
+        let problem = Problem::new(rod, ElementModel::Thin, 30, tip);
+        match solve(&problem, &params, None) {
+            Ok(s) => assert!(s.is_finite(), "{name}: a solution that is not finite"),
+            Err(e) => assert!(e.is_finite(), "{name}: {e:?}"),
+        }
+    }
+}
+
 /// A column under an axial dead load 1.3× the Euler load π²EI/4L²: the straight rod is a
 /// saddle of the energy; descent leaves it along its negative curvature onto the buckled,
 /// stable equilibrium, whose tip angle θ₀ solves √α = K(sin(θ₀/2)) (the elastica of a

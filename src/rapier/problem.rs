@@ -9,19 +9,24 @@ use super::link::{Coupling, LinkTip, RodLinkDesc};
 use crate::rod::ElementModel;
 use crate::solve::{Problem, TipCondition};
 
-/// The bodies a description names, with what they are to the rod.
-pub(crate) fn bodies_of(desc: &RodLinkDesc) -> Vec<(RigidBodyHandle, &'static str)> {
-    let mut out = vec![(desc.base.body, "base")];
-    if let Some(tip) = desc.tip.body() {
-        out.push((tip, "tip"));
-    }
-    if let LinkTip::Guide {
-        carried: Some(c), ..
-    } = desc.tip
-    {
-        out.push((c, "carried"));
-    }
-    out
+/// The bodies a description names, with what they are to the rod (no allocation: it runs
+/// every step).
+pub(crate) fn bodies_of(
+    desc: &RodLinkDesc,
+) -> impl Iterator<Item = (RigidBodyHandle, &'static str)> {
+    let carried = match desc.tip {
+        LinkTip::Guide {
+            carried: Some(c), ..
+        } => Some((c, "carried")),
+        _ => None,
+    };
+    [
+        Some((desc.base.body, "base")),
+        desc.tip.body().map(|t| (t, "tip")),
+        carried,
+    ]
+    .into_iter()
+    .flatten()
 }
 
 /// The problem a link poses at the world's current body poses.

@@ -82,7 +82,7 @@ pub struct Rods {
     /// way from the last poses to the new ones), per `max_step_motion` its ends moved since
     /// the last solve (a step that moved them 3 × `max_step_motion` gets 3 × the budget,
     /// at most `recovery_budget`). Past it the rod keeps its last good state for this step,
-    /// reports the failure, and recovers in the next. Default 25.
+    /// reports the failure, and recovers in the next. Default 30.
     pub iteration_budget: usize,
     /// Newton iterations a rod whose last step failed may spend on the next one (warm
     /// again, then continuation from the straight rod). Default 400.
@@ -109,7 +109,7 @@ impl Default for Rods {
                 ..SolveParams::default()
             },
             damping_ratio: 0.1,
-            iteration_budget: 25,
+            iteration_budget: 30,
             recovery_budget: 400,
             max_step_motion: 0.05,
             max_substeps: 16,
@@ -149,10 +149,10 @@ impl Rods {
                 });
             }
         }
-        let needs_mass = bodies_of(&desc).iter().any(|(h, _)| {
+        let needs_mass = bodies_of(&desc).any(|(h, _)| {
             world
                 .bodies
-                .get(*h)
+                .get(h)
                 .is_some_and(|b| b.is_dynamic() && b.mass() == 0.0)
         });
         if needs_mass {
@@ -262,7 +262,7 @@ impl Rods {
             let shared = self
                 .links
                 .values()
-                .any(|l| bodies_of(&l.desc).iter().any(|(b, _)| *b == body));
+                .any(|l| bodies_of(&l.desc).any(|(b, _)| b == body));
             if let (false, Some(b)) = (shared, world.bodies.get_mut(body)) {
                 b.reset_forces(true);
                 b.reset_torques(true);

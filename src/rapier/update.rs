@@ -42,9 +42,7 @@ impl Rods {
             link.pending = None;
             let relative = substeps::relative_pose(world, link);
             link.last_relative = relative.map(|g| (g, dt));
-            let gone = bodies_of(&link.desc)
-                .into_iter()
-                .find(|(h, _)| world.bodies.get(*h).is_none());
+            let gone = bodies_of(&link.desc).find(|(h, _)| world.bodies.get(*h).is_none());
             let problem = problem_of(world, &link.desc, link.model, link.segments);
             let (Some(problem), None) = (problem, gone) else {
                 link.failures += 1;
@@ -94,6 +92,12 @@ impl Rods {
                 .into_iter()
                 .flatten()
             {
+                // only a dynamic body feels user forces; `get_mut` also marks a body
+                // modified (a list rapier's step takes away, so the first mark after a step
+                // allocates)
+                if !world.bodies.get(h).is_some_and(|b| b.is_dynamic()) {
+                    continue;
+                }
                 if let Some(b) = world.bodies.get_mut(h) {
                     b.reset_forces(true);
                     b.reset_torques(true);
@@ -190,12 +194,14 @@ fn negate(w: &Wrench) -> Wrench {
 
 /// Adds a wrench (force at `point`, moment about `point`, W axes) to a dynamic body.
 fn add_wrench(world: &mut PhysicsWorld, body: RigidBodyHandle, w: &Wrench, point: &Point3<f64>) {
+    if !world.bodies.get(body).is_some_and(|b| b.is_dynamic())
+        || !w.force.iter().chain(w.moment.iter()).all(|v| v.is_finite())
+    {
+        return;
+    }
     let Some(b) = world.bodies.get_mut(body) else {
         return;
     };
-    if !b.is_dynamic() || !w.force.iter().chain(w.moment.iter()).all(|v| v.is_finite()) {
-        return;
-    }
     let com = vector_to_na(b.center_of_mass());
     let torque = w.moment + (point.coords - com).cross(&w.force);
     b.add_force(na_to_vector(&w.force), true);

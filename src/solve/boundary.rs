@@ -56,9 +56,16 @@ impl Boundary {
             (Kind::Load, Kind::Load) => Kind::Load,
             (Kind::Pose(a), Kind::Pose(b)) => Kind::Pose(geodesic(&a, &b, lambda)),
             (Kind::Pin(a), Kind::Pin(b)) => Kind::Pin(lerp(&a, &b, lambda)),
-            (Kind::Guide(a, _), Kind::Guide(b, total)) => {
-                Kind::Guide(geodesic(&a, &b, lambda), total)
-            }
+            (
+                Kind::Guide { target: a, .. },
+                Kind::Guide {
+                    target: b,
+                    total_length: total,
+                },
+            ) => Kind::Guide {
+                target: geodesic(&a, &b, lambda),
+                total_length: total,
+            },
             _ => return None,
         };
         let (a, b) = (&self.loads, &to.loads);

@@ -171,7 +171,7 @@ fn penalised(
     let mut extra = 0;
     let allowed = (0.1 * errors[0]).min(0.01);
     // (a guide's length is free in the exact iteration: its clamp stage need not buckle)
-    let guide = matches!(system.kind, Kind::Guide(..));
+    let guide = matches!(system.kind, Kind::Guide { .. });
     let stuck = |errors: &[f64]| {
         let n = errors.len();
         !guide && errors[n - 1] > allowed && errors[n - 1] > 0.5 * errors[n - 2]

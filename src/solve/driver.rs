@@ -18,12 +18,12 @@ use super::system::{Kind, System};
 const SEARCH_BUDGET: usize = 200;
 
 fn diverged(stopped: Stopped, budget: &Budget) -> SolveError {
-    SolveError::Diverged {
-        iterations: budget.used,
-        residual: stopped.failure.residual,
-        load_fraction: stopped.reached,
-        reason: stopped.failure.reason,
-    }
+    SolveError::diverged(
+        budget.used,
+        stopped.failure.residual,
+        stopped.reached,
+        stopped.failure.reason,
+    )
 }
 
 /// Solves one equilibrium problem.
@@ -98,13 +98,14 @@ fn finish(
     steps: usize,
     budget: &mut Budget,
 ) -> Result<Solution, SolveError> {
-    if let Kind::Guide(t, total_length) = system.kind {
+    if let Kind::Guide {
+        target: t,
+        total_length,
+    } = system.kind
+    {
         let l = converged.state.length;
         if l > total_length * (1.0 + 1e-12) || l <= 0.0 {
-            return Err(SolveError::Unreachable {
-                distance: t.position.norm(),
-                reach: total_length,
-            });
+            return Err(SolveError::unreachable(t.position.norm(), total_length));
         }
     }
     let mut assessment = assess(system, &converged.state, params);
@@ -157,18 +158,27 @@ fn finish(
     };
     let solution = express(problem, system, &converged.state, report, stiffness);
     if !solution.is_finite() {
-        return Err(SolveError::Diverged {
-            iterations: budget.used,
-            residual: f64::MAX,
-            load_fraction: 1.0,
-            reason: "the result is not finite".into(),
-        });
+        return Err(SolveError::diverged(
+            budget.used,
+            f64::MAX,
+            1.0,
+            "the result is not finite".into(),
+        ));
     }
     match assessment.stability {
-        Stability::Unstable { min_eigenvalue, .. } => Err(SolveError::Unstable {
-            min_eigenvalue,
-            solution: Box::new(solution),
-        }),
+        // an unstable verdict has a finite eigenvalue (a NaN is "not assessed")
+        Stability::Unstable { min_eigenvalue, .. } if min_eigenvalue.is_finite() => {
+            Err(SolveError::Unstable {
+                min_eigenvalue,
+                solution: Box::new(solution),
+            })
+        }
+        Stability::Unstable { .. } => Err(SolveError::diverged(
+            budget.used,
+            converged.residual,
+            1.0,
+            "the stability assessment of the equilibrium found is not finite".into(),
+        )),
         _ => Ok(solution),
     }
 }

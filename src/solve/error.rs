@@ -61,7 +61,60 @@ fn unstable_message(min_eigenvalue: f64, solution: &Solution) -> String {
     )
 }
 
+/// `v` if finite, else `otherwise`: no error value carries a NaN or an infinity.
+fn finite_or(v: f64, otherwise: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        otherwise
+    }
+}
+
 impl SolveError {
+    /// [`SolveError::Diverged`] with its numbers made finite: a residual that is not (the
+    /// evaluation overflowed) is reported as `f64::MAX`, a load fraction as 0.
+    pub(crate) fn diverged(
+        iterations: usize,
+        residual: f64,
+        load_fraction: f64,
+        reason: String,
+    ) -> Self {
+        SolveError::Diverged {
+            iterations,
+            residual: finite_or(residual, f64::MAX),
+            load_fraction: finite_or(load_fraction, 0.0).clamp(0.0, 1.0),
+            reason,
+        }
+    }
+
+    /// [`SolveError::Unreachable`] with finite numbers (`f64::MAX` for a distance or reach
+    /// that is not).
+    pub(crate) fn unreachable(distance: f64, reach: f64) -> Self {
+        SolveError::Unreachable {
+            distance: finite_or(distance, f64::MAX),
+            reach: finite_or(reach, f64::MAX),
+        }
+    }
+
+    /// Whether every number the error carries is finite (its solution's too, if any).
+    pub fn is_finite(&self) -> bool {
+        match self {
+            SolveError::Invalid { .. } => true,
+            SolveError::Unreachable { distance, reach } => {
+                distance.is_finite() && reach.is_finite()
+            }
+            SolveError::Diverged {
+                residual,
+                load_fraction,
+                ..
+            } => residual.is_finite() && load_fraction.is_finite(),
+            SolveError::Unstable {
+                min_eigenvalue,
+                solution,
+            } => min_eigenvalue.is_finite() && solution.is_finite(),
+        }
+    }
+
     /// The case format's status word for this error.
     pub fn status(&self) -> &'static str {
         match self {

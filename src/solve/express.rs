@@ -32,7 +32,7 @@ fn results(problem: &Problem, system: &System, x: &State, ev: &Eval) -> Results 
             (f, m)
         }
         Kind::Pin(_) => (x.reaction.fixed_rows::<3>(3).into(), Vector3::zeros()),
-        Kind::Pose(_) | Kind::Guide(..) => {
+        Kind::Pose(_) | Kind::Guide { .. } => {
             let w = Wrench::from_vector(&x.reaction);
             (w.force, w.moment_about(&p))
         }

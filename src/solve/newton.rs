@@ -11,7 +11,7 @@
 
 use super::params::SolveParams;
 use super::report::State;
-use super::system::{advance_into, Eval, System};
+use super::system::{advance_into, Eval, System, Work};
 
 /// Why one Newton run stopped without converging.
 #[derive(Clone, Debug)]
@@ -62,6 +62,21 @@ fn negligible(x: &State, dx: &State) -> bool {
             .all(|(v, d)| d.abs() <= 8.0 * f64::EPSILON * x.reaction.amax().max(v.abs()))
 }
 
+/// The storage of one Newton run, kept by a [`super::Solver`] between its solves: the
+/// evaluations at x and at the line search's trial point, the trial point and the step, the
+/// step's linear-algebra storage and the residual history.
+#[derive(Default)]
+pub(crate) struct Workspace {
+    /// The evaluation at x (on return from [`newton_in`]: at the state it returns).
+    pub(crate) ev: Eval,
+    trial_ev: Eval,
+    trial: State,
+    dx: State,
+    pub(crate) work: Work,
+    /// ‖r‖ after each iteration, the first at the start.
+    pub(crate) history: Vec<f64>,
+}
+
 /// Newton's method on `system` at continuation parameter λ from `start`.
 ///
 /// Converged when every scaled residual row is within `params.tolerance` of zero above its
@@ -78,9 +93,34 @@ pub(crate) fn newton(
     budget: &mut Budget,
 ) -> Result<Converged, Failure> {
     let mut x = start;
-    let mut ev: Eval = system.eval(&x, lambda);
-    let (mut trial, mut te) = (x.clone(), Eval::default());
-    let mut history = vec![ev.norm];
+    let mut ws = Workspace::default();
+    let iterations = newton_in(system, lambda, &mut x, params, budget, &mut ws, false)?;
+    Ok(Converged {
+        state: x,
+        iterations,
+        residual: ws.ev.norm,
+        history: ws.history,
+    })
+}
+
+/// [`newton`] on x in place with the storage of `ws` (no allocation once it has this
+/// system's size, unless it fails); `evaluated` says that `ws.ev` already holds the
+/// evaluation at x and λ. Returns the iterations taken; x is then the equilibrium and
+/// `ws.ev` its evaluation. On failure x is where the iteration stopped.
+pub(crate) fn newton_in(
+    system: &System,
+    lambda: f64,
+    x: &mut State,
+    params: &SolveParams,
+    budget: &mut Budget,
+    ws: &mut Workspace,
+    evaluated: bool,
+) -> Result<usize, Failure> {
+    if !evaluated {
+        system.eval_into(x, lambda, &mut ws.ev);
+    }
+    ws.history.clear();
+    ws.history.push(ws.ev.norm);
     let finite_residual = |ev: &Eval| {
         if ev.norm.is_finite() {
             ev.norm
@@ -94,13 +134,8 @@ pub(crate) fn newton(
         budget,
     };
     for iteration in 0..=params.max_iterations {
-        if ev.converged(params.tolerance) {
-            return Ok(Converged {
-                state: x,
-                iterations: iteration,
-                history,
-                residual: ev.norm,
-            });
+        if ws.ev.converged(params.tolerance) {
+            return Ok(iteration);
         }
         if iteration == params.max_iterations {
             break;
@@ -110,31 +145,27 @@ pub(crate) fn newton(
                 "the budget of {} Newton iterations ran out (SolveParams::max_total_iterations): the way to this load or target is long or hard; raise the budget, or solve a nearer problem first and start warm from it",
                 budget.limit
             );
-            return Err(fail(&ev, reason, true));
+            return Err(fail(&ws.ev, reason, true));
         }
         budget.used += 1;
-        let dx = system
-            .step(&x, &ev, lambda)
-            .map_err(|e| fail(&ev, e.to_string(), false))?;
-        if negligible(&x, &dx) {
-            if ev.norm <= params.stall_tolerance {
-                return Ok(Converged {
-                    state: x,
-                    iterations: iteration + 1,
-                    history,
-                    residual: ev.norm,
-                });
+        system
+            .step_into(x, &ws.ev, lambda, &mut ws.work, &mut ws.dx)
+            .map_err(|e| fail(&ws.ev, e.to_string(), false))?;
+        if negligible(x, &ws.dx) {
+            if ws.ev.norm <= params.stall_tolerance {
+                return Ok(iteration + 1);
             }
-            let reason = format!("the Newton step fell below rounding with the residual at {:.1e}: the equilibrium is singular here (a bifurcation or a limit point); move the load or target slightly", ev.norm);
-            return Err(fail(&ev, reason, false));
+            let reason = format!("the Newton step fell below rounding with the residual at {:.1e}: the equilibrium is singular here (a bifurcation or a limit point); move the load or target slightly", ws.ev.norm);
+            return Err(fail(&ws.ev, reason, false));
         }
-        let mut alpha = system.step_cap(&x, &dx, params.max_joint_step);
-        let merit = ev.merit();
+        let mut alpha = system.step_cap(x, &ws.dx, params.max_joint_step);
+        let merit = ws.ev.merit();
         let mut accepted = false;
         for _ in 0..12 {
-            advance_into(&x, &dx, alpha, &mut trial);
-            system.eval_into(&trial, lambda, &mut te);
+            advance_into(x, &ws.dx, alpha, &mut ws.trial);
+            system.eval_into(&ws.trial, lambda, &mut ws.trial_ev);
             // Armijo on ½‖r‖²: the Newton direction has slope −2·merit.
+            let te = &ws.trial_ev;
             if te.norm.is_finite() && te.merit() <= (1.0 - 1e-4 * alpha) * merit {
                 accepted = true;
                 break;
@@ -143,15 +174,15 @@ pub(crate) fn newton(
         }
         if !accepted {
             let reason = "the line search found no decrease of the residual: there may be no equilibrium near this path; check that the target is reachable, or solve a nearer problem first".to_string();
-            return Err(fail(&ev, reason, false));
+            return Err(fail(&ws.ev, reason, false));
         }
-        std::mem::swap(&mut x, &mut trial);
-        std::mem::swap(&mut ev, &mut te);
-        history.push(ev.norm);
+        std::mem::swap(x, &mut ws.trial);
+        std::mem::swap(&mut ws.ev, &mut ws.trial_ev);
+        ws.history.push(ws.ev.norm);
     }
     let reason = format!(
         "the Newton iteration did not converge in the {} iterations a step may take (SolveParams::max_iterations), and shorter steps did not help: the equilibrium path may fold or end here; raise max_iterations, or approach the target from a nearby solution",
         params.max_iterations
     );
-    Err(fail(&ev, reason, false))
+    Err(fail(&ws.ev, reason, false))
 }

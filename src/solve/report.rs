@@ -7,7 +7,7 @@ use crate::math::Wrench;
 use crate::rod::Chain;
 
 /// The unknowns of a solve, enough to warm-start the next one.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct State {
     /// θ, the joint coordinates (rotations \[rad\], strains).
     pub q: DVector<f64>,

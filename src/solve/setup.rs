@@ -97,7 +97,7 @@ pub(crate) fn system_of(problem: &Problem, params: &SolveParams) -> Result<Syste
     let check_reach = |p: &Vector3<f64>, reach: f64, field: &'static str| {
         let distance = p.norm();
         if distance > reach {
-            return Err(SolveError::Unreachable { distance, reach });
+            return Err(SolveError::unreachable(distance, reach));
         }
         if !extensible && reach - distance <= INDETERMINATE * reach {
             return Err(SolveError::Invalid {
@@ -173,12 +173,12 @@ pub(crate) fn system_of(problem: &Problem, params: &SolveParams) -> Result<Syste
             }
             let t = in_plane(target_of(&(base_from_world * world_from_guide)));
             if t.position.norm() > *total_length {
-                return Err(SolveError::Unreachable {
-                    distance: t.position.norm(),
-                    reach: *total_length,
-                });
+                return Err(SolveError::unreachable(t.position.norm(), *total_length));
             }
-            Kind::Guide(t, *total_length)
+            Kind::Guide {
+                target: t,
+                total_length: *total_length,
+            }
         }
     };
     let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());

@@ -1,14 +1,19 @@
 //! [`Solver`]: one rod solved again and again (an engine step by step), warm-started from its
 //! last equilibrium, with the storage of the last solution and of one evaluation reused.
 
+use nalgebra::Vector3;
+
+use super::descent;
 use super::driver::solve;
 use super::error::SolveError;
 use super::express::express_into;
+use super::newton::{newton_in, Budget, Workspace};
 use super::params::SolveParams;
 use super::problem::Problem;
-use super::report::Solution;
+use super::report::{Solution, Stability, State};
 use super::setup::system_of;
-use super::system::{Eval, Kind, System};
+use super::system::{Kind, System};
+use crate::rod::chain::Frame;
 
 /// Reusable storage for the solves of one rod: the last solution (the next solve's warm
 /// start) and the buffers of an evaluation.
@@ -46,7 +51,12 @@ use super::system::{Eval, Kind, System};
 #[derive(Default)]
 pub struct Solver {
     solution: Option<Solution>,
-    eval: Eval,
+    work: Box<Workspace>,
+    /// The warm path's trial state (Newton runs on it, so that a failure keeps the warm start).
+    trial: State,
+    /// The shape and tip of the warm start in B, for the jump check.
+    start_shape: Vec<Vector3<f64>>,
+    start_tip: Frame,
 }
 
 impl std::fmt::Debug for Solver {
@@ -62,9 +72,19 @@ impl Clone for Solver {
     fn clone(&self) -> Self {
         Self {
             solution: self.solution.clone(),
-            eval: Eval::default(),
+            ..Self::default()
         }
     }
+}
+
+/// What the kept solution is to a new problem.
+enum Kept {
+    /// Still its equilibrium: rewritten in place.
+    Settled,
+    /// Of the same chain, evaluated at the new problem (in `work.ev`), not its equilibrium.
+    Evaluated,
+    /// Nothing kept, or of another chain.
+    Unrelated,
 }
 
 impl Solver {
@@ -78,7 +98,7 @@ impl Solver {
     pub fn with_solution(solution: Solution) -> Self {
         Self {
             solution: Some(solution),
-            eval: Eval::default(),
+            ..Self::default()
         }
     }
 
@@ -99,7 +119,10 @@ impl Solver {
         params: &SolveParams,
     ) -> Result<&Solution, SolveError> {
         let system = system_of(problem, params)?;
-        if self.settled(problem, &system, params) {
+        let kept = self.kept(problem, &system, params);
+        if matches!(kept, Kept::Settled)
+            || matches!(kept, Kept::Evaluated) && self.warm_newton(problem, &system, params)
+        {
             return self.solution.as_ref().ok_or_else(|| SolveError::Invalid {
                 field: "solver",
                 message: "no solution kept".into(),
@@ -110,10 +133,11 @@ impl Solver {
         Ok(self.solution.insert(found))
     }
 
-    /// Whether the kept solution is still an equilibrium of `system` (then rewritten in place).
-    fn settled(&mut self, problem: &Problem, system: &System, params: &SolveParams) -> bool {
+    /// Whether the kept solution is still an equilibrium of `system` (then rewritten in
+    /// place), or at least of the same chain (then evaluated into `work.ev`).
+    fn kept(&mut self, problem: &Problem, system: &System, params: &SolveParams) -> Kept {
         let Some(solution) = &mut self.solution else {
-            return false;
+            return Kept::Unrelated;
         };
         let chain = &solution.chain;
         if chain.model != system.model
@@ -121,43 +145,118 @@ impl Solver {
             || chain.rod != system.rod
             || solution.state.q.len() != chain.num_coordinates()
         {
-            return false;
+            return Kept::Unrelated;
         }
         // a verdict kept from a solve that did not assess cannot stand for one that must
-        let off = super::report::Stability::NotAssessed("stability assessment is switched off");
-        if params.assess_stability && solution.report.stability == off {
-            return false;
+        if params.assess_stability && solution.report.stability == OFF {
+            return Kept::Unrelated;
         }
-        if let Kind::Guide(_, total) = system.kind {
+        if let Kind::Guide {
+            total_length: total,
+            ..
+        } = system.kind
+        {
             if solution.state.length > total {
-                return false;
+                return Kept::Unrelated;
             }
         }
-        system.eval_into(&solution.state, 1.0, &mut self.eval);
-        if !self.eval.converged(params.tolerance) {
-            return false;
+        let ws = &mut *self.work;
+        system.eval_into(&solution.state, 1.0, &mut ws.ev);
+        if !ws.ev.converged(params.tolerance) {
+            return Kept::Evaluated;
         }
         let stiffness = if params.tip_stiffness {
-            system.tip_stiffness_at(&solution.state, &self.eval)
+            system.tip_stiffness_with(&solution.state, &ws.ev, &mut ws.work)
         } else {
             None
         };
         if params.tip_stiffness && stiffness.is_none() {
-            return false;
+            return Kept::Evaluated;
         }
         solution.state.boundary = Some(system.boundary());
-        express_into(problem, system, &self.eval, stiffness, solution);
+        express_into(problem, system, &ws.ev, stiffness, solution);
         let report = &mut solution.report;
         report.iterations = 0;
         report.continuation_steps = 0;
-        report.residual = self.eval.norm;
+        report.residual = ws.ev.norm;
         report.residual_history.clear();
-        report.residual_history.push(self.eval.norm);
+        report.residual_history.push(ws.ev.norm);
         report.stable_branch_search = false;
         report.warm_start_lost = false;
         if !params.assess_stability {
-            report.stability = off;
+            report.stability = OFF;
         }
-        solution.is_finite()
+        if solution.is_finite() {
+            Kept::Settled
+        } else {
+            Kept::Unrelated
+        }
+    }
+
+    /// The warm solve's first attempt, in the kept storage: Newton straight for the target
+    /// from the kept state, whose evaluation `work.ev` already holds (the one that found it
+    /// unsettled), as [`solve`] begins a warm solve. Returns false, with the kept solution
+    /// unchanged, where [`solve`] would do more: a stability assessment asked for, energy
+    /// descent (a free tip under conservative loads), or a Newton run that fails, jumps
+    /// farther than [`SolveParams::max_continuation_jump`] from the warm start, or leaves a
+    /// guide's length out of range. Then [`solve`] takes over.
+    fn warm_newton(&mut self, problem: &Problem, system: &System, params: &SolveParams) -> bool {
+        let Some(solution) = &mut self.solution else {
+            return false;
+        };
+        if params.assess_stability || descent::applies(system) {
+            return false;
+        }
+        let ws = &mut *self.work;
+        self.start_shape.clear();
+        self.start_shape.extend_from_slice(&ws.ev.kin.shape);
+        self.start_tip = ws.ev.kin.tip;
+        self.trial.clone_from(&solution.state);
+        let limit = params.max_warm_iterations.min(params.max_total_iterations);
+        let mut budget = Budget::new(limit);
+        let x = &mut self.trial;
+        let Ok(_) = newton_in(system, 1.0, x, params, &mut budget, ws, true) else {
+            return false;
+        };
+        let kin = &ws.ev.kin;
+        let jump = system.shape_distance(&self.start_shape, &self.start_tip, &kin.shape, &kin.tip);
+        if jump > params.max_continuation_jump {
+            return false;
+        }
+        if let Kind::Guide {
+            total_length: total,
+            ..
+        } = system.kind
+        {
+            if x.length > total * (1.0 + 1e-12) || x.length <= 0.0 {
+                return false;
+            }
+        }
+        x.boundary = Some(system.boundary());
+        let stiffness = if params.tip_stiffness {
+            system.tip_stiffness_with(x, &ws.ev, &mut ws.work)
+        } else {
+            None
+        };
+        std::mem::swap(&mut solution.state, x);
+        express_into(problem, system, &ws.ev, stiffness, solution);
+        let report = &mut solution.report;
+        report.iterations = budget.used;
+        report.continuation_steps = 1;
+        report.residual = ws.ev.norm;
+        report.residual_history.clone_from(&ws.history);
+        report.stability = OFF;
+        report.stable_branch_search = false;
+        report.warm_start_lost = false;
+        if solution.is_finite() {
+            true
+        } else {
+            // give the warm start back: the full solve reports the failure
+            std::mem::swap(&mut solution.state, &mut self.trial);
+            false
+        }
     }
 }
+
+/// The verdict of a solve that did not assess stability.
+const OFF: Stability = Stability::NotAssessed("stability assessment is switched off");

@@ -12,7 +12,7 @@
 //! 9 for both. The factorisation (B_b, independent of the right-hand side) costs
 //! O(N·r·(6 + r)); each right-hand side then costs one O(N·(6 + r)) sweep.
 
-use nalgebra::{DMatrix, DVector, Matrix3, SMatrix, SVector, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix3x6, Matrix6, SMatrix, SVector, Vector3, Vector6};
 use thiserror::Error;
 
 use super::tangent::Tangent;
@@ -33,14 +33,28 @@ pub enum SingularMatrix {
     Constraint,
 }
 
-/// The factored form of K (independent of the right-hand side).
+/// The factored form of K (independent of the right-hand side), borrowing the generators.
 #[derive(Clone, Debug)]
 pub struct Factored<'a> {
     tangent: &'a Tangent,
-    sweep: Sweep,
+    factor: Factor,
+}
+
+/// The factorisation of a [`Tangent`] in storage of its own, refactored in place (no
+/// allocation once it has held a factorisation of this size and rank): what a
+/// [`crate::solve::Solver`] keeps between Newton steps and engine steps.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Factor {
+    sweep: Option<Sweep>,
+    /// The sweep's α_b, one per block (scratch of [`Factor::solve_into`]).
+    alpha: Vec<Vector3<f64>>,
 }
 
 /// The factorisation at the rank the loads need.
+#[allow(
+    clippy::large_enum_variant,
+    reason = "one per solver, refactored in place: its size is not worth a box (an allocation)"
+)]
 #[derive(Clone, Debug)]
 enum Sweep {
     R0(Rank<0>),
@@ -50,26 +64,38 @@ enum Sweep {
 }
 
 /// Per block: the pivot inverse, the active rows of the upper generators and the
-/// coefficient B_b of the unknown total T; and the LU of the closing system.
+/// coefficient B_b of the unknown total T; and the inverse of the closing system.
 #[derive(Clone, Debug)]
 struct Rank<const R: usize> {
     pivots: Vec<Matrix3<f64>>,
     upper_row: Vec<SMatrix<f64, R, 3>>,
     upper_col: Vec<SMatrix<f64, R, 3>>,
     coupling: Vec<SMatrix<f64, 3, R>>,
-    closing: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    closing: SMatrix<f64, R, R>,
+    /// Σ_b Ξ_b B_b: how J x depends on the unknown total T.
+    reach: SMatrix<f64, 6, R>,
+}
+
+impl<const R: usize> Default for Rank<R> {
+    fn default() -> Self {
+        Self {
+            pivots: Vec::new(),
+            upper_row: Vec::new(),
+            upper_col: Vec::new(),
+            coupling: Vec::new(),
+            closing: SMatrix::identity(),
+            reach: SMatrix::zeros(),
+        }
+    }
 }
 
 impl<const R: usize> Rank<R> {
-    fn factor(t: &Tangent, rows: [usize; R]) -> Result<Self, SingularMatrix> {
-        let nb = t.blocks.len();
-        let mut out = Self {
-            pivots: Vec::with_capacity(nb),
-            upper_row: Vec::with_capacity(nb),
-            upper_col: Vec::with_capacity(nb),
-            coupling: Vec::with_capacity(nb),
-            closing: DMatrix::<f64>::identity(R, R).lu(),
-        };
+    /// Factors `t` into `self`, reusing its storage.
+    fn factor_into(&mut self, t: &Tangent, rows: [usize; R]) -> Result<(), SingularMatrix> {
+        self.pivots.clear();
+        self.upper_row.clear();
+        self.upper_col.clear();
+        self.coupling.clear();
         let mut s1 = SMatrix::<f64, 6, R>::zeros();
         let mut u1 = SMatrix::<f64, R, R>::zeros();
         let eye = SMatrix::<f64, R, R>::identity();
@@ -85,17 +111,17 @@ impl<const R: usize> Rank<R> {
             let bb = inv * (-(b.lower_row.transpose() * s1) - ur.transpose() * (eye - u1));
             s1 += b.cols * bb;
             u1 += uc * bb;
-            out.pivots.push(inv);
-            out.upper_row.push(ur);
-            out.upper_col.push(uc);
-            out.coupling.push(bb);
+            self.pivots.push(inv);
+            self.upper_row.push(ur);
+            self.upper_col.push(uc);
+            self.coupling.push(bb);
         }
-        let closing = DMatrix::from_fn(R, R, |i, j| eye[(i, j)] - u1[(i, j)]).lu();
-        if R > 0 && !closing.is_invertible() {
-            return Err(SingularMatrix::Closing);
-        }
-        out.closing = closing;
-        Ok(out)
+        self.reach = s1;
+        self.closing = (eye - u1)
+            .try_inverse()
+            .filter(|x| x.iter().all(|v| v.is_finite()))
+            .ok_or(SingularMatrix::Closing)?;
+        Ok(())
     }
 
     fn solve_into(
@@ -103,8 +129,10 @@ impl<const R: usize> Rank<R> {
         t: &Tangent,
         rhs: &DMatrix<f64>,
         out: &mut DMatrix<f64>,
-    ) -> Result<(), SingularMatrix> {
-        let mut alpha = vec![Vector3::zeros(); t.blocks.len()];
+        alpha: &mut Vec<Vector3<f64>>,
+    ) {
+        alpha.clear();
+        alpha.resize(t.blocks.len(), Vector3::zeros());
         for col in 0..rhs.ncols() {
             let (mut s0, mut u0) = (Vector6::zeros(), SVector::<f64, R>::zeros());
             for (i, b) in t.blocks.iter().enumerate() {
@@ -118,15 +146,7 @@ impl<const R: usize> Rank<R> {
                 u0 += self.upper_col[i] * a;
                 alpha[i] = a;
             }
-            let total = if R > 0 {
-                let t = self
-                    .closing
-                    .solve(&DVector::from_column_slice(u0.as_slice()))
-                    .ok_or(SingularMatrix::Closing)?;
-                SVector::<f64, R>::from_column_slice(t.as_slice())
-            } else {
-                SVector::<f64, R>::zeros()
-            };
+            let total: SVector<f64, R> = self.closing * u0;
             for (i, b) in t.blocks.iter().enumerate() {
                 let x = alpha[i] + self.coupling[i] * total;
                 for k in 0..b.dim {
@@ -134,23 +154,158 @@ impl<const R: usize> Rank<R> {
                 }
             }
         }
+    }
+}
+
+impl<const R: usize> Rank<R> {
+    /// x = K⁻¹r for one right-hand side, and J x = Σ_b Ξ_b x_b (the tip twist it makes).
+    fn solve_vector(
+        &self,
+        t: &Tangent,
+        rhs: &[f64],
+        out: &mut [f64],
+        alpha: &mut Vec<Vector3<f64>>,
+    ) -> Vector6<f64> {
+        alpha.clear();
+        let (mut s0, mut u0) = (Vector6::zeros(), SVector::<f64, R>::zeros());
+        for (i, b) in t.blocks.iter().enumerate() {
+            let mut r = Vector3::zeros();
+            r.rows_mut(0, b.dim)
+                .copy_from_slice(&rhs[b.start..b.start + b.dim]);
+            let a = self.pivots[i]
+                * (r - b.lower_row.transpose() * s0 + self.upper_row[i].transpose() * u0);
+            s0 += b.cols * a;
+            u0 += self.upper_col[i] * a;
+            alpha.push(a);
+        }
+        let total: SVector<f64, R> = self.closing * u0;
+        for (i, b) in t.blocks.iter().enumerate() {
+            let x = alpha[i] + self.coupling[i] * total;
+            out[b.start..b.start + b.dim].copy_from_slice(&x.as_slice()[..b.dim]);
+        }
+        s0 + self.reach * total
+    }
+
+    /// S = J K⁻¹ Jᵀ (6 × 6) in one sweep of 3 × 6 blocks: the right-hand sides are Jᵀ = Ξ
+    /// itself, block b's rows Ξ_bᵀ, and S = Σ_b Ξ_b X_b is the sweep's last prefix sum
+    /// plus (Σ_b Ξ_b B_b) T; K⁻¹Jᵀ itself is never stored.
+    fn compliance(&self, t: &Tangent) -> Matrix6<f64> {
+        let (mut s0, mut u0) = (Matrix6::zeros(), SMatrix::<f64, R, 6>::zeros());
+        for (i, b) in t.blocks.iter().enumerate() {
+            let r: Matrix3x6<f64> = b.cols.transpose();
+            let a = self.pivots[i]
+                * (r - b.lower_row.transpose() * s0 + self.upper_row[i].transpose() * u0);
+            s0 += b.cols * a;
+            u0 += self.upper_col[i] * a;
+        }
+        s0 + self.reach * (self.closing * u0)
+    }
+}
+
+impl Factor {
+    /// Factors `t` in O(N·r²) (one forward sweep for the T-coefficients B_b), into the
+    /// storage of the last factorisation when it was of the same rank.
+    pub(crate) fn refactor(&mut self, t: &Tangent) -> Result<(), SingularMatrix> {
+        macro_rules! at_rank {
+            ($variant:ident, $rows:expr) => {{
+                if !matches!(self.sweep, Some(Sweep::$variant(_))) {
+                    self.sweep = Some(Sweep::$variant(Rank::default()));
+                }
+                let Some(Sweep::$variant(r)) = &mut self.sweep else {
+                    unreachable!("set just above")
+                };
+                let result = r.factor_into(t, $rows);
+                if result.is_err() {
+                    self.sweep = None;
+                }
+                result
+            }};
+        }
+        match t.upper_parts {
+            (false, false) => at_rank!(R0, []),
+            (false, true) => at_rank!(R3, [6, 7, 8]),
+            (true, false) => at_rank!(R6, [0, 1, 2, 3, 4, 5]),
+            (true, true) => at_rank!(R9, [0, 1, 2, 3, 4, 5, 6, 7, 8]),
+        }
+    }
+}
+
+impl Factor {
+    /// x = K⁻¹r into `out` for the factored K = `t`, in one O(N) sweep; returns J x.
+    pub(crate) fn solve_vector(
+        &mut self,
+        t: &Tangent,
+        rhs: &DVector<f64>,
+        out: &mut DVector<f64>,
+    ) -> Result<Vector6<f64>, SingularMatrix> {
+        if out.len() != t.size {
+            *out = DVector::zeros(t.size);
+        }
+        let (r, x, alpha) = (rhs.as_slice(), out.as_mut_slice(), &mut self.alpha);
+        let jx = match &self.sweep {
+            Some(Sweep::R0(k)) => k.solve_vector(t, r, x, alpha),
+            Some(Sweep::R3(k)) => k.solve_vector(t, r, x, alpha),
+            Some(Sweep::R6(k)) => k.solve_vector(t, r, x, alpha),
+            Some(Sweep::R9(k)) => k.solve_vector(t, r, x, alpha),
+            None => return Err(SingularMatrix::Closing),
+        };
+        if out.iter().all(|v| v.is_finite()) && jx.iter().all(|v| v.is_finite()) {
+            Ok(jx)
+        } else {
+            Err(SingularMatrix::Closing)
+        }
+    }
+
+    /// The tip compliance S = J K⁻¹ Jᵀ of the factored K = `t`, in one O(N) sweep.
+    pub(crate) fn compliance(&self, t: &Tangent) -> Result<Matrix6<f64>, SingularMatrix> {
+        let s = match &self.sweep {
+            Some(Sweep::R0(k)) => k.compliance(t),
+            Some(Sweep::R3(k)) => k.compliance(t),
+            Some(Sweep::R6(k)) => k.compliance(t),
+            Some(Sweep::R9(k)) => k.compliance(t),
+            None => return Err(SingularMatrix::Closing),
+        };
+        if s.iter().all(|v| v.is_finite()) {
+            Ok(s)
+        } else {
+            Err(SingularMatrix::Closing)
+        }
+    }
+}
+
+/// One O(N) sweep per column of `rhs` with the factorisation `sweep` of `t`, into `out`.
+fn solve_sweep(
+    sweep: Option<&Sweep>,
+    t: &Tangent,
+    rhs: &DMatrix<f64>,
+    out: &mut DMatrix<f64>,
+    alpha: &mut Vec<Vector3<f64>>,
+) -> Result<(), SingularMatrix> {
+    if out.shape() != (t.size, rhs.ncols()) {
+        *out = DMatrix::zeros(t.size, rhs.ncols());
+    }
+    match sweep {
+        Some(Sweep::R0(r)) => r.solve_into(t, rhs, out, alpha),
+        Some(Sweep::R3(r)) => r.solve_into(t, rhs, out, alpha),
+        Some(Sweep::R6(r)) => r.solve_into(t, rhs, out, alpha),
+        Some(Sweep::R9(r)) => r.solve_into(t, rhs, out, alpha),
+        None => return Err(SingularMatrix::Closing),
+    }
+    if out.iter().all(|v| v.is_finite()) {
         Ok(())
+    } else {
+        Err(SingularMatrix::Closing)
     }
 }
 
 impl Tangent {
     /// Factors K in O(N·r²): one forward sweep for the T-coefficients B_b.
     pub fn factor(&self) -> Result<Factored<'_>, SingularMatrix> {
-        let (follower, dead) = self.upper_parts;
-        let sweep = match (follower, dead) {
-            (false, false) => Sweep::R0(Rank::factor(self, [])?),
-            (false, true) => Sweep::R3(Rank::factor(self, [6, 7, 8])?),
-            (true, false) => Sweep::R6(Rank::factor(self, [0, 1, 2, 3, 4, 5])?),
-            (true, true) => Sweep::R9(Rank::factor(self, [0, 1, 2, 3, 4, 5, 6, 7, 8])?),
-        };
+        let mut factor = Factor::default();
+        factor.refactor(self)?;
         Ok(Factored {
             tangent: self,
-            sweep,
+            factor,
         })
     }
 
@@ -163,18 +318,9 @@ impl Tangent {
 impl Factored<'_> {
     /// Solves K X = R for the factored K, one O(N) sweep per column.
     pub fn solve(&self, rhs: &DMatrix<f64>) -> Result<DMatrix<f64>, SingularMatrix> {
-        let t = self.tangent;
-        let mut out = DMatrix::zeros(t.size, rhs.ncols());
-        match &self.sweep {
-            Sweep::R0(r) => r.solve_into(t, rhs, &mut out)?,
-            Sweep::R3(r) => r.solve_into(t, rhs, &mut out)?,
-            Sweep::R6(r) => r.solve_into(t, rhs, &mut out)?,
-            Sweep::R9(r) => r.solve_into(t, rhs, &mut out)?,
-        }
-        if out.iter().all(|v| v.is_finite()) {
-            Ok(out)
-        } else {
-            Err(SingularMatrix::Closing)
-        }
+        let mut out = DMatrix::zeros(self.tangent.size, rhs.ncols());
+        let sweep = self.factor.sweep.as_ref();
+        solve_sweep(sweep, self.tangent, rhs, &mut out, &mut Vec::new())?;
+        Ok(out)
     }
 }

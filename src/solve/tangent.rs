@@ -31,7 +31,7 @@ pub fn joint_residual(
 }
 
 /// [`joint_residual`] into `tau` (resized to N if needed).
-pub fn joint_residual_into(
+pub(crate) fn joint_residual_into(
     stiffness: &DVector<f64>,
     q: &DVector<f64>,
     kin: &Kinematics,
@@ -72,7 +72,7 @@ pub struct BlockTangent {
 }
 
 /// K = ∂τ/∂θ in generator form.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct Tangent {
     /// One entry per block, in chain order.
     pub blocks: Vec<BlockTangent>,
@@ -85,81 +85,88 @@ pub struct Tangent {
 impl Tangent {
     /// Assembles the generators at the kinematics `kin` under `loads`.
     pub fn new(stiffness: &DVector<f64>, kin: &Kinematics, loads: &LoadState) -> Self {
+        let mut t = Self::default();
+        t.assemble(stiffness, kin, loads);
+        t
+    }
+
+    /// [`Tangent::new`] into `self`, reusing its storage (no allocation once it has held a
+    /// tangent of as many blocks).
+    pub(crate) fn assemble(
+        &mut self,
+        stiffness: &DVector<f64>,
+        kin: &Kinematics,
+        loads: &LoadState,
+    ) {
         let follower = loads.follower;
         let follower_active = follower.iter().any(|v| *v != 0.0);
-        let blocks = kin
-            .blocks
-            .iter()
-            .map(|block| {
-                let e = block.element;
-                let f_total = loads.joint_wrench(e);
-                let f_dead = f_total - follower;
-                let g = &loads.dead_gradient[e];
-                let dim = block.dim();
-                let mut t = BlockTangent {
-                    start: block.start,
-                    dim,
-                    diag: Matrix3::identity(),
-                    cols: Matrix6x3::zeros(),
-                    lower_row: Matrix6x3::zeros(),
-                    upper_row: SMatrix::zeros(),
-                    upper_col: SMatrix::zeros(),
-                };
-                let mut gx = [Vector3::zeros(); 3];
-                for (i, gxi) in gx.iter_mut().enumerate().take(dim) {
-                    let xi = kin.columns[block.start + i];
-                    let (w, _) = split(&xi);
-                    *gxi = g * xi;
-                    t.cols.set_column(i, &xi);
-                    let mut lower = g.transpose() * w;
-                    let mut r = SMatrix::<f64, 9, 1>::zeros();
+        self.blocks.clear();
+        self.blocks.extend(kin.blocks.iter().map(|block| {
+            let e = block.element;
+            let f_total = loads.joint_wrench(e);
+            let f_dead = f_total - follower;
+            let g = &loads.dead_gradient[e];
+            let dim = block.dim();
+            let mut t = BlockTangent {
+                start: block.start,
+                dim,
+                diag: Matrix3::identity(),
+                cols: Matrix6x3::zeros(),
+                lower_row: Matrix6x3::zeros(),
+                upper_row: SMatrix::zeros(),
+                upper_col: SMatrix::zeros(),
+            };
+            let mut gx = [Vector3::zeros(); 3];
+            for (i, gxi) in gx.iter_mut().enumerate().take(dim) {
+                let xi = kin.columns[block.start + i];
+                let (w, _) = split(&xi);
+                *gxi = g * xi;
+                t.cols.set_column(i, &xi);
+                let mut lower = g.transpose() * w;
+                let mut r = SMatrix::<f64, 9, 1>::zeros();
+                if follower_active {
+                    lower += ad_t_mul(&xi, &f_dead);
+                    r.fixed_rows_mut::<6>(0)
+                        .copy_from(&(-ad_t_mul(&xi, &follower)));
+                } else {
+                    lower += ad_t_mul(&xi, &f_total);
+                }
+                t.lower_row.set_column(i, &lower);
+                r.fixed_rows_mut::<3>(6).copy_from(&w);
+                t.upper_row.set_column(i, &r);
+                let mut h = SMatrix::<f64, 9, 1>::zeros();
+                h.fixed_rows_mut::<6>(0).copy_from(&xi);
+                h.fixed_rows_mut::<3>(6).copy_from(gxi);
+                t.upper_col.set_column(i, &h);
+            }
+            // follower and dead K_F inside the block: (ad_{ξ′_j} ξ′_i)ᵀ F^f + ω′_iᵀ G ξ′_j
+            for i in 0..dim {
+                let xi = kin.columns[block.start + i];
+                let (w, _) = split(&xi);
+                for (j, gxj) in gx.iter().enumerate().take(dim) {
+                    let mut kij = w.dot(gxj);
                     if follower_active {
-                        lower += ad_t_mul(&xi, &f_dead);
-                        r.fixed_rows_mut::<6>(0)
-                            .copy_from(&(-ad_t_mul(&xi, &follower)));
-                    } else {
-                        lower += ad_t_mul(&xi, &f_total);
+                        kij += ad_mul(&kin.columns[block.start + j], &xi).dot(&follower);
                     }
-                    t.lower_row.set_column(i, &lower);
-                    r.fixed_rows_mut::<3>(6).copy_from(&w);
-                    t.upper_row.set_column(i, &r);
-                    let mut h = SMatrix::<f64, 9, 1>::zeros();
-                    h.fixed_rows_mut::<6>(0).copy_from(&xi);
-                    h.fixed_rows_mut::<3>(6).copy_from(gxi);
-                    t.upper_col.set_column(i, &h);
+                    t.diag[(i, j)] = kij;
                 }
-                // follower and dead K_F inside the block: (ad_{ξ′_j} ξ′_i)ᵀ F^f + ω′_iᵀ G ξ′_j
-                for i in 0..dim {
-                    let xi = kin.columns[block.start + i];
-                    let (w, _) = split(&xi);
-                    for (j, gxj) in gx.iter().enumerate().take(dim) {
-                        let mut kij = w.dot(gxj);
-                        if follower_active {
-                            kij += ad_mul(&kin.columns[block.start + j], &xi).dot(&follower);
-                        }
-                        t.diag[(i, j)] = kij;
-                    }
-                    t.diag[(i, i)] += stiffness[block.start + i];
-                }
-                if block.kind == BlockKind::Spherical {
-                    // K_J inside a spherical joint: −∂(J_l(φ)ᵀ μ)/∂φ, μ = R_Gᵀ (m − p_G × f).
-                    let frame = &kin.joint_frames[e];
-                    let (m, f) = split(&f_total);
-                    let mu = frame.rotation.transpose() * (m - frame.position.cross(&f));
-                    t.diag -= so3::left_jacobian_t_derivative(&kin.rotation_vectors[e], &mu);
-                }
-                t
-            })
-            .collect();
+                t.diag[(i, i)] += stiffness[block.start + i];
+            }
+            if block.kind == BlockKind::Spherical {
+                // K_J inside a spherical joint: −∂(J_l(φ)ᵀ μ)/∂φ, μ = R_Gᵀ (m − p_G × f).
+                let frame = &kin.joint_frames[e];
+                let (m, f) = split(&f_total);
+                let mu = frame.rotation.transpose() * (m - frame.position.cross(&f));
+                t.diag -= so3::left_jacobian_t_derivative(&kin.rotation_vectors[e], &mu);
+            }
+            t
+        }));
         let dead = loads
             .dead_gradient
             .iter()
             .any(|g| g.iter().any(|v| *v != 0.0));
-        Self {
-            blocks,
-            size: stiffness.len(),
-            upper_parts: (follower_active, dead),
-        }
+        self.size = stiffness.len();
+        self.upper_parts = (follower_active, dead);
     }
 
     /// K x, in O(N).

@@ -83,7 +83,7 @@ impl Objective {
         let inverse = |v: f64| if v > 0.0 { 1.0 / v } else { 0.0 };
         let (target, rotation) = match system.kind {
             // a guide is held like a clamp at the length of the state while the spring pulls
-            Kind::Pose(t) | Kind::Guide(t, _) => (
+            Kind::Pose(t) | Kind::Guide { target: t, .. } => (
                 t,
                 Vector3::new(
                     inverse(compliance[0]),

@@ -65,7 +65,7 @@ pub(crate) fn assess(system: &System, x: &State, params: &SolveParams) -> Assess
                 "the load is not conservative (a follower load, or a couple on a spatial rod)",
             )
         }
-        Kind::Guide(..) => {
+        Kind::Guide { .. } => {
             return Assessment::not_assessed(
                 "not assessed for a sliding guide: its free-length condition (no force along the guide) is not the stationarity of an energy",
             )

@@ -5,6 +5,7 @@ use nalgebra::{DVector, Matrix3, Vector3, Vector6};
 use super::super::loads::Loads;
 use super::super::params::LinearSolver;
 use super::super::report::State;
+use crate::rod::chain::Frame;
 use crate::rod::{Chain, ElementModel, Rod};
 
 /// A target pose in B, as rotation and position.
@@ -27,8 +28,13 @@ pub(crate) enum Kind {
     Pose(Target),
     /// Point held.
     Pin(Vector3<f64>),
-    /// Sliding guide with total length L₀.
-    Guide(Target, f64),
+    /// Sliding guide: the rod passes through the guide frame along its z axis.
+    Guide {
+        /// The guide frame in B.
+        target: Target,
+        /// L₀, the rod's total length (base to guide and beyond) \[m\].
+        total_length: f64,
+    },
 }
 
 /// One problem in B, ready for Newton's method.
@@ -72,15 +78,26 @@ impl System {
             self.chain(a.length).forward(&a.q),
             self.chain(b.length).forward(&b.q),
         );
-        let shape = ka
-            .shape
+        self.shape_distance(&ka.shape, &ka.tip, &kb.shape, &kb.tip)
+    }
+
+    /// [`System::configuration_distance`] from the two configurations' centrelines and tip
+    /// frames.
+    pub(crate) fn shape_distance(
+        &self,
+        shape_a: &[Vector3<f64>],
+        tip_a: &Frame,
+        shape_b: &[Vector3<f64>],
+        tip_b: &Frame,
+    ) -> f64 {
+        let shape = shape_a
             .iter()
-            .zip(&kb.shape)
+            .zip(shape_b)
             .map(|(p, q)| (p - q).norm())
             .fold(0.0, f64::max)
             / self.rod.length;
-        shape + ka.tip.distance(&kb.tip, self.rod.length)
-            - (ka.tip.position - kb.tip.position).norm() / self.rod.length
+        shape + tip_a.distance(tip_b, self.rod.length)
+            - (tip_a.position - tip_b.position).norm() / self.rod.length
     }
 
     /// The straight, unloaded start.
@@ -100,7 +117,7 @@ impl System {
             Kind::Load => 0,
             Kind::Pose(_) => 6,
             Kind::Pin(_) => 3,
-            Kind::Guide(..) => 7,
+            Kind::Guide { .. } => 7,
         }
     }
 

@@ -33,7 +33,7 @@ impl System {
     pub(crate) fn tip_error(&self, x: &State) -> f64 {
         let tip = self.chain(x.length).forward(&x.q).tip;
         match self.kind {
-            Kind::Pose(t) | Kind::Guide(t, _) => {
+            Kind::Pose(t) | Kind::Guide { target: t, .. } => {
                 let target = crate::rod::chain::Frame {
                     rotation: t.rotation,
                     position: t.position,
@@ -100,7 +100,13 @@ impl System {
         let kind = match self.kind {
             Kind::Load => Kind::Load,
             Kind::Pose(t) if target_planar(&t) => Kind::Pose(planar_target(&t)),
-            Kind::Guide(t, total) if target_planar(&t) => Kind::Guide(planar_target(&t), total),
+            Kind::Guide {
+                target: t,
+                total_length,
+            } if target_planar(&t) => Kind::Guide {
+                target: planar_target(&t),
+                total_length,
+            },
             Kind::Pin(p) if small(p.y, self.rod.length) => {
                 Kind::Pin(nalgebra::Vector3::new(p.x, 0.0, p.z))
             }

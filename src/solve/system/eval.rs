@@ -166,7 +166,7 @@ impl System {
         let mut target = None;
         match self.kind {
             Kind::Load => loads = scaled_loads,
-            Kind::Pose(t) | Kind::Guide(t, _) => {
+            Kind::Pose(t) | Kind::Guide { target: t, .. } => {
                 loads.spatial_wrench = x.reaction;
                 target = Some(t);
             }
@@ -220,13 +220,13 @@ impl System {
         }
         let base = tau.len();
         match (self.kind, target) {
-            (Kind::Pose(_), Some(t)) | (Kind::Guide(..), Some(t)) => {
+            (Kind::Pose(_), Some(t)) | (Kind::Guide { .. }, Some(t)) => {
                 let e = pose_error(&kin.tip, &t) + spring.component_mul(&x.reaction);
                 constraint.rows_mut(0, 6).copy_from(&e);
                 for &i in active_components(self.model) {
                     scaled[base + i] = if i < 3 { e[i] } else { e[i] / l };
                 }
-                if let Kind::Guide(..) = self.kind {
+                if let Kind::Guide { .. } = self.kind {
                     let z = t.rotation.column(2);
                     let fz = z.dot(&x.reaction.fixed_rows::<3>(3));
                     constraint[6] = fz;
@@ -258,7 +258,7 @@ impl System {
             // row scales |f| by l²/EI
             floor[i] = c * (1.0 + kin.tip.position.norm() / l);
         }
-        if let Kind::Guide(..) = self.kind {
+        if let Kind::Guide { .. } = self.kind {
             let f = x.reaction.fixed_rows::<3>(3).norm();
             floor[base + 6] = c * f * l * l / self.reference_bending();
         }

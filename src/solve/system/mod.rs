@@ -20,4 +20,4 @@ mod step;
 
 pub(crate) use definition::{active_components, Kind, System, Target};
 pub(crate) use eval::Eval;
-pub(crate) use step::{advance, advance_into};
+pub(crate) use step::{advance, advance_into, Work, BORDER};

@@ -39,11 +39,11 @@ impl System {
             let spring = self.spring(lambda);
             let rate = -1.0 / (lambda * (1.0 - lambda));
             match self.kind {
-                Kind::Pose(_) | Kind::Guide(..) => {
+                Kind::Pose(_) | Kind::Guide { .. } => {
                     for &i in active_components(self.model) {
                         ev.constraint[i] = rate * spring[i] * x.reaction[i];
                     }
-                    if let Kind::Guide(..) = self.kind {
+                    if let Kind::Guide { .. } = self.kind {
                         ev.constraint[6] = 0.0;
                     }
                 }

@@ -1,168 +1,314 @@
 //! The Newton step of each problem: δθ eliminated by O(N) solves, then a small bordered
-//! system for the reaction and length.
+//! system for the reaction and length; its storage ([`Work`]) kept between steps.
 
-use nalgebra::{DMatrix, DVector, Matrix3x6, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3x6, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
-use super::super::dense::{dense_solve, dense_tangent};
+use super::super::dense::dense_tangent;
 use super::super::loads::point_velocity_map;
+use super::super::loads::Loads;
 use super::super::params::LinearSolver;
 use super::super::report::State;
-use super::super::structured::SingularMatrix;
+use super::super::structured::{Factor, SingularMatrix};
 use super::super::tangent::Tangent;
 use super::{active_components, Eval, Kind, System};
 use crate::math::se3::{split, stack};
 use crate::rod::BlockKind;
 
-impl System {
-    /// Solves K Y = R with the configured linear solver.
-    fn solve_k(&self, ev: &Eval, rhs: &DMatrix<f64>) -> Result<DMatrix<f64>, SingularMatrix> {
-        match self.solver {
+/// K at one evaluation, factored: the O(N) sweep (or, for [`LinearSolver::Dense`], the
+/// dense LU of the oracle), with the tip compliance S = J K⁻¹ Jᵀ once asked for. It
+/// remembers the state and loads it was made at, so that a later step at the same
+/// evaluation (the next engine step's first Newton step, from the equilibrium whose tip
+/// stiffness it served) reuses it.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct KFactor {
+    tangent: Tangent,
+    factor: Factor,
+    dense: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>>,
+    compliance: Option<Matrix6<f64>>,
+    /// Whether the factorisation is valid and made at `key`.
+    valid: bool,
+    /// (q, l, loads) of the evaluation factored.
+    key: (DVector<f64>, f64, Loads),
+}
+
+impl KFactor {
+    /// Factors K at `ev` (the evaluation at x), unless `reuse` and it already holds the
+    /// factorisation of an evaluation at the same q, l and loads (then K is the same).
+    fn factor(
+        &mut self,
+        solver: LinearSolver,
+        x: &State,
+        ev: &Eval,
+        reuse: bool,
+    ) -> Result<(), SingularMatrix> {
+        let (q, l, loads) = &self.key;
+        if reuse && self.valid && *q == x.q && *l == x.length && *loads == ev.loads {
+            return Ok(());
+        }
+        self.valid = false;
+        self.compliance = None;
+        match solver {
             LinearSolver::Structured => {
-                Tangent::new(&ev.stiffness, &ev.kin, &ev.load_state).solve(rhs)
+                self.tangent
+                    .assemble(&ev.stiffness, &ev.kin, &ev.load_state);
+                self.dense = None;
+                self.factor.refactor(&self.tangent)?;
             }
             LinearSolver::Dense => {
                 let k = dense_tangent(&ev.stiffness, &ev.kin, &ev.loads, &ev.load_state);
-                dense_solve(&k, rhs)
+                let lu = k.lu();
+                if !lu.is_invertible() {
+                    return Err(SingularMatrix::Block(0));
+                }
+                self.dense = Some(lu);
             }
         }
+        if reuse {
+            let key = &mut self.key;
+            if key.0.len() != x.q.len() {
+                key.0 = x.q.clone();
+            }
+            key.0.copy_from(&x.q);
+            key.1 = x.length;
+            key.2 = ev.loads;
+            self.valid = true;
+        }
+        Ok(())
+    }
+
+    /// x = K⁻¹r into `out` (resized if needed); returns J x, the tip twist it makes.
+    fn solve(
+        &mut self,
+        ev: &Eval,
+        rhs: &DVector<f64>,
+        out: &mut DVector<f64>,
+    ) -> Result<Vector6<f64>, SingularMatrix> {
+        match &self.dense {
+            Some(lu) => {
+                *out = lu.solve(rhs).ok_or(SingularMatrix::Block(0))?;
+                let jx = ev
+                    .kin
+                    .columns
+                    .iter()
+                    .zip(out.iter())
+                    .fold(Vector6::zeros(), |s, (c, v)| s + c * *v);
+                Ok(jx)
+            }
+            None => self.factor.solve_vector(&self.tangent, rhs, out),
+        }
+    }
+
+    /// S = J K⁻¹ Jᵀ, the tip compliance (6 × 6, B's twist and wrench components).
+    fn compliance(&mut self, ev: &Eval) -> Result<Matrix6<f64>, SingularMatrix> {
+        if let Some(s) = self.compliance {
+            return Ok(s);
+        }
+        let s = match &self.dense {
+            Some(lu) => {
+                let n = ev.kin.columns.len();
+                let jt = DMatrix::from_fn(n, 6, |i, j| ev.kin.columns[i][j]);
+                let y = lu.solve(&jt).ok_or(SingularMatrix::Block(0))?;
+                let s = jt.transpose() * y;
+                Matrix6::from_fn(|i, j| s[(i, j)])
+            }
+            None => self.factor.compliance(&self.tangent)?,
+        };
+        self.compliance = Some(s);
+        Ok(s)
+    }
+}
+
+/// The storage a Newton step and a tip stiffness reuse: K factored, and the vectors of its
+/// solves (no allocation once they have this system's size).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Work {
+    pub(crate) k: KFactor,
+    rhs: DVector<f64>,
+    y_tau: DVector<f64>,
+    y_l: DVector<f64>,
+    y_f: DVector<f64>,
+    /// K⁻¹Aᵀ, one column per constraint row.
+    y_a: DMatrix<f64>,
+}
+
+/// The small bordered system's order: at most six constraint rows and the guide's length.
+pub(crate) const BORDER: usize = 7;
+
+/// A (at most) 7×7 system solved with rows and columns past `size` set to the identity.
+pub(crate) fn solve_small(
+    m: &SMatrix<f64, BORDER, BORDER>,
+    b: &SVector<f64, BORDER>,
+) -> Option<SVector<f64, BORDER>> {
+    m.lu().solve(b).filter(|x| x.iter().all(|v| v.is_finite()))
+}
+
+/// What a held tip's small system is made of, from one factorisation of K: the constraint
+/// rows A = L J as a map L of the tip twist (its first a rows), A K⁻¹ Aᵀ = L S Lᵀ, and for a
+/// guide A K⁻¹ ∂τ/∂l.
+pub(crate) struct Border {
+    pub(crate) rows: &'static [usize],
+    pub(crate) offset: usize,
+    pub(crate) map: Matrix6<f64>,
+    pub(crate) compliance: Matrix6<f64>,
+    /// J K⁻¹ ∂τ/∂l (a guide's length column; zero otherwise), through L.
+    pub(crate) length: Vector6<f64>,
+}
+
+impl System {
+    /// Factors K at `ev` into `work` (reused where `reuse` and it was made at the same q,
+    /// l and loads) and forms the small system's parts for a held tip.
+    pub(crate) fn border(
+        &self,
+        x: &State,
+        ev: &Eval,
+        work: &mut Work,
+        reuse: bool,
+    ) -> Result<Border, SingularMatrix> {
+        work.k.factor(self.solver, x, ev, reuse)?;
+        let (rows, offset) = self.border_rows();
+        let mut map = Matrix6::zeros();
+        let lam: Matrix3x6<f64> = point_velocity_map(&ev.kin.tip.position);
+        for (i, &r) in rows.iter().enumerate() {
+            if offset == 3 {
+                map.set_row(i, &lam.row(r));
+            } else {
+                map[(i, r)] = 1.0;
+            }
+        }
+        let s = work.k.compliance(ev)?;
+        let mut length = Vector6::zeros();
+        if matches!(self.kind, Kind::Guide { .. }) {
+            self.length_derivative_into(x, ev, &mut work.rhs);
+            length = map * work.k.solve(ev, &work.rhs, &mut work.y_l)?;
+        }
+        Ok(Border {
+            rows,
+            offset,
+            map,
+            compliance: map * s * map.transpose(),
+            length,
+        })
     }
 
     /// The Newton step δx at `ev` (the full step; the caller damps it).
     pub(crate) fn step(&self, x: &State, ev: &Eval, lambda: f64) -> Result<State, SingularMatrix> {
-        let spring = self.spring(lambda);
+        let mut dx = State::default();
+        self.step_into(x, ev, lambda, &mut Work::default(), &mut dx)?;
+        Ok(dx)
+    }
+
+    /// [`System::step`] into `dx` with the storage of `work` (no allocation once both have
+    /// this system's size); at λ = 1 a factorisation of K that `work` holds from the same
+    /// evaluation is reused.
+    ///
+    /// Load: δθ = −K⁻¹τ. Held tips, with A = L J the constraint rows (L selects the active
+    /// components of the tip twist; L = Λ(p) for a pin) and C the continuation spring: the
+    /// bordered system K δθ − Aᵀ δλ = −τ, A δθ + C δλ = −e gives, with the Schur complement
+    /// A K⁻¹ Aᵀ = L S Lᵀ (S = J K⁻¹ Jᵀ the tip compliance, one O(N) sweep),
+    /// δλ = (L S Lᵀ + C)⁻¹ (A K⁻¹τ − e) and δθ = K⁻¹(Aᵀδλ − τ). Guide: with y_l = K⁻¹ ∂τ/∂l,
+    /// \[L S Lᵀ + C, j_l − A y_l; (0, z_g)ᵀ, 0\] \[δF; δl\] = \[A K⁻¹τ − e; −z_gᵀ f\] and
+    /// δθ = K⁻¹(Jᵀ δF − τ) − y_l δl.
+    pub(crate) fn step_into(
+        &self,
+        x: &State,
+        ev: &Eval,
+        lambda: f64,
+        work: &mut Work,
+        dx: &mut State,
+    ) -> Result<(), SingularMatrix> {
         let n = x.q.len();
-        match self.kind {
-            Kind::Load => {
-                let rhs = DMatrix::from_column_slice(n, 1, ev.tau.as_slice());
-                let y = self.solve_k(ev, &rhs)?;
-                Ok(State {
-                    q: -y.column(0),
-                    reaction: Vector6::zeros(),
-                    length: 0.0,
-                    boundary: None,
-                })
+        if dx.q.len() != n {
+            dx.q = DVector::zeros(n);
+        }
+        dx.reaction = Vector6::zeros();
+        dx.length = 0.0;
+        dx.boundary = None;
+        let reuse = lambda >= 1.0;
+        if let Kind::Load = self.kind {
+            work.k.factor(self.solver, x, ev, reuse)?;
+            work.k.solve(ev, &ev.tau, &mut dx.q)?;
+            dx.q.neg_mut();
+            return Ok(());
+        }
+        let border = self.border(x, ev, work, reuse)?;
+        let (rows, offset, a) = (border.rows, border.offset, border.rows.len());
+        let ay_tau = border.map * work.k.solve(ev, &ev.tau, &mut work.y_tau)?;
+        let spring = self.spring(lambda);
+        // Y_A = K⁻¹Aᵀ column by column (Aᵀ's column j is Jᵀ L_jᵀ), and A Y_A from J Y_A
+        if work.y_a.shape() != (n, a) {
+            work.y_a = DMatrix::zeros(n, a);
+        }
+        if work.rhs.len() != n {
+            work.rhs = DVector::zeros(n);
+        }
+        let mut schur = Matrix6::zeros();
+        for j in 0..a {
+            let lj: Vector6<f64> = border.map.row(j).transpose();
+            for (r, c) in work.rhs.iter_mut().zip(ev.kin.columns.iter()) {
+                *r = c.dot(&lj);
             }
-            Kind::Pose(_) => {
-                // Y = K⁻¹[Jᵀ | τ]; S = J Y_J; δF = S⁻¹(J Y_τ − e); δθ = Y_J δF − Y_τ
-                // (rows and reaction components restricted to the `active` ones).
-                let active = active_components(self.model);
-                let a = active.len();
-                let jt = DMatrix::from_fn(n, a, |i, j| ev.kin.columns[i][active[j]]);
-                let e = DVector::from_fn(a, |i, _| ev.constraint[active[i]]);
-                let c = DVector::from_fn(a, |i, _| spring[active[i]]);
-                let (df, dq) = self.bordered_step(ev, &jt, &e, &c)?;
-                let mut reaction = Vector6::zeros();
-                for (j, &c) in active.iter().enumerate() {
-                    reaction[c] = df[j];
-                }
-                Ok(State {
-                    q: dq,
-                    reaction,
-                    length: 0.0,
-                    boundary: None,
-                })
+            let jy = work.k.solve(ev, &work.rhs, &mut work.y_f)?;
+            work.y_a.set_column(j, &work.y_f);
+            schur.set_column(j, &(border.map * jy));
+        }
+        // the small system [A Y_A + C, …] z = b, padded with the identity to 7 × 7
+        let mut m = SMatrix::<f64, BORDER, BORDER>::identity();
+        let mut b = SVector::<f64, BORDER>::zeros();
+        for i in 0..a {
+            for j in 0..a {
+                m[(i, j)] = schur[(i, j)];
             }
-            Kind::Pin(_) => {
-                // J_p = Λ(p) J; Y = K⁻¹[J_pᵀ | τ]; S = J_p Y_J; δf = S⁻¹(J_p Y_τ − e).
-                let lam: Matrix3x6<f64> = point_velocity_map(&ev.kin.tip.position);
-                let active: &[usize] = if self.model.is_planar() {
-                    &[0, 2]
-                } else {
-                    &[0, 1, 2]
-                };
-                let a = active.len();
-                let jpt = DMatrix::from_fn(n, a, |i, j| (lam * ev.kin.columns[i])[active[j]]);
-                let e = DVector::from_fn(a, |i, _| ev.constraint[active[i]]);
-                let c = DVector::from_fn(a, |i, _| spring[3 + active[i]]);
-                let (df, dq) = self.bordered_step(ev, &jpt, &e, &c)?;
-                let mut reaction = Vector6::zeros();
-                for (j, &c) in active.iter().enumerate() {
-                    reaction[3 + c] = df[j];
-                }
-                Ok(State {
-                    q: dq,
-                    reaction,
-                    length: 0.0,
-                    boundary: None,
-                })
+            m[(i, i)] += spring[offset + rows[i]];
+            b[i] = ay_tau[i] - ev.constraint[rows[i]];
+        }
+        if let Kind::Guide { target: t, .. } = self.kind {
+            let jl = stack(&Vector3::zeros(), &(ev.kin.tip.position / x.length));
+            let z = t.rotation.column(2);
+            for (i, &r) in rows.iter().enumerate() {
+                m[(i, a)] = jl[r] - border.length[i];
+                m[(a, i)] = if r >= 3 { z[r - 3] } else { 0.0 };
             }
-            Kind::Guide(t, _) => {
-                // [S, j_l − J Y_l; (0, z_g)ᵀ, 0] [δF; δl] = [J Y_τ − e; −z_gᵀ f], then
-                // δθ = Y_J δF − Y_l δl − Y_τ, with Y = K⁻¹[Jᵀ | ∂τ/∂l | τ].
-                let l = x.length;
-                let active = active_components(self.model);
-                let a = active.len();
-                let jt = DMatrix::from_fn(n, a, |i, j| ev.kin.columns[i][active[j]]);
-                let tau_l = self.length_derivative(x, ev);
-                let mut rhs = DMatrix::zeros(n, a + 2);
-                rhs.columns_mut(0, a).copy_from(&jt);
-                rhs.set_column(a, &tau_l);
-                rhs.set_column(a + 1, &ev.tau);
-                let y = self.solve_k(ev, &rhs)?;
-                let jy = jt.transpose() * &y; // a × (a + 2)
-                let jl = stack(&Vector3::zeros(), &(ev.kin.tip.position / l));
-                let z = t.rotation.column(2);
-                let mut mat = DMatrix::zeros(a + 1, a + 1);
-                let mut b = DVector::zeros(a + 1);
-                for i in 0..a {
-                    for j in 0..a {
-                        mat[(i, j)] = jy[(i, j)];
-                    }
-                    mat[(i, i)] += spring[active[i]];
-                    mat[(i, a)] = jl[active[i]] - jy[(i, a)];
-                    b[i] = jy[(i, a + 1)] - ev.constraint[active[i]];
-                    if active[i] >= 3 {
-                        mat[(a, i)] = z[active[i] - 3];
-                    }
-                }
-                b[a] = -ev.constraint[6];
-                let sol = mat.lu().solve(&b).ok_or(SingularMatrix::Constraint)?;
-                let df = sol.rows(0, a);
-                let dl = sol[a];
-                let dq = y.columns(0, a) * df - y.column(a) * dl - y.column(a + 1);
-                let mut reaction = Vector6::zeros();
-                for (j, &c) in active.iter().enumerate() {
-                    reaction[c] = df[j];
-                }
-                Ok(State {
-                    q: dq,
-                    reaction,
-                    length: dl,
-                    boundary: None,
-                })
-            }
+            m[(a, a)] = 0.0;
+            b[a] = -ev.constraint[6];
+        }
+        let z = solve_small(&m, &b).ok_or(SingularMatrix::Constraint)?;
+        // δθ = Y_A δλ − y_τ (− y_l δl)
+        dx.q.copy_from(&work.y_tau);
+        dx.q.neg_mut();
+        for j in 0..a {
+            dx.q.axpy(z[j], &work.y_a.column(j), 1.0);
+        }
+        for (j, &r) in rows.iter().enumerate() {
+            dx.reaction[offset + r] = z[j];
+        }
+        if matches!(self.kind, Kind::Guide { .. }) {
+            dx.q.axpy(-z[a], &work.y_l, 1.0);
+            dx.length = z[a];
+        }
+        Ok(())
+    }
+
+    /// The reaction components the constraint rows carry and where they sit in a spatial
+    /// wrench: (active components, 0) for a pose or guide (the wrench itself), (x, (y,) z
+    /// of the force, 3) for a pin.
+    pub(crate) fn border_rows(&self) -> (&'static [usize], usize) {
+        match (self.kind, self.model.is_planar()) {
+            (Kind::Pin(_), true) => (&[0, 2], 3),
+            (Kind::Pin(_), false) => (&[0, 1, 2], 3),
+            _ => (active_components(self.model), 0),
         }
     }
 
-    /// The bordered step for K δθ − Aᵀ δλ = −τ, A δθ + C δλ = −e (C diagonal, the
-    /// continuation spring): with Y = K⁻¹\[Aᵀ | τ\], δλ = (A Y_A + C)⁻¹ (A Y_τ − e) and
-    /// δθ = Y_A δλ − Y_τ.
-    fn bordered_step(
-        &self,
-        ev: &Eval,
-        at: &DMatrix<f64>,
-        e: &DVector<f64>,
-        spring: &DVector<f64>,
-    ) -> Result<(DVector<f64>, DVector<f64>), SingularMatrix> {
-        let (n, a) = at.shape();
-        let mut rhs = DMatrix::zeros(n, a + 1);
-        rhs.columns_mut(0, a).copy_from(at);
-        rhs.set_column(a, &ev.tau);
-        let y = self.solve_k(ev, &rhs)?;
-        let ay = at.transpose() * &y;
-        let s = ay.columns(0, a) + DMatrix::from_diagonal(spring);
-        let rhs_small = ay.column(a) - e;
-        let dl = s.lu().solve(&rhs_small).ok_or(SingularMatrix::Constraint)?;
-        let dq = y.columns(0, a) * &dl - y.column(a);
-        Ok((dl, dq))
-    }
-
-    /// ∂τ/∂l: the chain at length l is the l-scaled copy of the unit chain, so ω′ is fixed,
+    /// ∂τ/∂l into `out`: the chain at length l is the l-scaled copy of the unit chain, so ω′ is fixed,
     /// v′ ∝ l, the weights' moments ∝ l² and their forces ∝ l \[CZ18 appendix B, eq. 33\]:
     /// ∂τ_k/∂l = ∂k_k/∂l θ_k − v′_k·f_k/l − ξ′_kᵀ\[2 M_w/l; f_w/l\].
-    pub(crate) fn length_derivative(&self, x: &State, ev: &Eval) -> DVector<f64> {
+    pub(crate) fn length_derivative_into(&self, x: &State, ev: &Eval, out: &mut DVector<f64>) {
         let l = x.length;
-        let mut out = ev.stiffness_dl.component_mul(&x.q);
+        if out.len() != x.q.len() {
+            *out = DVector::zeros(x.q.len());
+        }
+        out.copy_from(&ev.stiffness_dl);
+        out.component_mul_assign(&x.q);
         for block in &ev.kin.blocks {
             let (_, f) = split(&ev.load_state.joint_wrench(block.element));
             let (mw, fw) = split(&ev.load_state.distal_weight[block.element]);
@@ -173,7 +319,6 @@ impl System {
                 out[block.start + i] -= v.dot(&f) / l + c.dot(&dw);
             }
         }
-        out
     }
 
     /// The step scaled so that no rotation coordinate moves more than `max_rot` and no
@@ -202,6 +347,9 @@ impl System {
 
 /// x + α δx.
 pub(crate) fn advance_into(x: &State, dx: &State, alpha: f64, out: &mut State) {
+    if out.q.len() != x.q.len() {
+        out.q = x.q.clone();
+    }
     out.q.copy_from(&x.q);
     out.q.axpy(alpha, &dx.q, 1.0);
     out.reaction = x.reaction + dx.reaction * alpha;
