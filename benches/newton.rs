@@ -12,8 +12,8 @@ mod medians;
 use criterion::{black_box, BenchmarkId, Criterion};
 use nalgebra::{DMatrix, DVector, Vector3};
 use rodchain::rod::{Chain, ElementModel, Material, Rod, Section};
-use rodchain::solve::dense::{dense_solve, dense_tangent};
-use rodchain::solve::{joint_residual, LoadState, Loads, Tangent};
+use rodchain::solve::oracle::{dense_solve, dense_tangent};
+use rodchain::solve::oracle::{joint_residual, LoadState, Loads, Tangent};
 
 /// The chains timed on the structured path.
 const SIZES: [usize; 7] = [25, 50, 100, 200, 400, 800, 1600];

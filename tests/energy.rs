@@ -5,9 +5,9 @@
 
 use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
 use rodchain::rod::{BlockKind, Chain, ElementModel, Material, Rod, Section};
-use rodchain::solve::dense::dense_tangent;
-use rodchain::solve::energy::{body_derivatives, potential, retract};
-use rodchain::solve::{LoadState, Loads};
+use rodchain::solve::oracle::dense_tangent;
+use rodchain::solve::oracle::{body_derivatives, potential, retract};
+use rodchain::solve::oracle::{LoadState, Loads};
 
 fn rod() -> Rod {
     Rod {
@@ -234,7 +234,7 @@ fn body_gradient_pairs_with_the_joint_residual_through_the_retraction() {
             let (stiffness, _) = chain.stiffness();
             let kin = chain.forward(&q);
             let state = LoadState::new(&loads, &kin, chain.segment_length());
-            let tau = rodchain::solve::joint_residual(&stiffness, &q, &kin, &state);
+            let tau = rodchain::solve::oracle::joint_residual(&stiffness, &q, &kin, &state);
             let step = DVector::from_fn(q.len(), |i, _| ((i * 7 % 5) as f64 - 2.0) * 1e-6);
             let dq = (retract(&chain, &q, &step) - retract(&chain, &q, &(-&step))) / 2.0;
             let lhs = d.gradient.dot(&step);
@@ -365,7 +365,7 @@ fn body_hessian_inertia_equals_the_dense_one_at_random_equilibria() {
 /// at pins, for the spatial models.
 #[test]
 fn reduced_inertia_of_held_tips_equals_the_dense_projected_count() {
-    use rodchain::solve::loads::point_velocity_map;
+    use rodchain::solve::oracle::point_velocity_map;
     use rodchain::solve::{solve, Problem, SolveError, SolveParams, Stability, TipCondition};
     let params = SolveParams {
         seek_stable_branch: false,

@@ -5,8 +5,8 @@ use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 use proptest::prelude::*;
 use rodchain::math::Wrench;
 use rodchain::rod::{Chain, ElementModel, Material, Rod, Section};
-use rodchain::solve::dense::{dense_solve, dense_tangent};
-use rodchain::solve::{joint_residual, LoadState, Loads, Tangent};
+use rodchain::solve::oracle::{dense_solve, dense_tangent};
+use rodchain::solve::oracle::{joint_residual, LoadState, Loads, Tangent};
 
 fn rod() -> Rod {
     Rod {

@@ -1,6 +1,6 @@
 //! The case file as written: plain serde structs, one per JSON object of the case format
 //! (`docs/case-format.md`), each with `deny_unknown_fields` so that a typo is
-//! an error. Nothing here checks ranges; [`validate`](super::validate::validate) does, naming the field.
+//! an error. Nothing here checks ranges; the next stage, `validate`, does, naming the field.
 //!
 //! Conventions (from the spec): SI units; a vector is `[x, y, z]` with components in the
 //! world frame W; a rotation is row-major `[[r11, r12, r13], [r21, …], [r31, …]]` whose

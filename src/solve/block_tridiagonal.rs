@@ -18,7 +18,7 @@ use nalgebra::{DVector, SMatrix, SVector};
 
 /// A symmetric block-tridiagonal matrix of `len` D×D blocks.
 #[derive(Clone, Debug, PartialEq)]
-pub struct BlockTridiagonal<const D: usize> {
+pub(crate) struct BlockTridiagonal<const D: usize> {
     /// Aⱼ = H\[j\]\[j\], symmetric.
     pub diagonal: Vec<SMatrix<f64, D, D>>,
     /// Cⱼ = H\[j\]\[j−1\] for j ≥ 1; entry 0 is unused and zero.
@@ -38,7 +38,7 @@ pub struct Inertia {
 
 /// The block LDLᵀ factorisation H + μM = L𝒟Lᵀ.
 #[derive(Clone, Debug, Default)]
-pub struct Factor<const D: usize> {
+pub(crate) struct Factor<const D: usize> {
     /// 𝒟ⱼ⁻¹ (zero for a singular pivot block).
     pivot_inverse: Vec<SMatrix<f64, D, D>>,
     /// Lⱼ, the sub-diagonal blocks of L (entry 0 unused).
@@ -55,7 +55,7 @@ const ZERO_PIVOT: f64 = 1e4 * f64::EPSILON;
 
 impl<const D: usize> BlockTridiagonal<D> {
     /// The zero matrix of `len` blocks.
-    pub fn zeros(len: usize) -> Self {
+    pub(crate) fn zeros(len: usize) -> Self {
         Self {
             diagonal: vec![SMatrix::zeros(); len],
             lower: vec![SMatrix::zeros(); len],
@@ -63,17 +63,12 @@ impl<const D: usize> BlockTridiagonal<D> {
     }
 
     /// The number of blocks.
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.diagonal.len()
     }
 
-    /// Whether there are no blocks.
-    pub fn is_empty(&self) -> bool {
-        self.diagonal.is_empty()
-    }
-
     /// Sets every block to zero, keeping the size.
-    pub fn clear(&mut self, len: usize) {
+    pub(crate) fn clear(&mut self, len: usize) {
         self.diagonal.clear();
         self.diagonal.resize(len, SMatrix::zeros());
         self.lower.clear();
@@ -81,7 +76,7 @@ impl<const D: usize> BlockTridiagonal<D> {
     }
 
     /// H x.
-    pub fn apply(&self, x: &DVector<f64>, out: &mut DVector<f64>) {
+    pub(crate) fn apply(&self, x: &DVector<f64>, out: &mut DVector<f64>) {
         let n = self.len();
         for j in 0..n {
             let mut y = self.diagonal[j] * block(x, j);
@@ -96,7 +91,7 @@ impl<const D: usize> BlockTridiagonal<D> {
     }
 
     /// The dense matrix (for tests and small problems).
-    pub fn to_dense(&self) -> nalgebra::DMatrix<f64> {
+    pub(crate) fn to_dense(&self) -> nalgebra::DMatrix<f64> {
         let n = self.len() * D;
         let mut m = nalgebra::DMatrix::zeros(n, n);
         for j in 0..self.len() {
@@ -115,7 +110,7 @@ impl<const D: usize> BlockTridiagonal<D> {
     /// Factors H + μM (M = I when `metric` is `None`) into `out`, reusing its storage.
     /// Returns false when a pivot block is singular (then `out.inertia.zero` > 0 and the
     /// factor cannot solve).
-    pub fn factor_into(&self, mu: f64, metric: Option<&Self>, out: &mut Factor<D>) -> bool {
+    pub(crate) fn factor_into(&self, mu: f64, metric: Option<&Self>, out: &mut Factor<D>) -> bool {
         let n = self.len();
         out.pivot_inverse.clear();
         out.pivot_inverse.resize(n, SMatrix::zeros());
@@ -268,17 +263,12 @@ pub(crate) fn jacobi_eigen<const D: usize>(
 
 impl<const D: usize> Factor<D> {
     /// The number of blocks.
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.pivot_inverse.len()
     }
 
-    /// Whether the factor is empty.
-    pub fn is_empty(&self) -> bool {
-        self.pivot_inverse.is_empty()
-    }
-
     /// Solves (H + μM) x = b in place: L y = b forward, then x = L⁻ᵀ 𝒟⁻¹ y backward.
-    pub fn solve_in_place(&self, b: &mut DVector<f64>) {
+    pub(crate) fn solve_in_place(&self, b: &mut DVector<f64>) {
         let n = self.len();
         for j in 1..n {
             let y = block::<D>(b, j) - self.multiplier[j] * block::<D>(b, j - 1);
@@ -294,7 +284,7 @@ impl<const D: usize> Factor<D> {
     }
 
     /// bᵀ (H + μM)⁻¹ b = yᵀ 𝒟⁻¹ y with L y = b: one forward sweep.
-    pub fn inverse_quadratic_form(&self, b: &DVector<f64>) -> f64 {
+    pub(crate) fn inverse_quadratic_form(&self, b: &DVector<f64>) -> f64 {
         let n = self.len();
         let mut previous = SVector::<f64, D>::zeros();
         let mut sum = 0.0;

@@ -137,7 +137,7 @@ impl LoadState {
 }
 
 /// Ad_g⁻ᵀ F_T: a wrench fixed in the tip frame, as a spatial wrench about B's origin.
-pub fn follower_spatial(follower: &Wrench, tip: &Frame) -> Vector6<f64> {
+pub(crate) fn follower_spatial(follower: &Wrench, tip: &Frame) -> Vector6<f64> {
     let f = tip.rotation * follower.force;
     let m = tip.rotation * follower.moment;
     Wrench::at_point(f, m, &tip.position).as_vector()

@@ -2,23 +2,24 @@
 //!
 //! | symbol | identifier |
 //! |---|---|
-//! | τ = K_θ θ − Jᵀ F | [`joint_residual`] |
-//! | K = K_θ + K_J + K_F (eq. 17) | [`Tangent`] (O(N)), [`dense::dense_tangent`] (oracle) |
+//! | τ = K_θ θ − Jᵀ F | `tangent::joint_residual` |
+//! | K = K_θ + K_J + K_F (eq. 17) | `tangent::Tangent` (O(N)), `dense::dense_tangent` (oracle) |
+//! | S = J K⁻¹ Jᵀ, K_s (tip stiffness) | `Factor::compliance`, `System::tip_stiffness_with` (`docs/solver.md` §7) |
 //! | F (tip wrench), f (pin force), l (effective length) | [`State::reaction`], [`State::length`] |
 //! | x* = x₂ + (x₂ − x₁)/3, g* = g₂·exp(⅓ log(g₁⁻¹g₂)) (Richardson on n, 2n) | [`extrapolate`], [`solve_richardson`] |
 //! | n and extrapolation from a tolerance, e(x) (estimated error) | [`solve_to_tolerance`], [`Resolution::estimated_error`] |
 
-pub mod block_tridiagonal;
+pub(crate) mod block_tridiagonal;
 mod boundary;
 mod cold;
 mod continuation;
-pub mod dense;
+pub(crate) mod dense;
 mod descent;
 mod driver;
-pub mod energy;
+pub(crate) mod energy;
 pub mod error;
 mod express;
-pub mod loads;
+pub(crate) mod loads;
 mod newton;
 pub mod params;
 pub mod problem;
@@ -29,14 +30,13 @@ pub mod richardson;
 mod setup;
 mod solver;
 mod stability;
-pub mod structured;
+pub(crate) mod structured;
 mod system;
-pub mod tangent;
+pub(crate) mod tangent;
 mod tip_stiffness;
 
 pub use driver::solve;
 pub use error::SolveError;
-pub use loads::{LoadState, Loads};
 pub use params::{LinearSolver, SolveParams};
 pub use problem::{LoadFrame, Problem, TipCondition};
 pub use prolong::prolong;
@@ -45,4 +45,15 @@ pub use resolution::{solve_to_tolerance, solve_to_tolerance_with, Extrapolation,
 pub use richardson::{extrapolate, solve_richardson, Extrapolated};
 pub use solver::Solver;
 pub use structured::SingularMatrix;
-pub use tangent::{joint_residual, Tangent};
+
+/// **Not API**: the solver's internals and its dense oracle, reachable only for the tests
+/// and benchmarks that check them against independent references (the dense Newton matrix
+/// entry by entry, the energy and its derivatives, the loads' bookkeeping). They may change
+/// or go at any time.
+#[doc(hidden)]
+pub mod oracle {
+    pub use super::dense::{dense_solve, dense_tangent};
+    pub use super::energy::{body_derivatives, potential, retract};
+    pub use super::loads::{point_velocity_map, LoadState, Loads};
+    pub use super::tangent::{joint_residual, Tangent};
+}
