@@ -78,8 +78,9 @@ fn rod() -> Rod {
 }
 
 /// A free tip under a dead load and its weight (thin), a clamp (thin-extensible) and the
-/// paper mechanism's guided rod (planar), n = 50, stability assessed: solved once from cold
-/// and once more, then ten more warm solves of the settled problem allocate nothing.
+/// paper mechanism's guided rod (planar), n = 50, stability assessed, with and without the
+/// tip stiffness: solved once from cold and once more, then ten more warm solves of the
+/// settled problem allocate nothing.
 #[test]
 fn a_warm_solve_of_a_settled_problem_allocates_nothing() {
     let _turn = TURN.lock().unwrap_or_else(|e| e.into_inner());
@@ -116,19 +117,25 @@ fn a_warm_solve_of_a_settled_problem_allocates_nothing() {
             total_length: 0.115,
         },
     );
-    let params = SolveParams::default();
-    for (name, problem) in [("free", free), ("clamp", clamp), ("guide", guide)] {
+    let plain = SolveParams::default();
+    let stiff = SolveParams {
+        tip_stiffness: true,
+        ..plain
+    };
+    let cases = [("free", free), ("clamp", clamp), ("guide", guide)];
+    for ((name, problem), params) in cases.iter().flat_map(|c| [(c, plain), (c, stiff)]) {
+        let name = format!("{name}, tip stiffness {}", params.tip_stiffness);
         let mut solver = Solver::new();
         let cold = solver
-            .solve(&problem, &params)
+            .solve(problem, &params)
             .expect("cold")
             .report
             .iterations;
         assert!(cold > 0, "{name}: the first solve is cold");
-        solver.solve(&problem, &params).expect("settled");
+        solver.solve(problem, &params).expect("settled");
         let count = allocations(|| {
             for _ in 0..10 {
-                let s = solver.solve(&problem, &params).expect("settled");
+                let s = solver.solve(problem, &params).expect("settled");
                 assert_eq!(s.report.iterations, 0);
             }
         });

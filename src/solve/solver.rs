@@ -16,15 +16,19 @@ use super::system::{Kind, System};
 use crate::rod::chain::Frame;
 
 /// Reusable storage for the solves of one rod: the last solution (the next solve's warm
-/// start) and the buffers of an evaluation.
+/// start) and the storage of a Newton run (evaluations, step, K's factorisation).
 ///
 /// When the last equilibrium still satisfies the new problem to the tolerance (a settled
 /// scene), [`Solver::solve`] confirms it with one evaluation into the kept buffers and
-/// rewrites the kept solution in place: **no heap allocation** (pinned by
-/// `tests/allocations.rs`) unless the tip stiffness is asked for (its factorisation
-/// allocates). The stability verdict is then the last solve's: the state and, to the
-/// tolerance, the loads are the same. Otherwise it is [`solve`] warm-started from the last
-/// state, and the new solution replaces the kept one; a failed solve keeps it.
+/// rewrites the kept solution in place, its tip stiffness too (from K's factorisation,
+/// kept from the solve that found it): **no heap allocation** (pinned by
+/// `tests/allocations.rs`). The stability verdict is then the last solve's: the state and,
+/// to the tolerance, the loads are the same. Otherwise that evaluation starts Newton from
+/// the last state, in the kept storage, as [`solve`] begins a warm solve, and the solution is
+/// rewritten in place; where [`solve`] would do more (a stability assessment, energy
+/// descent, a failure, a jump to another branch) it is [`solve`] warm-started from the last
+/// state, and the new solution replaces the kept one. A failed solve keeps it
+/// (`docs/solver.md` §7.2).
 ///
 /// ```
 /// use nalgebra::Vector3;
@@ -170,7 +174,8 @@ impl Solver {
         } else {
             None
         };
-        if params.tip_stiffness && stiffness.is_none() {
+        // a free tip has no stiffness to give
+        if params.tip_stiffness && stiffness.is_none() && !matches!(system.kind, Kind::Load) {
             return Kept::Evaluated;
         }
         solution.state.boundary = Some(system.boundary());

@@ -127,8 +127,6 @@ pub(crate) struct Work {
     y_tau: DVector<f64>,
     y_l: DVector<f64>,
     y_f: DVector<f64>,
-    /// K⁻¹Aᵀ, one column per constraint row.
-    y_a: DMatrix<f64>,
 }
 
 /// The small bordered system's order: at most six constraint rows and the guide's length.
@@ -234,29 +232,12 @@ impl System {
         let (rows, offset, a) = (border.rows, border.offset, border.rows.len());
         let ay_tau = border.map * work.k.solve(ev, &ev.tau, &mut work.y_tau)?;
         let spring = self.spring(lambda);
-        // Y_A = K⁻¹Aᵀ column by column (Aᵀ's column j is Jᵀ L_jᵀ), and A Y_A from J Y_A
-        if work.y_a.shape() != (n, a) {
-            work.y_a = DMatrix::zeros(n, a);
-        }
-        if work.rhs.len() != n {
-            work.rhs = DVector::zeros(n);
-        }
-        let mut schur = Matrix6::zeros();
-        for j in 0..a {
-            let lj: Vector6<f64> = border.map.row(j).transpose();
-            for (r, c) in work.rhs.iter_mut().zip(ev.kin.columns.iter()) {
-                *r = c.dot(&lj);
-            }
-            let jy = work.k.solve(ev, &work.rhs, &mut work.y_f)?;
-            work.y_a.set_column(j, &work.y_f);
-            schur.set_column(j, &(border.map * jy));
-        }
-        // the small system [A Y_A + C, …] z = b, padded with the identity to 7 × 7
+        // the small system [L S Lᵀ + C, …] z = b, padded with the identity to 7 × 7
         let mut m = SMatrix::<f64, BORDER, BORDER>::identity();
         let mut b = SVector::<f64, BORDER>::zeros();
         for i in 0..a {
             for j in 0..a {
-                m[(i, j)] = schur[(i, j)];
+                m[(i, j)] = border.compliance[(i, j)];
             }
             m[(i, i)] += spring[offset + rows[i]];
             b[i] = ay_tau[i] - ev.constraint[rows[i]];
@@ -272,12 +253,17 @@ impl System {
             b[a] = -ev.constraint[6];
         }
         let z = solve_small(&m, &b).ok_or(SingularMatrix::Constraint)?;
-        // δθ = Y_A δλ − y_τ (− y_l δl)
-        dx.q.copy_from(&work.y_tau);
-        dx.q.neg_mut();
-        for j in 0..a {
-            dx.q.axpy(z[j], &work.y_a.column(j), 1.0);
+        // δθ = K⁻¹(Aᵀδλ) − y_τ (− y_l δl), Aᵀδλ = Jᵀ w with w = Lᵀ δλ: one sweep, not a
+        let w = border.map.transpose() * Vector6::from_fn(|i, _| if i < a { z[i] } else { 0.0 });
+        if work.rhs.len() != n {
+            work.rhs = DVector::zeros(n);
         }
+        for (r, c) in work.rhs.iter_mut().zip(ev.kin.columns.iter()) {
+            *r = c.dot(&w);
+        }
+        work.k.solve(ev, &work.rhs, &mut work.y_f)?;
+        dx.q.copy_from(&work.y_f);
+        dx.q -= &work.y_tau;
         for (j, &r) in rows.iter().enumerate() {
             dx.reaction[offset + r] = z[j];
         }
