@@ -1,11 +1,13 @@
 //! Per-step cost of rod links in a moving rapier world, beside rapier's own step and beside one
 //! forward-kinematics pass of the same chain.
 //!
-//! Every scene keeps moving (a sinusoidal drive of period 2 s), so each measured step is the
-//! warm step of a running simulation, not a re-solve of a settled one:
+//! Every scene but one keeps moving (a sinusoidal drive of period 2 s), so each measured step
+//! is the warm step of a running simulation, not a re-solve of a settled one:
 //! - `cantilever_xK_n50`: K = 1, 10, 100 steel cantilevers (n = 50, thin-extensible, implicit
 //!   coupling with its tip stiffness), each clamping a 0.1 kg ball to a wall that a kinematic
-//!   body moves ±1 cm;
+//!   body moves ±1 cm; `pinned_x1_n50` the same rod pinning its ball;
+//! - `settled_cantilever_x1_n50`: the one scene that does not move, a clamped rod between two
+//!   kinematic bodies at rest (the settled warm step);
 //! - `manipulator_2x_n50`: the paper's manipulator from `urdf/planar_manipulator.urdf` (two
 //!   guided planar rods, n = 50), q1 driven 0.4 ± 0.2 rad;
 //! - `flexible_arm_n40`: `urdf/flexible_arm.urdf` (one spatial rod, n = 40, between the elbow
@@ -81,8 +83,14 @@ fn phase(t: f64) -> f64 {
 }
 
 /// K cantilevers 0.1 m long (steel, r = 2 mm) along +x from walls that move ±1 cm in z, each
-/// clamping a 0.1 kg ball; the pairs are 0.5 m apart, so that nothing else touches.
+/// clamping (or, with `pin`, pinning) a 0.1 kg ball; the pairs are 0.5 m apart, so that
+/// nothing else touches.
 fn cantilevers(count: usize) -> Scene {
+    held(count, false)
+}
+
+/// [`cantilevers`], the tip pinned or clamped.
+fn held(count: usize, pin: bool) -> Scene {
     let mut world = PhysicsWorld {
         gravity: Vector::new(0.0, 0.0, -9.81),
         ..PhysicsWorld::default()
@@ -114,11 +122,13 @@ fn cantilevers(count: usize) -> Scene {
                 ..Material::STEEL
             },
         );
-        rods.insert(
-            &mut world,
-            RodLinkBuilder::clamp(rod, wall, ball).segments(50),
-        )
-        .expect("a cantilever");
+        let link = if pin {
+            RodLinkBuilder::pin(rod, wall, ball)
+        } else {
+            RodLinkBuilder::clamp(rod, wall, ball)
+        };
+        rods.insert(&mut world, link.segments(50))
+            .expect("a cantilever");
         walls.push((wall, wall_at));
     }
     let drive = move |world: &mut PhysicsWorld, t: f64| {
@@ -126,8 +136,9 @@ fn cantilevers(count: usize) -> Scene {
             world.bodies[*wall].set_next_kinematic_position(at((0.01 * phase(t)) as Real));
         }
     };
+    let kind = if pin { "pinned" } else { "cantilever" };
     Scene {
-        name: format!("cantilever_x{count}_n50"),
+        name: format!("{kind}_x{count}_n50"),
         world,
         rods,
         drive: Box::new(drive),
@@ -173,8 +184,46 @@ fn shipped(
     }
 }
 
+/// A settled rod: the cantilever of [`cantilevers`] clamped between a wall and a holder that
+/// both stay put (kinematic), its tip 1 cm aside and turned 0.2 rad: every warm step
+/// confirms the kept equilibrium (one evaluation, its tip stiffness kept).
+fn settled() -> Scene {
+    let mut world = PhysicsWorld::default();
+    world.integration_parameters.dt = DT as Real;
+    let mut rods = Rods::new();
+    let wall = world.insert_body(RigidBodyBuilder::kinematic_position_based().pose(
+        Pose::from_parts(
+            Vector::new(-0.1, 0.0, 0.0),
+            Rotation::from_rotation_y(std::f32::consts::FRAC_PI_2),
+        ),
+    ));
+    let holder = world.insert_body(RigidBodyBuilder::kinematic_position_based().pose(
+        Pose::from_parts(
+            Vector::new(0.0, 0.0, 0.01),
+            Rotation::from_rotation_y(std::f32::consts::FRAC_PI_2 - 0.2),
+        ),
+    ));
+    let rod = Rod::new(0.1, Section::circle(2e-3), Material::STEEL);
+    rods.insert(
+        &mut world,
+        RodLinkBuilder::clamp(rod, wall, holder).segments(50),
+    )
+    .expect("a settled cantilever");
+    Scene {
+        name: "settled_cantilever_x1_n50".into(),
+        world,
+        rods,
+        drive: Box::new(|_, _| {}),
+        t: 0.0,
+        chain: (50, ElementModel::ThinExtensible),
+        count: 1,
+    }
+}
+
 fn scenes() -> Vec<Scene> {
     let mut out: Vec<Scene> = COUNTS.iter().map(|&k| cantilevers(k)).collect();
+    out.push(held(1, true));
+    out.push(settled());
     out.push(shipped(
         "manipulator_2x_n50",
         "planar_manipulator.urdf",
