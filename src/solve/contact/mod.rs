@@ -95,7 +95,7 @@ pub fn solve_with_obstacles(
     warm: Option<&ContactState>,
 ) -> Result<ContactSolution, SolveError> {
     let system = system_of(problem, params)?;
-    if let Kind::Guide(..) = system.kind {
+    if let Kind::Guide { .. } = system.kind {
         return Err(SolveError::Invalid {
             field: "tip",
             message: "a guide cannot be combined with obstacles yet; hold the tip by a pose or pin, or give it a load".into(),

@@ -60,7 +60,7 @@ fn tip_rows(
             let c = DVector::from_fn(active.len(), |i, _| spring[3 + active[i]]);
             (b, e, c, active.iter().map(|a| 3 + a).collect())
         }
-        Kind::Load | Kind::Guide(..) => (
+        Kind::Load | Kind::Guide { .. } => (
             DMatrix::zeros(0, n),
             DVector::zeros(0),
             DVector::zeros(0),
