@@ -41,7 +41,7 @@ pub(crate) fn surroundings(
     let query = ContactQuery {
         groups: contact.groups,
         margin: contact.reach * length,
-        exclude: bodies_of(&link.desc).into_iter().map(|(h, _)| h).collect(),
+        exclude: bodies_of(&link.desc).map(|(h, _)| h).collect(),
     };
     let mut env = Environment::frictionless(Vec::new(), contact.radius);
     let mut colliders = Vec::new();
