@@ -174,6 +174,33 @@ impl RodLink {
     pub fn effective_length(&self) -> Option<f64> {
         self.solution().map(|s| s.state.length)
     }
+
+    /// Whether the last solution pushes the rod's ends together harder than the least Euler
+    /// load any rod with a clamped base has, P₀ = π²·EI_min / (4L²) (the cantilever column):
+    /// C = −f_tip·u > P₀, with f_tip the tip's wrench on the rod and u the unit chord from
+    /// the base point to the tip. Below P₀ a straight compressed rod cannot buckle, so the
+    /// engine assesses stability (and seeks the stable branch) only above it, and only for a
+    /// clamped or pinned tip: a guide's verdict is not assessed, and a free tip under
+    /// conservative loads is solved by energy descent, which ends at a minimum anyway.
+    pub(crate) fn compressed_beyond_euler(&self) -> bool {
+        if !matches!(self.desc.tip, LinkTip::Clamp(_) | LinkTip::Pin(_)) {
+            return false;
+        }
+        let Some(s) = self.solution() else {
+            return false;
+        };
+        let (Some(base), tip) = (s.shape.first(), s.tip.translation.vector) else {
+            return false;
+        };
+        let chord = tip - base.coords;
+        let Some(u) = chord.try_normalize(f64::MIN_POSITIVE) else {
+            return false;
+        };
+        let rod = &self.desc.rod;
+        let ei = rod.bending_stiffness_x().min(rod.bending_stiffness_y());
+        let p0 = std::f64::consts::PI.powi(2) * ei / (4.0 * rod.length * rod.length);
+        -s.tip_wrench.force.dot(&u) > p0
+    }
 }
 
 /// How a rod collides (`RodLinkBuilder::contact`).

@@ -76,6 +76,14 @@ impl Rods {
             };
             params.tip_stiffness =
                 link.desc.coupling == Coupling::Implicit && link.desc.tip.body().is_some();
+            // a rod pushed beyond the least Euler load may stand on an unstable branch (a
+            // perfect column stays straight under any warm Newton step): judge it, and take
+            // the stable branch when it is not (`SolveParams::seek_stable_branch`), with the
+            // budget of a recovery, as that search may take it
+            params.assess_stability = link.compressed_beyond_euler();
+            if params.assess_stability {
+                params.max_total_iterations = recovery_budget.max(budget);
+            }
             let surroundings = collide::surroundings(world, link, &problem);
             link.pending = Some(Pending {
                 problem,

@@ -5,6 +5,8 @@
 //! `cargo test --release --test engine spatial_scenes`. The solver's own tests are the other
 //! binaries in `tests/`.
 
+/// A column pushed past its Euler load in a scene buckles onto the stable branch.
+mod columns;
 /// Rods colliding with the world: a ball on a rod, a finger pressed onto a table.
 mod contact;
 /// The rod systems on a bare bevy_ecs `World` and `Schedule`.
