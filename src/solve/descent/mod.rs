@@ -33,9 +33,14 @@ use objective::{Objective, Point};
 use trust::TrustRegion;
 
 /// Whether `system` is solved by energy descent: its loads derive from a potential and
-/// its tip is free (a held tip is solved by the bordered Newton iteration).
+/// its tip is free (a held tip is solved by the bordered Newton iteration). The dense
+/// oracle ([`LinearSolver::Dense`](super::params::LinearSolver::Dense)) asks for the Newton
+/// iteration on the dense matrix instead, so that it stays a baseline of the same problem
+/// (the descent works on the block-tridiagonal Hessian, which has no dense twin).
 pub(crate) fn applies(system: &System) -> bool {
-    matches!(system.kind, Kind::Load) && system.loads.is_conservative(system.model.is_planar())
+    matches!(system.kind, Kind::Load)
+        && system.loads.is_conservative(system.model.is_planar())
+        && system.solver != super::params::LinearSolver::Dense
 }
 
 /// The equilibrium iteration for `system` at λ from `start`: energy descent where it
