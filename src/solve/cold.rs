@@ -94,7 +94,15 @@ pub(crate) fn settle(
         .and_then(|found| newton(system, 1.0, found.state, params, budget).ok());
         if let Some(found) = &shifted {
             if matches!(
-                assess(system, &found.state, params).stability,
+                assess(
+                    system,
+                    &found.state,
+                    &SolveParams {
+                        assess_stability: true,
+                        ..*params
+                    }
+                )
+                .stability,
                 Stability::Stable { .. }
             ) {
                 return shifted;

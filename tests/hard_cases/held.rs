@@ -131,3 +131,42 @@ fn targets_beyond_reach_are_unreachable_for_every_model() {
         }
     }
 }
+
+/// A stretched S-bend: parallel clamps 0.3 m apart along the axis and 24.6 mm aside, so the
+/// 0.3 m glass-fibre rod must stretch (~600 N of tension). Solved cold with the stability
+/// assessment off (as the engine solves) as with it on: the cold path's fall-back after a
+/// failed Newton iteration once judged its restarts by the caller's switch and so accepted
+/// none with it off. Checked against the tensioned beam between guided ends,
+/// F = T·d·k / (kL − 2 tanh(kL/2)), k² = T/EI (T the rod's own axial force; small slopes, so
+/// to 2 %). Such a stretched S-bend is near the edge of the cold path's budget: the same
+/// clamps without the rod's weight take all 400 iterations (docs/limits.md).
+#[test]
+fn a_stretched_s_bend_solves_with_the_stability_assessment_off_too() {
+    // the pose a rapier scene reached (tests/data/limits/carriages.urdf), its weight along it
+    let rod = paper_rod(0.3, 1900.0);
+    let d = 0.024_604_427;
+    let tip = TipCondition::Pose(Isometry3::from_parts(
+        Translation3::new(d, 0.0, 0.3),
+        UnitQuaternion::identity(),
+    ));
+    let mut problem = Problem::new(rod, ElementModel::ThinExtensible, 50, tip);
+    problem.gravity = Vector3::new(0.0, 0.0, -9.81);
+    let ei = rod.bending_stiffness_y();
+    for assess_stability in [true, false] {
+        let params = SolveParams {
+            assess_stability,
+            ..SolveParams::default()
+        };
+        let s = solve(&problem, &params, None)
+            .unwrap_or_else(|e| panic!("assessment {assess_stability}: {e}"));
+        let (lateral, tension) = (-s.tip_wrench.force.x, s.tip_wrench.force.z);
+        assert!(tension > 100.0, "stretched: tension {tension} N");
+        let k = (tension / ei).sqrt();
+        let kl = k * rod.length;
+        let expected = tension * d * k / (kl - 2.0 * (0.5 * kl).tanh());
+        assert!(
+            (lateral.abs() - expected).abs() < 2e-2 * expected,
+            "assessment {assess_stability}: lateral force {lateral} N, the tensioned beam's {expected} N"
+        );
+    }
+}

@@ -91,11 +91,18 @@ pub(crate) fn seek_stable_branch(
     budget: &mut Budget,
     solve: impl Fn(&System, super::super::report::State, &SolveParams, &mut Budget) -> Option<Converged>,
 ) -> Option<(Converged, Assessment)> {
+    // the search is for a stable state: it judges each candidate even when the caller's
+    // solve does not report stability (an engine's, or the cold path's fall-back after a
+    // failed Newton iteration, which would otherwise accept nothing)
+    let judge = SolveParams {
+        assess_stability: true,
+        ..*params
+    };
     let scale = direction.amax().max(f64::MIN_POSITIVE);
     let mut q = converged.state.q.clone();
     if system.model.is_planar() && amplitudes == FLIP_AMPLITUDES {
         if let Some(c) = solve(system, mirrored(system, &converged.state), params, budget) {
-            let a = assess(system, &c.state, params);
+            let a = assess(system, &c.state, &judge);
             if matches!(a.stability, Stability::Stable { .. }) {
                 return Some((c, a));
             }
@@ -120,7 +127,7 @@ pub(crate) fn seek_stable_branch(
             let Ok(c) = newton(system, 1.0, start, &patient, budget) else {
                 continue;
             };
-            let a = assess(system, &c.state, params);
+            let a = assess(system, &c.state, &judge);
             if !matches!(a.stability, Stability::Stable { .. }) {
                 continue;
             }
@@ -146,7 +153,7 @@ pub(crate) fn seek_stable_branch(
             let Some(c) = solve(system, start, params, budget) else {
                 continue;
             };
-            let a = assess(system, &c.state, params);
+            let a = assess(system, &c.state, &judge);
             if !matches!(a.stability, Stability::Stable { .. }) {
                 continue;
             }
