@@ -48,6 +48,14 @@ impl Budget {
     pub(crate) fn exhausted(&self) -> bool {
         self.used >= self.limit
     }
+    /// Why an iteration stopped when the budget ran out: the one message every iteration
+    /// (Newton, energy descent, contact) gives.
+    pub(crate) fn ran_out(&self) -> String {
+        format!(
+            "the budget of {} Newton iterations ran out (SolveParams::max_total_iterations): the way to this load or target is long or hard; raise the budget, or solve a nearer problem first and start warm from it",
+            self.limit
+        )
+    }
 }
 
 /// Whether the Newton step is below the rounding of the state it would change: then no
@@ -141,11 +149,7 @@ pub(crate) fn newton_in(
             break;
         }
         if budget.exhausted() {
-            let reason = format!(
-                "the budget of {} Newton iterations ran out (SolveParams::max_total_iterations): the way to this load or target is long or hard; raise the budget, or solve a nearer problem first and start warm from it",
-                budget.limit
-            );
-            return Err(fail(&ws.ev, reason, true));
+            return Err(fail(&ws.ev, budget.ran_out(), true));
         }
         budget.used += 1;
         system

@@ -10,7 +10,7 @@
 use nalgebra::{DVector, Vector3};
 
 use super::super::report::State;
-use super::super::system::{Eval, System};
+use super::super::system::{rows_converged, Eval, System};
 use super::super::tangent::joint_residual;
 use super::pairs::{add_point_forces, pairs, point_forces, slot, Pair, Spot};
 use crate::contact::Environment;
@@ -85,12 +85,7 @@ impl ContactEval {
 
     /// Every row within `tolerance` of zero above its rounding floor.
     pub(crate) fn converged(&self, tolerance: f64) -> bool {
-        self.norm.is_finite()
-            && self
-                .scaled
-                .iter()
-                .zip(self.floor.iter())
-                .all(|(r, f)| r.abs() <= tolerance + f)
+        rows_converged(self.norm, &self.scaled, &self.floor, tolerance)
     }
 }
 

@@ -84,11 +84,7 @@ pub(crate) fn newton(
             break;
         }
         if budget.exhausted() {
-            let reason = format!(
-                "the iteration budget of {} Newton iterations ran out (SolveParams::max_total_iterations)",
-                budget.limit
-            );
-            return Err(fail(&ce, reason, true));
+            return Err(fail(&ce, budget.ran_out(), true));
         }
         budget.used += 1;
         let (dx, active) = step(system, &x, &ce, lambda).map_err(|e| {

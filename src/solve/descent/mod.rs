@@ -183,11 +183,7 @@ fn descend<const D: usize>(
             break;
         }
         if budget.exhausted() {
-            let reason = format!(
-                "the budget of {} Newton iterations ran out (SolveParams::max_total_iterations): the way to this load or target is long or hard; raise the budget, or solve a nearer problem first and start warm from it",
-                budget.limit
-            );
-            return Err(fail(&point.ev, reason, true));
+            return Err(fail(&point.ev, budget.ran_out(), true));
         }
         budget.used += 1;
         objective.hessian::<D>(&point, &x.q, &mut curvature, &mut jacobian);

@@ -122,13 +122,24 @@ impl Eval {
     /// Whether every row is within `tolerance` of zero, above its rounding floor:
     /// |r_i| ≤ tolerance + floor_i.
     pub(crate) fn converged(&self, tolerance: f64) -> bool {
-        self.norm.is_finite()
-            && self
-                .scaled
-                .iter()
-                .zip(self.floor.iter())
-                .all(|(r, f)| r.abs() <= tolerance + f)
+        rows_converged(self.norm, &self.scaled, &self.floor, tolerance)
     }
+}
+
+/// The convergence test of a scaled residual with its rounding floor (`norm` = ‖scaled‖∞,
+/// ∞ when not finite): every row |r_i| ≤ tolerance + floor_i. The equilibrium and the
+/// contact iterations share it.
+pub(crate) fn rows_converged(
+    norm: f64,
+    scaled: &DVector<f64>,
+    floor: &DVector<f64>,
+    tolerance: f64,
+) -> bool {
+    norm.is_finite()
+        && scaled
+            .iter()
+            .zip(floor.iter())
+            .all(|(r, f)| r.abs() <= tolerance + f)
 }
 
 /// The spatial pose error log(g g_t⁻¹)∨ in B.

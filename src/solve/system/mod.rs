@@ -19,5 +19,5 @@ mod predictor;
 mod step;
 
 pub(crate) use definition::{active_components, Kind, System, Target};
-pub(crate) use eval::Eval;
+pub(crate) use eval::{rows_converged, Eval};
 pub(crate) use step::{advance, advance_into, Work, BORDER};
