@@ -240,26 +240,18 @@ struct TipFields {
 impl TryFrom<TipFields> for TipInput {
     type Error = String;
     fn try_from(f: TipFields) -> Result<Self, String> {
-        let given: Vec<&str> = [
+        let got = given(&[
             ("load", f.load.is_some()),
             ("pose", f.pose.is_some()),
             ("pin", f.pin.is_some()),
             ("guide", f.guide.is_some()),
-        ]
-        .into_iter()
-        .filter_map(|(name, present)| present.then_some(name))
-        .collect();
+        ]);
         let tip = match (f.load, f.pose, f.pin, f.guide) {
             (Some(l), None, None, None) => TipInput::Load(l),
             (None, Some(p), None, None) => TipInput::Pose(p),
             (None, None, Some(p), None) => TipInput::Pin(p),
             (None, None, None, Some(g)) => TipInput::Guide(g),
             _ => {
-                let got = if given.is_empty() {
-                    "none".to_string()
-                } else {
-                    given.join(" and ")
-                };
                 // serde positions this error at the end of the case, so it names its field.
                 return Err(format!(
                     "`tip` must be exactly one of `load`, `pose`, `pin` or `guide`, got {got}"
@@ -267,6 +259,20 @@ impl TryFrom<TipFields> for TipInput {
             }
         };
         Ok(tip)
+    }
+}
+
+/// The fields of an "exactly one of" object that were given, for its error: `a and b`, or
+/// `none`.
+fn given(fields: &[(&str, bool)]) -> String {
+    let names: Vec<&str> = fields
+        .iter()
+        .filter_map(|(name, present)| present.then_some(*name))
+        .collect();
+    if names.is_empty() {
+        "none".to_string()
+    } else {
+        names.join(" and ")
     }
 }
 
@@ -341,26 +347,18 @@ struct ObstacleFields {
 impl TryFrom<ObstacleFields> for ObstacleInput {
     type Error = String;
     fn try_from(f: ObstacleFields) -> Result<Self, String> {
-        let given: Vec<&str> = [
+        let got = given(&[
             ("plane", f.plane.is_some()),
             ("sphere", f.sphere.is_some()),
             ("capsule", f.capsule.is_some()),
             ("cuboid", f.cuboid.is_some()),
-        ]
-        .into_iter()
-        .filter_map(|(name, present)| present.then_some(name))
-        .collect();
+        ]);
         Ok(match (f.plane, f.sphere, f.capsule, f.cuboid) {
             (Some(p), None, None, None) => ObstacleInput::Plane(p),
             (None, Some(s), None, None) => ObstacleInput::Sphere(s),
             (None, None, Some(c), None) => ObstacleInput::Capsule(c),
             (None, None, None, Some(c)) => ObstacleInput::Cuboid(c),
             _ => {
-                let got = if given.is_empty() {
-                    "none".to_string()
-                } else {
-                    given.join(" and ")
-                };
                 return Err(format!(
                     "each of `obstacles` must be exactly one of `plane`, `sphere`, `capsule` or `cuboid`, got {got}"
                 ));
