@@ -4,30 +4,14 @@
 //! to body coordinates, and the Hessian's inertia is the dense Newton matrix's at equilibria.
 
 use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
-use rodchain::rod::{BlockKind, Chain, ElementModel, Material, Rod, Section};
+use rodchain::rod::{BlockKind, Chain, ElementModel};
 use rodchain::solve::oracle::dense_tangent;
 use rodchain::solve::oracle::{body_derivatives, potential, retract};
 use rodchain::solve::oracle::{LoadState, Loads};
 
-fn rod() -> Rod {
-    Rod {
-        length: 1.0,
-        section: Section::general(3.0e-6, 1.1e-12, 0.8e-12, 1.5e-12),
-        material: Material {
-            youngs_modulus: 56e9,
-            shear_modulus: 21.5e9,
-            density: 1900.0,
-        },
-    }
-}
+mod common;
 
-const MODELS: [ElementModel; 5] = [
-    ElementModel::Planar,
-    ElementModel::PlanarExtensible,
-    ElementModel::Thin,
-    ElementModel::ThinExtensible,
-    ElementModel::Full,
-];
+use common::{anisotropic_rod as rod, MODELS};
 
 /// A chain of `n` elements at a configuration of large rotations (up to 0.6 rad per joint,
 /// planar chains in their plane) and strains of 1e-3, from a fixed pseudo-random sequence.

@@ -4,29 +4,13 @@
 use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 use proptest::prelude::*;
 use rodchain::math::Wrench;
-use rodchain::rod::{Chain, ElementModel, Material, Rod, Section};
+use rodchain::rod::{Chain, ElementModel};
 use rodchain::solve::oracle::{dense_solve, dense_tangent};
 use rodchain::solve::oracle::{joint_residual, LoadState, Loads, Tangent};
 
-fn rod() -> Rod {
-    Rod {
-        length: 1.0,
-        section: Section::general(3.0e-6, 1.1e-12, 0.8e-12, 1.5e-12),
-        material: Material {
-            youngs_modulus: 56e9,
-            shear_modulus: 21.5e9,
-            density: 1900.0,
-        },
-    }
-}
+mod common;
 
-const MODELS: [ElementModel; 5] = [
-    ElementModel::Planar,
-    ElementModel::PlanarExtensible,
-    ElementModel::Thin,
-    ElementModel::ThinExtensible,
-    ElementModel::Full,
-];
+use common::{anisotropic_rod as rod, MODELS};
 
 fn residual(chain: &Chain, loads: &Loads, q: &DVector<f64>) -> DVector<f64> {
     let (k, _) = chain.stiffness();

@@ -6,6 +6,29 @@ use rodchain::math::Wrench;
 use rodchain::rod::{ElementModel, Material, Rod, Section};
 use rodchain::solve::{solve, LoadFrame, Problem, Solution, SolveParams, TipCondition};
 
+/// Every element model.
+pub const MODELS: [ElementModel; 5] = [
+    ElementModel::Planar,
+    ElementModel::PlanarExtensible,
+    ElementModel::Thin,
+    ElementModel::ThinExtensible,
+    ElementModel::Full,
+];
+
+/// A 1 m rod with unequal principal stiffnesses (I_xx ≠ I_yy, J unrelated) and weight, so
+/// that no coupling of the derivatives cancels by symmetry.
+pub fn anisotropic_rod() -> Rod {
+    Rod {
+        length: 1.0,
+        section: Section::general(3.0e-6, 1.1e-12, 0.8e-12, 1.5e-12),
+        material: Material {
+            youngs_modulus: 56e9,
+            shear_modulus: 21.5e9,
+            density: 1900.0,
+        },
+    }
+}
+
 /// The glass-fibre rod of the paper's Table 1 (r = 1 mm, E = 56 GPa, G = 21.5 GPa), 1 m long.
 pub fn paper_rod(length: f64, density: f64) -> Rod {
     Rod {

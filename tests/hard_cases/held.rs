@@ -6,16 +6,8 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rodchain::rod::ElementModel;
 use rodchain::solve::{solve, Problem, SolveError, SolveParams, Stability, TipCondition};
 
-use super::common::paper_rod;
+use super::common::{paper_rod, MODELS};
 use super::reference::elastica::cantilever_tip_force;
-
-const MODELS: [ElementModel; 5] = [
-    ElementModel::Planar,
-    ElementModel::PlanarExtensible,
-    ElementModel::Thin,
-    ElementModel::ThinExtensible,
-    ElementModel::Full,
-];
 
 /// The tip of the α = 3 cantilever elastica (a dead perpendicular force P = 3EI/L²) clamped
 /// at its pose, and pinned at its point: every model, inextensible ones included, returns
