@@ -11,7 +11,6 @@ use super::super::params::SolveParams;
 use super::super::report::{Stability, State};
 use super::super::system::{Kind, System};
 use super::{assess, Assessment};
-use crate::rod::BlockKind;
 
 /// The largest body rotation of the restarts \[rad\] along an unstable direction: the first
 /// amplitude that yields a stable equilibrium on either side ends the search.
@@ -58,16 +57,11 @@ pub(crate) fn turned(system: &System, state: &State, gamma: f64) -> State {
     for e in 0..system.segments {
         let mut at = e * d;
         for block in system.model.blocks() {
-            match block {
-                BlockKind::Spherical => {
-                    let v = turn * Vector3::new(state.q[at], state.q[at + 1], state.q[at + 2]);
-                    out.q.fixed_rows_mut::<3>(at).copy_from(&v);
-                }
-                BlockKind::Prismatic(axes) if axes.len() == 3 => {
-                    let v = turn * Vector3::new(state.q[at], state.q[at + 1], state.q[at + 2]);
-                    out.q.fixed_rows_mut::<3>(at).copy_from(&v);
-                }
-                BlockKind::Prismatic(_) | BlockKind::RevoluteY => {}
+            // a rotation vector or a full strain (x, y, axial) turns; a single coordinate
+            // (the planar joint, the axial strain alone) keeps
+            if block.dim() == 3 {
+                let v = turn * state.q.fixed_rows::<3>(at);
+                out.q.fixed_rows_mut::<3>(at).copy_from(&v);
             }
             at += block.dim();
         }

@@ -92,8 +92,7 @@ pub(crate) fn parse_trajectory(text: &str, name: &str) -> Result<Trajectory, Str
             values.push(v);
         }
         let time = values.remove(0);
-        let earlier = waypoints.last().map_or(-f64::MIN_POSITIVE, |(t, _)| *t);
-        if time < 0.0 || time <= earlier {
+        if time < 0.0 || waypoints.last().is_some_and(|(t, _)| time <= *t) {
             return Err(format!(
                 "{name}:{number}: time {time} s must be at or after 0 and after the line before's"
             ));
