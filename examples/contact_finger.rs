@@ -14,13 +14,12 @@
 #[path = "scenes/draw.rs"]
 mod draw;
 
-use std::path::Path;
+#[path = "scenes/shipped.rs"]
+mod shipped;
 
 use nalgebra::Point3;
-use rapier3d::prelude::{PhysicsWorld, Vector};
 use rodchain::rapier::convert::pose_to_na;
-use rodchain::rapier::Rods;
-use rodchain::urdf::{load, UrdfLoadOptions};
+use shipped::load_shipped;
 
 fn main() {
     let mut steps = 2400_usize;
@@ -39,21 +38,7 @@ fn main() {
     // the first press: lowered, just touching (1.25 s), pressed hardest (2 s), lifted off (3 s)
     let snapshots = [0.75, 1.25, 2.0, 3.0];
     let mut drawn: Vec<draw::Line> = Vec::new();
-    let mut world = PhysicsWorld {
-        gravity: Vector::new(0.0, 0.0, -9.81),
-        ..PhysicsWorld::default()
-    };
-    world.integration_parameters.num_solver_iterations = 32;
-    world.integration_parameters.num_internal_pgs_iterations = 8;
-    let mut rods = Rods::new();
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/contact_finger.urdf");
-    let scene = match load(&path, &mut world, &mut rods, &UrdfLoadOptions::default()) {
-        Ok(scene) => scene,
-        Err(error) => {
-            eprintln!("contact_finger: {error}");
-            std::process::exit(2);
-        }
-    };
+    let (mut world, mut rods, scene) = load_shipped("contact_finger.urdf", 32, 8);
     let dt = f64::from(world.integration_parameters.dt);
     println!("| t (s) | knuckle (rad) | motor torque (N·m) | contacts | table force (N) | tip x (m) | tip z (m) | iterations |");
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|");

@@ -9,13 +9,17 @@
 //! `rodchain simulate` with the options in its last column (which prints the same failures,
 //! iterations and times in its summary).
 
+#[path = "scenes/shipped.rs"]
+mod shipped;
+
 use std::path::Path;
 
 use nalgebra::Vector3;
 use rapier3d::prelude::{PhysicsWorld, Vector};
 use rodchain::rapier::convert::vector_to_na;
 use rodchain::rapier::Rods;
-use rodchain::urdf::{load_str, UrdfLoadOptions, UrdfScene};
+use rodchain::urdf::{load_str, UrdfLoadOptions};
+use shipped::motor_error;
 
 /// How the motors are driven.
 #[derive(Clone, Copy)]
@@ -87,22 +91,6 @@ fn world(dt: f64) -> PhysicsWorld {
     world.integration_parameters.num_solver_iterations = 32;
     world.integration_parameters.num_internal_pgs_iterations = 8;
     world
-}
-
-/// The largest |motor − statics| over the largest static torque.
-fn motor_error(world: &PhysicsWorld, rods: &Rods, scene: &UrdfScene) -> f64 {
-    let pairs: Vec<(f64, f64)> = scene
-        .motor_names()
-        .into_iter()
-        .filter_map(|j| {
-            Some((
-                scene.joint_motor_torque(world, j)?,
-                scene.static_joint_effort(world, rods, j)?,
-            ))
-        })
-        .collect();
-    let scale = pairs.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
-    pairs.iter().map(|(m, s)| (m - s).abs()).fold(0.0, f64::max) / scale
 }
 
 fn run(row: &Row) -> String {

@@ -6,29 +6,14 @@
 //! (`UrdfScene::static_joint_effort`), and the forearm's tip force against the payload's
 //! weight.
 
-use std::path::Path;
+#[path = "scenes/shipped.rs"]
+mod shipped;
 
-use rapier3d::prelude::{PhysicsWorld, Vector};
 use rodchain::rapier::convert::vector_to_na;
-use rodchain::rapier::Rods;
-use rodchain::urdf::{load, UrdfLoadOptions};
+use shipped::load_shipped;
 
 fn main() {
-    let mut world = PhysicsWorld {
-        gravity: Vector::new(0.0, 0.0, -9.81),
-        ..PhysicsWorld::default()
-    };
-    world.integration_parameters.num_solver_iterations = 32;
-    world.integration_parameters.num_internal_pgs_iterations = 8;
-    let mut rods = Rods::new();
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/flexible_arm.urdf");
-    let scene = match load(&path, &mut world, &mut rods, &UrdfLoadOptions::default()) {
-        Ok(scene) => scene,
-        Err(error) => {
-            eprintln!("flexible_arm: {error}");
-            std::process::exit(2);
-        }
-    };
+    let (mut world, mut rods, scene) = load_shipped("flexible_arm.urdf", 32, 8);
     let dt = f64::from(world.integration_parameters.dt);
     // turn by 1 rad, lift the upper arm by 0.6 rad and bend the elbow by 1.2 rad over 2 s,
     // then hold for 3 s

@@ -11,6 +11,9 @@
 //!    part's, driven to roll 1.5, pitch 0.6 for 10 s: the roll reached and the largest
 //!    |motor − statics| over the largest static torque.
 
+#[path = "scenes/shipped.rs"]
+mod shipped;
+
 use std::path::Path;
 use std::time::Instant;
 
@@ -18,7 +21,8 @@ use nalgebra::Vector3;
 use rapier3d::prelude::{PhysicsWorld, Vector};
 use rodchain::rapier::convert::pose_to_na;
 use rodchain::rapier::Rods;
-use rodchain::urdf::{load_str, UrdfLoadOptions, UrdfScene};
+use rodchain::urdf::{load_str, UrdfLoadOptions};
+use shipped::motor_error;
 
 /// The manipulator's crank radius r₀ \[m\] (the file's header).
 const R0: f64 = 0.075;
@@ -127,22 +131,6 @@ fn wrist_row(
         setting.1,
         motor_error(&w, &rods, &scene)
     ))
-}
-
-/// The largest |motor − statics| over the largest static torque.
-fn motor_error(world: &PhysicsWorld, rods: &Rods, scene: &UrdfScene) -> f64 {
-    let pairs: Vec<(f64, f64)> = scene
-        .motor_names()
-        .into_iter()
-        .filter_map(|j| {
-            Some((
-                scene.joint_motor_torque(world, j)?,
-                scene.static_joint_effort(world, rods, j)?,
-            ))
-        })
-        .collect();
-    let scale = pairs.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
-    pairs.iter().map(|(m, s)| (m - s).abs()).fold(0.0, f64::max) / scale
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -1,27 +1,12 @@
 //! Loads `urdf/cantilever_arm.urdf` (a shoulder driving an arm with a flexible, loaded forearm), raises the arm along a ramp and prints one JSON line every 10 steps.
 
-use std::path::Path;
+#[path = "scenes/shipped.rs"]
+mod shipped;
 
-use rapier3d::prelude::{PhysicsWorld, Vector};
-use rodchain::rapier::Rods;
-use rodchain::urdf::{load, UrdfLoadOptions};
+use shipped::load_shipped;
 
 fn main() {
-    let mut world = PhysicsWorld {
-        gravity: Vector::new(0.0, 0.0, -9.81),
-        ..PhysicsWorld::default()
-    };
-    world.integration_parameters.num_solver_iterations = 8;
-    world.integration_parameters.num_internal_pgs_iterations = 4;
-    let mut rods = Rods::new();
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/cantilever_arm.urdf");
-    let scene = match load(&path, &mut world, &mut rods, &UrdfLoadOptions::default()) {
-        Ok(scene) => scene,
-        Err(error) => {
-            eprintln!("urdf_robot: {error}");
-            std::process::exit(2);
-        }
-    };
+    let (mut world, mut rods, scene) = load_shipped("cantilever_arm.urdf", 8, 4);
     let dt = f64::from(world.integration_parameters.dt);
     // raise the arm by 0.5 rad over 1 s (a negative angle about +y lifts the tip), then hold
     for step in 1..=120_usize {

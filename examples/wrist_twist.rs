@@ -5,28 +5,13 @@
 //! motor's torque against the static torque of the hand under its weight and the rod's
 //! reaction (`UrdfScene::static_joint_effort`).
 
-use std::path::Path;
+#[path = "scenes/shipped.rs"]
+mod shipped;
 
-use rapier3d::prelude::{PhysicsWorld, Vector};
-use rodchain::rapier::Rods;
-use rodchain::urdf::{load, UrdfLoadOptions};
+use shipped::load_shipped;
 
 fn main() {
-    let mut world = PhysicsWorld {
-        gravity: Vector::new(0.0, 0.0, -9.81),
-        ..PhysicsWorld::default()
-    };
-    world.integration_parameters.num_solver_iterations = 32;
-    world.integration_parameters.num_internal_pgs_iterations = 8;
-    let mut rods = Rods::new();
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/wrist_twist.urdf");
-    let scene = match load(&path, &mut world, &mut rods, &UrdfLoadOptions::default()) {
-        Ok(scene) => scene,
-        Err(error) => {
-            eprintln!("wrist_twist: {error}");
-            std::process::exit(2);
-        }
-    };
+    let (mut world, mut rods, scene) = load_shipped("wrist_twist.urdf", 32, 8);
     let dt = f64::from(world.integration_parameters.dt);
     // roll by 1.5 rad (twist) and pitch by 0.6 rad (bend) over 2 s, then hold for 2 s
     let targets = [("wrist_roll", 1.5), ("wrist_pitch", 0.6)];
