@@ -125,6 +125,10 @@ pub struct RodLink {
     /// workspace.
     pub(crate) solver: Solver,
     pub(crate) spring: Vec<ImpulseJointHandle>,
+    /// k·w of the stiffest spring row between bodies that joints hold (k its stiffness, w
+    /// the inverse mass rapier's row sees) \[1/s²\]; 0 when a body moves freely or there
+    /// are no springs (see `substeps::sweeps_needed`).
+    pub(crate) held_spring_rate: f64,
     /// base_from_tip at the last update, and the time step that followed it \[s\].
     pub(crate) last_relative: Option<(Isometry3<f64>, f64)>,
     /// base_from_tip at the last successful solve.

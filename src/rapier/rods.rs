@@ -35,6 +35,10 @@ pub struct StepReport {
     pub substep_dt: f64,
     /// Wall time of the world steps \[s\].
     pub world_seconds: f64,
+    /// The most Gauss–Seidel sweeps per rapier substep of the step's world steps (rapier's
+    /// `num_internal_pgs_iterations`, raised by [`Rods::step`] for rods whose ends joints
+    /// hold: see [`Rods::held_sweeps`]; 0 for [`Rods::update`]).
+    pub sweeps: usize,
 }
 
 /// The rod links of one rapier world, as rapier's sets hold bodies: insert, get by
@@ -93,6 +97,13 @@ pub struct Rods {
     pub max_step_motion: f64,
     /// The most substeps [`Rods::step`] divides a step into. Default 16.
     pub max_substeps: usize,
+    /// The Gauss–Seidel sweeps per rapier substep [`Rods::step`] raises the world's
+    /// `num_internal_pgs_iterations` to (never lowers it) where a rod's stiff springs join
+    /// two bodies that joints hold, so that rapier's joints, not the springs, carry the
+    /// rod's load at rest; [`Rods::step`] then also substeps until the springs' rows are
+    /// soft enough for them (a = k·w·h² ≤ 1: `docs/coupling.md`, "Rods between jointed
+    /// bodies"). Default 32; 0 to disable.
+    pub held_sweeps: usize,
 }
 
 impl Default for Rods {
@@ -113,6 +124,7 @@ impl Default for Rods {
             recovery_budget: 400,
             max_step_motion: 0.05,
             max_substeps: 16,
+            held_sweeps: 32,
         }
     }
 }
@@ -228,6 +240,7 @@ impl Rods {
             solve_seconds: 0.0,
             solver,
             spring: Vec::new(),
+            held_spring_rate: 0.0,
             last_relative: None,
             solved_relative: None,
             solved_base: None,

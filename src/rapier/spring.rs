@@ -17,8 +17,16 @@
 //!    tip between two free bodies), the springs blew up within 5 to 71 steps at rapier's
 //!    default 4 substeps × 1 sweep (`examples/coupling_anchor.rs`). A body that other joints
 //!    also hold (a link of an arm) counts as immovable here: its own inertia is not what its
-//!    rows see.
-//! 2. **The axial spring turns with the rod.** A joint's linear motors act along axes fixed
+//!    rows see. When neither body moves freely (both held by joints, or one fixed and the
+//!    other held), no point decouples the rows, and the springs go to the rod's elastic
+//!    centre (`split::Anchor::ElasticCentre`), where K is nearly block diagonal.
+//! 2. **Always D ⪰ K.** The blocks are inflated by 1 + σ, σ the coupling left at the
+//!    anchor, wherever the springs go. Without it the stiff coupling of a rod anchored off its
+//!    axis is simply dropped: two 0.3 kg arms on revolute motors joined by a taut glass-fibre
+//!    rod, anchored at an arm's centre of mass 5 cm off the rod (σ = 0.999), carried about
+//!    half the rod's axial stiffness implicitly, and the tension swung between 0 and twice its
+//!    static value on alternate steps (`tests/engine/held_ends.rs`, `docs/coupling.md`).
+//! 3. **The axial spring turns with the rod.** A joint's linear motors act along axes fixed
 //!    in the first body. A rod's axial stiffness (EA/L, often 10⁶ N/m and more) along such
 //!    an axis lets its tip swing sideways at constant axial coordinate, which the real rod
 //!    can only do by stretching by 0.6·u²/L (the shortening of a bent cantilever or guided
@@ -27,7 +35,7 @@
 //!    than the others and lies along the rod's chord, becomes a distance spring (rapier's
 //!    coupled linear axes) from a pivot R = chord/1.2 behind the anchor: its tip path has the
 //!    rod's own curvature 1/R to second order.
-//! 3. Directions the tip is free in (a pin's rotations, a guide's axis) get no motor: a
+//! 4. Directions the tip is free in (a pin's rotations, a guide's axis) get no motor: a
 //!    zero-stiffness motor would lock the axis.
 
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
@@ -61,35 +69,68 @@ pub(crate) fn held_by_joints(world: &PhysicsWorld, handle: RigidBodyHandle) -> b
         || world.multibody_joints.rigid_body_link(handle).is_some()
 }
 
-/// A body's world inverse inertia tensor as the spring rows see it: zero for a fixed or
+/// A dynamic body's inverse mass and world inverse inertia tensor, as rapier's rows see
+/// it (the free body's, whatever joints also hold it); zero for a fixed or kinematic body.
+fn free_inverse_mass(b: &RigidBody) -> (f64, Matrix3<f64>) {
+    if !b.is_dynamic() {
+        return (0.0, Matrix3::zeros());
+    }
+    let props = b.mass_properties().local_mprops;
+    let local = props.reconstruct_inverse_inertia_matrix();
+    let m = Matrix3::from_column_slice(&local.to_cols_array().map(f64::from));
+    let r = rotation_to_na(*b.rotation())
+        .to_rotation_matrix()
+        .into_inner();
+    (f64::from(props.inv_mass), r * m * r.transpose())
+}
+
+/// A body's world inverse inertia tensor for the anchor rule: zero for a fixed or
 /// kinematic body and for one that joints other than the rods' springs also hold.
 fn row_inverse_inertia(
     world: &PhysicsWorld,
     handle: RigidBodyHandle,
     b: &RigidBody,
 ) -> Matrix3<f64> {
-    if !b.is_dynamic() || held_by_joints(world, handle) {
+    if held_by_joints(world, handle) {
         return Matrix3::zeros();
     }
-    let local = b
-        .mass_properties()
-        .local_mprops
-        .reconstruct_inverse_inertia_matrix();
-    let m = Matrix3::from_column_slice(&local.to_cols_array().map(f64::from));
-    let r = rotation_to_na(*b.rotation())
-        .to_rotation_matrix()
-        .into_inner();
-    r * m * r.transpose()
+    free_inverse_mass(b).1
+}
+
+/// k·w of the stiffest spring row at `anchor` (point 1 of the module docs): the larger of
+/// k_t·Σ_b (1/m_b + (r_b × n)ᵀ I_b⁻¹ (r_b × n)) along the stiffest translational axis n
+/// and k_r·Σ_b aᵀ I_b⁻¹ a about the stiffest rotational axis a, r_b = anchor − com_b, over
+/// the free bodies' masses rapier's rows use.
+fn stiffest_row_rate(
+    bodies: [&RigidBody; 2],
+    anchor: &Vector3<f64>,
+    linear: (f64, Vector3<f64>),
+    angular: (f64, Vector3<f64>),
+) -> f64 {
+    let (mut w_linear, mut w_angular) = (0.0, 0.0);
+    for b in bodies {
+        let (inv_m, inv_i) = free_inverse_mass(b);
+        let r = anchor - vector_to_na(b.center_of_mass());
+        let arm = r.cross(&linear.1);
+        w_linear += inv_m + arm.dot(&(inv_i * arm));
+        w_angular += angular.1.dot(&(inv_i * angular.1));
+    }
+    let rate = (linear.0 * w_linear).max(angular.0 * w_angular);
+    if rate.is_finite() {
+        rate
+    } else {
+        0.0
+    }
 }
 
 /// The point c where the spring rows decouple in the bodies' inverse mass,
-/// Σ_b (c − com_b)^ I_b⁻¹ = 0 (least squares; point 1 of the module docs), or the tip
-/// body's centre of mass when neither body moves freely; and whether one does.
+/// Σ_b (c − com_b)^ I_b⁻¹ = 0 (least squares; point 1 of the module docs); `None` when
+/// neither body moves freely.
 fn anchor_point(
     world: &PhysicsWorld,
     handles: [RigidBodyHandle; 2],
     bodies: [&RigidBody; 2],
-) -> (Vector3<f64>, bool) {
+) -> Option<Vector3<f64>> {
     let mut p = Matrix3::zeros();
     let mut q = Matrix3::zeros();
     for (h, b) in handles.into_iter().zip(bodies) {
@@ -97,7 +138,6 @@ fn anchor_point(
         p += inv;
         q += hat(&vector_to_na(b.center_of_mass())) * inv;
     }
-    let fallback = (vector_to_na(bodies[1].center_of_mass()), false);
     let mut g = nalgebra::SMatrix::<f64, 9, 3>::zeros();
     for k in 0..3 {
         let column = hat(&Vector3::ith(k, 1.0)) * p;
@@ -107,13 +147,12 @@ fn anchor_point(
     let svd = nalgebra::SVD::new(g, true, true);
     let max = svd.singular_values.max();
     if !(max > 0.0 && max.is_finite()) {
-        return fallback;
+        return None;
     }
     svd.solve(&rhs, 1e-9 * max)
         .ok()
         .map(|c| c.into_owned())
         .filter(|c| c.iter().all(|v| v.is_finite()))
-        .map_or(fallback, |c| (c, true))
 }
 
 /// The effective mass and rotational inertia of the two bodies in series at `anchor` (a
@@ -175,19 +214,42 @@ pub(crate) fn update(world: &mut PhysicsWorld, link: &mut RodLink, damping_ratio
         return;
     };
     let tip = solution.tip.translation.vector;
-    let (anchor, free) = anchor_point(world, [base_body, tip_body], [b1, b2]);
-    let Some(split) = split(&k, &tip, Anchor::At(anchor), free) else {
+    // point 1: where the rows decouple in the bodies' inverse mass, else the elastic centre;
+    // point 2: inflated to D ⪰ K wherever the springs go
+    let decoupling = anchor_point(world, [base_body, tip_body], [b1, b2]);
+    let anchor = match decoupling {
+        Some(c) => Anchor::At(c),
+        None => Anchor::ElasticCentre {
+            reach: link.desc.rod.length,
+        },
+    };
+    let Some(split) = split(&k, &tip, anchor, true) else {
         return;
     };
     let (mass, inertia) = series_mass([b1, b2], &split.anchor);
     let (pose1, pose2) = (pose_to_na(b1.position()), pose_to_na(b2.position()));
     let mut linear = split.linear;
-    // point 2: the axial direction as a distance spring from a pivot behind the anchor
+    // point 3: the axial direction as a distance spring from a pivot behind the anchor
     let mut order = [0usize, 1, 2];
     order.sort_by(|a, b| linear[*b].total_cmp(&linear[*a]));
     let chord = tip - solution.shape.first().map_or(tip, |p| p.coords);
     let mut axial = None;
     let n = split.linear_axes.column(order[0]).into_owned();
+    let stiffest_angular = (0..3)
+        .max_by(|a, b| split.angular[*a].total_cmp(&split.angular[*b]))
+        .unwrap_or(0);
+    link.held_spring_rate = match decoupling {
+        Some(_) => 0.0,
+        None => stiffest_row_rate(
+            [b1, b2],
+            &split.anchor,
+            (linear[order[0]], n),
+            (
+                split.angular[stiffest_angular],
+                split.angular_axes.column(stiffest_angular).into_owned(),
+            ),
+        ),
+    };
     if linear[order[0]] > AXIAL_DOMINANCE * linear[order[1]]
         && chord.norm() > 0.0
         && n.dot(&chord).abs() > 0.9 * chord.norm()

@@ -10,6 +10,9 @@
 //! any rod's two ends per step: from the bodies' velocities, δ = dt·(|v_rel|/L + |ω_rel|)
 //! (v_rel the tip body's velocity at the tip point relative to the base body's there), and
 //! not less than what it was in the last step.
+//!
+//! It also raises rapier's Gauss–Seidel sweeps per substep where a rod's springs join two
+//! bodies that joints hold ([`sweeps_needed`]).
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use rapier3d::prelude::{PhysicsWorld, RigidBody, RigidBodyHandle};
@@ -80,7 +83,9 @@ pub(crate) fn link_motion(world: &PhysicsWorld, link: &RodLink, dt: f64) -> f64 
     predicted.max(last)
 }
 
-/// The substeps a world step needs for these links.
+/// The substeps a world step needs for these links: for their motion (δ over
+/// `max_step_motion`), and for their springs between held bodies, so that a = k·w·h² of
+/// the stiffest is at most 1 in rapier's substeps h (see [`sweeps_needed`]).
 pub(crate) fn substeps_needed<'a>(
     world: &PhysicsWorld,
     links: impl Iterator<Item = &'a RodLink>,
@@ -88,9 +93,45 @@ pub(crate) fn substeps_needed<'a>(
     max_substeps: usize,
 ) -> usize {
     let dt = f64::from(world.integration_parameters.dt);
-    let delta = links.map(|l| link_motion(world, l, dt)).fold(0.0, f64::max);
+    let h = dt / world.integration_parameters.num_solver_iterations.max(1) as f64;
+    let (delta, a) = links
+        .map(|l| (link_motion(world, l, dt), l.held_spring_rate * h * h))
+        .fold((0.0, 0.0), |(d, a), (dl, al)| {
+            (f64::max(d, dl), f64::max(a, al))
+        });
+    let stiff = if a.is_finite() { a.sqrt().ceil() } else { 1.0 };
     if !(delta.is_finite() && max_step_motion > 0.0) {
         return max_substeps.max(1);
     }
-    ((delta / max_step_motion).ceil() as usize).clamp(1, max_substeps.max(1))
+    ((delta / max_step_motion).ceil().max(stiff) as usize).clamp(1, max_substeps.max(1))
+}
+
+/// a = k·w·h² at or below which the world's own sweeps converge (measured: 5e-5 of the
+/// load left in the springs at 8 sweeps and a = 0.23).
+const LOOSE: f64 = 0.25;
+
+/// Gauss–Seidel sweeps per rapier substep of length `h` for these links: the world's
+/// `base`, raised to `held` where a link's springs join two bodies that joints hold and
+/// a = k·w·h² of its stiffest spring row (k its stiffness, w the inverse mass the row sees)
+/// is above 0.25. There rapier's projected Gauss–Seidel iteration, restarted in every
+/// substep, first puts the rod's load on the stiff spring rows and moves it to the joints'
+/// motors over the sweeps; what is left acts as a spring force with no deflection and biases
+/// the settled state. Measured on a taut glass-fibre rod between two motor arms
+/// (`docs/coupling.md`, "Rods between jointed bodies"): 6 % of the load left at a = 3.7 and
+/// 8 sweeps; below 1e-4 at a ≤ 1 (which [`substeps_needed`] ensures) and 32 sweeps, for arms
+/// of 0.03 to 3 kg.
+pub(crate) fn sweeps_needed<'a>(
+    links: impl Iterator<Item = &'a RodLink>,
+    h: f64,
+    base: usize,
+    held: usize,
+) -> usize {
+    let a = links
+        .map(|l| l.held_spring_rate * h * h)
+        .fold(0.0, f64::max);
+    if a > LOOSE || !a.is_finite() {
+        base.max(held)
+    } else {
+        base
+    }
 }

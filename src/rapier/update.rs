@@ -161,7 +161,9 @@ impl Rods {
 
     /// [`Rods::update`], then one world step; or, when some rod's ends would move too far
     /// relative to each other in one step (see [`Rods::max_step_motion`]), m substeps of
-    /// dt/m, each an update and a world step (the report's `substeps`). The world's dt is
+    /// dt/m, each an update and a world step (the report's `substeps`); with more
+    /// Gauss–Seidel sweeps where a rod's stiff springs join bodies that joints hold (see
+    /// [`Rods::held_sweeps`], the report's `sweeps`). The world's dt and sweeps are
     /// restored afterwards. User forces on the bodies the rods touch are replaced at every
     /// update: to add some, call [`Rods::update`], add them, and step the world yourself
     /// (then without substeps).
@@ -176,10 +178,19 @@ impl Rods {
             substep_dt: f64::from(substep),
             ..StepReport::default()
         };
+        let (sweeps, solver_substeps) = (
+            world.integration_parameters.num_internal_pgs_iterations,
+            world.integration_parameters.num_solver_iterations.max(1) as f64,
+        );
         for _ in 0..m {
             let r = self.update(world);
+            let h = f64::from(substep) / solver_substeps;
+            let n = substeps::sweeps_needed(self.links(), h, sweeps, self.held_sweeps);
+            report.sweeps = report.sweeps.max(n);
+            world.integration_parameters.num_internal_pgs_iterations = n;
             let start = Instant::now();
             world.step();
+            world.integration_parameters.num_internal_pgs_iterations = sweeps;
             report.world_seconds += start.elapsed().as_secs_f64();
             report.solved += r.solved;
             report.failed += r.failed;

@@ -11,6 +11,8 @@ mod columns;
 mod contact;
 /// The rod systems on a bare bevy_ecs `World` and `Schedule`.
 mod ecs_schedule;
+/// A stiff rod in high tension between two light motor-driven arms: bounded, converged, statics.
+mod held_ends;
 /// Rods between moving bodies: an arm's flexible forearm, a hub's payloads, a wrist.
 mod moving_bodies;
 /// The paper's compliant parallel manipulator against the fixed–guided closed form.
