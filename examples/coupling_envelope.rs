@@ -18,8 +18,8 @@ use nalgebra::Vector3;
 use rapier3d::prelude::{PhysicsWorld, Vector};
 use rodchain::rapier::convert::vector_to_na;
 use rodchain::rapier::Rods;
-use rodchain::urdf::{load_str, UrdfLoadOptions};
-use shipped::motor_error;
+use rodchain::urdf::{load_str, UrdfLoadOptions, UrdfScene};
+use shipped::motor_error_after;
 
 /// How the motors are driven.
 #[derive(Clone, Copy)]
@@ -66,6 +66,8 @@ const ARM_STEP: Drive = Drive::Step(&[("shoulder", -0.5), ("elbow", 0.5)]);
 const ARM_RAMP: Drive = Drive::Ramp(&[("yaw", 1.0), ("shoulder", -0.6), ("elbow", 1.2)]);
 const WRIST_STEP: Drive = Drive::Step(&[("wrist_roll", 1.5), ("wrist_pitch", 0.6)]);
 const WRIST_RAMP: Drive = Drive::Ramp(&[("wrist_roll", 1.5), ("wrist_pitch", 0.6)]);
+const ARMS_STEP: Drive = Drive::Step(&[("q1", -0.6), ("q2", 0.6)]);
+const ARMS_RAMP: Drive = Drive::Ramp(&[("q1", -0.6), ("q2", 0.6)]);
 
 /// One row of the table.
 struct Row {
@@ -120,6 +122,7 @@ fn run(row: &Row) -> String {
         .collect();
     let (mut failed, mut iterations, mut bounded) = (0, Vec::with_capacity(row.steps), true);
     let (mut solve_s, mut world_s) = (0.0, 0.0);
+    let mut substep_dt = row.dt;
     let last_second = (1.0 / row.dt) as usize;
     let mut transverse = Vector3::zeros();
     for step in 0..row.steps {
@@ -127,6 +130,7 @@ fn run(row: &Row) -> String {
             let _ = scene.set_joint_target(&mut w, joint, target);
         }
         let report = rods.step(&mut w);
+        substep_dt = report.substep_dt;
         failed += report.failed;
         iterations.push(report.max_iterations);
         solve_s += report.solve_seconds;
@@ -153,7 +157,11 @@ fn run(row: &Row) -> String {
     let median = iterations.get(iterations.len() / 2).copied().unwrap_or(0);
     let settled = format!(
         "{:.1e}{}",
-        motor_error(&w, &rods, &scene),
+        if row.file == "urdf/two_arms.urdf" {
+            two_arms_error(&w, &rods, &scene, substep_dt)
+        } else {
+            motor_error_after(&w, &rods, &scene, substep_dt)
+        },
         if row.payload.is_some() {
             format!(" / {:.1e}", transverse.norm())
         } else {
@@ -186,6 +194,46 @@ fn run(row: &Row) -> String {
     )
 }
 
+/// The two arms close a loop through the rod, so statics of what a joint carries
+/// (`UrdfScene::static_joint_effort`) does not apply: each motor against the moment of the
+/// rod's end wrench and its arm's weight about its axis (virtual work), the largest
+/// difference over the larger torque.
+fn two_arms_error(w: &PhysicsWorld, rods: &Rods, scene: &UrdfScene, step_dt: f64) -> f64 {
+    let Some(s) = rods.iter().next().and_then(|(_, l)| l.solution()) else {
+        return f64::NAN;
+    };
+    let ends = [
+        (
+            "q1",
+            "arm1",
+            Vector3::zeros(),
+            &s.base_wrench,
+            s.shape[0].coords,
+        ),
+        (
+            "q2",
+            "arm2",
+            Vector3::new(0.3, 0.0, 0.0),
+            &s.tip_wrench,
+            s.tip.translation.vector,
+        ),
+    ];
+    let mut pairs = Vec::new();
+    for (joint, arm, pivot, wrench, point) in ends {
+        let body = &w.bodies[scene.links[arm]];
+        let weight = vector_to_na(w.gravity) * f64::from(body.mass());
+        let com = vector_to_na(body.center_of_mass());
+        let rod = -wrench.moment + (point - pivot).cross(&-wrench.force);
+        let load = Vector3::y().dot(&(rod + (com - pivot).cross(&weight)));
+        let motor = scene
+            .joint_motor_effort(w, joint, step_dt)
+            .unwrap_or(f64::NAN);
+        pairs.push((motor, -load));
+    }
+    let scale = pairs.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
+    pairs.iter().map(|(m, s)| (m - s).abs()).fold(0.0, f64::max) / scale
+}
+
 /// The arm's text with its payload scaled by `factor` in mass (and inertia, as a sphere of
 /// the same density).
 fn arm_with_payload(text: &str, factor: f64) -> String {
@@ -209,7 +257,11 @@ fn main() {
         .unwrap_or(100_000usize);
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf");
     let read = |f: &str| std::fs::read_to_string(dir.join(f)).expect("a shipped scene");
-    let (arm, wrist) = (read("flexible_arm.urdf"), read("wrist_twist.urdf"));
+    let (arm, wrist, arms) = (
+        read("flexible_arm.urdf"),
+        read("wrist_twist.urdf"),
+        read("two_arms.urdf"),
+    );
     let mut rows = Vec::new();
     for dt in [1.0 / 60.0, 1.0 / 240.0] {
         for (factor, label) in [
@@ -236,6 +288,19 @@ fn main() {
                 scene: "wrist twist".into(),
                 file: "urdf/wrist_twist.urdf",
                 text: wrist.clone(),
+                dt,
+                drive,
+                steps: (steps / 10).max((5.0 / dt) as usize),
+                payload: None,
+                coupling: "implicit",
+                shipped: true,
+            });
+        }
+        for drive in [ARMS_STEP, ARMS_RAMP] {
+            rows.push(Row {
+                scene: "two arms, taut rod".into(),
+                file: "urdf/two_arms.urdf",
+                text: arms.clone(),
                 dt,
                 drive,
                 steps: (steps / 10).max((5.0 / dt) as usize),

@@ -32,12 +32,28 @@ pub fn load_shipped(file: &str, substeps: usize, sweeps: usize) -> (PhysicsWorld
 
 /// The largest |motor − statics| over the largest static torque.
 pub fn motor_error(world: &PhysicsWorld, rods: &Rods, scene: &UrdfScene) -> f64 {
+    motor_error_after(
+        world,
+        rods,
+        scene,
+        f64::from(world.integration_parameters.dt),
+    )
+}
+
+/// [`motor_error`] after a last world step of `step_dt` (a `Rods::step` report's
+/// `substep_dt`: the step may have been divided).
+pub fn motor_error_after(
+    world: &PhysicsWorld,
+    rods: &Rods,
+    scene: &UrdfScene,
+    step_dt: f64,
+) -> f64 {
     let pairs: Vec<(f64, f64)> = scene
         .motor_names()
         .into_iter()
         .filter_map(|j| {
             Some((
-                scene.joint_motor_torque(world, j)?,
+                scene.joint_motor_effort(world, j, step_dt)?,
                 scene.static_joint_effort(world, rods, j)?,
             ))
         })

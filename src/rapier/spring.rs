@@ -46,7 +46,7 @@ use rapier3d::prelude::{
 
 use super::convert::{na_to_pose, pose_to_na, rotation_to_na, vector_to_na};
 use super::link::RodLink;
-use super::split::{split, Anchor};
+use super::split::{split, Anchor, SplitStiffness};
 use crate::math::so3::hat;
 
 /// The `user_data` of the joints the rods insert, so that they are not taken for joints
@@ -97,25 +97,36 @@ fn row_inverse_inertia(
     free_inverse_mass(b).1
 }
 
-/// k·w of the stiffest spring row at `anchor` (point 1 of the module docs): the larger of
-/// k_t·Σ_b (1/m_b + (r_b × n)ᵀ I_b⁻¹ (r_b × n)) along the stiffest translational axis n
-/// and k_r·Σ_b aᵀ I_b⁻¹ a about the stiffest rotational axis a, r_b = anchor − com_b, over
-/// the free bodies' masses rapier's rows use.
-fn stiffest_row_rate(
+/// k·w of the spring rows that carry the rod's load at `anchor` (point 1 of the module
+/// docs): along the end force's direction f̂, k = Σ_i k_i (n_i·f̂)² over the translational
+/// springs (axes n_i) and w = Σ_b 1/m_b + (r_b × f̂)ᵀ I_b⁻¹ (r_b × f̂), r_b = anchor − com_b;
+/// about the end moment's direction at the anchor likewise; the larger, over the free
+/// bodies' masses rapier's rows use. A stiff row that carries no load (a slack rod's axial
+/// spring) does not count: what rapier leaves unconverged is a part of the load.
+fn loaded_row_rate(
     bodies: [&RigidBody; 2],
-    anchor: &Vector3<f64>,
-    linear: (f64, Vector3<f64>),
-    angular: (f64, Vector3<f64>),
+    split: &SplitStiffness,
+    linear: &[f64; 3],
+    force: &Vector3<f64>,
+    moment: &Vector3<f64>,
 ) -> f64 {
+    let along = |axes: &Matrix3<f64>, k: &[f64; 3], d: &Vector3<f64>| {
+        (0..3)
+            .map(|i| k[i] * axes.column(i).dot(d).powi(2))
+            .sum::<f64>()
+    };
+    let unit = |v: &Vector3<f64>| v.try_normalize(1e-12).unwrap_or_else(Vector3::zeros);
+    let (f, m) = (unit(force), unit(moment));
     let (mut w_linear, mut w_angular) = (0.0, 0.0);
     for b in bodies {
         let (inv_m, inv_i) = free_inverse_mass(b);
-        let r = anchor - vector_to_na(b.center_of_mass());
-        let arm = r.cross(&linear.1);
+        let arm = (split.anchor - vector_to_na(b.center_of_mass())).cross(&f);
         w_linear += inv_m + arm.dot(&(inv_i * arm));
-        w_angular += angular.1.dot(&(inv_i * angular.1));
+        w_angular += m.dot(&(inv_i * m));
     }
-    let rate = (linear.0 * w_linear).max(angular.0 * w_angular);
+    let k_linear = along(&split.linear_axes, linear, &f);
+    let k_angular = along(&split.angular_axes, &split.angular, &m);
+    let rate = (k_linear * w_linear).max(k_angular * w_angular);
     if rate.is_finite() {
         rate
     } else {
@@ -235,20 +246,14 @@ pub(crate) fn update(world: &mut PhysicsWorld, link: &mut RodLink, damping_ratio
     let chord = tip - solution.shape.first().map_or(tip, |p| p.coords);
     let mut axial = None;
     let n = split.linear_axes.column(order[0]).into_owned();
-    let stiffest_angular = (0..3)
-        .max_by(|a, b| split.angular[*a].total_cmp(&split.angular[*b]))
-        .unwrap_or(0);
+    // the load at the anchor: the tip body's end force, and its moment about the anchor
+    let (force, moment) = (
+        -solution.tip_wrench.force,
+        -solution.tip_wrench.moment + (tip - split.anchor).cross(&-solution.tip_wrench.force),
+    );
     link.held_spring_rate = match decoupling {
         Some(_) => 0.0,
-        None => stiffest_row_rate(
-            [b1, b2],
-            &split.anchor,
-            (linear[order[0]], n),
-            (
-                split.angular[stiffest_angular],
-                split.angular_axes.column(stiffest_angular).into_owned(),
-            ),
-        ),
+        None => loaded_row_rate([b1, b2], &split, &split.linear, &force, &moment),
     };
     if linear[order[0]] > AXIAL_DOMINANCE * linear[order[1]]
         && chord.norm() > 0.0

@@ -91,9 +91,14 @@ pub(crate) fn substeps_needed<'a>(
     links: impl Iterator<Item = &'a RodLink>,
     max_step_motion: f64,
     max_substeps: usize,
+    held_sweeps: usize,
 ) -> usize {
     let dt = f64::from(world.integration_parameters.dt);
-    let h = dt / world.integration_parameters.num_solver_iterations.max(1) as f64;
+    let h = if held_sweeps > 0 {
+        dt / world.integration_parameters.num_solver_iterations.max(1) as f64
+    } else {
+        0.0
+    };
     let (delta, a) = links
         .map(|l| (link_motion(world, l, dt), l.held_spring_rate * h * h))
         .fold((0.0, 0.0), |(d, a), (dl, al)| {

@@ -168,8 +168,13 @@ impl Rods {
     /// update: to add some, call [`Rods::update`], add them, and step the world yourself
     /// (then without substeps).
     pub fn step(&mut self, world: &mut PhysicsWorld) -> StepReport {
-        let m =
-            substeps::substeps_needed(world, self.links(), self.max_step_motion, self.max_substeps);
+        let m = substeps::substeps_needed(
+            world,
+            self.links(),
+            self.max_step_motion,
+            self.max_substeps,
+            self.held_sweeps,
+        );
         let dt = world.integration_parameters.dt;
         let substep = dt / m as f32;
         world.integration_parameters.dt = substep;

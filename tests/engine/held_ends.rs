@@ -2,7 +2,7 @@
 //! arms, so that no point decouples the springs' rows in the bodies' inverse mass and
 //! rapier's joints carry the rod's load (`docs/coupling.md`, "Rods between jointed bodies").
 //!
-//! `tests/data/engine/twoarms.urdf`: two 0.3 kg arms on revolute position motors
+//! `urdf/two_arms.urdf`: two 0.3 kg arms on revolute position motors
 //! (k = 50 N·m/rad) 0.3 m apart, a 0.3 m glass-fibre rod (EA/L ≈ 590 kN/m) clamped to both
 //! arm tips; targets ∓0.6 rad pull the arms apart and the rod carries ~300 N. Driven by step
 //! targets and ramps, at 60 and 240 Hz, with the arms' masses scaled over two decades, at
@@ -24,7 +24,7 @@ const TARGETS: [(&str, f64); 2] = [("q1", -0.6), ("q2", 0.6)];
 
 /// The scene with both arms' masses and inertias scaled by `factor`.
 fn scene_text(factor: f64) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/engine/twoarms.urdf");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/two_arms.urdf");
     let text = std::fs::read_to_string(path).expect("the scene");
     let arm =
         r#"<mass value="0.3"/><inertia ixx="3e-4" ixy="0" ixz="0" iyy="3e-4" iyz="0" izz="1e-4"/>"#;
@@ -86,7 +86,7 @@ fn check(factor: f64, dt: f64, ramp: bool, seconds: f64) {
     let mut rods = Rods::new();
     let scene = load_str(
         &scene_text(factor),
-        "twoarms.urdf",
+        "two_arms.urdf",
         &mut w,
         &mut rods,
         &UrdfLoadOptions::default(),

@@ -1,5 +1,18 @@
 <?xml version="1.0"?>
-<robot name="twoarms" xmlns:rodchain="https://rodchain.dev/urdf/1">
+<!--
+  A stiff rod in high tension between two light motor-driven bodies, with the rodchain URDF
+  extension (docs/urdf-extension.md). SI units; world z up; gravity -z.
+
+  base (fixed) - `q1` (revolute about y, at the origin) - arm1 (0.3 kg, centre of mass 0.05 m
+  up); base - `q2` (revolute about y, 0.3 m along +x) - arm2, the same. Both motors are
+  position motors (k = 50 N·m/rad, damping 2). A 0.3 m glass-fibre rod (r = 1 mm,
+  EA/L = 586 kN/m) is clamped to both arm tips, 0.1 m above the joints. Targets q1 = -0.6,
+  q2 = 0.6 turn the arms apart; the rod barely lets them move (2.5 mrad) and carries
+  298.6 N, the motors' 29.87 N·m over the 0.1 m arms. Neither end moves freely, so the rod's
+  springs sit at its elastic centre and rapier's joints need more sweeps to carry the load
+  (docs/coupling.md, "Rods between jointed bodies").
+-->
+<robot name="two_arms" xmlns:rodchain="https://rodchain.dev/urdf/1">
   <link name="base">
     <inertial><mass value="5"/><inertia ixx="1e-2" ixy="0" ixz="0" iyy="1e-2" iyz="0" izz="1e-2"/></inertial>
   </link>
