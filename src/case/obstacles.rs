@@ -80,6 +80,7 @@ pub fn environment(
     Ok(Environment {
         obstacles,
         friction,
+        obstacle_friction: Vec::new(),
         radius,
     })
 }

@@ -10,8 +10,12 @@ use super::Obstacle;
 pub struct Environment {
     /// The obstacles, in the problem's frame (W for a solve).
     pub obstacles: Vec<Obstacle>,
-    /// μ ≥ 0, Coulomb's friction coefficient (0: frictionless).
+    /// μ ≥ 0, Coulomb's friction coefficient between the rod and every obstacle (0:
+    /// frictionless), unless `obstacle_friction` gives one per obstacle.
     pub friction: f64,
+    /// μ_o ≥ 0 per obstacle, in the order of `obstacles` (empty: every obstacle has
+    /// `friction`). A rapier rod fills it from each collider's friction coefficient.
+    pub obstacle_friction: Vec<f64>,
     /// r \[m\], the tube's radius about the centreline (the section's outer radius, or a
     /// contact radius).
     pub radius: f64,
@@ -28,8 +32,31 @@ impl Environment {
         Self {
             obstacles,
             friction: 0.0,
+            obstacle_friction: Vec::new(),
             radius,
         }
+    }
+
+    /// The same obstacles with Coulomb friction μ = `friction` against every one.
+    pub fn with_friction(mut self, friction: f64) -> Self {
+        self.friction = friction;
+        self.obstacle_friction.clear();
+        self
+    }
+
+    /// μ of obstacle `o`: its own when `obstacle_friction` has one per obstacle, else
+    /// `friction`.
+    pub fn friction_of(&self, o: usize) -> f64 {
+        if self.obstacle_friction.len() == self.obstacles.len() {
+            self.obstacle_friction[o]
+        } else {
+            self.friction
+        }
+    }
+
+    /// Whether any obstacle has friction.
+    pub fn has_friction(&self) -> bool {
+        (0..self.obstacles.len()).any(|o| self.friction_of(o) != 0.0)
     }
 
     /// Whether there is nothing to touch.

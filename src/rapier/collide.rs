@@ -113,6 +113,8 @@ pub(crate) fn warm_for(link: &RodLink, now: &Surroundings) -> Option<ContactStat
         return link.solution().map(|s| ContactState {
             state: s.state.clone(),
             normal_forces: forces,
+            friction_forces: Vec::new(),
+            anchors: Vec::new(),
         });
     };
     let m_old = before.len();
@@ -132,6 +134,8 @@ pub(crate) fn warm_for(link: &RodLink, now: &Surroundings) -> Option<ContactStat
     Some(ContactState {
         state: state.state.clone(),
         normal_forces: forces,
+        friction_forces: Vec::new(),
+        anchors: Vec::new(),
     })
 }
 

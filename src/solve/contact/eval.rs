@@ -5,25 +5,34 @@
 //! | symbol | identifier |
 //! |---|---|
 //! | τ̃ = τ − Σ_c J_cᵀ λ_c n_c | `ContactEval::ev.tau` |
-//! | C_c = min(λ_c/(κL), (g_c + ελ_c)/L), κ = 3EI/L³, ε = 10⁻⁶/κ | `ContactEval::scaled` (last rows), [`compliance`] |
+//! | C_c = min(λ_c/(κL), (g_c + ελ_c)/L), κ = 3EI/L³, ε = 10⁻⁶/κ | `ContactEval::scaled` (after the tip rows), [`compliance`] |
+//! | F_t/(κL), F_t = λ_t − proj_{μλ_n⁺}(λ_t − κ(s + ελ_t)), two per slot | `ContactEval::scaled` (last rows), [`ContactEval::friction`] |
 
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DVector, Matrix3x2, Vector2, Vector3};
 
 use super::super::report::State;
 use super::super::system::{rows_converged, Eval, System};
 use super::super::tangent::joint_residual;
+use super::friction::{basis, coulomb, Coulomb};
 use super::pairs::{add_point_forces, pairs, point_forces, slot, Pair, Spot};
 use crate::contact::Environment;
 
-/// The unknowns of a contact problem: the chain's state and the normal forces λ_c ≥ 0 of
-/// the candidates, two per element and obstacle (the element's distal node, and the
-/// closest point on its curve when that lies inside it).
+/// The unknowns of a contact problem: the chain's state and the forces of the candidates,
+/// two per element and obstacle (the element's distal node, and the closest point on its
+/// curve when that lies inside it), with the anchors friction measures slip from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactState {
     /// The chain's joint coordinates, tip reaction and length.
     pub state: State,
     /// λ_c \[N\], the normal force of each candidate (zero where apart), 2 n m of them.
     pub normal_forces: Vec<f64>,
+    /// λ_t \[N\], the tangential (friction) force of each candidate in B, normal to the
+    /// obstacle's normal there (empty: all zero).
+    pub friction_forces: Vec<Vector3<f64>>,
+    /// a_c \[m\], each candidate's anchor in B: where its point was at the end of the last
+    /// solve (empty: where it is in `state`). Friction measures the slip s = Tᵀ(x_c − a_c)
+    /// from it.
+    pub anchors: Vec<Vector3<f64>>,
 }
 
 impl ContactState {
@@ -32,14 +41,62 @@ impl ContactState {
         Self {
             state: system.cold_start(),
             normal_forces: vec![0.0; 2 * system.segments * obstacles],
+            friction_forces: Vec::new(),
+            anchors: Vec::new(),
         }
     }
 
     /// Whether this state fits a system of `segments` elements, `obstacles` obstacles and
     /// `coordinates` joint coordinates (a warm start must).
     pub(crate) fn fits(&self, segments: usize, obstacles: usize, coordinates: usize) -> bool {
-        self.normal_forces.len() == 2 * segments * obstacles && self.state.q.len() == coordinates
+        let slots = 2 * segments * obstacles;
+        self.normal_forces.len() == slots
+            && self.state.q.len() == coordinates
+            && (self.friction_forces.is_empty() || self.friction_forces.len() == slots)
+            && (self.anchors.is_empty() || self.anchors.len() == slots)
     }
+
+    /// λ_t of slot k (zero when not stored).
+    pub(crate) fn friction(&self, k: usize) -> Vector3<f64> {
+        self.friction_forces
+            .get(k)
+            .copied()
+            .unwrap_or_else(Vector3::zeros)
+    }
+
+    /// The state with every friction force stored (zeros where there were none).
+    pub(crate) fn with_friction_stored(mut self) -> Self {
+        if self.friction_forces.len() != self.normal_forces.len() {
+            self.friction_forces = vec![Vector3::zeros(); self.normal_forces.len()];
+        }
+        self
+    }
+}
+
+/// Every slot's point at a configuration: a node's position, a curve candidate's point, and
+/// for a curve slot without a candidate its element's curve at u = ½ (the anchors of a solve
+/// that starts there).
+pub(crate) fn slot_points(
+    kin: &crate::rod::chain::Kinematics,
+    pairs: &[Pair],
+    m: usize,
+) -> Vec<Vector3<f64>> {
+    let n = kin.shape.len() - 1;
+    let mut out = Vec::with_capacity(2 * n * m);
+    for e in 0..n {
+        let mid =
+            kin.shape[e] * 0.25 + kin.joint_frames[e].position * 0.5 + kin.shape[e + 1] * 0.25;
+        for _ in 0..m {
+            out.push(kin.shape[e + 1]);
+        }
+        for _ in 0..m {
+            out.push(mid);
+        }
+    }
+    for p in pairs {
+        out[p.slot] = p.point;
+    }
+    out
 }
 
 /// κ = 3EI/L³ \[N/m\], the cantilever's tip stiffness: the scale between a force and a gap
@@ -61,6 +118,23 @@ pub(crate) fn compliance(system: &System) -> f64 {
     1e-6 / force_scale(system)
 }
 
+/// The friction of one pair at a state.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PairFriction {
+    /// T, the tangent basis at the pair's normal.
+    pub(crate) basis: Matrix3x2<f64>,
+    /// F_t and its Jacobian.
+    pub(crate) law: Coulomb,
+}
+
+/// The force on the rod at pair `p` of state `x`: λ_n n + T Tᵀ λ_t (only λ_t's tangential
+/// part acts).
+pub(crate) fn pair_force(x: &ContactState, p: &Pair) -> Vector3<f64> {
+    let n = p.proximity.normal;
+    let t = x.friction(p.slot);
+    n * x.normal_forces[p.slot] + (t - n * n.dot(&t))
+}
+
 /// A contact problem evaluated at one state.
 pub(crate) struct ContactEval {
     /// The state evaluated (the forces of vanished candidates moved to their neighbours).
@@ -69,6 +143,8 @@ pub(crate) struct ContactEval {
     pub(crate) ev: Eval,
     /// Every edge–obstacle pair at this configuration.
     pub(crate) pairs: Vec<Pair>,
+    /// Per pair, its friction law when it is kept and its obstacle has μ > 0.
+    pub(crate) friction: Vec<Option<PairFriction>>,
     /// Joint rows τ̃/k, the tip's rows, then C_c per slot of λ.
     pub(crate) scaled: DVector<f64>,
     /// The rounding floor of each row.
@@ -139,6 +215,11 @@ fn settled(x: &ContactState, pairs: &[Pair], m: usize, elements: usize) -> Conta
         if let Some((j, _)) = target {
             out.normal_forces[j] += lam;
             out.normal_forces[i] = 0.0;
+            if !out.friction_forces.is_empty() {
+                let t = out.friction_forces[i];
+                out.friction_forces[j] += t;
+                out.friction_forces[i] = Vector3::zeros();
+            }
         }
     }
     out
@@ -158,15 +239,16 @@ pub(crate) fn evaluate(
     let x = &settled(x, &pairs, env.obstacles.len(), system.segments);
     let forces: Vec<(usize, Vector3<f64>, Vector3<f64>)> = pairs
         .iter()
-        .filter(|p| x.normal_forces[p.slot] != 0.0)
-        .flat_map(|p| point_forces(p, &(p.proximity.normal * x.normal_forces[p.slot])))
+        .map(|p| (p, pair_force(x, p)))
+        .filter(|(_, f)| *f != Vector3::zeros())
+        .flat_map(|(p, f)| point_forces(p, &f))
         .collect();
     add_point_forces(&mut ev.load_state, &forces);
     ev.tau = joint_residual(&ev.stiffness, &x.state.q, &ev.kin, &ev.load_state);
     let n = ev.tau.len();
     let tip_rows = ev.scaled.len() - n;
     let slots = x.normal_forces.len();
-    let mut scaled = DVector::zeros(n + tip_rows + slots);
+    let mut scaled = DVector::zeros(n + tip_rows + 3 * slots);
     let mut floor = DVector::zeros(scaled.len());
     let factor = 16.0 * (1.0 + (system.segments as f64).sqrt()) * f64::EPSILON;
     // the contact forces' share of each joint row's rounding: ε Σ_c |Λ(p_c)ξ′_j|·|f_c| / k_j
@@ -199,6 +281,34 @@ pub(crate) fn evaluate(
         scaled[row] = (lam / (kappa * l)).min((p.gap + eps * lam) / l);
         floor[row] = factor * (1.0 + p.point.norm() / l);
     }
+    // two friction rows per slot: F_t/(κL) where the pair is kept and μ > 0, else λ_t/(κL)
+    // (the force vanishes)
+    let t0 = n + tip_rows + slots;
+    for k in 0..slots {
+        let t = x.friction(k);
+        for i in 0..2 {
+            // the zero force's rows: |λ_t| in both (any tangent basis)
+            scaled[t0 + 2 * k + i] = if i == 0 { t.norm() / (kappa * l) } else { 0.0 };
+            floor[t0 + 2 * k + i] = factor;
+        }
+    }
+    let mut friction = vec![None; pairs.len()];
+    for (index, p) in pairs.iter().enumerate() {
+        let mu = env.friction_of(p.obstacle);
+        if !p.kept || mu == 0.0 {
+            continue;
+        }
+        let basis = basis(&p.proximity.normal);
+        let anchor = x.anchors.get(p.slot).copied().unwrap_or(p.point);
+        let slip: Vector2<f64> = basis.transpose() * (p.point - anchor);
+        let lambda_t: Vector2<f64> = basis.transpose() * x.friction(p.slot);
+        let law = coulomb(x.normal_forces[p.slot], &lambda_t, &slip, mu, kappa, eps);
+        for i in 0..2 {
+            scaled[t0 + 2 * p.slot + i] = law.residual[i] / (kappa * l);
+            floor[t0 + 2 * p.slot + i] = factor * (1.0 + p.point.norm() / l);
+        }
+        friction[index] = Some(PairFriction { basis, law });
+    }
     let norm = if scaled.iter().all(|v| v.is_finite()) {
         scaled.amax()
     } else {
@@ -208,6 +318,7 @@ pub(crate) fn evaluate(
         state: x.clone(),
         ev,
         pairs,
+        friction,
         scaled,
         floor,
         norm,

@@ -17,6 +17,7 @@
 //! complementarity problem is not what `solve::stability` counts): the report says so.
 
 mod eval;
+mod friction;
 mod newton;
 mod pairs;
 mod step;
@@ -24,6 +25,8 @@ mod step;
 mod tests;
 
 pub use eval::ContactState;
+
+use eval::pair_force;
 
 use nalgebra::{Point3, Vector3, Vector6};
 
@@ -51,11 +54,15 @@ pub struct ContactForce {
     /// s \[m\], the contact's arc length from the base.
     pub arc_length: f64,
     /// Where the rod touches the obstacle: the obstacle's surface point nearest the
-    /// centreline \[m\] (the force's line passes through it and the centreline point).
+    /// centreline \[m\] (the normal force's line passes through it and `rod_point`).
     pub position: Vector3<f64>,
+    /// The centreline point the force acts at \[m\] (`position` + r·`normal`): moments of
+    /// the contact forces are about it, as the rod is a centreline to its equilibrium.
+    pub rod_point: Vector3<f64>,
     /// The obstacle's unit normal there, out of it towards the rod.
     pub normal: Vector3<f64>,
-    /// The force the obstacle applies to the rod \[N\].
+    /// The force the obstacle applies to the rod \[N\]: normal λ_n n plus, with friction,
+    /// tangential λ_t.
     pub force: Vector3<f64>,
 }
 
@@ -73,13 +80,14 @@ pub struct ContactSolution {
 }
 
 impl ContactSolution {
-    /// Σ f_c \[N\] and Σ p_c × f_c about the base point \[N·m\], in W.
+    /// Σ f_c \[N\] and Σ x_c × f_c about the base point \[N·m\] (x_c the
+    /// [`ContactForce::rod_point`]), in W.
     pub fn total_contact_wrench(&self) -> Wrench {
         let base = self.solution.shape[0].coords;
         let (mut f, mut m) = (Vector3::zeros(), Vector3::zeros());
         for c in &self.contacts {
             f += c.force;
-            m += (c.position - base).cross(&c.force);
+            m += (c.rod_point - base).cross(&c.force);
         }
         Wrench::new(m, f)
     }
@@ -101,10 +109,13 @@ pub fn solve_with_obstacles(
             message: "a guide cannot be combined with obstacles yet; hold the tip by a pose or pin, or give it a load".into(),
         });
     }
-    if environment.friction != 0.0 {
+    let bad_friction = (0..environment.obstacles.len())
+        .map(|o| environment.friction_of(o))
+        .find(|mu| !(mu.is_finite() && *mu >= 0.0));
+    if let Some(mu) = bad_friction {
         return Err(SolveError::Invalid {
             field: "friction",
-            message: "Coulomb friction between the rod and obstacles is not solved yet: the contact solve is frictionless; give 0 or leave `friction` out".into(),
+            message: format!("Coulomb's coefficient must be finite and ≥ 0, got {mu}"),
         });
     }
     let env = environment.transformed(&problem.world_from_base.inverse());
@@ -201,7 +212,7 @@ fn finish(
         if lam <= 0.0 || !pair.kept {
             continue;
         }
-        let f_b = pair.proximity.normal * lam;
+        let f_b = pair_force(&reached.state, pair);
         total_b += stack(&pair.point.cross(&f_b), &f_b);
         let (element, at) = match pair.spot {
             Spot::Node(e) => (e - 1, 1.0),
@@ -212,6 +223,7 @@ fn finish(
             element,
             arc_length: delta * (element as f64 + at),
             position: (wb * Point3::from(pair.proximity.closest)).coords,
+            rod_point: (wb * Point3::from(pair.point)).coords,
             normal: wb.rotation * pair.proximity.normal,
             force: wb.rotation * f_b,
         });

@@ -13,7 +13,7 @@ use super::super::newton::{Budget, Failure};
 use super::super::params::SolveParams;
 use super::super::report::State;
 use super::super::system::{advance, System};
-use super::eval::{evaluate, ContactEval, ContactState};
+use super::eval::{evaluate, slot_points, ContactEval, ContactState};
 use super::step::step;
 use crate::contact::Environment;
 
@@ -32,7 +32,7 @@ pub(crate) struct Reached {
 /// Full steps the iteration may take after a failed line search before it gives up.
 const WATCHDOG: usize = 3;
 
-/// x + α δx for a contact state.
+/// x + α δx for a contact state (the anchors are x's).
 fn advance_contact(x: &ContactState, dx: &ContactState, alpha: f64) -> ContactState {
     let state: State = advance(&x.state, &dx.state, alpha);
     ContactState {
@@ -43,7 +43,18 @@ fn advance_contact(x: &ContactState, dx: &ContactState, alpha: f64) -> ContactSt
             .zip(&dx.normal_forces)
             .map(|(l, d)| l + alpha * d)
             .collect(),
+        friction_forces: (0..x.normal_forces.len())
+            .map(|k| x.friction(k) + dx.friction(k) * alpha)
+            .collect(),
+        anchors: x.anchors.clone(),
     }
+}
+
+/// `x` anchored where its candidates are: every slot's anchor its point at `x`'s
+/// configuration (`eval::slot_points`), the start of the next solve's slip.
+pub(crate) fn reanchored(mut x: ContactState, ce: &ContactEval, obstacles: usize) -> ContactState {
+    x.anchors = slot_points(&ce.ev.kin, &ce.pairs, obstacles);
+    x
 }
 
 /// Semismooth Newton on the contact problem at λ from `start`.
@@ -55,6 +66,12 @@ pub(crate) fn newton(
     params: &SolveParams,
     budget: &mut Budget,
 ) -> Result<Reached, Failure> {
+    // the anchors: the start's own, else its candidates' points (fixed over the iteration)
+    let mut start = start.with_friction_stored();
+    if start.anchors.len() != start.normal_forces.len() {
+        let at = evaluate(system, env, &start, lambda);
+        start = reanchored(start, &at, env.obstacles.len());
+    }
     let mut ce = evaluate(system, env, &start, lambda);
     let mut x = ce.state.clone();
     let mut history = vec![ce.norm];
@@ -74,7 +91,7 @@ pub(crate) fn newton(
     for iteration in 0..=max_iterations {
         if ce.converged(params.tolerance) {
             return Ok(Reached {
-                state: x,
+                state: reanchored(x, &ce, env.obstacles.len()),
                 eval: ce,
                 history,
                 most_active,
@@ -115,7 +132,7 @@ pub(crate) fn newton(
             None => {
                 if ce.norm <= params.stall_tolerance {
                     return Ok(Reached {
-                        state: x,
+                        state: reanchored(x, &ce, env.obstacles.len()),
                         eval: ce,
                         history,
                         most_active,

@@ -20,14 +20,14 @@
 //!
 //! S_XY = X Y_Y. The dense system has ≤ 4|S| + |A| + a unknowns: O(N·|S| + |S|³) per step.
 
-use nalgebra::{DMatrix, DVector, Matrix3x6, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3x6, Vector2, Vector3, Vector6};
 
 use super::super::loads::point_velocity_map;
 use super::super::report::State;
 use super::super::structured::SingularMatrix;
 use super::super::system::{active_components, Kind, System};
 use super::super::tangent::Tangent;
-use super::eval::{compliance, force_scale, ContactEval, ContactState};
+use super::eval::{compliance, force_scale, pair_force, ContactEval, ContactState};
 use super::pairs::pair_rows;
 
 /// The tip's constraint rows B (a × N), their residual e and continuation spring C, and
@@ -122,7 +122,7 @@ fn step_with(
     let force = |k: usize| x.normal_forces[ce.pairs[k].slot];
     let gap = |k: usize| ce.pairs[k].gap + eps * force(k);
     let carried: Vec<usize> = (0..ce.pairs.len())
-        .filter(|&k| active[k] || force(k) != 0.0)
+        .filter(|&k| active[k] || pair_force(x, &ce.pairs[k]) != Vector3::zeros())
         .collect();
     // each carried pair's rows of V (J_x, and w when it slides) and where they start
     let blocks: Vec<DMatrix<f64>> = carried
@@ -148,7 +148,7 @@ fn step_with(
         let lam = force(k);
         let block = &blocks[i];
         if !active[k] {
-            r -= block.rows(0, 3).transpose() * p.proximity.normal * lam;
+            r -= block.rows(0, 3).transpose() * pair_force(x, p);
         }
         v.rows_mut(starts[i], block.nrows()).copy_from(block);
         // D = λH on J_x's rows; −λ/F_ss on w's row (∇²g = J_xᵀHJ_x − wwᵀ/F_ss)
@@ -168,18 +168,24 @@ fn step_with(
         y.columns(1, rows).into_owned(),
         y.columns(1 + rows, a).into_owned(),
     );
-    // (pair index in `carried`, pair) of the active pairs, and N (rows × m)
-    let act: Vec<(usize, usize)> = carried
-        .iter()
-        .enumerate()
-        .filter(|(_, &k)| active[k])
-        .map(|(i, &k)| (i, k))
-        .collect();
-    let m = act.len();
+    // (pair index in `carried`, pair, first force column) of the active pairs, and N
+    // (rows × columns): n for δλ_n, then T for δλ_t where the pair has friction
+    let mut act: Vec<(usize, usize, usize)> = Vec::new();
+    let mut m = 0;
+    for (i, &k) in carried.iter().enumerate() {
+        if active[k] {
+            act.push((i, k, m));
+            m += if ce.friction[k].is_some() { 3 } else { 1 };
+        }
+    }
     let mut nm = DMatrix::zeros(rows, m);
-    for (col, &(i, k)) in act.iter().enumerate() {
+    for &(i, k, col) in &act {
         nm.view_mut((starts[i], col), (3, 1))
             .copy_from(&ce.pairs[k].proximity.normal);
+        if let Some(f) = &ce.friction[k] {
+            nm.view_mut((starts[i], col + 1), (3, 2))
+                .copy_from(&f.basis);
+        }
     }
     let (s_vv, s_vb, s_vr) = (&v * &y_v, &v * &y_b, &v * &y_r);
     let (s_bv, s_bb, s_br) = (&b * &y_v, &b * &y_b, &b * &y_r);
@@ -199,14 +205,23 @@ fn step_with(
     mat.view_mut((f0, f0), (a, a))
         .copy_from(&(&s_bb + DMatrix::from_diagonal(&c)));
     rhs_small.rows_mut(f0, a).copy_from(&(-&e - &s_br));
-    // nᵀ z + ε δλ = −(g + ελ) on each active pair
-    for (col, &(i, k)) in act.iter().enumerate() {
+    // nᵀ z + ε δλ = −(g + ελ) on each active pair; with friction, on its two rows
+    // A_s Tᵀ z + A_t δλ_t + a_n δλ_n = −F_t (Tᵀ z = δs: the slip's linearisation)
+    for &(i, k, col) in &act {
         let normal = ce.pairs[k].proximity.normal;
         for j in 0..3 {
             mat[(l0 + col, starts[i] + j)] = normal[j];
         }
         mat[(l0 + col, l0 + col)] = eps;
         rhs_small[l0 + col] = -gap(k);
+        if let Some(f) = &ce.friction[k] {
+            let a_z = f.law.a_s * f.basis.transpose();
+            let row = l0 + col + 1;
+            mat.view_mut((row, starts[i]), (2, 3)).copy_from(&a_z);
+            mat.view_mut((row, row), (2, 2)).copy_from(&f.law.a_t);
+            mat.view_mut((row, l0 + col), (2, 1)).copy_from(&f.law.a_n);
+            rhs_small.rows_mut(row, 2).copy_from(&(-f.law.residual));
+        }
     }
     let sol = if size == 0 {
         DVector::zeros(0)
@@ -224,8 +239,17 @@ fn step_with(
     // every force not solved for goes to zero (inactive pairs, and slots whose candidate
     // is gone or implied)
     let mut normal_forces: Vec<f64> = x.normal_forces.iter().map(|l| -l).collect();
-    for (col, &(_, k)) in act.iter().enumerate() {
-        normal_forces[ce.pairs[k].slot] = dl[col];
+    let mut friction_forces: Vec<Vector3<f64>> =
+        (0..x.normal_forces.len()).map(|j| -x.friction(j)).collect();
+    for &(_, k, col) in &act {
+        let slot = ce.pairs[k].slot;
+        normal_forces[slot] = dl[col];
+        if let Some(f) = &ce.friction[k] {
+            // the new λ_t = T(Tᵀλ_t + δλ_t), tangent at this normal
+            let now = x.friction(slot);
+            let lt = f.basis.transpose() * now + Vector2::new(dl[col + 1], dl[col + 2]);
+            friction_forces[slot] = f.basis * lt - now;
+        }
     }
     Ok((
         ContactState {
@@ -236,7 +260,9 @@ fn step_with(
                 boundary: None,
             },
             normal_forces,
+            friction_forces,
+            anchors: Vec::new(),
         },
-        m,
+        act.len(),
     ))
 }
