@@ -108,7 +108,7 @@ pub(crate) fn step(
 }
 
 /// The step with a given active set.
-fn step_with(
+pub(super) fn step_with(
     system: &System,
     x: &ContactState,
     ce: &ContactEval,

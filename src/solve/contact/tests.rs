@@ -155,3 +155,87 @@ fn gap_gradients_are_the_normal_through_the_point_jacobian() {
         "no contact on an element's curve: the curve Jacobian is untested"
     );
 }
+
+#[test]
+fn the_bordered_step_with_friction_is_the_newton_step_of_the_residual() {
+    // The step δx solves J δx = −F (J the generalised Jacobian of the whole residual:
+    // joints with the normal and friction forces, complementarity, Coulomb rows). Away
+    // from the kinks of min and of the projection, F is smooth along δx, so central
+    // differences (F(x + hδx) − F(x − hδx))/2h must equal −F, row by row. A plane, so
+    // that n and T are constant (the turning of T with the normal is not in the matrix).
+    for model in [ElementModel::Thin, ElementModel::ThinExtensible] {
+        let sys = system(model);
+        let mut x = state(&sys, 1);
+        x.normal_forces.iter_mut().for_each(|l| *l = 0.0);
+        // the last three elements straight: no candidate inside their curves
+        let dofs = sys.model.dofs();
+        for j in 5 * dofs..x.state.q.len() {
+            x.state.q[j] = 0.0;
+        }
+        let kin = sys.eval(&x.state, 1.0).kin;
+        let tip = kin.shape[8];
+        // the plane along the last elements' chord, the rest of the rod on its outer side
+        let d = (tip - kin.shape[6]).normalize();
+        let w = kin.shape[0] - tip;
+        let n_plane = (w - d * d.dot(&w)).normalize();
+        let plane = Obstacle::Plane {
+            point: tip - n_plane * (0.005 + 0.006),
+            normal: n_plane,
+        };
+        let env = Environment::frictionless(vec![plane], 0.005).with_friction(0.3);
+        let t = super::friction::basis(&n_plane);
+        // forces on the last three nodes (slots 2(e − 1) with one obstacle), the anchors
+        // behind their points by a small slip (stick) or a large one (slip)
+        x.friction_forces = vec![Vector3::zeros(); x.normal_forces.len()];
+        x.anchors = super::eval::slot_points(&kin, &[], 1);
+        for (e, lam, slip) in [(6, 3.0, 4e-3), (7, 4.0, 5e-2), (8, 5.0, 1e-3)] {
+            let k = 2 * (e - 1);
+            x.normal_forces[k] = lam;
+            x.friction_forces[k] = t * nalgebra::Vector2::new(0.2, -0.1);
+            x.anchors[k] = kin.shape[e] - t * nalgebra::Vector2::new(slip, 0.5 * slip);
+        }
+        let ce = evaluate(&sys, &env, &x, 1.0);
+        assert!(ce.pairs.iter().all(
+            |p| matches!(p.spot, super::pairs::Spot::Node(_)) || x.normal_forces[p.slot] == 0.0
+        ));
+        let regimes: Vec<bool> = ce
+            .friction
+            .iter()
+            .zip(&ce.pairs)
+            .filter(|(_, p)| x.normal_forces[p.slot] != 0.0)
+            .filter_map(|(f, _)| f.map(|f| f.law.a_n == nalgebra::Vector2::zeros()))
+            .collect();
+        assert!(
+            regimes.contains(&true) && regimes.contains(&false),
+            "want both stick and slip: {regimes:?}"
+        );
+        // the active set of the generalised Jacobian, {λ − κĝ > 0}
+        let (kappa, eps) = (
+            super::eval::force_scale(&sys),
+            super::eval::compliance(&sys),
+        );
+        let set: Vec<bool> = ce
+            .pairs
+            .iter()
+            .map(|p| {
+                let lam = ce.state.normal_forces[p.slot];
+                p.kept && lam - kappa * (p.gap + eps * lam) > 0.0
+            })
+            .collect();
+        let (dx, active) = super::step::step_with(&sys, &ce.state, &ce, 1.0, &set).expect("step");
+        assert!(active >= 2, "{active} active pairs");
+        let h = 1e-6;
+        let along = |a: f64| {
+            let mut y = ce.state.clone();
+            y.state.q += &dx.state.q * a;
+            for k in 0..y.normal_forces.len() {
+                y.normal_forces[k] += a * dx.normal_forces[k];
+                y.friction_forces[k] += dx.friction(k) * a;
+            }
+            evaluate(&sys, &env, &y, 1.0).scaled
+        };
+        let fd = (along(h) - along(-h)) / (2.0 * h);
+        let err = (&fd + &ce.scaled).amax() / ce.scaled.amax();
+        assert!(err < 1e-5, "{model}: relative error {err:.2e}");
+    }
+}
