@@ -104,12 +104,16 @@ pub struct ContactOutput {
     pub obstacle: usize,
     /// s \[m\], the contact's arc length from the base.
     pub arc_length: f64,
-    /// The touching point on the obstacle's surface \[m\] (the force's line passes through it
-    /// and the centreline).
+    /// The touching point on the obstacle's surface \[m\] (the normal force's line passes
+    /// through it and `rod_point`).
     pub position: [f64; 3],
+    /// The centreline point the force acts at \[m\] (`position` + r·`normal`): with
+    /// friction, moments of the contact forces are about it.
+    pub rod_point: [f64; 3],
     /// The obstacle's unit normal there, out of it towards the rod.
     pub normal: [f64; 3],
-    /// f \[N\], the force the obstacle applies to the rod.
+    /// f \[N\], the force the obstacle applies to the rod: normal, plus the friction force
+    /// when `friction` > 0.
     pub force: [f64; 3],
 }
 
@@ -155,6 +159,7 @@ impl CaseOutput {
                                 obstacle: c.obstacle,
                                 arc_length: c.arc_length,
                                 position: c.position.into(),
+                                rod_point: c.rod_point.into(),
                                 normal: c.normal.into(),
                                 force: c.force.into(),
                             })

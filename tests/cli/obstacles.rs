@@ -267,7 +267,10 @@ fn solve_reports_contacts_and_the_statics_balance_with_them() {
 }
 
 #[test]
-fn friction_is_refused_by_the_solve_until_it_is_solved() {
+fn a_case_with_friction_is_solved_within_the_cone_and_balances() {
+    // the tip pressed on the wall with μ = 0.3, cold: the continuation path from the
+    // straight rod, the tip anchored where it touched and held there by friction as the load
+    // grows (it would slide down the wall without)
     let mut case: Value = serde_json::from_str(
         &std::fs::read_to_string(format!(
             "{}/tests/data/contact-tip-on-wall.json",
@@ -278,7 +281,33 @@ fn friction_is_refused_by_the_solve_until_it_is_solved() {
     .expect("json");
     case["friction"] = json!(0.3);
     let valid = check(&case).expect("friction is a valid field");
-    let outcome = rodchain::case::solve_case(&valid, &rodchain::solve::SolveParams::default());
-    let err = outcome.result.expect_err("not solved");
-    assert!(err.to_string().contains("friction"), "{err}");
+    let params = rodchain::solve::SolveParams::default();
+    let outcome = rodchain::case::solve_case(&valid, &params);
+    let solved = outcome.result.expect("solved with friction");
+    let contacts = solved.contacts.expect("contacts");
+    assert_eq!(contacts.len(), 1, "{contacts:?}");
+    let c = contacts[0];
+    let normal = c.normal.dot(&c.force);
+    let tangential = (c.force - c.normal * normal).norm();
+    assert!(
+        normal > 0.0 && tangential <= 0.3 * normal * (1.0 + 1e-9),
+        "{c:?}"
+    );
+    assert!(
+        tangential > 1e-3 * normal,
+        "friction must act on this path: {c:?}"
+    );
+    // statics with the contact force at its centreline point
+    let s = &solved.solution;
+    let tip = s.tip.translation.vector;
+    let tip_f = s.tip_wrench.force;
+    let f = s.base_wrench.force + tip_f + c.force;
+    let base = s.shape[0].coords;
+    let m = s.base_wrench.moment
+        + s.tip_wrench.moment
+        + (tip - base).cross(&tip_f)
+        + (c.rod_point - base).cross(&c.force);
+    let scale = c.force.norm();
+    assert!(f.norm() < 1e-9 * scale, "forces {f}");
+    assert!(m.norm() < 1e-8 * scale, "moments {m}");
 }
