@@ -8,8 +8,8 @@
 //! takes the ends', `explicit`), so that the force held over rapier's substeps does not
 //! pump energy into it.
 
-use nalgebra::{Point3, Vector3};
-use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
+use nalgebra::{Isometry3, Point3, Vector3};
+use rapier3d::prelude::{CoefficientCombineRule, PhysicsWorld, Real, RigidBodyHandle};
 
 use super::contact::{nearby, ContactQuery};
 use super::convert::{na_to_vector, pose_to_na, vector_to_na};
@@ -56,6 +56,14 @@ pub(crate) fn surroundings(
             _ => o.obstacle,
         };
         env.obstacles.push(obstacle);
+        // μ of the pair, rapier's way: the rod's and the collider's, by the higher rule
+        env.obstacle_friction
+            .push(f64::from(CoefficientCombineRule::combine(
+                contact.friction as Real,
+                o.friction.0 as Real,
+                contact.friction_combine_rule,
+                o.friction.1,
+            )));
         colliders.push((o.collider, o.body));
     }
     Some(Surroundings {
@@ -77,7 +85,7 @@ pub(crate) fn solve(link: &mut RodLink, pending: &Pending) -> Option<Result<usiz
             return None;
         }
     };
-    let warm = warm_for(link, near);
+    let warm = warm_for(link, near, &pending.problem.world_from_base);
     let found = solve_with_obstacles(
         &pending.problem,
         &near.environment,
@@ -95,20 +103,42 @@ pub(crate) fn solve(link: &mut RodLink, pending: &Pending) -> Option<Result<usiz
             })
             .collect();
         let handles = near.colliders.iter().map(|(h, _)| *h).collect();
-        link.contact_warm = Some((handles, c.state));
+        // kept with its anchors and friction forces in W (the next step's B may have moved)
+        let wb = pending.problem.world_from_base;
+        let mut state = c.state;
+        state.anchors = state
+            .anchors
+            .iter()
+            .map(|a| (wb * Point3::from(*a)).coords)
+            .collect();
+        state.friction_forces = state
+            .friction_forces
+            .iter()
+            .map(|t| wb.rotation * t)
+            .collect();
+        link.contact_warm = Some((handles, state));
         let iterations = c.solution.report.iterations;
         link.solver = Solver::with_solution(c.solution);
         iterations
     }))
 }
 
-/// The last contact state carried to this step's colliders: each collider's normal forces
-/// move to its new place in the list (a collider not seen before starts at zero); a rod
-/// that touched nothing last starts from its last solution with every force zero.
-pub(crate) fn warm_for(link: &RodLink, now: &Surroundings) -> Option<ContactState> {
+/// The last contact state carried to this step's colliders: each collider's normal and
+/// friction forces move to its new place in the list (a collider not seen before starts at
+/// zero force); a rod that touched nothing last starts from its last solution with every
+/// force zero. The anchor chain (the last equilibrium's nodes and joint centres) and the
+/// friction forces were kept in W and are expressed in this step's base frame
+/// `world_from_base`: an anchor stays where it was in W (a collider that moved does not
+/// carry it along).
+pub(crate) fn warm_for(
+    link: &RodLink,
+    now: &Surroundings,
+    world_from_base: &Isometry3<f64>,
+) -> Option<ContactState> {
     let elements = link.segments;
     let m_new = now.colliders.len();
-    let mut forces = vec![0.0; 2 * elements * m_new];
+    let slots = 2 * elements * m_new;
+    let mut forces = vec![0.0; slots];
     let Some((before, state)) = link.contact_warm.as_ref() else {
         return link.solution().map(|s| ContactState {
             state: s.state.clone(),
@@ -117,6 +147,8 @@ pub(crate) fn warm_for(link: &RodLink, now: &Surroundings) -> Option<ContactStat
             anchors: Vec::new(),
         });
     };
+    let base_from_world = world_from_base.inverse();
+    let mut friction = vec![Vector3::zeros(); slots];
     let m_old = before.len();
     for (j, (c, _)) in now.colliders.iter().enumerate() {
         let Some(i) = before.iter().position(|b| b == c) else {
@@ -125,17 +157,27 @@ pub(crate) fn warm_for(link: &RodLink, now: &Surroundings) -> Option<ContactStat
         for e in 0..elements {
             for part in 0..2 {
                 let old = e * 2 * m_old + part * m_old + i;
+                let new = e * 2 * m_new + part * m_new + j;
                 if let Some(f) = state.normal_forces.get(old) {
-                    forces[e * 2 * m_new + part * m_new + j] = *f;
+                    forces[new] = *f;
+                }
+                if let Some(t) = state.friction_forces.get(old) {
+                    friction[new] = base_from_world.rotation * t;
                 }
             }
         }
     }
+    // the anchor chain, kept in W, in this step's B
+    let anchors = state
+        .anchors
+        .iter()
+        .map(|a| (base_from_world * Point3::from(*a)).coords)
+        .collect();
     Some(ContactState {
         state: state.state.clone(),
         normal_forces: forces,
-        friction_forces: Vec::new(),
-        anchors: Vec::new(),
+        friction_forces: friction,
+        anchors,
     })
 }
 

@@ -11,7 +11,8 @@
 
 use nalgebra::Vector3;
 use rapier3d::prelude::{
-    ColliderHandle, InteractionGroups, PhysicsWorld, QueryFilter, QueryFilterFlags, RigidBodyHandle,
+    CoefficientCombineRule, ColliderHandle, InteractionGroups, PhysicsWorld, QueryFilter,
+    QueryFilterFlags, RigidBodyHandle,
 };
 
 use super::convert::{na_to_vector, pose_to_na};
@@ -52,6 +53,8 @@ pub struct WorldObstacle {
     pub obstacle: Obstacle,
     /// Whether `obstacle` is the collider's own shape (not a tangent plane).
     pub exact: bool,
+    /// The collider's friction coefficient and combine rule.
+    pub friction: (f64, CoefficientCombineRule),
 }
 
 /// The colliders near a rod.
@@ -91,6 +94,7 @@ pub fn nearby(world: &PhysicsWorld, tube: &Tube, query: &ContactQuery) -> Nearby
         let world_from_shape = pose_to_na(co.position());
         let shape = co.shape();
         let body = co.parent();
+        let friction = (f64::from(co.friction()), co.friction_combine_rule());
         if let Some(obstacle) = obstacle_of(shape, &world_from_shape) {
             let exact = true;
             out.obstacles.push(WorldObstacle {
@@ -98,6 +102,7 @@ pub fn nearby(world: &PhysicsWorld, tube: &Tube, query: &ContactQuery) -> Nearby
                 body,
                 obstacle,
                 exact,
+                friction,
             });
             continue;
         }
@@ -114,6 +119,7 @@ pub fn nearby(world: &PhysicsWorld, tube: &Tube, query: &ContactQuery) -> Nearby
                 body,
                 obstacle: c.tangent_plane(),
                 exact: false,
+                friction,
             });
         }
     }

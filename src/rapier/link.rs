@@ -1,7 +1,9 @@
 //! A rod link: its description (plain data) and its state between steps.
 
 use nalgebra::Isometry3;
-use rapier3d::prelude::{ColliderHandle, ImpulseJointHandle, InteractionGroups, RigidBodyHandle};
+use rapier3d::prelude::{
+    CoefficientCombineRule, ColliderHandle, ImpulseJointHandle, InteractionGroups, RigidBodyHandle,
+};
 
 use super::error::StepError;
 use crate::contact::Environment;
@@ -214,6 +216,12 @@ pub struct RodContact {
     /// How far from the tube a collider is looked for, as a fraction of the rod's length
     /// (default 0.1): what the rod may move towards it in one step.
     pub reach: f64,
+    /// μ_rod ≥ 0, the rod's friction coefficient (default 0), combined with each collider's
+    /// by rapier's rule (`CoefficientCombineRule::combine`, the higher rule of the two wins).
+    pub friction: f64,
+    /// The rod's combine rule (default `Min`: a rod of μ_rod = 0 is frictionless against
+    /// colliders of the `Average` or `Min` rule).
+    pub friction_combine_rule: CoefficientCombineRule,
 }
 
 impl RodContact {
@@ -224,6 +232,8 @@ impl RodContact {
             radius,
             groups: InteractionGroups::all(),
             reach: 0.1,
+            friction: 0.0,
+            friction_combine_rule: CoefficientCombineRule::Min,
         }
     }
 }

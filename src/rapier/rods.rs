@@ -278,6 +278,12 @@ impl Rods {
         self.links.get(handle)
     }
 
+    /// The link of a handle, to change its description between steps (its
+    /// [`RodContact`](super::RodContact), e.g. the friction of a rod loaded from URDF).
+    pub fn get_mut(&mut self, handle: RodHandle) -> Option<&mut RodLink> {
+        self.links.get_mut(handle)
+    }
+
     /// The handle of a link by name.
     pub fn handle(&self, name: &str) -> Option<RodHandle> {
         self.names.get(name).copied()

@@ -29,9 +29,10 @@ pub struct ContactState {
     /// λ_t \[N\], the tangential (friction) force of each candidate in B, normal to the
     /// obstacle's normal there (empty: all zero).
     pub friction_forces: Vec<Vector3<f64>>,
-    /// a_c \[m\], each candidate's anchor in B: where its point was at the end of the last
-    /// solve (empty: where it is in `state`). Friction measures the slip s = Tᵀ(x_c − a_c)
-    /// from it.
+    /// The anchor chain in B \[m\]: the nodes and joint centres p₀, c₀, p₁, …, p_n of the
+    /// configuration at the end of the last solve (empty: `state`'s own at the start of the
+    /// solve). Friction measures the slip of the material point in contact,
+    /// s = Tᵀ(x_c − a_c), from where that point was in it ([`anchor_of`]).
     pub anchors: Vec<Vector3<f64>>,
 }
 
@@ -53,7 +54,7 @@ impl ContactState {
         self.normal_forces.len() == slots
             && self.state.q.len() == coordinates
             && (self.friction_forces.is_empty() || self.friction_forces.len() == slots)
-            && (self.anchors.is_empty() || self.anchors.len() == slots)
+            && (self.anchors.is_empty() || self.anchors.len() == 2 * segments + 1)
     }
 
     /// λ_t of slot k (zero when not stored).
@@ -73,30 +74,30 @@ impl ContactState {
     }
 }
 
-/// Every slot's point at a configuration: a node's position, a curve candidate's point, and
-/// for a curve slot without a candidate its element's curve at u = ½ (the anchors of a solve
-/// that starts there).
-pub(crate) fn slot_points(
-    kin: &crate::rod::chain::Kinematics,
-    pairs: &[Pair],
-    m: usize,
-) -> Vec<Vector3<f64>> {
+/// The anchor chain of a configuration: its nodes and joint centres, p₀, c₀, p₁, c₁, …, p_n
+/// (2n + 1 points, the control points of the centreline's curves).
+pub(crate) fn anchor_points(kin: &crate::rod::chain::Kinematics) -> Vec<Vector3<f64>> {
     let n = kin.shape.len() - 1;
-    let mut out = Vec::with_capacity(2 * n * m);
+    let mut out = Vec::with_capacity(2 * n + 1);
     for e in 0..n {
-        let mid =
-            kin.shape[e] * 0.25 + kin.joint_frames[e].position * 0.5 + kin.shape[e + 1] * 0.25;
-        for _ in 0..m {
-            out.push(kin.shape[e + 1]);
-        }
-        for _ in 0..m {
-            out.push(mid);
-        }
+        out.push(kin.shape[e]);
+        out.push(kin.joint_frames[e].position);
     }
-    for p in pairs {
-        out[p.slot] = p.point;
-    }
+    out.push(kin.shape[n]);
     out
+}
+
+/// a_c: where the material point of candidate `p` was in the anchor chain `anchors` (the
+/// same weights on the anchor's control points: node e → p_e; a curve at u →
+/// (1−u)² p_e + 2u(1−u) c_e + u² p_{e+1}); `p.point` itself when there is no anchor chain.
+pub(crate) fn anchor_of(anchors: &[Vector3<f64>], p: &Pair) -> Vector3<f64> {
+    match p.spot {
+        Spot::Node(e) => anchors.get(2 * e).copied().unwrap_or(p.point),
+        Spot::Curve(e, u) => match anchors.get(2 * e..2 * e + 3) {
+            Some(a) => a[0] * (1.0 - u).powi(2) + a[1] * (2.0 * u * (1.0 - u)) + a[2] * (u * u),
+            None => p.point,
+        },
+    }
 }
 
 /// κ = 3EI/L³ \[N/m\], the cantilever's tip stiffness: the scale between a force and a gap
@@ -123,8 +124,13 @@ pub(crate) fn compliance(system: &System) -> f64 {
 pub(crate) struct PairFriction {
     /// T, the tangent basis at the pair's normal.
     pub(crate) basis: Matrix3x2<f64>,
+    /// μ of its obstacle.
+    pub(crate) mu: f64,
     /// F_t and its Jacobian.
     pub(crate) law: Coulomb,
+    /// ∂(x_c − a_c)/∂u = x_u − a_u for a contact sliding along its curve (zero at a node):
+    /// the slip's share of the contact point's own motion, ∂s/∂θ ∋ Tᵀ(x_u − a_u) ∂u*/∂θ.
+    pub(crate) slide: Vector3<f64>,
 }
 
 /// The force on the rod at pair `p` of state `x`: λ_n n + T Tᵀ λ_t (only λ_t's tangential
@@ -299,7 +305,7 @@ pub(crate) fn evaluate(
             continue;
         }
         let basis = basis(&p.proximity.normal);
-        let anchor = x.anchors.get(p.slot).copied().unwrap_or(p.point);
+        let anchor = anchor_of(&x.anchors, p);
         let slip: Vector2<f64> = basis.transpose() * (p.point - anchor);
         let lambda_t: Vector2<f64> = basis.transpose() * x.friction(p.slot);
         let law = coulomb(x.normal_forces[p.slot], &lambda_t, &slip, mu, kappa, eps);
@@ -307,7 +313,29 @@ pub(crate) fn evaluate(
             scaled[t0 + 2 * p.slot + i] = law.residual[i] / (kappa * l);
             floor[t0 + 2 * p.slot + i] = factor * (1.0 + p.point.norm() / l);
         }
-        friction[index] = Some(PairFriction { basis, law });
+        let slide = match p.spot {
+            Spot::Curve(e, u) if p.sliding.is_some() => {
+                let wu = [-2.0 * (1.0 - u), 2.0 - 4.0 * u, 2.0 * u];
+                let xu: Vector3<f64> = p
+                    .points
+                    .iter()
+                    .flatten()
+                    .map(|w| w.point * w.weight_u)
+                    .sum();
+                let au: Vector3<f64> = match x.anchors.get(2 * e..2 * e + 3) {
+                    Some(a) => a[0] * wu[0] + a[1] * wu[1] + a[2] * wu[2],
+                    None => xu,
+                };
+                xu - au
+            }
+            _ => Vector3::zeros(),
+        };
+        friction[index] = Some(PairFriction {
+            basis,
+            mu,
+            law,
+            slide,
+        });
     }
     let norm = if scaled.iter().all(|v| v.is_finite()) {
         scaled.amax()

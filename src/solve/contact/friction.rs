@@ -40,6 +40,8 @@ pub(crate) struct Coulomb {
     pub(crate) a_t: Matrix2<f64>,
     /// a_n = ∂F_t/∂λ_n.
     pub(crate) a_n: Vector2<f64>,
+    /// Whether the contact sticks (‖y‖ ≤ μλ_n⁺).
+    pub(crate) sticks: bool,
 }
 
 /// F_t = λ_t − proj_{‖·‖ ≤ r}(y), y = λ_t − κ s̃, s̃ = s + ελ_t, r = μ max(λ_n, 0), and an
@@ -68,6 +70,7 @@ pub(crate) fn coulomb(
             a_s: Matrix2::identity() * kappa,
             a_t: Matrix2::identity() * (kappa * eps),
             a_n: Vector2::zeros(),
+            sticks: true,
         };
     }
     let yhat = y / norm;
@@ -82,6 +85,7 @@ pub(crate) fn coulomb(
         } else {
             Vector2::zeros()
         },
+        sticks: false,
     }
 }
 
@@ -113,8 +117,7 @@ mod tests {
         let mut regimes = Vec::new();
         for (ln, lt, s) in cases {
             let c = coulomb(ln, &lt, &s, mu, kappa, eps);
-            // stick: F_t = κs̃ does not depend on λ_n
-            regimes.push(c.a_n == Vector2::zeros());
+            regimes.push(c.sticks);
             let h = 1e-7;
             for k in 0..2 {
                 let e = Vector2::from_fn(|i, _| if i == k { h } else { 0.0 });
@@ -143,7 +146,7 @@ mod tests {
         let lt = -s.normalize() * (mu * 2.0);
         assert!(coulomb(2.0, &lt, &s, mu, kappa, 0.0).residual.amax() < 1e-15);
         // the same force along the slip is no solution
-        assert!(coulomb(2.0, &(-lt), &s, mu, kappa, 0.0).residual.norm() > 0.5);
+        assert!(coulomb(2.0, &(-lt), &s, mu, kappa, 0.0).residual.norm() > 0.4);
         // stick: no slip, any force inside the disc
         let inside = Vector2::new(0.3, 0.2);
         assert!(

@@ -13,7 +13,7 @@ use super::super::newton::{Budget, Failure};
 use super::super::params::SolveParams;
 use super::super::report::State;
 use super::super::system::{advance, System};
-use super::eval::{evaluate, slot_points, ContactEval, ContactState};
+use super::eval::{anchor_points, evaluate, ContactEval, ContactState};
 use super::step::step;
 use crate::contact::Environment;
 
@@ -50,10 +50,10 @@ fn advance_contact(x: &ContactState, dx: &ContactState, alpha: f64) -> ContactSt
     }
 }
 
-/// `x` anchored where its candidates are: every slot's anchor its point at `x`'s
-/// configuration (`eval::slot_points`), the start of the next solve's slip.
-pub(crate) fn reanchored(mut x: ContactState, ce: &ContactEval, obstacles: usize) -> ContactState {
-    x.anchors = slot_points(&ce.ev.kin, &ce.pairs, obstacles);
+/// `x` anchored at its own configuration (`eval::anchor_points`), the start of the next
+/// solve's slip.
+pub(crate) fn reanchored(mut x: ContactState, ce: &ContactEval) -> ContactState {
+    x.anchors = anchor_points(&ce.ev.kin);
     x
 }
 
@@ -66,11 +66,10 @@ pub(crate) fn newton(
     params: &SolveParams,
     budget: &mut Budget,
 ) -> Result<Reached, Failure> {
-    // the anchors: the start's own, else its candidates' points (fixed over the iteration)
+    // the anchor chain: the start's own, else its configuration (fixed over the iteration)
     let mut start = start.with_friction_stored();
-    if start.anchors.len() != start.normal_forces.len() {
-        let at = evaluate(system, env, &start, lambda);
-        start = reanchored(start, &at, env.obstacles.len());
+    if start.anchors.len() != 2 * system.segments + 1 {
+        start.anchors = anchor_points(&system.eval(&start.state, lambda).kin);
     }
     let mut ce = evaluate(system, env, &start, lambda);
     let mut x = ce.state.clone();
@@ -91,7 +90,7 @@ pub(crate) fn newton(
     for iteration in 0..=max_iterations {
         if ce.converged(params.tolerance) {
             return Ok(Reached {
-                state: reanchored(x, &ce, env.obstacles.len()),
+                state: reanchored(x, &ce),
                 eval: ce,
                 history,
                 most_active,
@@ -132,7 +131,7 @@ pub(crate) fn newton(
             None => {
                 if ce.norm <= params.stall_tolerance {
                     return Ok(Reached {
-                        state: reanchored(x, &ce, env.obstacles.len()),
+                        state: reanchored(x, &ce),
                         eval: ce,
                         history,
                         most_active,

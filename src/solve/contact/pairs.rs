@@ -237,10 +237,21 @@ pub(crate) fn pairs(
 /// The rows of V for one pair: J_x = Σ wᵢ ∂pᵢ/∂θ (3 × N; ∂pᵢ/∂θ_j = Λ(pᵢ) ξ′_j for the
 /// coordinates of the elements proximal to pᵢ), and for a sliding contact the row
 /// w = x_uᵀ H J_x + nᵀ Σ ∂wᵢ/∂u ∂pᵢ/∂θ = ∂F_u/∂θ, so that ∇²g = J_xᵀ H J_x − w wᵀ/F_uu
-/// (+ the dead-force terms of the material points pᵢ).
-pub(crate) fn pair_rows(kin: &Kinematics, pair: &Pair, dofs: usize) -> DMatrix<f64> {
+/// (+ the dead-force terms of the material points pᵢ). With `slide_rows` (a sliding pair
+/// with friction) three more: J_u = Σ ∂wᵢ/∂u ∂pᵢ/∂θ, through which the point a tangential
+/// force acts at moves along the curve, ∂(J_xᵀ f_t)/∂θ ∋ −J_uᵀ f_t wᵀ/F_uu.
+pub(crate) fn pair_rows(
+    kin: &Kinematics,
+    pair: &Pair,
+    dofs: usize,
+    slide_rows: bool,
+) -> DMatrix<f64> {
     let n = kin.columns.len();
-    let rows = if pair.sliding.is_some() { 4 } else { 3 };
+    let rows = match (pair.sliding.is_some(), slide_rows) {
+        (false, _) => 3,
+        (true, false) => 4,
+        (true, true) => 7,
+    };
     let mut j = DMatrix::zeros(rows, n);
     let mut ju = DMatrix::zeros(3, n);
     let mut xu = Vector3::zeros();
@@ -255,10 +266,13 @@ pub(crate) fn pair_rows(kin: &Kinematics, pair: &Pair, dofs: usize) -> DMatrix<f
             col_u += v * wp.weight_u;
         }
     }
-    if rows == 4 {
+    if rows >= 4 {
         let hxu = pair.proximity.hessian * xu;
         let w = hxu.transpose() * j.rows(0, 3) + pair.proximity.normal.transpose() * &ju;
         j.row_mut(3).copy_from(&w);
+    }
+    if rows == 7 {
+        j.rows_mut(4, 3).copy_from(&ju);
     }
     j
 }

@@ -91,29 +91,49 @@ pub(crate) fn step(
     let mut active: Vec<bool> = (0..ce.pairs.len())
         .map(|k| ce.pairs[k].kept && force(k) - kappa * gap(k) > 0.0)
         .collect();
+    let mut slipping: Vec<Option<Vector2<f64>>> = vec![None; ce.pairs.len()];
     let mut pass = 0;
     loop {
-        let (dx, m) = step_with(system, x, ce, lambda, &active)?;
+        let (dx, m) = step_with(system, x, ce, lambda, &active, &slipping)?;
         pass += 1;
         let negative: Vec<usize> = (0..ce.pairs.len())
             .filter(|&k| active[k] && force(k) + dx.normal_forces[ce.pairs[k].slot] < 0.0)
             .collect();
-        if negative.is_empty() || pass == PASSES {
+        // a sticking pair whose step leaves the cone: it slips, along the predicted force
+        let mut left_cone = Vec::new();
+        for (k, f) in ce.friction.iter().enumerate() {
+            let Some(f) = f else { continue };
+            if !active[k] || !f.law.sticks || slipping[k].is_some() || negative.contains(&k) {
+                continue;
+            }
+            let slot = ce.pairs[k].slot;
+            let lt: Vector2<f64> = f.basis.transpose() * (x.friction(slot) + dx.friction(slot));
+            let ln = force(k) + dx.normal_forces[slot];
+            if lt.norm() > f.mu * ln.max(0.0) * (1.0 + 1e-9) {
+                left_cone.push((k, lt / lt.norm()));
+            }
+        }
+        if (negative.is_empty() && left_cone.is_empty()) || pass == PASSES {
             return Ok((dx, m));
         }
         for k in negative {
             active[k] = false;
         }
+        for (k, direction) in left_cone {
+            slipping[k] = Some(direction);
+        }
     }
 }
 
-/// The step with a given active set.
+/// The step with a given active set; a pair with a `slipping` direction d takes the rows of
+/// slip along d, λ_t + δλ_t = μ(λ_n + δλ_n) d, in place of its law's.
 pub(super) fn step_with(
     system: &System,
     x: &ContactState,
     ce: &ContactEval,
     lambda: f64,
     active: &[bool],
+    slipping: &[Option<Vector2<f64>>],
 ) -> Result<(ContactState, usize), SingularMatrix> {
     let ev = &ce.ev;
     let n = ev.tau.len();
@@ -127,7 +147,7 @@ pub(super) fn step_with(
     // each carried pair's rows of V (J_x, and w when it slides) and where they start
     let blocks: Vec<DMatrix<f64>> = carried
         .iter()
-        .map(|&k| pair_rows(&ev.kin, &ce.pairs[k], dofs))
+        .map(|&k| pair_rows(&ev.kin, &ce.pairs[k], dofs, ce.friction[k].is_some()))
         .collect();
     let starts: Vec<usize> = blocks
         .iter()
@@ -152,10 +172,20 @@ pub(super) fn step_with(
         }
         v.rows_mut(starts[i], block.nrows()).copy_from(block);
         // D = λH on J_x's rows; −λ/F_ss on w's row (∇²g = J_xᵀHJ_x − wwᵀ/F_ss)
-        d.view_mut((starts[i], starts[i]), (3, 3))
-            .copy_from(&(p.proximity.hessian * lam));
+        // with friction, the tangential force keeps ⟂ n as n turns by H δx:
+        // δf_t = −n (H λ_t)ᵀ δx
+        let f_t = pair_force(x, p) - p.proximity.normal * lam;
+        d.view_mut((starts[i], starts[i]), (3, 3)).copy_from(
+            &(p.proximity.hessian * lam
+                - p.proximity.normal * (p.proximity.hessian * f_t).transpose()),
+        );
         if let Some(fss) = p.sliding {
             d[(starts[i] + 3, starts[i] + 3)] = -lam / fss;
+            // the tangential force's point sliding: ∂(J_xᵀ f_t)/∂θ ∋ −J_uᵀ f_t wᵀ/F_uu
+            if block.nrows() == 7 {
+                d.view_mut((starts[i] + 4, starts[i] + 3), (3, 1))
+                    .copy_from(&(f_t * (-1.0 / fss)));
+            }
         }
     }
     let mut rhs = DMatrix::zeros(n, 1 + rows + a);
@@ -214,10 +244,26 @@ pub(super) fn step_with(
         }
         mat[(l0 + col, l0 + col)] = eps;
         rhs_small[l0 + col] = -gap(k);
-        if let Some(f) = &ce.friction[k] {
+        if let (Some(f), Some(d)) = (&ce.friction[k], slipping[k]) {
+            // δλ_t − μ d δλ_n = μλ_n d − λ_t
+            let row = l0 + col + 1;
+            let lt: Vector2<f64> = f.basis.transpose() * x.friction(ce.pairs[k].slot);
+            mat.view_mut((row, row), (2, 2))
+                .copy_from(&nalgebra::Matrix2::identity());
+            mat.view_mut((row, l0 + col), (2, 1))
+                .copy_from(&(-d * f.mu));
+            rhs_small
+                .rows_mut(row, 2)
+                .copy_from(&(d * (f.mu * force(k)) - lt));
+        } else if let Some(f) = &ce.friction[k] {
             let a_z = f.law.a_s * f.basis.transpose();
             let row = l0 + col + 1;
             mat.view_mut((row, starts[i]), (2, 3)).copy_from(&a_z);
+            // a sliding contact: δs ∋ Tᵀ(x_u − a_u) δu*, δu* = −w δθ/F_uu (z's w row)
+            if let Some(fss) = ce.pairs[k].sliding {
+                let c = a_z * f.slide * (-1.0 / fss);
+                mat.view_mut((row, starts[i] + 3), (2, 1)).copy_from(&c);
+            }
             mat.view_mut((row, row), (2, 2)).copy_from(&f.law.a_t);
             mat.view_mut((row, l0 + col), (2, 1)).copy_from(&f.law.a_n);
             rhs_small.rows_mut(row, 2).copy_from(&(-f.law.residual));

@@ -84,7 +84,7 @@ fn the_contact_newton_matrix_matches_central_differences_of_the_residual() {
             if *lam == 0.0 || !pair.kept {
                 continue;
             }
-            let v = pair_rows(&ce.ev.kin, pair, dofs);
+            let v = pair_rows(&ce.ev.kin, pair, dofs, false);
             let j = v.rows(0, 3);
             k -= j.transpose() * pair.proximity.hessian * j * *lam;
             if let Some(fss) = pair.sliding {
@@ -130,7 +130,7 @@ fn gap_gradients_are_the_normal_through_the_point_jacobian() {
         if matches!(pair.spot, super::pairs::Spot::Curve(..)) {
             curves += 1;
         }
-        let v = pair_rows(&ce.ev.kin, pair, dofs);
+        let v = pair_rows(&ce.ev.kin, pair, dofs, false);
         let grad = v.rows(0, 3).transpose() * pair.proximity.normal;
         for c in 0..n {
             let (mut xp, mut xm) = (x.clone(), x.clone());
@@ -187,12 +187,12 @@ fn the_bordered_step_with_friction_is_the_newton_step_of_the_residual() {
         // forces on the last three nodes (slots 2(e − 1) with one obstacle), the anchors
         // behind their points by a small slip (stick) or a large one (slip)
         x.friction_forces = vec![Vector3::zeros(); x.normal_forces.len()];
-        x.anchors = super::eval::slot_points(&kin, &[], 1);
+        x.anchors = super::eval::anchor_points(&kin);
         for (e, lam, slip) in [(6, 3.0, 4e-3), (7, 4.0, 5e-2), (8, 5.0, 1e-3)] {
             let k = 2 * (e - 1);
             x.normal_forces[k] = lam;
             x.friction_forces[k] = t * nalgebra::Vector2::new(0.2, -0.1);
-            x.anchors[k] = kin.shape[e] - t * nalgebra::Vector2::new(slip, 0.5 * slip);
+            x.anchors[2 * e] = kin.shape[e] - t * nalgebra::Vector2::new(slip, 0.5 * slip);
         }
         let ce = evaluate(&sys, &env, &x, 1.0);
         assert!(ce.pairs.iter().all(
@@ -203,7 +203,7 @@ fn the_bordered_step_with_friction_is_the_newton_step_of_the_residual() {
             .iter()
             .zip(&ce.pairs)
             .filter(|(_, p)| x.normal_forces[p.slot] != 0.0)
-            .filter_map(|(f, _)| f.map(|f| f.law.a_n == nalgebra::Vector2::zeros()))
+            .filter_map(|(f, _)| f.map(|f| f.law.sticks))
             .collect();
         assert!(
             regimes.contains(&true) && regimes.contains(&false),
@@ -222,7 +222,9 @@ fn the_bordered_step_with_friction_is_the_newton_step_of_the_residual() {
                 p.kept && lam - kappa * (p.gap + eps * lam) > 0.0
             })
             .collect();
-        let (dx, active) = super::step::step_with(&sys, &ce.state, &ce, 1.0, &set).expect("step");
+        let (dx, active) =
+            super::step::step_with(&sys, &ce.state, &ce, 1.0, &set, &vec![None; set.len()])
+                .expect("step");
         assert!(active >= 2, "{active} active pairs");
         let h = 1e-6;
         let along = |a: f64| {

@@ -150,3 +150,99 @@ fn a_ball_lifted_off_the_rod_no_longer_feels_its_reaction() {
     assert_eq!(world.bodies[ball].user_force(), Vector::ZERO);
     assert_eq!(world.bodies[ball].user_torque(), Vector::ZERO);
 }
+
+#[test]
+fn with_friction_the_balls_reaction_is_equal_and_opposite_normal_and_tangential() {
+    // μ = min(0.5, the ball's 0.5): as the rod bends under the ball its material point at
+    // the contact is drawn towards the wall, and friction holds it, so the contact force
+    // has a tangential part; the ball (x locked as in the frictionless scene: the anchors
+    // stay in W, so a ball moving along the rod would be seen as the rod slipping) feels
+    // exactly the opposite of the rod's force, and the rod still carries its weight
+    let mut world = PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -9.81),
+        ..PhysicsWorld::default()
+    };
+    let wall = world.insert_body(RigidBodyBuilder::fixed());
+    let ball_body = RigidBodyBuilder::dynamic()
+        .translation(Vector::new(
+            BALL_X as f32,
+            0.0,
+            (0.005 + BALL_RADIUS + 1e-3) as f32,
+        ))
+        .locked_axes(
+            LockedAxes::TRANSLATION_LOCKED_X
+                | LockedAxes::TRANSLATION_LOCKED_Y
+                | LockedAxes::ROTATION_LOCKED,
+        )
+        .linear_damping(30.0)
+        .can_sleep(false);
+    let (ball, _) = world.insert(
+        ball_body,
+        ColliderBuilder::ball(BALL_RADIUS as f32).mass(BALL_MASS as f32),
+    );
+    let base = Pose::from_parts(
+        Vector::ZERO,
+        Rotation::from_axis_angle(Vector::Y, std::f32::consts::FRAC_PI_2),
+    );
+    let mut rods = Rods::new();
+    let contact = rodchain::rapier::RodContact {
+        friction: 0.5,
+        ..rodchain::rapier::RodContact::for_section(&rod().section)
+    };
+    let handle = rods
+        .insert(
+            &mut world,
+            RodLinkBuilder::free(rod(), wall)
+                .base_frame(base)
+                .weight(false)
+                .segments(30)
+                .contact(contact),
+        )
+        .expect("the rod is inserted");
+    for step in 0..600 {
+        assert_eq!(
+            rods.step(&mut world).failed,
+            0,
+            "step {step}: {:?}",
+            rods.get(handle).and_then(|l| l.last_error.clone())
+        );
+    }
+    let link = rods.get(handle).expect("the rod");
+    assert_eq!(link.contacts.len(), 1, "{:?}", link.contacts);
+    let c = link.contacts[0].contact;
+    let w = BALL_MASS * 9.81;
+    let normal = c.force.dot(&c.normal);
+    let tangential = (c.force - c.normal * normal).norm();
+    assert!(
+        tangential > 1e-3 * w && tangential <= 0.5 * normal * (1.0 + 1e-9),
+        "friction acts, within the cone: {c:?}"
+    );
+    // (measured 1.1 % over the weight: not settled to 1e-3 as without friction)
+    assert!(
+        (c.force.z + w).abs() < 2e-2 * w,
+        "the rod carries the weight: {:?}",
+        c.force
+    );
+    // equal and opposite: the ball's force is −f, its torque that of −f at the touching
+    // point about its centre
+    let on_ball = world.bodies[ball].user_force();
+    let f = nalgebra::Vector3::new(
+        f64::from(on_ball.x),
+        f64::from(on_ball.y),
+        f64::from(on_ball.z),
+    );
+    assert!((f + c.force).norm() < 1e-5 * w, "{f} vs {:?}", -c.force);
+    let centre = world.bodies[ball].translation();
+    let arm = c.position
+        - nalgebra::Vector3::new(
+            f64::from(centre.x),
+            f64::from(centre.y),
+            f64::from(centre.z),
+        );
+    let torque = world.bodies[ball].user_torque();
+    let expected = arm.cross(&-c.force);
+    assert!(
+        (f64::from(torque.y) - expected.y).abs() < 1e-4 * w * BALL_RADIUS,
+        "torque {torque:?} vs {expected}"
+    );
+}
