@@ -1,11 +1,12 @@
 //! Loads `urdf/contact_finger.urdf` (a flexible finger on a revolute knuckle above a table)
 //! and presses the finger onto the table and lifts it again, over and over, headless.
 //!
-//! `cargo run --release --example contact_finger [-- --steps N] [--plot FILE.svg]` (default
+//! `cargo run --release --example contact_finger [-- --steps N] [--friction MU] [--plot FILE.svg]` (default
 //! 2400 steps of 1/60 s, ten presses): the knuckle's target follows θ(t) = 0.75·(1 − cos(2πt/4 s))/2 rad;
 //! the straight finger would reach the table at 0.524 rad, so for about half of each press
-//! it lies bent on the table, its tip sliding outwards and back (frictionless contact,
-//! `docs/contact.md`). A table row every 0.5 s (the knuckle's angle and motor torque, the
+//! it lies bent on the table, its tip sliding outwards and back (frictionless contact by
+//! default; `--friction MU` gives the finger μ_rod = MU, combined with the table's 0.5 by
+//! the rod's rule `Min`, `docs/contact.md`). A table row every 0.5 s (the knuckle's angle and motor torque, the
 //! finger's contacts and the table's upward force on it, the tip, the solve's iterations),
 //! then a summary with the failed rod steps (exit code 1 if any). `--plot` draws the finger,
 //! its hub and the table's top at four times of the first press, each contact force as a
@@ -24,13 +25,17 @@ use shipped::load_shipped;
 fn main() {
     let mut steps = 2400_usize;
     let mut plot = None;
+    let mut friction = 0.0_f64;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match (a.as_str(), args.next()) {
             ("--steps", Some(n)) if n.parse::<usize>().is_ok() => steps = n.parse().unwrap_or(0),
             ("--plot", Some(file)) => plot = Some(file),
+            ("--friction", Some(mu)) if mu.parse::<f64>().is_ok_and(|m| m >= 0.0) => {
+                friction = mu.parse().unwrap_or(0.0);
+            }
             _ => {
-                eprintln!("usage: contact_finger [--steps N] [--plot FILE.svg]");
+                eprintln!("usage: contact_finger [--steps N] [--friction MU] [--plot FILE.svg]");
                 std::process::exit(2);
             }
         }
@@ -39,6 +44,13 @@ fn main() {
     let snapshots = [0.75, 1.25, 2.0, 3.0];
     let mut drawn: Vec<draw::Line> = Vec::new();
     let (mut world, mut rods, scene) = load_shipped("contact_finger.urdf", 32, 8);
+    if let Some(c) = rods
+        .handle("finger")
+        .and_then(|h| rods.get_mut(h))
+        .and_then(|l| l.desc.contact.as_mut())
+    {
+        c.friction = friction;
+    }
     let dt = f64::from(world.integration_parameters.dt);
     println!("| t (s) | knuckle (rad) | motor torque (N·m) | contacts | table force (N) | tip x (m) | tip z (m) | iterations |");
     println!("|---:|---:|---:|---:|---:|---:|---:|---:|");

@@ -1,17 +1,21 @@
-//! Equilibrium with unilateral contact: the rod's centreline kept out of rigid obstacles, the
-//! normal forces found with the configuration by a semismooth Newton iteration whose
-//! contact rows are bordered onto the structured O(N) solve (`docs/contact.md`).
+//! Equilibrium with unilateral contact and Coulomb friction: the rod's centreline kept out
+//! of rigid obstacles, the normal and tangential forces found with the configuration by a
+//! semismooth Newton iteration whose contact rows are bordered onto the structured O(N)
+//! solve (`docs/contact.md`).
 //!
 //! | symbol | identifier |
 //! |---|---|
 //! | g_c ≥ 0, λ_c ≥ 0, λ_c g_c = 0 (per edge–obstacle pair c) | [`ContactState::normal_forces`], `pairs::Pair::gap` |
 //! | min(λ_c, κ g_c) = 0, κ = 3EI/L³ | `eval::evaluate` |
 //! | the active set A = {λ − κg > 0} and the bordered step | `step::step` |
-//! | f_c = λ_c n_c at the edge's closest point x_c, in W | [`ContactForce`] |
+//! | F_t = λ_t − proj_{μλ_n⁺}(λ_t − κ s̃), s = Tᵀ(x_c − a_c) \[contact.md §2a\] | `friction::coulomb`, `eval::evaluate` |
+//! | f_c = λ_c n_c + λ_t,c at the centreline point x_c, in W | [`ContactForce`] |
 //!
 //! The path to an equilibrium: from a warm [`ContactState`], the iteration at the full
 //! load; otherwise (or when that fails) load continuation from the straight rod, the step
-//! in λ halved on failure and doubled on success. A held tip is tied to its target by the
+//! in λ halved on failure and doubled on success. Friction's anchors (the chain slip is
+//! measured from) are the start's configuration: the warm state's, or each continuation
+//! step's predecessor, and every converged state is re-anchored at itself. A held tip is tied to its target by the
 //! continuation spring below λ = 1 as in the plain solve. Guides are not supported with
 //! obstacles. Stability is not assessed with obstacles (the reduced Hessian of a
 //! complementarity problem is not what `solve::stability` counts): the report says so.

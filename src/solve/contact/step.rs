@@ -19,6 +19,11 @@
 //! ```
 //!
 //! S_XY = X Y_Y. The dense system has ≤ 4|S| + |A| + a unknowns: O(N·|S| + |S|³) per step.
+//!
+//! With friction \[contact.md §2a\] an active pair's force unknowns are δλ_n and δλ_t (N's
+//! columns n and T), its rows gain A_s Tᵀ z + A_t δλ_t + a_n δλ_n = −F_t, and D gains
+//! −n (Hλ_t)ᵀ on its J_x rows and, sliding along its curve, −λ_t/F_uu from three J_u rows to
+//! its w row.
 
 use nalgebra::{DMatrix, DVector, Matrix3x6, Vector2, Vector3, Vector6};
 
