@@ -32,7 +32,8 @@ pub struct ContactState {
     /// The anchor chain in B \[m\]: the nodes and joint centres p₀, c₀, p₁, …, p_n of the
     /// configuration at the end of the last solve (empty: `state`'s own at the start of the
     /// solve). Friction measures the slip of the material point in contact,
-    /// s = Tᵀ(x_c − a_c), from where that point was in it ([`anchor_of`]).
+    /// s = Tᵀ(x_c − a_c), from where that point was in it (the same curve weights on the
+    /// anchor chain's control points, `docs/contact.md` §2a).
     pub anchors: Vec<Vector3<f64>>,
 }
 
