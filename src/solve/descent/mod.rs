@@ -120,6 +120,33 @@ pub(crate) fn minimize_spring(
     with_block_size!(system.model, D => descend::<D>(&objective, start, params, budget))
 }
 
+/// [`minimize_spring`] with the spring's position stiffness along the unit vector `axis`
+/// (in B) raised to `weight` \[N/m\] (a tension stage: `cold::stretch`).
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the spring's scale, axis and stiffness besides minimize_spring's own"
+)]
+pub(crate) fn minimize_tensioned(
+    system: &System,
+    c: f64,
+    axis: &nalgebra::Vector3<f64>,
+    weight: f64,
+    shift: Option<&nalgebra::Vector6<f64>>,
+    in_plane: bool,
+    start: State,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<Converged, Failure> {
+    let Some(mut objective) = Objective::penalised(system, c, shift) else {
+        return minimize_within(system, 1.0, in_plane, start, params, budget);
+    };
+    objective = objective.stiffened_along(axis, weight);
+    if in_plane {
+        objective = objective.in_plane();
+    }
+    with_block_size!(system.model, D => descend::<D>(&objective, start, params, budget))
+}
+
 fn descend<const D: usize>(
     objective: &Objective,
     start: State,

@@ -28,8 +28,9 @@ use crate::math::so3;
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Spring {
     target: Target,
-    /// W_p \[N/m\] per axis of B.
-    position: Vector3<f64>,
+    /// W_p \[N/m\], symmetric positive definite, in B's axes (isotropic, but stiffer along
+    /// the chord for a stretched rod: [`Objective::stiffened_along`]).
+    position: Matrix3<f64>,
     /// W_r \[N·m/rad\] per axis of the tip frame; zero for a pin.
     rotation: Vector3<f64>,
     /// f₀ \[N\] (B axes): the force the spring carries at e = 0 (augmented Lagrangian).
@@ -101,11 +102,11 @@ impl Objective {
             ),
             _ => return None,
         };
-        let position = Vector3::new(
+        let position = Matrix3::from_diagonal(&Vector3::new(
             inverse(compliance[3]),
             inverse(compliance[4]),
             inverse(compliance[5]),
-        );
+        ));
         let (force, couple) = match shift {
             Some(w) => {
                 let f: Vector3<f64> = w.fixed_rows::<3>(3).into();
@@ -141,6 +142,19 @@ impl Objective {
             lambda: 1.0,
             in_plane: false,
         })
+    }
+
+    /// The same objective with the spring's position stiffness along the unit vector `u` (in
+    /// B) set to `weight` \[N/m\], the other directions kept:
+    /// W_p ← W_p + (w − uᵀW_pu) uuᵀ. A rod stretched between its held ends (a tensioned
+    /// beam) is as stiff along its chord as EA/L, ~(EA L²/3EI) times its lateral stiffness,
+    /// which the isotropic spring of the bending scale cannot reach (`cold::tension_stage`).
+    pub(crate) fn stiffened_along(mut self, u: &Vector3<f64>, weight: f64) -> Self {
+        if let Some(spring) = &mut self.spring {
+            let along = u.dot(&(spring.position * u));
+            spring.position += u * u.transpose() * (weight - along);
+        }
+        self
     }
 
     /// The same objective with its steps kept in B's x–z plane.
@@ -189,7 +203,7 @@ impl Objective {
         if let Some(spring) = &self.spring {
             let tip = ev.kin.tip;
             let e_p = tip.position - spring.target.position;
-            let force = spring.force - spring.position.component_mul(&e_p);
+            let force = spring.force - spring.position * e_p;
             let planar = self.free.model.is_planar() || self.in_plane;
             let e_r = match (spring.target.rotation_vector, planar) {
                 // a chain in its plane has the tip angle Σθ (the joints' angles about y),
@@ -210,7 +224,7 @@ impl Objective {
             let couple = tip.rotation * couple_tip;
             let wrench = crate::math::se3::stack(&(couple + tip.position.cross(&force)), &force);
             ev.add_tip_wrench(&wrench, &x.q, self.free.segments);
-            energy += 0.5 * e_p.dot(&spring.position.component_mul(&e_p)) - spring.force.dot(&e_p)
+            energy += 0.5 * e_p.dot(&(spring.position * e_p)) - spring.force.dot(&e_p)
                 + 0.5 * e_r.dot(&spring.rotation.component_mul(&e_r))
                 - spring.couple.dot(&e_r);
             rotation_error = e_r;
@@ -249,21 +263,17 @@ impl Objective {
         let terms = joint::rotation_terms(e_r, &u, &Matrix3::from_diagonal(&spring.rotation));
         add_rotation_block::<D>(model, &mut h.tri.diagonal[last], &terms.bb);
         tip_jacobian::<D>(&ev.chain, &ev.kin, q, jacobian);
-        let axes: &[usize] = if model.is_planar() {
-            &[0, 2]
-        } else {
-            &[0, 1, 2]
-        };
-        let mut weights = [0.0; 3];
-        for (r, &axis) in axes.iter().enumerate() {
-            weights[r] = spring.position[axis];
-        }
-        h.set_low_rank(axes.len(), q.len(), weights);
-        for (r, &axis) in axes.iter().enumerate() {
+        // A_pᵀW_pA_p = Σ_r w_r (v_rᵀA_p)ᵀ(v_rᵀA_p), W_p = Σ_r w_r v_r v_rᵀ its eigenvectors
+        // (a planar chain's tip moves in x–z: the 2 × 2 part)
+        let (weights, directions) = spring_axes(&spring.position, model.is_planar());
+        let rank = if model.is_planar() { 2 } else { 3 };
+        h.set_low_rank(rank, q.len(), weights);
+        for (r, v) in directions.iter().take(rank).enumerate() {
             let row = &mut h.rows[r];
             for (e, block) in jacobian.iter().enumerate() {
                 for c in 0..D {
-                    row[e * D + c] = block[(3 + axis, c)];
+                    row[e * D + c] =
+                        v.x * block[(3, c)] + v.y * block[(4, c)] + v.z * block[(5, c)];
                 }
             }
         }
@@ -299,4 +309,40 @@ impl Objective {
             }
         }
     }
+}
+
+/// The eigenvalues and unit eigenvectors of a spring's position stiffness W_p (symmetric,
+/// B axes); for a planar chain those of its x–z part, the first two.
+fn spring_axes(w: &Matrix3<f64>, planar: bool) -> ([f64; 3], [Vector3<f64>; 3]) {
+    let axes = [Vector3::x(), Vector3::y(), Vector3::z()];
+    if (0..3).all(|i| (0..3).all(|j| i == j || w[(i, j)] == 0.0)) {
+        // B's axes themselves (the isotropic spring of every stage but a tension stage)
+        return if planar {
+            ([w[(0, 0)], w[(2, 2)], 0.0], [axes[0], axes[2], axes[1]])
+        } else {
+            ([w[(0, 0)], w[(1, 1)], w[(2, 2)]], axes)
+        };
+    }
+    if planar {
+        let eigen =
+            nalgebra::Matrix2::new(w[(0, 0)], w[(0, 2)], w[(2, 0)], w[(2, 2)]).symmetric_eigen();
+        let axis = |i: usize| {
+            let v = eigen.eigenvectors.column(i);
+            Vector3::new(v[0], 0.0, v[1])
+        };
+        return (
+            [eigen.eigenvalues[0], eigen.eigenvalues[1], 0.0],
+            [axis(0), axis(1), Vector3::y()],
+        );
+    }
+    let eigen = w.symmetric_eigen();
+    let axis = |i: usize| Vector3::from(eigen.eigenvectors.column(i));
+    (
+        [
+            eigen.eigenvalues[0],
+            eigen.eigenvalues[1],
+            eigen.eigenvalues[2],
+        ],
+        [axis(0), axis(1), axis(2)],
+    )
 }
