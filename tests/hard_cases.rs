@@ -24,3 +24,5 @@ mod large_loads;
 mod shortening;
 #[path = "hard_cases/snap.rs"]
 mod snap;
+#[path = "hard_cases/stretched.rs"]
+mod stretched;

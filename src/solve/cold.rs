@@ -18,6 +18,7 @@ use super::params::SolveParams;
 use super::report::Stability;
 use super::report::State;
 use super::stability::{assess, lowest_direction, seek_stable_branch, AMPLITUDES};
+use super::stretch::{stretch, stretched_chord};
 use super::system::{advance, Kind, System, Target};
 
 /// The compliance scales c of the spring stages of a held tip (1: the spring as stiff as
@@ -191,6 +192,16 @@ fn penalised(
             .ok()?
             .state;
         errors.push(system.tip_error(&x));
+    }
+    // a rod stretched between its held ends (a tensioned beam: an S-bend between offset
+    // parallel clamps) is left by the springs above with its tip short along the chord and
+    // nearly no tension: the stages of `stretch` carry it to the tension the target needs
+    // (`solve::stretch`)
+    if let Some(axis) = stretched_chord(system, &x) {
+        if let Some((found, stages)) = stretch(system, &x, c, &axis, in_plane, params, budget) {
+            x = found;
+            extra += stages;
+        }
     }
     let steps = turning.len() + scales.len() + extra + 1;
     match newton(system, 1.0, x.clone(), params, budget) {

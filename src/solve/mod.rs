@@ -31,6 +31,7 @@ pub mod richardson;
 mod setup;
 mod solver;
 mod stability;
+mod stretch;
 pub(crate) mod structured;
 mod system;
 pub(crate) mod tangent;
