@@ -119,9 +119,9 @@ fn approach(
 /// scale c′ = [`STRETCH_SCALE`] (EA/(c′L) along u), shifted to carry the last stage's
 /// reaction at the target (an augmented Lagrangian, §4.4), until the exact problem's
 /// residual test passes (at most [`STRETCH_STAGES`] stages). Each stage cuts the tip's error
-/// by the ratio of the rod's stiffness to the spring's in each direction (the tensioned rod
-/// is stiffer sideways than 3EI/L³, by ~T·L²/EI, hence c′ ≪ c), and is solved only to 1e-3
-/// of the residual it starts from.
+/// by the ratio of the rod's stiffness to the spring's in each direction (so the spring's
+/// bending scale is shrunk by the tension: sideways a tensioned rod is stiffer than 3EI/L³
+/// by ~T·L²/3EI), and is solved only to 1e-3 of the residual it starts from.
 fn multipliers(
     system: &System,
     mut x: State,
@@ -144,9 +144,16 @@ fn multipliers(
         };
         let params = &stage;
         let shift = x.reaction;
+        // sideways the tensioned rod is as stiff as 3EI/L³ + T/L (a string's T/L): the
+        // spring's bending scale shrinks by that ratio, so that a stage cuts the lateral
+        // error by ~c′ too (with 3EI/(c′L³) alone, by 0.08 a stage at the carriages' 600 N)
+        let ei = reference_bending(system);
+        let tension = shift.fixed_rows::<3>(3).dot(axis).max(0.0);
+        let lateral = 3.0 * ei / (l * l * l);
+        let scale = c * lateral / (lateral + tension / l);
         x = minimize_tensioned(
             system,
-            c,
+            scale,
             axis,
             ea / (c * l),
             Some(&shift),
