@@ -176,3 +176,40 @@ fn stretched_s_bends_converge_cold_against_the_tensioned_beam_and_the_shooting()
     }
     println!("{rows:?}");
 }
+
+/// The carriages' clamps as a `rodchain solve` problem (the pose the scene's step target
+/// reached: 0.3 m apart along the axis, 24.6 mm aside, parallel), from the straight rod with
+/// and without the rod's weight: before `solve::stretch` the weightless one diverged after
+/// 400 iterations and the heavy one took 256; now each takes at most 40. Checked against
+/// the linear tensioned beam at the solution's own tension (small slopes: 2 %).
+#[test]
+fn the_carriages_clamps_solve_cold_in_a_bounded_number_of_iterations() {
+    let rod = paper_rod(0.3, 1900.0);
+    let d = 0.024_604_427;
+    let tip = TipCondition::Pose(Isometry3::from_parts(
+        Translation3::new(d, 0.0, 0.3),
+        UnitQuaternion::identity(),
+    ));
+    let ei = rod.bending_stiffness_y();
+    for gravity in [Vector3::zeros(), Vector3::new(0.0, 0.0, -9.81)] {
+        let mut problem = Problem::new(rod, ElementModel::ThinExtensible, 50, tip);
+        problem.gravity = gravity;
+        let s = solve(&problem, &SolveParams::default(), None)
+            .unwrap_or_else(|e| panic!("gravity {gravity:?}: {e}"));
+        let (lateral, tension) = (s.tip_wrench.force.x, s.tip_wrench.force.z);
+        let linear = lateral_force(0.3, ei, tension, d);
+        println!(
+            "carriages' clamps, gravity {:?}: {} iterations, T = {tension:.1} N, F_x = {lateral:.3} N (linear beam {linear:.3})",
+            gravity.z, s.report.iterations
+        );
+        assert!(
+            s.report.iterations <= 40,
+            "gravity {gravity:?}: {} iterations",
+            s.report.iterations
+        );
+        assert!(
+            (lateral - linear).abs() < 2e-2 * linear,
+            "gravity {gravity:?}: lateral force {lateral} N, the linear beam's {linear} N"
+        );
+    }
+}
