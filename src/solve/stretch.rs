@@ -27,10 +27,18 @@ use super::descent::minimize_tensioned;
 use super::newton::{newton_in, Budget, Converged, Workspace};
 use super::params::SolveParams;
 use super::report::State;
-use super::system::{Kind, System};
+use super::system::{Eval, Kind, System};
 
 /// The compliance scale of the augmented-Lagrangian stages of [`stretch`].
 const STRETCH_SCALE: f64 = 2e-4;
+
+/// The residual the multipliers can attain: the stiff chord spring's force carries the
+/// rounding of the tip position times EA/(c′L) (~1e-7 N at the carriages' 600 N), which a
+/// descent stage cannot resolve below a scaled residual of ~1e-10 to 5e-10 (measured: below
+/// that a stage may wander for its 25 iterations). Like a Newton step below rounding
+/// (`docs/solver.md` §6), a state within it is accepted, if within
+/// [`SolveParams::stall_tolerance`] too.
+const STRETCH_FLOOR: f64 = 1e-9;
 
 /// The most augmented-Lagrangian stages [`stretch`] takes.
 const STRETCH_STAGES: usize = 12;
@@ -107,7 +115,7 @@ fn approach(
     }
     let x = multipliers(system, x, axis, in_plane, params, budget)?;
     let ev = system.eval(&x, 1.0);
-    ev.converged(params.tolerance).then(|| Converged {
+    attained(&ev, params).then(|| Converged {
         state: x,
         iterations: budget.used - used,
         history: vec![ev.norm],
@@ -134,12 +142,15 @@ fn multipliers(
     let c = STRETCH_SCALE;
     for _ in 0..STRETCH_STAGES {
         let exact = system.eval(&x, 1.0);
-        if exact.converged(params.tolerance) {
+        if attained(&exact, params) {
             return Some(x);
         }
         // a stage cuts the exact residual by ~1e-2: it need not be solved much finer
         let stage = SolveParams {
-            tolerance: params.tolerance.max(1e-3 * exact.norm),
+            tolerance: params
+                .tolerance
+                .max(1e-3 * exact.norm)
+                .max(STRETCH_FLOOR.min(params.stall_tolerance)),
             ..*params
         };
         let params = &stage;
@@ -267,12 +278,19 @@ pub(crate) fn polish(
     let axis = target.normalize();
     let x = multipliers(system, warm.clone(), &axis, in_plane, params, budget)?;
     let ev = system.eval(&x, 1.0);
-    ev.converged(params.tolerance).then(|| Converged {
+    attained(&ev, params).then(|| Converged {
         state: x,
         iterations: budget.used - used,
         history: vec![ev.norm],
         residual: ev.norm,
     })
+}
+
+/// Whether the exact problem's evaluation passes its residual test, or lies within the
+/// multipliers' attainable accuracy ([`STRETCH_FLOOR`], at most the stall tolerance).
+fn attained(ev: &Eval, params: &SolveParams) -> bool {
+    ev.converged(params.tolerance)
+        || (ev.norm.is_finite() && ev.norm <= STRETCH_FLOOR.min(params.stall_tolerance))
 }
 
 fn reference_bending(system: &System) -> f64 {

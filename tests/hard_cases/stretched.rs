@@ -213,3 +213,49 @@ fn the_carriages_clamps_solve_cold_in_a_bounded_number_of_iterations() {
         );
     }
 }
+
+/// `rodchain simulate` of the carriages with the step target that failed in 513 of 600 rod
+/// steps: every step converges, and the settled rod's lateral force balances the motors'
+/// springs, k·(target − q) on each carriage (statics; rapier's f32 poses: 1e-3 relative).
+/// Not yet met: 3 of the 600 steps still run out of the 30 iterations a step may spend
+/// (each recovers in the next step), so the test is ignored until they do.
+#[test]
+#[ignore = "3 of 600 steps still spend more than the step budget of 30 iterations"]
+fn the_carriages_after_a_step_target_converge_at_every_step() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/limits/carriages.urdf"
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rodchain"))
+        .args([
+            "simulate", file, "--steps", "600", "--target", "jb=0.05", "--target", "ja=-0.03",
+        ])
+        .output()
+        .expect("the rodchain binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    println!("{stderr}");
+    assert_eq!(out.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains("converged at every step"), "{stderr}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let last: serde_json::Value = stdout
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .rfind(|v| v.get("step").is_some())
+        .expect("a step record");
+    let force = last["rods"][0]["tip_force"][0].as_f64().expect("tip force");
+    let joint = |name: &str| {
+        last["joints"]
+            .as_array()
+            .and_then(|j| j.iter().find(|j| j["name"] == name))
+            .and_then(|j| j["position"].as_f64())
+            .expect("joint position")
+    };
+    let (qa, qb) = (joint("ja"), joint("jb"));
+    let k = 2000.0;
+    for (spring, what) in [(k * (0.05 - qb), "B"), (k * (qa + 0.03), "A")] {
+        assert!(
+            (force.abs() - spring.abs()).abs() < 1e-3 * spring.abs(),
+            "carriage {what}: the rod's lateral force {force} N, the motor's spring {spring} N"
+        );
+    }
+}
