@@ -130,8 +130,8 @@ fn targets_beyond_reach_are_unreachable_for_every_model() {
 /// failed Newton iteration once judged its restarts by the caller's switch and so accepted
 /// none with it off. Checked against the tensioned beam between guided ends,
 /// F = T·d·k / (kL − 2 tanh(kL/2)), k² = T/EI (T the rod's own axial force; small slopes, so
-/// to 2 %). Such a stretched S-bend is near the edge of the cold path's budget: the same
-/// clamps without the rod's weight take all 400 iterations (docs/limits.md).
+/// to 2 %). Such a stretched S-bend once took 256 iterations from cold, and all 400 without
+/// the rod's weight; `solve::stretch` now takes 24 and 28 (`stretched.rs`).
 #[test]
 fn a_stretched_s_bend_solves_with_the_stability_assessment_off_too() {
     // the pose a rapier scene reached (tests/data/limits/carriages.urdf), its weight along it
