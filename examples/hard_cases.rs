@@ -322,6 +322,32 @@ fn main() {
         check: Box::new(move |s| ("effective length (m)".into(), guided, s.state.length)),
         reference: "guided-elastica shooting",
     });
+    // A stretched S-bend (the rod between two carriages): parallel clamps 6 mm aside,
+    // stretched 0.3 %; a tensioned beam whose bending is a boundary layer √(EI/T) wide at
+    // each end. The linear tensioned beam between clamped ends, at the tension solved, gives
+    // the lateral force F = T·k·d / (kL − 2 tanh(kL/2)), k = √(T/EI).
+    let taut = glass(0.3);
+    let ei_taut = taut.bending_stiffness_y();
+    rows.push(Row {
+        case: "stretched S-bend: clamps 2 % of L aside, 0.3 % strain",
+        problem: Problem::new(
+            taut,
+            ElementModel::ThinExtensible,
+            50,
+            pose(Vector3::new(0.006, 0.0, 0.3009), 0.0),
+        ),
+        check: Box::new(move |s| {
+            let (t, d, l) = (s.tip_wrench.force.z, 0.006, 0.3);
+            let k = (t.abs() / ei_taut).sqrt();
+            let linear = t * d * k / (k * l - 2.0 * (0.5 * k * l).tanh());
+            (
+                "lateral force (N)".into(),
+                linear.abs(),
+                s.tip_wrench.force.x.abs(),
+            )
+        }),
+        reference: "linear tensioned beam (at the tension solved)",
+    });
     rows.push(Row {
         case: "twist 2 turns, tip held at L",
         problem: Problem::new(
