@@ -165,7 +165,9 @@ impl Solver {
             }
         }
         let ws = &mut *self.work;
-        system.eval_into(&solution.state, 1.0, &mut ws.ev);
+        // the last solve's final evaluation is at this state: its joint rows stand unless
+        // the loads changed (the ends moved relative to gravity), only the target is new
+        system.eval_reusing(&solution.state, 1.0, &mut ws.ev);
         if !ws.ev.converged(params.tolerance) {
             return Kept::Evaluated;
         }

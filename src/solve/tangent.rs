@@ -100,22 +100,30 @@ impl Tangent {
     ) {
         let follower = loads.follower;
         let follower_active = follower.iter().any(|v| *v != 0.0);
-        self.blocks.clear();
-        self.blocks.extend(kin.blocks.iter().map(|block| {
+        // each block written in place (a block is ~800 bytes: built aside and moved in, it
+        // was a copy per block)
+        self.blocks.resize_with(kin.blocks.len(), || BlockTangent {
+            start: 0,
+            dim: 0,
+            diag: Matrix3::identity(),
+            cols: Matrix6x3::zeros(),
+            lower_row: Matrix6x3::zeros(),
+            upper_row: SMatrix::zeros(),
+            upper_col: SMatrix::zeros(),
+        });
+        for (t, block) in self.blocks.iter_mut().zip(kin.blocks.iter()) {
             let e = block.element;
             let f_total = loads.joint_wrench(e);
             let f_dead = f_total - follower;
             let g = &loads.dead_gradient[e];
             let dim = block.dim();
-            let mut t = BlockTangent {
-                start: block.start,
-                dim,
-                diag: Matrix3::identity(),
-                cols: Matrix6x3::zeros(),
-                lower_row: Matrix6x3::zeros(),
-                upper_row: SMatrix::zeros(),
-                upper_col: SMatrix::zeros(),
-            };
+            t.start = block.start;
+            t.dim = dim;
+            t.diag = Matrix3::identity();
+            t.cols.fill(0.0);
+            t.lower_row.fill(0.0);
+            t.upper_row.fill(0.0);
+            t.upper_col.fill(0.0);
             let mut gx = [Vector3::zeros(); 3];
             for (i, gxi) in gx.iter_mut().enumerate().take(dim) {
                 let xi = kin.columns[block.start + i];
@@ -159,8 +167,7 @@ impl Tangent {
                 let mu = frame.rotation.transpose() * (m - frame.position.cross(&f));
                 t.diag -= so3::left_jacobian_t_derivative(&kin.rotation_vectors[e], &mu);
             }
-            t
-        }));
+        }
         let dead = loads
             .dead_gradient
             .iter()

@@ -4,7 +4,6 @@ use nalgebra::{DVector, Matrix3, Vector3, Vector6};
 
 use super::super::loads::{LoadState, Loads};
 use super::super::report::State;
-use super::super::tangent::joint_residual_into;
 use super::{active_components, Kind, System, Target};
 use crate::math::se3;
 use crate::rod::chain::{Frame, Kinematics};
@@ -28,6 +27,14 @@ pub(crate) struct Eval {
     /// Per row of `scaled`: the rounding error its evaluation can carry (see
     /// [`rounding_floor`]); Newton cannot drive a row below it.
     pub(crate) floor: DVector<f64>,
+    /// The joint coordinates q evaluated at (with `chain`'s length and `loads`, what the
+    /// joint rows depend on).
+    q: DVector<f64>,
+    /// ‖·‖∞ of the joint rows of `scaled` (∞ when one is not finite).
+    joint_norm: f64,
+    /// Whether the joint rows are those of `System::eval_into` at (`q`, `chain`, `loads`),
+    /// unchanged since (cleared by [`Eval::add_tip_wrench`]).
+    reusable: bool,
 }
 
 /// The safety factor on the rounding-error bounds of the residual rows: the rows are sums of
@@ -83,6 +90,9 @@ impl Default for Eval {
             scaled: DVector::zeros(0),
             norm: f64::INFINITY,
             floor: DVector::zeros(0),
+            q: DVector::zeros(0),
+            joint_norm: f64::INFINITY,
+            reusable: false,
         }
     }
 }
@@ -93,6 +103,7 @@ impl Eval {
     /// its rounding floor follow. (The continuation spring of energy descent is such a
     /// wrench, known only once the tip pose is.)
     pub(crate) fn add_tip_wrench(&mut self, w: &Vector6<f64>, q: &DVector<f64>, elements: usize) {
+        self.reusable = false;
         self.loads.spatial_wrench += w;
         self.load_state.tip += w;
         for (i, column) in self.kin.columns.iter().enumerate() {
@@ -163,11 +174,32 @@ impl System {
     }
 
     /// [`System::eval`] into `out`, reusing its storage (no allocation once it has this
-    /// system's size).
+    /// system's size); the joint stiffnesses are kept when `out` was evaluated on the same
+    /// chain.
     pub(crate) fn eval_into(&self, x: &State, lambda: f64, out: &mut Eval) {
-        let chain = self.chain(x.length);
-        chain.stiffness_into(&mut out.stiffness, &mut out.stiffness_dl);
-        chain.forward_into(&x.q, &mut out.kin);
+        let (loads, target) = self.loads_at(x, lambda);
+        self.eval_joints(x, loads, out);
+        self.eval_constraint(x, lambda, target, out);
+    }
+
+    /// [`System::eval_into`], the joint rows kept when `out` already holds them at x's q and
+    /// length under the same loads (kinematics, τ and its rounding floor depend on nothing
+    /// else): then only the constraint rows are evaluated, against this system's target. A
+    /// warm engine step re-reads the last step's final evaluation this way, its ends moved
+    /// but its shape not yet.
+    pub(crate) fn eval_reusing(&self, x: &State, lambda: f64, out: &mut Eval) {
+        let (loads, target) = self.loads_at(x, lambda);
+        let same =
+            out.reusable && out.chain == self.chain(x.length) && out.loads == loads && out.q == x.q;
+        if !same {
+            self.eval_joints(x, loads, out);
+        }
+        self.eval_constraint(x, lambda, target, out);
+    }
+
+    /// The loads on the chain at x and λ (a held tip's reaction among them) and the target
+    /// of a held tip.
+    fn loads_at(&self, x: &State, lambda: f64) -> (Loads, Option<Target>) {
         let scaled_loads = self.loads.scaled(lambda);
         let mut loads = Loads {
             gravity: scaled_loads.gravity,
@@ -190,46 +222,86 @@ impl System {
                 });
             }
         }
+        (loads, target)
+    }
+
+    /// The joint rows: kinematics, τ = K_θθ − [ξ′_kᵀF_k]_k, τ_i/k_i and their rounding floor
+    /// (see [`rounding_floor`]), in one pass over the blocks.
+    fn eval_joints(&self, x: &State, loads: Loads, out: &mut Eval) {
+        let chain = self.chain(x.length);
+        let n = chain.num_coordinates();
+        if out.chain != chain || out.stiffness.len() != n || out.stiffness_dl.len() != n {
+            chain.stiffness_into(&mut out.stiffness, &mut out.stiffness_dl);
+        }
+        chain.forward_into(&x.q, &mut out.kin);
         out.chain = chain;
         out.loads = loads;
         out.load_state
             .update(&loads, &out.kin, chain.segment_length());
-        joint_residual_into(
-            &out.stiffness,
-            &x.q,
-            &out.kin,
-            &out.load_state,
-            &mut out.tau,
-        );
+        let size = n + self.constraint_rows();
+        for v in [&mut out.tau, &mut out.q] {
+            if v.len() != n {
+                *v = DVector::zeros(n);
+            }
+        }
+        for v in [&mut out.scaled, &mut out.floor] {
+            if v.len() != size {
+                *v = DVector::zeros(size);
+            }
+        }
+        out.q.copy_from(&x.q);
         let Eval {
             kin,
             stiffness,
             load_state,
+            tau,
+            scaled,
+            floor,
+            ..
+        } = out;
+        let c = floor_factor(self.segments) * f64::EPSILON;
+        let mut norm: f64 = 0.0;
+        for block in &kin.blocks {
+            let f = load_state.joint_wrench(block.element);
+            let fa = f.abs();
+            for j in block.start..block.start + block.dim() {
+                let (k, column) = (stiffness[j], &kin.columns[j]);
+                let kq = k * x.q[j];
+                tau[j] = kq - column.dot(&f);
+                let r = tau[j] / k;
+                scaled[j] = r;
+                floor[j] = c * (kq.abs() + column.abs().dot(&fa)) / k;
+                norm = if r.is_finite() {
+                    norm.max(r.abs())
+                } else {
+                    f64::INFINITY
+                };
+            }
+        }
+        out.joint_norm = norm;
+        out.reusable = true;
+    }
+
+    /// The constraint rows (pose, pin or guide errors, the spring of λ < 1 included), their
+    /// rounding floor and the residual's norm, on joint rows already in `out`.
+    fn eval_constraint(&self, x: &State, lambda: f64, target: Option<Target>, out: &mut Eval) {
+        let rows = self.constraint_rows();
+        let Eval {
+            kin,
             tau,
             constraint,
             scaled,
             floor,
             ..
         } = out;
-        let rows = self.constraint_rows();
         if constraint.len() != rows {
             *constraint = DVector::zeros(rows);
         }
-        let size = tau.len() + rows;
-        if scaled.len() != size {
-            *scaled = DVector::zeros(size);
-        }
-        if floor.len() != size {
-            *floor = DVector::zeros(size);
-        }
-        scaled.fill(0.0);
-        floor.fill(0.0);
+        let base = tau.len();
+        scaled.rows_mut(base, rows).fill(0.0);
+        floor.rows_mut(base, rows).fill(0.0);
         let spring = self.spring(lambda);
         let l = x.length;
-        for i in 0..tau.len() {
-            scaled[i] = tau[i] / stiffness[i];
-        }
-        let base = tau.len();
         match (self.kind, target) {
             (Kind::Pose(_), Some(t)) | (Kind::Guide { .. }, Some(t)) => {
                 let e = pose_error(&kin.tip, &t) + spring.component_mul(&x.reaction);
@@ -257,12 +329,12 @@ impl System {
             }
             _ => {}
         }
-        out.norm = if scaled.iter().all(|v| v.is_finite()) {
-            scaled.amax()
+        let rows_norm = scaled.rows(base, rows);
+        out.norm = if out.joint_norm.is_finite() && rows_norm.iter().all(|v| v.is_finite()) {
+            out.joint_norm.max(rows_norm.amax())
         } else {
             f64::INFINITY
         };
-        rounding_floor(stiffness, &x.q, kin, load_state, self.segments, floor);
         let c = floor_factor(self.segments) * f64::EPSILON;
         for i in base..scaled.len() {
             // pose and pin errors are O(1) rotations and positions over l; the guide's force
