@@ -366,3 +366,84 @@ fn tip_stiffness_is_the_derivative_of_the_tip_wrench_for_clamp_pin_and_guide() {
         }
     }
 }
+
+/// A `Solver` stepped along a moving target, as an engine drives it (each step warm from the
+/// last equilibrium, one Newton iteration or a few), gives at every step the equilibrium and
+/// tip stiffness of a cold solve of that step's problem by the dense oracle
+/// (`LinearSolver::Dense`: the dense Newton matrix, S from six dense solves): clamp and pin
+/// on a spatial thin-extensible rod (blocks of three and of one coordinate) and a guide on a
+/// planar rod (all blocks of one), all under their weight (the dead-force rank of the sweep).
+/// Every step after the first takes the warm path (`continuation_steps` 1). Tolerance 1e-13
+/// on the residual; the states agree to 1e-11 of their largest coordinate and the
+/// stiffnesses to 1e-9 of their largest entry (measured: ≤ 1.5e-13 and ≤ 1.1e-12, the pin's).
+#[test]
+fn warm_solver_steps_match_cold_dense_solves_for_clamp_pin_and_guide() {
+    let rod = paper_rod(0.1, 2500.0);
+    let params = SolveParams {
+        tip_stiffness: true,
+        tolerance: 1e-13,
+        ..SolveParams::default()
+    };
+    let dense = SolveParams {
+        linear_solver: LinearSolver::Dense,
+        ..params
+    };
+    let clamp_at = |t: f64| {
+        Isometry3::from_parts(
+            Translation3::new(0.02 + 1e-3 * t, 0.005, 0.085 - 5e-4 * t),
+            UnitQuaternion::from_scaled_axis(Vector3::new(0.1, 0.3 + 0.01 * t, 0.05)),
+        )
+    };
+    type Case = (&'static str, ElementModel, Box<dyn Fn(f64) -> TipCondition>);
+    let cases: Vec<Case> = vec![
+        (
+            "clamp",
+            ElementModel::ThinExtensible,
+            Box::new(move |t| TipCondition::Pose(clamp_at(t))),
+        ),
+        (
+            "pin",
+            ElementModel::ThinExtensible,
+            Box::new(move |t| TipCondition::Pin(clamp_at(t).translation.vector)),
+        ),
+        (
+            "guide",
+            ElementModel::Planar,
+            Box::new(|t| TipCondition::Guide {
+                world_from_guide: Isometry3::from_parts(
+                    Translation3::new(0.03 + 2e-4 * t, 0.0, 0.075 - 1e-4 * t),
+                    UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.01 * t, 0.0)),
+                ),
+                total_length: 0.115,
+            }),
+        ),
+    ];
+    for (name, model, tip) in cases {
+        let mut problem = Problem::new(rod, model, 30, tip(0.0));
+        problem.gravity = Vector3::new(0.0, 0.0, -9.81);
+        let mut solver = rodchain::solve::Solver::new();
+        for step in 0..6 {
+            let t = step as f64;
+            let p = Problem {
+                tip: tip(t),
+                ..problem
+            };
+            let warm = solver
+                .solve(&p, &params)
+                .unwrap_or_else(|e| panic!("{name}, step {step}: {e}"))
+                .clone();
+            let cold = solve(&p, &dense, None).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let dq = (&warm.state.q - &cold.state.q).amax() / cold.state.q.amax();
+            if step > 0 {
+                assert_eq!(warm.report.continuation_steps, 1, "{name}: not warm");
+            }
+            assert!(dq < 1e-11, "{name}, step {step}: states differ by {dq:e}");
+            let kc = cold.tip_stiffness.expect("a cold stiffness");
+            let dk = (warm.tip_stiffness.expect("a warm stiffness") - kc).amax() / kc.amax();
+            assert!(
+                dk < 1e-9,
+                "{name}, step {step}: stiffnesses differ by {dk:e}"
+            );
+        }
+    }
+}

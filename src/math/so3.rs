@@ -78,9 +78,20 @@ const SERIES_C: [f64; TERMS] = rodrigues_series(3);
 const SERIES_DB: [f64; TERMS] = derivative_series(1, 2.0);
 const SERIES_DC: [f64; TERMS] = derivative_series(2, 3.0);
 
-/// Horner evaluation of Σ c_k x^k.
+/// Horner evaluation of Σ c_k x^k, x = θ², with only the terms θ needs: every series here
+/// has |c_k| ≤ 1/(2k + 1)!, so after m terms the truncation is below θ^{2m}/(2m + 1)!, under
+/// 1e-19 for θ < 0.01 with 4 terms (θ⁸/9! < 3e-22) and for θ < 0.1 with 5 (θ¹⁰/11! < 3e-18,
+/// against values of order 1/12 or more: below 1e-16 relative). A chain of n = 50 turns by a
+/// few hundredths of a radian per element: a third of the work of all ten terms.
 fn horner(c: &[f64; TERMS], x: f64) -> f64 {
-    c.iter().rev().fold(0.0, |acc, ck| acc * x + ck)
+    let terms = if x < 1e-4 {
+        4
+    } else if x < 1e-2 {
+        5
+    } else {
+        TERMS
+    };
+    c[..terms].iter().rev().fold(0.0, |acc, ck| acc * x + ck)
 }
 
 /// The Rodrigues coefficients (A, B, C) = (sin θ/θ, (1 − cos θ)/θ², (θ − sin θ)/θ³).
@@ -137,9 +148,11 @@ pub fn left_jacobian(phi: &Vector3<f64>) -> Matrix3<f64> {
 
 /// exp(φ̂) and J_l(φ) together, sharing the Rodrigues coefficients.
 pub fn exp_and_left_jacobian(phi: &Vector3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
-    let (a, b, c) = rodrigues_coefficients(phi.norm());
+    let t2 = phi.norm_squared();
+    let (a, b, c) = rodrigues_coefficients(t2.sqrt());
     let h = hat(phi);
-    let h2 = h * h;
+    // φ̂² = φφᵀ − θ²I, without the matrix product
+    let h2 = phi * phi.transpose() - Matrix3::identity() * t2;
     (
         Matrix3::identity() + h * a + h2 * b,
         Matrix3::identity() + h * b + h2 * c,
@@ -175,8 +188,40 @@ pub fn left_jacobian_t_derivative(phi: &Vector3<f64>, mu: &Vector3<f64>) -> Matr
     let (db, dc) = rodrigues_derivative_coefficients(theta);
     let pxm = phi.cross(mu);
     let ppm = phi.cross(&pxm);
-    hat(mu) * b - pxm * phi.transpose() * db
-        + (Matrix3::identity() * phi.dot(mu) + phi * mu.transpose() - mu * phi.transpose() * 2.0)
-            * c
-        + ppm * phi.transpose() * dc
+    // the three outer products with φᵀ as one: (C′/θ (φ×(φ×μ)) − B′/θ (φ×μ) − 2Cμ) φᵀ
+    let mut m = hat(mu) * b
+        + (ppm * dc - pxm * db - mu * (2.0 * c)) * phi.transpose()
+        + phi * (mu.transpose() * c);
+    let d = c * phi.dot(mu);
+    for i in 0..3 {
+        m[(i, i)] += d;
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The full ten-term series, accurate to 1e-19 for θ < 1.
+    fn full(c: &[f64; TERMS], x: f64) -> f64 {
+        c.iter().rev().fold(0.0, |acc, ck| acc * x + ck)
+    }
+
+    /// The shortened series agree with all ten terms to 1 ulp-ish (2ε relative) just below
+    /// each switch (θ = 0.01 and 0.1, where their truncation is largest) and above it; a
+    /// series cut one term shorter (θ⁸/9! = 2.8e-14 relative at θ = 0.1) would fail.
+    #[test]
+    fn shortened_series_match_the_full_series() {
+        for theta in [0.01 - 1e-12, 0.01, 0.1 - 1e-12, 0.1, 0.05, 1e-3, 0.5] {
+            let x = theta * theta;
+            for c in [&SERIES_A, &SERIES_B, &SERIES_C, &SERIES_DB, &SERIES_DC] {
+                let (short, long) = (horner(c, x), full(c, x));
+                assert!(
+                    (short - long).abs() <= 2.0 * f64::EPSILON * long.abs(),
+                    "θ = {theta}: {short:e} against {long:e}"
+                );
+            }
+        }
+    }
 }

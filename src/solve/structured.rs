@@ -74,6 +74,11 @@ struct Rank<const R: usize> {
     closing: SMatrix<f64, R, R>,
     /// Σ_b Ξ_b B_b: how J x depends on the unknown total T.
     reach: SMatrix<f64, 6, R>,
+    /// The compliance sweep's α_b for the right-hand sides Jᵀ (3 × 6 per block) and its
+    /// total T = (I − Σ H_b B_b)⁻¹ Σ H_b α_b (R × 6): K⁻¹Jᵀw = α_b w + B_b T w without a
+    /// sweep (empty until [`Rank::compliance`] has run on this factorisation).
+    jt_alpha: Vec<Matrix3x6<f64>>,
+    jt_total: SMatrix<f64, R, 6>,
 }
 
 impl<const R: usize> Default for Rank<R> {
@@ -85,6 +90,8 @@ impl<const R: usize> Default for Rank<R> {
             coupling: Vec::new(),
             closing: SMatrix::identity(),
             reach: SMatrix::zeros(),
+            jt_alpha: Vec::new(),
+            jt_total: SMatrix::zeros(),
         }
     }
 }
@@ -96,12 +103,36 @@ impl<const R: usize> Rank<R> {
         self.upper_row.clear();
         self.upper_col.clear();
         self.coupling.clear();
+        self.jt_alpha.clear();
         let mut s1 = SMatrix::<f64, 6, R>::zeros();
         let mut u1 = SMatrix::<f64, R, R>::zeros();
         let eye = SMatrix::<f64, R, R>::identity();
         for (index, b) in t.blocks.iter().enumerate() {
             let ur = SMatrix::<f64, R, 3>::from_fn(|i, j| b.upper_row[(rows[i], j)]);
             let uc = SMatrix::<f64, R, 3>::from_fn(|i, j| b.upper_col[(rows[i], j)]);
+            if b.dim == 1 {
+                // a scalar joint (a planar chain's, an axial strain): the 3 × 3 pivot is
+                // diag(p, 1, 1) and B_b has one non-zero row, so only column 0 takes part
+                let (urc, ucc) = (ur.column(0), uc.column(0));
+                let p = b.diag[(0, 0)] - urc.dot(&ucc);
+                let inv = 1.0 / p;
+                if p == 0.0 || !inv.is_finite() {
+                    return Err(SingularMatrix::Block(index));
+                }
+                let row = (-(b.lower_row.column(0).transpose() * s1)
+                    - urc.transpose() * (eye - u1))
+                    * inv;
+                s1 += b.cols.column(0) * row;
+                u1 += ucc * row;
+                let mut bb = SMatrix::<f64, 3, R>::zeros();
+                bb.set_row(0, &row);
+                self.pivots
+                    .push(Matrix3::new(inv, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0));
+                self.upper_row.push(ur);
+                self.upper_col.push(uc);
+                self.coupling.push(bb);
+                continue;
+            }
             let pivot: Matrix3<f64> = b.diag - ur.transpose() * uc;
             let inv = pivot
                 .try_inverse()
@@ -169,6 +200,16 @@ impl<const R: usize> Rank<R> {
         alpha.clear();
         let (mut s0, mut u0) = (Vector6::zeros(), SVector::<f64, R>::zeros());
         for (i, b) in t.blocks.iter().enumerate() {
+            if b.dim == 1 {
+                // a scalar joint: row 0 alone (see `factor_into`)
+                let a = self.pivots[i][(0, 0)]
+                    * (rhs[b.start] - b.lower_row.column(0).dot(&s0)
+                        + self.upper_row[i].column(0).dot(&u0));
+                s0 += b.cols.column(0) * a;
+                u0 += self.upper_col[i].column(0) * a;
+                alpha.push(Vector3::new(a, 0.0, 0.0));
+                continue;
+            }
             let mut r = Vector3::zeros();
             r.rows_mut(0, b.dim)
                 .copy_from_slice(&rhs[b.start..b.start + b.dim]);
@@ -180,6 +221,10 @@ impl<const R: usize> Rank<R> {
         }
         let total: SVector<f64, R> = self.closing * u0;
         for (i, b) in t.blocks.iter().enumerate() {
+            if b.dim == 1 {
+                out[b.start] = alpha[i][0] + self.coupling[i].row(0).dot(&total.transpose());
+                continue;
+            }
             let x = alpha[i] + self.coupling[i] * total;
             out[b.start..b.start + b.dim].copy_from_slice(&x.as_slice()[..b.dim]);
         }
@@ -189,16 +234,48 @@ impl<const R: usize> Rank<R> {
     /// S = J K⁻¹ Jᵀ (6 × 6) in one sweep of 3 × 6 blocks: the right-hand sides are Jᵀ = Ξ
     /// itself, block b's rows Ξ_bᵀ, and S = Σ_b Ξ_b X_b is the sweep's last prefix sum
     /// plus (Σ_b Ξ_b B_b) T; K⁻¹Jᵀ itself is never stored.
-    fn compliance(&self, t: &Tangent) -> Matrix6<f64> {
+    ///
+    /// Each block's α_b and the total T are kept ([`Rank::solve_jacobian_transpose`]).
+    fn compliance(&mut self, t: &Tangent) -> Matrix6<f64> {
         let (mut s0, mut u0) = (Matrix6::zeros(), SMatrix::<f64, R, 6>::zeros());
+        self.jt_alpha.clear();
         for (i, b) in t.blocks.iter().enumerate() {
+            if b.dim == 1 {
+                // a scalar joint: row 0 alone (see `factor_into`)
+                let c = b.cols.column(0);
+                let a = (c.transpose() - b.lower_row.column(0).transpose() * s0
+                    + self.upper_row[i].column(0).transpose() * u0)
+                    * self.pivots[i][(0, 0)];
+                s0 += c * a;
+                u0 += self.upper_col[i].column(0) * a;
+                let mut alpha = Matrix3x6::zeros();
+                alpha.set_row(0, &a);
+                self.jt_alpha.push(alpha);
+                continue;
+            }
             let r: Matrix3x6<f64> = b.cols.transpose();
             let a = self.pivots[i]
                 * (r - b.lower_row.transpose() * s0 + self.upper_row[i].transpose() * u0);
             s0 += b.cols * a;
             u0 += self.upper_col[i] * a;
+            self.jt_alpha.push(a);
         }
-        s0 + self.reach * (self.closing * u0)
+        self.jt_total = self.closing * u0;
+        s0 + self.reach * self.jt_total
+    }
+
+    /// x = K⁻¹Jᵀw from the kept compliance sweep (linear in its right-hand side): x_b =
+    /// α_b w + B_b (T w), no sweep. False if the compliance sweep has not run.
+    fn solve_jacobian_transpose(&self, t: &Tangent, w: &Vector6<f64>, out: &mut [f64]) -> bool {
+        if self.jt_alpha.len() != t.blocks.len() {
+            return false;
+        }
+        let total: SVector<f64, R> = self.jt_total * w;
+        for ((b, alpha), coupling) in t.blocks.iter().zip(&self.jt_alpha).zip(&self.coupling) {
+            let x = alpha * w + coupling * total;
+            out[b.start..b.start + b.dim].copy_from_slice(&x.as_slice()[..b.dim]);
+        }
+        true
     }
 }
 
@@ -256,9 +333,36 @@ impl Factor {
         }
     }
 
-    /// The tip compliance S = J K⁻¹ Jᵀ of the factored K = `t`, in one O(N) sweep.
-    pub(crate) fn compliance(&self, t: &Tangent) -> Result<Matrix6<f64>, SingularMatrix> {
-        let s = match &self.sweep {
+    /// x = K⁻¹Jᵀw into `out` (resized if needed) from the last [`Factor::compliance`] of
+    /// this factorisation, without a sweep; `Ok(false)` if there is none.
+    pub(crate) fn solve_jacobian_transpose(
+        &self,
+        t: &Tangent,
+        w: &Vector6<f64>,
+        out: &mut DVector<f64>,
+    ) -> Result<bool, SingularMatrix> {
+        if out.len() != t.size {
+            *out = DVector::zeros(t.size);
+        }
+        let x = out.as_mut_slice();
+        let done = match &self.sweep {
+            Some(Sweep::R0(k)) => k.solve_jacobian_transpose(t, w, x),
+            Some(Sweep::R3(k)) => k.solve_jacobian_transpose(t, w, x),
+            Some(Sweep::R6(k)) => k.solve_jacobian_transpose(t, w, x),
+            Some(Sweep::R9(k)) => k.solve_jacobian_transpose(t, w, x),
+            None => return Err(SingularMatrix::Closing),
+        };
+        if out.iter().all(|v| v.is_finite()) {
+            Ok(done)
+        } else {
+            Err(SingularMatrix::Closing)
+        }
+    }
+
+    /// The tip compliance S = J K⁻¹ Jᵀ of the factored K = `t`, in one O(N) sweep (whose
+    /// α_b it keeps for [`Factor::solve_jacobian_transpose`]).
+    pub(crate) fn compliance(&mut self, t: &Tangent) -> Result<Matrix6<f64>, SingularMatrix> {
+        let s = match &mut self.sweep {
             Some(Sweep::R0(k)) => k.compliance(t),
             Some(Sweep::R3(k)) => k.compliance(t),
             Some(Sweep::R6(k)) => k.compliance(t),

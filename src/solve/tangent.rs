@@ -100,6 +100,10 @@ impl Tangent {
     ) {
         let follower = loads.follower;
         let follower_active = follower.iter().any(|v| *v != 0.0);
+        let dead = loads
+            .dead_gradient
+            .iter()
+            .any(|g| g.iter().any(|v| *v != 0.0));
         // each block written in place (a block is ~800 bytes: built aside and moved in, it
         // was a copy per block)
         self.blocks.resize_with(kin.blocks.len(), || BlockTangent {
@@ -128,9 +132,13 @@ impl Tangent {
             for (i, gxi) in gx.iter_mut().enumerate().take(dim) {
                 let xi = kin.columns[block.start + i];
                 let (w, _) = split(&xi);
-                *gxi = g * xi;
+                // no dead-force gradient (a clamped tip with no weight): its terms are zero
+                let mut lower = Vector6::zeros();
+                if dead {
+                    *gxi = g * xi;
+                    lower = g.transpose() * w;
+                }
                 t.cols.set_column(i, &xi);
-                let mut lower = g.transpose() * w;
                 let mut r = SMatrix::<f64, 9, 1>::zeros();
                 if follower_active {
                     lower += ad_t_mul(&xi, &f_dead);
@@ -168,10 +176,6 @@ impl Tangent {
                 t.diag -= so3::left_jacobian_t_derivative(&kin.rotation_vectors[e], &mu);
             }
         }
-        let dead = loads
-            .dead_gradient
-            .iter()
-            .any(|g| g.iter().any(|v| *v != 0.0));
         self.size = stiffness.len();
         self.upper_parts = (follower_active, dead);
     }

@@ -98,6 +98,34 @@ impl KFactor {
         }
     }
 
+    /// x = K⁻¹Jᵀw into `out`: from the compliance sweep's kept α when there is one (no
+    /// sweep), otherwise one solve of the right-hand side Jᵀw (built in `rhs`).
+    fn solve_jacobian_transpose(
+        &mut self,
+        ev: &Eval,
+        w: &Vector6<f64>,
+        rhs: &mut DVector<f64>,
+        out: &mut DVector<f64>,
+    ) -> Result<(), SingularMatrix> {
+        if self.dense.is_none()
+            && self.compliance.is_some()
+            && self
+                .factor
+                .solve_jacobian_transpose(&self.tangent, w, out)?
+        {
+            return Ok(());
+        }
+        let n = ev.kin.columns.len();
+        if rhs.len() != n {
+            *rhs = DVector::zeros(n);
+        }
+        for (r, c) in rhs.iter_mut().zip(ev.kin.columns.iter()) {
+            *r = c.dot(w);
+        }
+        self.solve(ev, rhs, out)?;
+        Ok(())
+    }
+
     /// S = J K⁻¹ Jᵀ, the tip compliance (6 × 6, B's twist and wrench components).
     fn compliance(&mut self, ev: &Eval) -> Result<Matrix6<f64>, SingularMatrix> {
         if let Some(s) = self.compliance {
@@ -253,15 +281,11 @@ impl System {
             b[a] = -ev.constraint[6];
         }
         let z = solve_small(&m, &b).ok_or(SingularMatrix::Constraint)?;
-        // δθ = K⁻¹(Aᵀδλ) − y_τ (− y_l δl), Aᵀδλ = Jᵀ w with w = Lᵀ δλ: one sweep, not a
+        // δθ = K⁻¹(Aᵀδλ) − y_τ (− y_l δl), Aᵀδλ = Jᵀ w with w = Lᵀ δλ: K⁻¹Jᵀw from the
+        // compliance sweep's kept α, no further sweep
         let w = border.map.transpose() * Vector6::from_fn(|i, _| if i < a { z[i] } else { 0.0 });
-        if work.rhs.len() != n {
-            work.rhs = DVector::zeros(n);
-        }
-        for (r, c) in work.rhs.iter_mut().zip(ev.kin.columns.iter()) {
-            *r = c.dot(&w);
-        }
-        work.k.solve(ev, &work.rhs, &mut work.y_f)?;
+        work.k
+            .solve_jacobian_transpose(ev, &w, &mut work.rhs, &mut work.y_f)?;
         dx.q.copy_from(&work.y_f);
         dx.q -= &work.y_tau;
         for (j, &r) in rows.iter().enumerate() {
