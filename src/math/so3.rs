@@ -14,6 +14,7 @@ use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 pub const SERIES_THRESHOLD: f64 = 1.0;
 
 /// φ̂: the skew-symmetric matrix with φ̂ a = φ × a.
+#[inline]
 pub fn hat(phi: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(
         0.0, -phi.z, phi.y, //
@@ -83,6 +84,7 @@ const SERIES_DC: [f64; TERMS] = derivative_series(2, 3.0);
 /// 1e-19 for θ < 0.01 with 4 terms (θ⁸/9! < 3e-22) and for θ < 0.1 with 5 (θ¹⁰/11! < 3e-18,
 /// against values of order 1/12 or more: below 1e-16 relative). A chain of n = 50 turns by a
 /// few hundredths of a radian per element: a third of the work of all ten terms.
+#[inline]
 fn horner(c: &[f64; TERMS], x: f64) -> f64 {
     let terms = if x < 1e-4 {
         4
@@ -95,6 +97,7 @@ fn horner(c: &[f64; TERMS], x: f64) -> f64 {
 }
 
 /// The Rodrigues coefficients (A, B, C) = (sin θ/θ, (1 − cos θ)/θ², (θ − sin θ)/θ³).
+#[inline]
 pub fn rodrigues_coefficients(theta: f64) -> (f64, f64, f64) {
     if theta < SERIES_THRESHOLD {
         let t2 = theta * theta;
@@ -112,6 +115,7 @@ pub fn rodrigues_coefficients(theta: f64) -> (f64, f64, f64) {
 
 /// (B′(θ)/θ, C′(θ)/θ) = ((A − 2B)/θ², (B − 3C)/θ²), the radial derivatives of the
 /// Rodrigues coefficients divided by θ (series below [`SERIES_THRESHOLD`]).
+#[inline]
 pub fn rodrigues_derivative_coefficients(theta: f64) -> (f64, f64) {
     if theta < SERIES_THRESHOLD {
         let t2 = theta * theta;
@@ -147,6 +151,7 @@ pub fn left_jacobian(phi: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 /// exp(φ̂) and J_l(φ) together, sharing the Rodrigues coefficients.
+#[inline]
 pub fn exp_and_left_jacobian(phi: &Vector3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
     let t2 = phi.norm_squared();
     let (a, b, c) = rodrigues_coefficients(t2.sqrt());
@@ -182,6 +187,7 @@ pub fn left_jacobian_inv(phi: &Vector3<f64>) -> Matrix3<f64> {
 /// ∂/∂φ = B μ̂ − (φ×μ)(B′/θ)φᵀ + C\[(φ·μ)I + φμᵀ − 2μφᵀ\] + (φ×(φ×μ))(C′/θ)φᵀ.
 /// This is the diagonal block that a spherical joint in exponential coordinates adds to the
 /// Newton matrix (design §3).
+#[inline]
 pub fn left_jacobian_t_derivative(phi: &Vector3<f64>, mu: &Vector3<f64>) -> Matrix3<f64> {
     let theta = phi.norm();
     let (_, b, c) = rodrigues_coefficients(theta);

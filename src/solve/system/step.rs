@@ -334,18 +334,21 @@ impl System {
     /// The step scaled so that no rotation coordinate moves more than `max_rot` and no
     /// strain more than 1e-2, and the length by at most 20 %.
     pub(crate) fn step_cap(&self, x: &State, dx: &State, max_rot: f64) -> f64 {
-        let chain = self.chain(x.length);
         let mut scale: f64 = 1.0;
-        for b in chain.blocks() {
-            let limit = match b.kind {
-                BlockKind::Prismatic(_) => 1e-2,
-                _ => max_rot,
-            };
-            for i in 0..b.dim() {
-                let d = dx.q[b.start + i].abs();
-                if d > limit {
-                    scale = scale.min(limit / d);
+        // every element has the model's blocks in the same order (no list of blocks built)
+        let mut start = 0;
+        for _ in 0..self.segments {
+            for kind in self.model.blocks() {
+                let limit = match kind {
+                    BlockKind::Prismatic(_) => 1e-2,
+                    _ => max_rot,
+                };
+                for d in dx.q.rows(start, kind.dim()).iter() {
+                    if d.abs() > limit {
+                        scale = scale.min(limit / d.abs());
+                    }
                 }
+                start += kind.dim();
             }
         }
         if dx.length.abs() > 0.2 * x.length {
