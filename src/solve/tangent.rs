@@ -156,7 +156,8 @@ impl Tangent {
                 t.upper_col.set_column(i, &h);
             }
             // follower and dead K_F inside the block: (ad_{ξ′_j} ξ′_i)ᵀ F^f + ω′_iᵀ G ξ′_j
-            for i in 0..dim {
+            // (zero without either: the diagonal is then K_θ alone, set above)
+            for i in (0..dim).filter(|_| dead || follower_active) {
                 let xi = kin.columns[block.start + i];
                 let (w, _) = split(&xi);
                 for (j, gxj) in gx.iter().enumerate().take(dim) {
@@ -166,7 +167,13 @@ impl Tangent {
                     }
                     t.diag[(i, j)] = kij;
                 }
-                t.diag[(i, i)] += stiffness[block.start + i];
+            }
+            for i in 0..dim {
+                t.diag[(i, i)] = if dead || follower_active {
+                    t.diag[(i, i)] + stiffness[block.start + i]
+                } else {
+                    stiffness[block.start + i]
+                };
             }
             if block.kind == BlockKind::Spherical {
                 // K_J inside a spherical joint: −∂(J_l(φ)ᵀ μ)/∂φ, μ = R_Gᵀ (m − p_G × f).
