@@ -221,7 +221,8 @@ impl Chain {
     pub fn forward_into(&self, q: &DVector<f64>, out: &mut Kinematics) {
         let n = self.segments;
         let delta = self.segment_length();
-        let half = Vector3::new(0.0, 0.0, 0.5 * delta);
+        // R (0, 0, δ/2) is R's third column times δ/2
+        let half = 0.5 * delta;
         let Kinematics {
             columns,
             blocks,
@@ -243,7 +244,7 @@ impl Chain {
         let mut block_iter = blocks.iter().peekable();
         for element in 0..n {
             shape.push(p);
-            p += r * half;
+            p += r.column(2) * half;
             joint_frames.push(Frame {
                 rotation: r,
                 position: p,
@@ -283,7 +284,7 @@ impl Chain {
                 }
             }
             rotation_vectors.push(phi);
-            p += r * half;
+            p += r.column(2) * half;
         }
         shape.push(p);
         *tip = Frame {

@@ -124,10 +124,13 @@ impl Tangent {
             t.start = block.start;
             t.dim = dim;
             t.diag = Matrix3::identity();
-            t.cols.fill(0.0);
-            t.lower_row.fill(0.0);
-            t.upper_row.fill(0.0);
-            t.upper_col.fill(0.0);
+            // the block's own columns are all written below; only the unused ones are zeroed
+            for c in dim..3 {
+                t.cols.column_mut(c).fill(0.0);
+                t.lower_row.column_mut(c).fill(0.0);
+                t.upper_row.column_mut(c).fill(0.0);
+                t.upper_col.column_mut(c).fill(0.0);
+            }
             let mut gx = [Vector3::zeros(); 3];
             for (i, gxi) in gx.iter_mut().enumerate().take(dim) {
                 let xi = kin.columns[block.start + i];
