@@ -100,29 +100,48 @@ impl Tangent {
     ) {
         let follower = loads.follower;
         let follower_active = follower.iter().any(|v| *v != 0.0);
-        self.blocks.clear();
-        self.blocks.extend(kin.blocks.iter().map(|block| {
+        let dead = loads
+            .dead_gradient
+            .iter()
+            .any(|g| g.iter().any(|v| *v != 0.0));
+        // each block written in place (a block is ~800 bytes: built aside and moved in, it
+        // was a copy per block)
+        self.blocks.resize_with(kin.blocks.len(), || BlockTangent {
+            start: 0,
+            dim: 0,
+            diag: Matrix3::identity(),
+            cols: Matrix6x3::zeros(),
+            lower_row: Matrix6x3::zeros(),
+            upper_row: SMatrix::zeros(),
+            upper_col: SMatrix::zeros(),
+        });
+        for (t, block) in self.blocks.iter_mut().zip(kin.blocks.iter()) {
             let e = block.element;
             let f_total = loads.joint_wrench(e);
             let f_dead = f_total - follower;
             let g = &loads.dead_gradient[e];
             let dim = block.dim();
-            let mut t = BlockTangent {
-                start: block.start,
-                dim,
-                diag: Matrix3::identity(),
-                cols: Matrix6x3::zeros(),
-                lower_row: Matrix6x3::zeros(),
-                upper_row: SMatrix::zeros(),
-                upper_col: SMatrix::zeros(),
-            };
+            t.start = block.start;
+            t.dim = dim;
+            t.diag = Matrix3::identity();
+            // the block's own columns are all written below; only the unused ones are zeroed
+            for c in dim..3 {
+                t.cols.column_mut(c).fill(0.0);
+                t.lower_row.column_mut(c).fill(0.0);
+                t.upper_row.column_mut(c).fill(0.0);
+                t.upper_col.column_mut(c).fill(0.0);
+            }
             let mut gx = [Vector3::zeros(); 3];
             for (i, gxi) in gx.iter_mut().enumerate().take(dim) {
                 let xi = kin.columns[block.start + i];
                 let (w, _) = split(&xi);
-                *gxi = g * xi;
+                // no dead-force gradient (a clamped tip with no weight): its terms are zero
+                let mut lower = Vector6::zeros();
+                if dead {
+                    *gxi = g * xi;
+                    lower = g.transpose() * w;
+                }
                 t.cols.set_column(i, &xi);
-                let mut lower = g.transpose() * w;
                 let mut r = SMatrix::<f64, 9, 1>::zeros();
                 if follower_active {
                     lower += ad_t_mul(&xi, &f_dead);
@@ -140,7 +159,8 @@ impl Tangent {
                 t.upper_col.set_column(i, &h);
             }
             // follower and dead K_F inside the block: (ad_{ξ′_j} ξ′_i)ᵀ F^f + ω′_iᵀ G ξ′_j
-            for i in 0..dim {
+            // (zero without either: the diagonal is then K_θ alone, set above)
+            for i in (0..dim).filter(|_| dead || follower_active) {
                 let xi = kin.columns[block.start + i];
                 let (w, _) = split(&xi);
                 for (j, gxj) in gx.iter().enumerate().take(dim) {
@@ -150,7 +170,13 @@ impl Tangent {
                     }
                     t.diag[(i, j)] = kij;
                 }
-                t.diag[(i, i)] += stiffness[block.start + i];
+            }
+            for i in 0..dim {
+                t.diag[(i, i)] = if dead || follower_active {
+                    t.diag[(i, i)] + stiffness[block.start + i]
+                } else {
+                    stiffness[block.start + i]
+                };
             }
             if block.kind == BlockKind::Spherical {
                 // K_J inside a spherical joint: −∂(J_l(φ)ᵀ μ)/∂φ, μ = R_Gᵀ (m − p_G × f).
@@ -159,12 +185,7 @@ impl Tangent {
                 let mu = frame.rotation.transpose() * (m - frame.position.cross(&f));
                 t.diag -= so3::left_jacobian_t_derivative(&kin.rotation_vectors[e], &mu);
             }
-            t
-        }));
-        let dead = loads
-            .dead_gradient
-            .iter()
-            .any(|g| g.iter().any(|v| *v != 0.0));
+        }
         self.size = stiffness.len();
         self.upper_parts = (follower_active, dead);
     }
