@@ -150,7 +150,8 @@ pub(crate) struct ContactEval {
     pub(crate) ev: Eval,
     /// Every edge–obstacle pair at this configuration.
     pub(crate) pairs: Vec<Pair>,
-    /// Per pair, its friction law when it is kept and its obstacle has μ > 0.
+    /// Per pair, its friction law when it is kept and its obstacle has μ > 0; empty when
+    /// no obstacle has friction (read it through [`ContactEval::friction_at`]).
     pub(crate) friction: Vec<Option<PairFriction>>,
     /// Joint rows τ̃/k, the tip's rows, then C_c per slot of λ.
     pub(crate) scaled: DVector<f64>,
@@ -164,6 +165,11 @@ impl ContactEval {
     /// ½‖scaled‖², the line-search merit.
     pub(crate) fn merit(&self) -> f64 {
         0.5 * self.scaled.norm_squared()
+    }
+
+    /// The friction law of pair `k`, if it has one.
+    pub(crate) fn friction_at(&self, k: usize) -> Option<&PairFriction> {
+        self.friction.get(k).and_then(Option::as_ref)
     }
 
     /// Every row within `tolerance` of zero above its rounding floor.
@@ -255,7 +261,12 @@ pub(crate) fn evaluate(
     let n = ev.tau.len();
     let tip_rows = ev.scaled.len() - n;
     let slots = x.normal_forces.len();
-    let mut scaled = DVector::zeros(n + tip_rows + 3 * slots);
+    // the friction rows only where some obstacle has friction or some λ_t ≠ 0 is stored (a
+    // frictionless problem's rows would all read 0: it carries none, nor their storage)
+    let with_friction =
+        env.has_friction() || x.friction_forces.iter().any(|t| *t != Vector3::zeros());
+    let friction_rows = if with_friction { 2 * slots } else { 0 };
+    let mut scaled = DVector::zeros(n + tip_rows + slots + friction_rows);
     let mut floor = DVector::zeros(scaled.len());
     let factor = 16.0 * (1.0 + (system.segments as f64).sqrt()) * f64::EPSILON;
     // the contact forces' share of each joint row's rounding: ε Σ_c |Λ(p_c)ξ′_j|·|f_c| / k_j
@@ -291,7 +302,7 @@ pub(crate) fn evaluate(
     // two friction rows per slot: F_t/(κL) where the pair is kept and μ > 0, else λ_t/(κL)
     // (the force vanishes)
     let t0 = n + tip_rows + slots;
-    for k in 0..slots {
+    for k in 0..friction_rows / 2 {
         let t = x.friction(k);
         for i in 0..2 {
             // the zero force's rows: |λ_t| in both (any tangent basis)
@@ -299,8 +310,8 @@ pub(crate) fn evaluate(
             floor[t0 + 2 * k + i] = factor;
         }
     }
-    let mut friction = vec![None; pairs.len()];
-    for (index, p) in pairs.iter().enumerate() {
+    let mut friction = vec![None; if env.has_friction() { pairs.len() } else { 0 }];
+    for (index, p) in pairs.iter().enumerate().take(friction.len()) {
         let mu = env.friction_of(p.obstacle);
         if !p.kept || mu == 0.0 {
             continue;

@@ -43,9 +43,13 @@ fn advance_contact(x: &ContactState, dx: &ContactState, alpha: f64) -> ContactSt
             .zip(&dx.normal_forces)
             .map(|(l, d)| l + alpha * d)
             .collect(),
-        friction_forces: (0..x.normal_forces.len())
-            .map(|k| x.friction(k) + dx.friction(k) * alpha)
-            .collect(),
+        friction_forces: if x.friction_forces.is_empty() && dx.friction_forces.is_empty() {
+            Vec::new()
+        } else {
+            (0..x.normal_forces.len())
+                .map(|k| x.friction(k) + dx.friction(k) * alpha)
+                .collect()
+        },
         anchors: x.anchors.clone(),
     }
 }
@@ -66,10 +70,17 @@ pub(crate) fn newton(
     params: &SolveParams,
     budget: &mut Budget,
 ) -> Result<Reached, Failure> {
-    // the anchor chain: the start's own, else its configuration (fixed over the iteration)
-    let mut start = start.with_friction_stored();
-    if start.anchors.len() != 2 * system.segments + 1 {
-        start.anchors = anchor_points(&system.eval(&start.state, lambda).kin);
+    // the anchor chain: the start's own, else its configuration (fixed over the iteration).
+    // Without friction nothing reads it, nor the friction forces: neither is carried through
+    // the iteration (the converged state is anchored all the same)
+    let mut start = start;
+    if env.has_friction() {
+        start = start.with_friction_stored();
+        if start.anchors.len() != 2 * system.segments + 1 {
+            start.anchors = anchor_points(&system.eval(&start.state, lambda).kin);
+        }
+    } else {
+        start.anchors = Vec::new();
     }
     let mut ce = evaluate(system, env, &start, lambda);
     let mut x = ce.state.clone();

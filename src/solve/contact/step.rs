@@ -152,7 +152,7 @@ pub(super) fn step_with(
     // each carried pair's rows of V (J_x, and w when it slides) and where they start
     let blocks: Vec<DMatrix<f64>> = carried
         .iter()
-        .map(|&k| pair_rows(&ev.kin, &ce.pairs[k], dofs, ce.friction[k].is_some()))
+        .map(|&k| pair_rows(&ev.kin, &ce.pairs[k], dofs, ce.friction_at(k).is_some()))
         .collect();
     let starts: Vec<usize> = blocks
         .iter()
@@ -210,14 +210,14 @@ pub(super) fn step_with(
     for (i, &k) in carried.iter().enumerate() {
         if active[k] {
             act.push((i, k, m));
-            m += if ce.friction[k].is_some() { 3 } else { 1 };
+            m += if ce.friction_at(k).is_some() { 3 } else { 1 };
         }
     }
     let mut nm = DMatrix::zeros(rows, m);
     for &(i, k, col) in &act {
         nm.view_mut((starts[i], col), (3, 1))
             .copy_from(&ce.pairs[k].proximity.normal);
-        if let Some(f) = &ce.friction[k] {
+        if let Some(f) = ce.friction_at(k) {
             nm.view_mut((starts[i], col + 1), (3, 2))
                 .copy_from(&f.basis);
         }
@@ -249,7 +249,7 @@ pub(super) fn step_with(
         }
         mat[(l0 + col, l0 + col)] = eps;
         rhs_small[l0 + col] = -gap(k);
-        if let (Some(f), Some(d)) = (&ce.friction[k], slipping[k]) {
+        if let (Some(f), Some(d)) = (ce.friction_at(k), slipping[k]) {
             // δλ_t − μ d δλ_n = μλ_n d − λ_t
             let row = l0 + col + 1;
             let lt: Vector2<f64> = f.basis.transpose() * x.friction(ce.pairs[k].slot);
@@ -260,7 +260,7 @@ pub(super) fn step_with(
             rhs_small
                 .rows_mut(row, 2)
                 .copy_from(&(d * (f.mu * force(k)) - lt));
-        } else if let Some(f) = &ce.friction[k] {
+        } else if let Some(f) = ce.friction_at(k) {
             let a_z = f.law.a_s * f.basis.transpose();
             let row = l0 + col + 1;
             mat.view_mut((row, starts[i]), (2, 3)).copy_from(&a_z);
@@ -290,12 +290,17 @@ pub(super) fn step_with(
     // every force not solved for goes to zero (inactive pairs, and slots whose candidate
     // is gone or implied)
     let mut normal_forces: Vec<f64> = x.normal_forces.iter().map(|l| -l).collect();
+    // (none stored where none is solved for or held: a frictionless problem)
     let mut friction_forces: Vec<Vector3<f64>> =
-        (0..x.normal_forces.len()).map(|j| -x.friction(j)).collect();
+        if x.friction_forces.is_empty() && ce.friction.is_empty() {
+            Vec::new()
+        } else {
+            (0..x.normal_forces.len()).map(|j| -x.friction(j)).collect()
+        };
     for &(_, k, col) in &act {
         let slot = ce.pairs[k].slot;
         normal_forces[slot] = dl[col];
-        if let Some(f) = &ce.friction[k] {
+        if let Some(f) = ce.friction_at(k) {
             // the new λ_t = T(Tᵀλ_t + δλ_t), tangent at this normal
             let now = x.friction(slot);
             let lt = f.basis.transpose() * now + Vector2::new(dl[col + 1], dl[col + 2]);
