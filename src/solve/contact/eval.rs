@@ -248,8 +248,20 @@ pub(crate) fn evaluate(
     lambda: f64,
 ) -> ContactEval {
     let mut ev = system.eval(&x.state, lambda);
-    let pairs = pairs(&ev.kin, &env.obstacles, env.radius, system.rod.length);
-    let x = &settled(x, &pairs, env.obstacles.len(), system.segments);
+    // (element, obstacle) carrying a force at its node or curve slot, or next to one
+    let m = env.obstacles.len();
+    let elements = system.segments;
+    let mut loaded = vec![false; elements * m];
+    for (k, lam) in x.normal_forces.iter().enumerate() {
+        if *lam != 0.0 || x.friction(k) != Vector3::zeros() {
+            loaded[(k / (2 * m)) * m + k % m] = true;
+        }
+    }
+    let held = |e: usize, o: usize| {
+        (e.saturating_sub(1)..=(e + 1).min(elements - 1)).any(|f| loaded[f * m + o])
+    };
+    let pairs = pairs(&ev.kin, &env.obstacles, env.radius, system.rod.length, held);
+    let x = &settled(x, &pairs, m, elements);
     let forces: Vec<(usize, Vector3<f64>, Vector3<f64>)> = pairs
         .iter()
         .map(|p| (p, pair_force(x, p)))

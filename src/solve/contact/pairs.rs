@@ -146,18 +146,46 @@ fn curve_minimum(
     (fuu > FLAT * xu.norm_squared() / length).then_some((u, q, fuu))
 }
 
-/// Every candidate pair (see [`Pair`] for the order).
+/// Whether every point of element e's curve (control points `c`) is clear of `ob` by more
+/// than the rod's `radius`, proven by one proximity query: the curve lies in the convex hull
+/// of its control points, so within ρ = maxᵢ |cᵢ − x̄| of their centroid x̄, and φ changes by
+/// at most ℓ|δx| (ℓ = 1 for a signed distance, |n| for a plane of a non-unit normal), so
+/// g(x(u)) ≥ φ(x̄) − ℓρ − r for every u.
+fn clear(ob: &Obstacle, c: &[(usize, Vector3<f64>); 3], radius: f64) -> bool {
+    let centre = (c[0].1 + c[1].1 + c[2].1) / 3.0;
+    let reach = c.iter().map(|p| (p.1 - centre).norm()).fold(0.0, f64::max);
+    let lipschitz = match ob {
+        Obstacle::Plane { normal, .. } => normal.norm(),
+        _ => 1.0,
+    };
+    ob.proximity(&centre).distance - lipschitz * reach - radius > 0.0
+}
+
+/// Every candidate pair (see [`Pair`] for the order), but those of an element clear of an
+/// obstacle ([`clear`]: its node and curve pairs would have g > 0, so with no force they
+/// are inactive and their rows read 0) unless `held(element, obstacle)`: a force is carried
+/// there or next to it, where a missing candidate would move it (`eval::settled`).
 pub(crate) fn pairs(
     kin: &Kinematics,
     obstacles: &[Obstacle],
     radius: f64,
     length: f64,
+    held: impl Fn(usize, usize) -> bool,
 ) -> Vec<Pair> {
     let n = kin.shape.len() - 1;
     let m = obstacles.len();
     let mut out = Vec::with_capacity(2 * n * m);
+    let mut near = vec![true; m];
     for e in 1..=n {
+        // element e − 1 ends at node e: one query rules out both of its candidates
+        let c = controls(kin, e - 1);
         for (obstacle, ob) in obstacles.iter().enumerate() {
+            near[obstacle] = held(e - 1, obstacle) || !clear(ob, &c, radius);
+        }
+        for (obstacle, ob) in obstacles.iter().enumerate() {
+            if !near[obstacle] {
+                continue;
+            }
             let x = kin.shape[e];
             let proximity = ob.proximity(&x);
             out.push(Pair {
@@ -183,8 +211,10 @@ pub(crate) fn pairs(
         }
         // element e − 1's curve ends at node e
         let element = e - 1;
-        let c = controls(kin, element);
         for (obstacle, ob) in obstacles.iter().enumerate() {
+            if !near[obstacle] {
+                continue;
+            }
             let Some((u, proximity, fuu)) = curve_minimum(ob, &c, length) else {
                 continue;
             };
@@ -214,20 +244,21 @@ pub(crate) fn pairs(
         }
     }
     // a node next to a curve contact with the same obstacle whose gap is no larger is
-    // implied by it (the node is on that curve)
-    let curves: Vec<(usize, usize, f64)> = out
-        .iter()
-        .filter_map(|p| match p.spot {
-            Spot::Curve(e, _) => Some((e, p.obstacle, p.gap)),
-            Spot::Node(_) => None,
-        })
-        .collect();
+    // implied by it (the node is on that curve): node e ends element e − 1's curve and
+    // starts element e's, found by their slots (O(1) per node, not a scan of every curve)
+    let mut curve_gap = vec![None; 2 * n * m];
+    for p in &out {
+        if let Spot::Curve(..) = p.spot {
+            curve_gap[p.slot] = Some(p.gap);
+        }
+    }
     for pair in &mut out {
         if let Spot::Node(e) = pair.spot {
             let (o, gap) = (pair.obstacle, pair.gap);
-            let lower_curve = curves
-                .iter()
-                .any(|&(c, co, cg)| co == o && (c + 1 == e || c == e) && cg <= gap);
+            let lower_curve = [e - 1, e]
+                .into_iter()
+                .filter(|&c| c < n)
+                .any(|c| curve_gap[slot(Spot::Curve(c, 0.5), o, m)].is_some_and(|cg| cg <= gap));
             pair.kept = !lower_curve;
         }
     }

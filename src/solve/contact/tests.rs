@@ -241,3 +241,49 @@ fn the_bordered_step_with_friction_is_the_newton_step_of_the_residual() {
         assert!(err < 1e-5, "{model}: relative error {err:.2e}");
     }
 }
+
+#[test]
+fn only_candidates_clear_of_their_obstacle_are_skipped() {
+    // the pair search skips an element clear of an obstacle (a bound from one query): every
+    // pair it keeps is the full search's, and every pair it skips has g > 0 (so, carrying no
+    // force, it is inactive and its row reads 0); a far sphere makes some skipped
+    use super::pairs::pairs;
+    let sys = system(ElementModel::Thin);
+    let mut env = environment();
+    env.obstacles.push(Obstacle::Sphere {
+        center: Vector3::new(3.0, -2.0, 0.5),
+        radius: 0.5,
+    });
+    let x = state(&sys, env.obstacles.len() + 1);
+    let ev = sys.eval(&x.state, 1.0);
+    // and a plane through node 4: a pair with g = −r there
+    env.obstacles.push(Obstacle::Plane {
+        point: ev.kin.shape[4],
+        normal: Vector3::x(),
+    });
+    let full = pairs(&ev.kin, &env.obstacles, env.radius, 1.0, |_, _| true);
+    let culled = pairs(&ev.kin, &env.obstacles, env.radius, 1.0, |_, _| false);
+    let held = pairs(&ev.kin, &env.obstacles, env.radius, 1.0, |e, o| {
+        e == 3 && o == 3
+    });
+    assert!(culled.len() < full.len() && held.len() > culled.len());
+    for p in &full {
+        match culled.iter().find(|c| c.slot == p.slot) {
+            Some(c) => {
+                assert_eq!(c.gap, p.gap);
+                assert_eq!(c.point, p.point);
+                assert_eq!(c.kept, p.kept, "slot {}", p.slot);
+            }
+            None => assert!(p.gap > 0.0, "slot {} skipped at g = {}", p.slot, p.gap),
+        }
+    }
+    // the far sphere's pairs are all skipped, the touching ones all kept
+    assert!(culled.iter().all(|p| p.obstacle != 3));
+    let touching: Vec<usize> = full
+        .iter()
+        .filter(|p| p.gap <= 0.0)
+        .map(|p| p.slot)
+        .collect();
+    assert!(touching.iter().any(|&s| s % 5 == 4));
+    assert!(touching.iter().all(|s| culled.iter().any(|c| c.slot == *s)));
+}
