@@ -165,3 +165,69 @@ proptest! {
         prop_assert!(rel < 1e-9, "{}: solve differs by {:e}", model, rel);
     }
 }
+
+/// The stretched S-bend (glass fibre, r = 1 mm, L = 0.3 m, clamps 0.3009 m apart along the
+/// axis and 24.6 mm aside, ~1130 N of tension: T·L²/EI ≈ 2·10³, 48 boundary-layer widths
+/// √(EI/T) in L), where the held tip's Newton iteration stalled: the Newton matrix is
+/// ∂τ/∂θ there too, at n = 20, 50 and 100, with the clamp's reaction as the dead spatial
+/// wrench it is in the residual. Steps h = 1e-6 for rotations, 1e-8 for strains (~1e-3):
+/// truncation h²/6·|τ'''| and rounding ε·|τ|/h are both below 1e-9 of max|K|; measured
+/// 2e-11 to 5e-10, so 1e-7 is a test that a dropped term of relative size 1e-7 fails.
+#[test]
+fn dense_tangent_is_the_derivative_of_the_residual_on_a_stretched_s_bend() {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+    use rodchain::rod::BlockKind;
+    use rodchain::solve::{solve, Problem, SolveParams, TipCondition};
+    let tip = TipCondition::Pose(Isometry3::from_parts(
+        Translation3::new(0.0246, 0.0, 0.3009),
+        UnitQuaternion::identity(),
+    ));
+    for n in [20, 50, 100] {
+        let problem = Problem::new(
+            common::paper_rod(0.3, 0.0),
+            ElementModel::ThinExtensible,
+            n,
+            tip,
+        );
+        let s = solve(&problem, &SolveParams::default(), None)
+            .unwrap_or_else(|e| panic!("n = {n}: {e}"));
+        let (chain, q) = (s.chain, s.state.q.clone());
+        let tension = s.state.reaction[5];
+        assert!(tension > 1000.0, "n = {n}: tension {tension} N");
+        // the base is B = W: the reaction is the spatial wrench about B's origin on the tip
+        let loads = Loads {
+            spatial_wrench: s.state.reaction,
+            ..Loads::default()
+        };
+        let (k_dense, tangent) = tangents(&chain, &loads, &q);
+        let size = q.len();
+        let mut fd = DMatrix::zeros(size, size);
+        let mut strain = vec![false; size];
+        for b in chain.blocks() {
+            if let BlockKind::Prismatic(_) = b.kind {
+                (b.start..b.start + b.dim()).for_each(|i| strain[i] = true);
+            }
+        }
+        for j in 0..size {
+            let h = if strain[j] { 1e-8 } else { 1e-6 };
+            let mut qp = q.clone();
+            qp[j] += h;
+            let mut qm = q.clone();
+            qm[j] -= h;
+            let col = (residual(&chain, &loads, &qp) - residual(&chain, &loads, &qm)) / (2.0 * h);
+            fd.set_column(j, &col);
+        }
+        let scale = k_dense.amax();
+        let err = (&fd - &k_dense).amax() / scale;
+        let structured = (tangent.to_dense() - &k_dense).amax() / scale;
+        println!("n = {n}: T = {tension:.1} N, max|K − FD|/max|K| = {err:.1e}, structured {structured:.1e}");
+        assert!(
+            err < 1e-7,
+            "n = {n}: dense K differs from ∂τ/∂θ by {err:e} of max|K| = {scale:e}"
+        );
+        assert!(
+            structured < 1e-12,
+            "n = {n}: the generators differ from the dense K by {structured:e}"
+        );
+    }
+}
