@@ -10,7 +10,7 @@
 //!
 //! So K = D + tril(P Ξᵀ) + triu(R Hᵀ) with block generators of rank 6 and 9.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Matrix6x3, SMatrix, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Matrix6x3, SMatrix, Vector3, Vector6};
 
 use super::loads::LoadState;
 use crate::math::se3::{ad_mul, ad_t_mul, split};
@@ -188,6 +188,29 @@ impl Tangent {
         }
         self.size = stiffness.len();
         self.upper_parts = (follower_active, dead);
+    }
+
+    /// Adds JᵀMJ to the assembled K: K\[k\]\[j\] += ξ′_kᵀ M ξ′_j for every pair, M a
+    /// symmetric 6 × 6 matrix on tip twists (a spring on the tip's pose, the regularisation
+    /// of a held tip's step in `System::step_into`). Below and above the diagonal it is a
+    /// generator term, M ξ′_k in P_k and in the first six rows of R_k against H_j's ξ′_j.
+    pub(crate) fn add_tip_spring(&mut self, m: &Matrix6<f64>) {
+        for t in &mut self.blocks {
+            let mut mx = Matrix6x3::zeros();
+            for i in 0..t.dim {
+                mx.set_column(i, &(m * t.cols.column(i)));
+            }
+            let own = t.cols.transpose() * mx;
+            for i in 0..t.dim {
+                for j in 0..t.dim {
+                    t.diag[(i, j)] += own[(i, j)];
+                }
+            }
+            t.lower_row += mx;
+            let mut upper = t.upper_row.fixed_rows_mut::<6>(0);
+            upper += mx;
+        }
+        self.upper_parts.0 = true;
     }
 
     /// K x, in O(N).

@@ -43,7 +43,7 @@ impl System {
         if let Kind::Load = self.kind {
             return None;
         }
-        let border = self.border(x, ev, work, true).ok()?;
+        let border = self.border(x, ev, work, true, true).ok()?;
         let (rows, a) = (border.rows, border.rows.len());
         // the small matrix, padded with the identity to 7 × 7
         let mut m = SMatrix::<f64, BORDER, BORDER>::identity();
@@ -56,7 +56,11 @@ impl System {
         match self.kind {
             Kind::Load => return None,
             Kind::Pose(_) => {
-                let inv = m.try_inverse()?;
+                // (A K⁻¹ Aᵀ)⁻¹ = (A K_W⁻¹ Aᵀ)⁻¹ − W for a regularised K (`System::border`)
+                let mut inv = m.try_inverse()?;
+                for i in 0..a {
+                    inv[(i, i)] -= border.weights[i];
+                }
                 for (p, &i) in rows.iter().enumerate() {
                     for (q, &j) in rows.iter().enumerate() {
                         k[(i, j)] = inv[(p, q)];
@@ -64,7 +68,10 @@ impl System {
                 }
             }
             Kind::Pin(_) => {
-                let inv = m.try_inverse()?;
+                let mut inv = m.try_inverse()?;
+                for i in 0..a {
+                    inv[(i, i)] -= border.weights[i];
+                }
                 let p = ev.kin.tip.position;
                 let lam = point_velocity_map(&p);
                 let mut kp = Matrix3::zeros();

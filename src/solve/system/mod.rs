@@ -21,3 +21,6 @@ mod step;
 pub(crate) use definition::{active_components, Kind, System, Target};
 pub(crate) use eval::{rows_converged, Eval};
 pub(crate) use step::{advance, advance_into, Work, BORDER};
+
+#[cfg(test)]
+mod tests;

@@ -27,22 +27,25 @@ pub(crate) struct KFactor {
     compliance: Option<Matrix6<f64>>,
     /// Whether the factorisation is valid and made at `key`.
     valid: bool,
-    /// (q, l, loads) of the evaluation factored.
-    key: (DVector<f64>, f64, Loads),
+    /// (q, l, loads) of the evaluation factored, and the tip spring added to K.
+    key: (DVector<f64>, f64, Loads, Option<Matrix6<f64>>),
 }
 
 impl KFactor {
-    /// Factors K at `ev` (the evaluation at x), unless `reuse` and it already holds the
-    /// factorisation of an evaluation at the same q, l and loads (then K is the same).
+    /// Factors K + JᵀMJ at `ev` (the evaluation at x; M the tip spring `spring`, none:
+    /// K), unless `reuse` and it already holds the factorisation of an evaluation at the same
+    /// q, l and loads with the same spring (then the matrix is the same).
     fn factor(
         &mut self,
         solver: LinearSolver,
         x: &State,
         ev: &Eval,
+        spring: Option<Matrix6<f64>>,
         reuse: bool,
     ) -> Result<(), SingularMatrix> {
-        let (q, l, loads) = &self.key;
-        if reuse && self.valid && *q == x.q && *l == x.length && *loads == ev.loads {
+        let (q, l, loads, m) = &self.key;
+        if reuse && self.valid && *q == x.q && *l == x.length && *loads == ev.loads && *m == spring
+        {
             return Ok(());
         }
         self.valid = false;
@@ -51,11 +54,19 @@ impl KFactor {
             LinearSolver::Structured => {
                 self.tangent
                     .assemble(&ev.stiffness, &ev.kin, &ev.load_state);
+                if let Some(m) = &spring {
+                    self.tangent.add_tip_spring(m);
+                }
                 self.dense = None;
                 self.factor.refactor(&self.tangent)?;
             }
             LinearSolver::Dense => {
-                let k = dense_tangent(&ev.stiffness, &ev.kin, &ev.loads, &ev.load_state);
+                let mut k = dense_tangent(&ev.stiffness, &ev.kin, &ev.loads, &ev.load_state);
+                if let Some(m) = &spring {
+                    let n = ev.kin.columns.len();
+                    let j = DMatrix::from_fn(6, n, |i, c| ev.kin.columns[c][i]);
+                    k += j.transpose() * m * j;
+                }
                 let lu = k.lu();
                 if !lu.is_invertible() {
                     return Err(SingularMatrix::Block(0));
@@ -71,6 +82,7 @@ impl KFactor {
             key.0.copy_from(&x.q);
             key.1 = x.length;
             key.2 = ev.loads;
+            key.3 = spring;
             self.valid = true;
         }
         Ok(())
@@ -178,19 +190,59 @@ pub(crate) struct Border {
     pub(crate) compliance: Matrix6<f64>,
     /// J K⁻¹ ∂τ/∂l (a guide's length column; zero otherwise), through L.
     pub(crate) length: Vector6<f64>,
+    /// W, the diagonal of the spring on the constraint rows that regularises K (its first
+    /// a entries; zero when K is factored alone): K_W = K + AᵀWA is factored, and
+    /// `compliance` is A K_W⁻¹ Aᵀ, whose inverse is (A K⁻¹ Aᵀ)⁻¹ + W (Woodbury).
+    pub(crate) weights: Vector6<f64>,
 }
 
+/// The tension, in units of EI/L², above which a clamped or pinned tip's K is factored with
+/// the spring of [`System::regularising_weights`]: a rod stretched to T·L²/EI = kL² has
+/// bending modes at its held tip that the held end's constraint stiffens but K alone does
+/// not, whose stiffness in K falls like e^(−kL) (T·L²/EI ≈ 2·10³ on the carriages' S-bend:
+/// two singular values of K below ε‖K‖).
+const REGULARISE_TENSION: f64 = 100.0;
+
 impl System {
+    /// The diagonal W of the spring that regularises a clamp's or a pin's K at λ = 1 when
+    /// the tip force exceeds [`REGULARISE_TENSION`]·EI/L² (zero otherwise): the continuation
+    /// spring at λ = ½, W = C₀⁻¹ (EI/L per rotation row, 3EI/L³ per position row), as stiff
+    /// as the unloaded rod. The bordered system [[K, −Aᵀ], [A, 0]] is unchanged by adding
+    /// AᵀW times its constraint rows to its joint rows, which makes its joint block
+    /// K_W = K + AᵀWA; K_W is regular wherever K is on the constraint's null space, as at a
+    /// stable clamped equilibrium, however singular K alone is.
+    pub(super) fn regularising_weights(&self, x: &State, regularise: bool) -> Vector6<f64> {
+        let mut w = Vector6::zeros();
+        // the O(N) sweep of `LinearSolver::Structured` loses ~e^(2kL)·ε on such a rod
+        // whatever the spring (its error, not K's singularity, limits it): only the dense
+        // LU is regularised
+        let held =
+            matches!(self.kind, Kind::Pose(_) | Kind::Pin(_)) && self.solver == LinearSolver::Dense;
+        let l = self.rod.length;
+        let force = x.reaction.fixed_rows::<3>(3).norm();
+        if !(regularise && held && force * l * l > REGULARISE_TENSION * self.reference_bending()) {
+            return w;
+        }
+        let (rows, offset) = self.border_rows();
+        let c0 = self.spring(0.5);
+        for (i, &r) in rows.iter().enumerate() {
+            w[i] = 1.0 / c0[offset + r];
+        }
+        w
+    }
+
     /// Factors K at `ev` into `work` (reused where `reuse` and it was made at the same q,
-    /// l and loads) and forms the small system's parts for a held tip.
+    /// l and loads), regularised by the spring of [`System::regularising_weights`] when
+    /// `regularise` (the exact problem, λ = 1), and forms the small system's parts for a
+    /// held tip.
     pub(crate) fn border(
         &self,
         x: &State,
         ev: &Eval,
         work: &mut Work,
         reuse: bool,
+        regularise: bool,
     ) -> Result<Border, SingularMatrix> {
-        work.k.factor(self.solver, x, ev, reuse)?;
         let (rows, offset) = self.border_rows();
         let mut map = Matrix6::zeros();
         let lam: Matrix3x6<f64> = point_velocity_map(&ev.kin.tip.position);
@@ -201,6 +253,11 @@ impl System {
                 map[(i, r)] = 1.0;
             }
         }
+        let weights = self.regularising_weights(x, regularise);
+        // M = Lᵀ W L on tip twists (A = L J)
+        let spring = (weights != Vector6::zeros())
+            .then(|| map.transpose() * Matrix6::from_diagonal(&weights) * map);
+        work.k.factor(self.solver, x, ev, spring, reuse)?;
         let s = work.k.compliance(ev)?;
         let mut length = Vector6::zeros();
         if matches!(self.kind, Kind::Guide { .. }) {
@@ -213,6 +270,7 @@ impl System {
             map,
             compliance: map * s * map.transpose(),
             length,
+            weights,
         })
     }
 
@@ -251,12 +309,12 @@ impl System {
         dx.boundary = None;
         let reuse = lambda >= 1.0;
         if let Kind::Load = self.kind {
-            work.k.factor(self.solver, x, ev, reuse)?;
+            work.k.factor(self.solver, x, ev, None, reuse)?;
             work.k.solve(ev, &ev.tau, &mut dx.q)?;
             dx.q.neg_mut();
             return Ok(());
         }
-        let border = self.border(x, ev, work, reuse)?;
+        let border = self.border(x, ev, work, reuse, lambda >= 1.0)?;
         let (rows, offset, a) = (border.rows, border.offset, border.rows.len());
         let ay_tau = border.map * work.k.solve(ev, &ev.tau, &mut work.y_tau)?;
         let spring = self.spring(lambda);
@@ -288,8 +346,9 @@ impl System {
             .solve_jacobian_transpose(ev, &w, &mut work.rhs, &mut work.y_f)?;
         dx.q.copy_from(&work.y_f);
         dx.q -= &work.y_tau;
+        // with K_W = K + AᵀWA factored, δθ is the same formula and δλ gains W e
         for (j, &r) in rows.iter().enumerate() {
-            dx.reaction[offset + r] = z[j];
+            dx.reaction[offset + r] = z[j] + border.weights[j] * ev.constraint[r];
         }
         if matches!(self.kind, Kind::Guide { .. }) {
             dx.q.axpy(-z[a], &work.y_l, 1.0);
