@@ -1,12 +1,11 @@
 //! The tangent stiffness of a held tip at an equilibrium [design §6, §9]: what the engine
 //! coupling carries implicitly, from the factorisation of K the Newton step uses.
 
-use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3};
 
 use super::loads::point_velocity_map;
 use super::report::State;
-use super::system::{Eval, Kind, System, Work, BORDER};
-use crate::math::se3::stack;
+use super::system::{Eval, Kind, System, Work};
 use crate::math::so3::hat;
 
 impl System {
@@ -46,21 +45,20 @@ impl System {
         let border = self.border(x, ev, work, true, true).ok()?;
         let (rows, a) = (border.rows, border.rows.len());
         // the small matrix, padded with the identity to 7 × 7
-        let mut m = SMatrix::<f64, BORDER, BORDER>::identity();
-        for i in 0..a {
-            for j in 0..a {
-                m[(i, j)] = border.compliance[(i, j)];
+        let m = border.small_matrix(self, x, ev);
+        // (A K⁻¹ Aᵀ)⁻¹ = (A K_W⁻¹ Aᵀ)⁻¹ − W for a regularised K (`System::border`)
+        let unregularised = || {
+            let mut inv = m.try_inverse()?;
+            for i in 0..a {
+                inv[(i, i)] -= border.weights[i];
             }
-        }
+            Some(inv)
+        };
         let mut k = Matrix6::zeros();
         match self.kind {
             Kind::Load => return None,
             Kind::Pose(_) => {
-                // (A K⁻¹ Aᵀ)⁻¹ = (A K_W⁻¹ Aᵀ)⁻¹ − W for a regularised K (`System::border`)
-                let mut inv = m.try_inverse()?;
-                for i in 0..a {
-                    inv[(i, i)] -= border.weights[i];
-                }
+                let inv = unregularised()?;
                 for (p, &i) in rows.iter().enumerate() {
                     for (q, &j) in rows.iter().enumerate() {
                         k[(i, j)] = inv[(p, q)];
@@ -68,10 +66,7 @@ impl System {
                 }
             }
             Kind::Pin(_) => {
-                let mut inv = m.try_inverse()?;
-                for i in 0..a {
-                    inv[(i, i)] -= border.weights[i];
-                }
+                let inv = unregularised()?;
                 let p = ev.kin.tip.position;
                 let lam = point_velocity_map(&p);
                 let mut kp = Matrix3::zeros();
@@ -91,13 +86,7 @@ impl System {
                 k = (lift * kp + moved) * lam;
             }
             Kind::Guide { target: t, .. } => {
-                let jl = stack(&Vector3::zeros(), &(ev.kin.tip.position / x.length));
                 let z = t.rotation.column(2);
-                for (i, &r) in rows.iter().enumerate() {
-                    m[(i, a)] = jl[r] - border.length[i];
-                    m[(a, i)] = if r >= 3 { z[r - 3] } else { 0.0 };
-                }
-                m[(a, a)] = 0.0;
                 let inv = m.try_inverse()?;
                 // a target twist δt moves e by −δt and turns the guide axis: the force
                 // condition z_gᵀ f = 0 gets −(z_g × f)·δθ on its right-hand side

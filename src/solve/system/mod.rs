@@ -20,7 +20,7 @@ mod step;
 
 pub(crate) use definition::{active_components, Kind, System, Target};
 pub(crate) use eval::{rows_converged, Eval};
-pub(crate) use step::{advance, advance_into, Work, BORDER};
+pub(crate) use step::{advance, advance_into, Work};
 
 #[cfg(test)]
 mod tests;

@@ -196,6 +196,36 @@ pub(crate) struct Border {
     pub(crate) weights: Vector6<f64>,
 }
 
+impl Border {
+    /// The bordered step's small matrix, padded with the identity to 7 × 7: L S Lᵀ on the a
+    /// constraint rows and, for a guide, the length's column j_l − A y_l and the force
+    /// condition's row (0, z_g)ᵀ with a zero corner: \[L S Lᵀ, j_l − A y_l; (0, z_g)ᵀ, 0\].
+    pub(crate) fn small_matrix(
+        &self,
+        system: &System,
+        x: &State,
+        ev: &Eval,
+    ) -> SMatrix<f64, BORDER, BORDER> {
+        let a = self.rows.len();
+        let mut m = SMatrix::<f64, BORDER, BORDER>::identity();
+        for i in 0..a {
+            for j in 0..a {
+                m[(i, j)] = self.compliance[(i, j)];
+            }
+        }
+        if let Kind::Guide { target: t, .. } = system.kind {
+            let jl = stack(&Vector3::zeros(), &(ev.kin.tip.position / x.length));
+            let z = t.rotation.column(2);
+            for (i, &r) in self.rows.iter().enumerate() {
+                m[(i, a)] = jl[r] - self.length[i];
+                m[(a, i)] = if r >= 3 { z[r - 3] } else { 0.0 };
+            }
+            m[(a, a)] = 0.0;
+        }
+        m
+    }
+}
+
 /// The tension, in units of EI/L², above which a clamped or pinned tip's K is factored with
 /// the spring of [`System::regularising_weights`]: a rod stretched to T·L²/EI = kL² has
 /// bending modes at its held tip that the held end's constraint stiffens but K alone does
@@ -319,23 +349,13 @@ impl System {
         let ay_tau = border.map * work.k.solve(ev, &ev.tau, &mut work.y_tau)?;
         let spring = self.spring(lambda);
         // the small system [L S Lᵀ + C, …] z = b, padded with the identity to 7 × 7
-        let mut m = SMatrix::<f64, BORDER, BORDER>::identity();
+        let mut m = border.small_matrix(self, x, ev);
         let mut b = SVector::<f64, BORDER>::zeros();
         for i in 0..a {
-            for j in 0..a {
-                m[(i, j)] = border.compliance[(i, j)];
-            }
             m[(i, i)] += spring[offset + rows[i]];
             b[i] = ay_tau[i] - ev.constraint[rows[i]];
         }
-        if let Kind::Guide { target: t, .. } = self.kind {
-            let jl = stack(&Vector3::zeros(), &(ev.kin.tip.position / x.length));
-            let z = t.rotation.column(2);
-            for (i, &r) in rows.iter().enumerate() {
-                m[(i, a)] = jl[r] - border.length[i];
-                m[(a, i)] = if r >= 3 { z[r - 3] } else { 0.0 };
-            }
-            m[(a, a)] = 0.0;
+        if let Kind::Guide { .. } = self.kind {
             b[a] = -ev.constraint[6];
         }
         let z = solve_small(&m, &b).ok_or(SingularMatrix::Constraint)?;
