@@ -86,6 +86,7 @@ pub(crate) fn settle(
             system,
             c,
             Some(&shift),
+            None,
             false,
             start.clone(),
             params,

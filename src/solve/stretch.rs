@@ -23,7 +23,7 @@
 
 use nalgebra::Vector3;
 
-use super::descent::minimize_tensioned;
+use super::descent::minimize_spring;
 use super::newton::{newton_in, Budget, Converged, Workspace};
 use super::params::SolveParams;
 use super::report::State;
@@ -60,12 +60,11 @@ pub(crate) fn stretch(
     budget: &mut Budget,
 ) -> Option<(State, usize)> {
     let (l, ea) = (system.rod.length, system.rod.axial_stiffness());
-    let mut x = minimize_tensioned(
+    let mut x = minimize_spring(
         system,
         c,
-        axis,
-        ea / (c * l),
         None,
+        Some((axis, ea / (c * l))),
         in_plane,
         start.clone(),
         params,
@@ -114,13 +113,7 @@ fn approach(
         Err(_) => {}
     }
     let x = multipliers(system, x, axis, in_plane, params, budget)?;
-    let ev = system.eval(&x, 1.0);
-    attained(&ev, params).then(|| Converged {
-        state: x,
-        iterations: budget.used - used,
-        history: vec![ev.norm],
-        residual: ev.norm,
-    })
+    accepted(system, x, params, budget.used - used)
 }
 
 /// The method of multipliers on the stiff chord spring: energy descent with the spring at
@@ -162,12 +155,11 @@ fn multipliers(
         let tension = shift.fixed_rows::<3>(3).dot(axis).max(0.0);
         let lateral = 3.0 * ei / (l * l * l);
         let scale = c * lateral / (lateral + tension / l);
-        x = minimize_tensioned(
+        x = minimize_spring(
             system,
             scale,
-            axis,
-            ea / (c * l),
             Some(&shift),
+            Some((axis, ea / (c * l))),
             in_plane,
             x,
             params,
@@ -277,10 +269,21 @@ pub(crate) fn polish(
     let used = budget.used;
     let axis = target.normalize();
     let x = multipliers(system, warm.clone(), &axis, in_plane, params, budget)?;
+    accepted(system, x, params, budget.used - used)
+}
+
+/// The multipliers' final state `x`, found in `iterations`, as a converged solution of the
+/// exact problem when its evaluation is [`attained`].
+fn accepted(
+    system: &System,
+    x: State,
+    params: &SolveParams,
+    iterations: usize,
+) -> Option<Converged> {
     let ev = system.eval(&x, 1.0);
     attained(&ev, params).then(|| Converged {
         state: x,
-        iterations: budget.used - used,
+        iterations,
         history: vec![ev.norm],
         residual: ev.norm,
     })

@@ -97,15 +97,22 @@ pub(crate) fn minimize_penalised(
     params: &SolveParams,
     budget: &mut Budget,
 ) -> Result<Converged, Failure> {
-    minimize_spring(system, c, None, in_plane, start, params, budget)
+    minimize_spring(system, c, None, None, in_plane, start, params, budget)
 }
 
 /// [`minimize_penalised`] with the spring shifted to carry the reaction `shift` at the
-/// target (an augmented Lagrangian; see `Objective::penalised`).
+/// target (an augmented Lagrangian; see `Objective::penalised`), and with its position
+/// stiffness along the unit vector `along.0` (in B) raised to `along.1` \[N/m\] when given
+/// (a tension stage: `solve::stretch`).
+#[allow(
+    clippy::too_many_arguments,
+    reason = "the spring's scale, shift and stiffening besides the descent's own"
+)]
 pub(crate) fn minimize_spring(
     system: &System,
     c: f64,
     shift: Option<&nalgebra::Vector6<f64>>,
+    along: Option<(&nalgebra::Vector3<f64>, f64)>,
     in_plane: bool,
     start: State,
     params: &SolveParams,
@@ -114,33 +121,9 @@ pub(crate) fn minimize_spring(
     let Some(mut objective) = Objective::penalised(system, c, shift) else {
         return minimize_within(system, 1.0, in_plane, start, params, budget);
     };
-    if in_plane {
-        objective = objective.in_plane();
+    if let Some((axis, weight)) = along {
+        objective = objective.stiffened_along(axis, weight);
     }
-    with_block_size!(system.model, D => descend::<D>(&objective, start, params, budget))
-}
-
-/// [`minimize_spring`] with the spring's position stiffness along the unit vector `axis`
-/// (in B) raised to `weight` \[N/m\] (a tension stage: `cold::stretch`).
-#[allow(
-    clippy::too_many_arguments,
-    reason = "the spring's scale, axis and stiffness besides minimize_spring's own"
-)]
-pub(crate) fn minimize_tensioned(
-    system: &System,
-    c: f64,
-    axis: &nalgebra::Vector3<f64>,
-    weight: f64,
-    shift: Option<&nalgebra::Vector6<f64>>,
-    in_plane: bool,
-    start: State,
-    params: &SolveParams,
-    budget: &mut Budget,
-) -> Result<Converged, Failure> {
-    let Some(mut objective) = Objective::penalised(system, c, shift) else {
-        return minimize_within(system, 1.0, in_plane, start, params, budget);
-    };
-    objective = objective.stiffened_along(axis, weight);
     if in_plane {
         objective = objective.in_plane();
     }

@@ -148,7 +148,7 @@ impl Objective {
     /// B) set to `weight` \[N/m\], the other directions kept:
     /// W_p ← W_p + (w − uᵀW_pu) uuᵀ. A rod stretched between its held ends (a tensioned
     /// beam) is as stiff along its chord as EA/L, ~(EA L²/3EI) times its lateral stiffness,
-    /// which the isotropic spring of the bending scale cannot reach (`cold::tension_stage`).
+    /// which the isotropic spring of the bending scale cannot reach (`solve::stretch`).
     pub(crate) fn stiffened_along(mut self, u: &Vector3<f64>, weight: f64) -> Self {
         if let Some(spring) = &mut self.spring {
             let along = u.dot(&(spring.position * u));
