@@ -3,7 +3,7 @@
 //! `rodchain_reference::elastica`), and the ball's weight is the rod's contact force.
 
 use rapier3d::prelude::*;
-use rodchain::rapier::{RodHandle, RodLinkBuilder, Rods};
+use rodchain::rapier::{RodContact, RodHandle, RodLinkBuilder, Rods};
 use rodchain::rod::{Material, Rod, Section};
 use rodchain_reference::elastica::cantilever_tip_force;
 
@@ -24,8 +24,17 @@ pub(crate) const BALL_RADIUS: f64 = 0.03;
 pub(crate) const BALL_MASS: f64 = 1.6;
 pub(crate) const BALL_X: f64 = 0.4;
 
-/// The scene: the world, the rods, the rod and the ball.
+/// The scene: the world, the rods, the rod and the ball; the rod collides frictionless.
 pub(crate) fn scene(n: usize) -> (PhysicsWorld, Rods, RodHandle, RigidBodyHandle) {
+    scene_with_friction(n, 0.0)
+}
+
+/// [`scene`] with the rod's friction coefficient `friction` (combined with the ball
+/// collider's, rapier's default 0.5, by the minimum).
+fn scene_with_friction(
+    n: usize,
+    friction: f64,
+) -> (PhysicsWorld, Rods, RodHandle, RigidBodyHandle) {
     let mut world = PhysicsWorld {
         gravity: Vector::new(0.0, 0.0, -9.81),
         ..PhysicsWorld::default()
@@ -59,7 +68,10 @@ pub(crate) fn scene(n: usize) -> (PhysicsWorld, Rods, RodHandle, RigidBodyHandle
                 .base_frame(base)
                 .weight(false)
                 .segments(n)
-                .collides(true),
+                .contact(RodContact {
+                    friction,
+                    ..RodContact::for_section(&rod().section)
+                }),
         )
         .expect("the rod is inserted");
     (world, rods, handle, ball)
@@ -158,47 +170,7 @@ fn with_friction_the_balls_reaction_is_equal_and_opposite_normal_and_tangential(
     // has a tangential part; the ball (x locked as in the frictionless scene: the anchors
     // stay in W, so a ball moving along the rod would be seen as the rod slipping) feels
     // exactly the opposite of the rod's force, and the rod still carries its weight
-    let mut world = PhysicsWorld {
-        gravity: Vector::new(0.0, 0.0, -9.81),
-        ..PhysicsWorld::default()
-    };
-    let wall = world.insert_body(RigidBodyBuilder::fixed());
-    let ball_body = RigidBodyBuilder::dynamic()
-        .translation(Vector::new(
-            BALL_X as f32,
-            0.0,
-            (0.005 + BALL_RADIUS + 1e-3) as f32,
-        ))
-        .locked_axes(
-            LockedAxes::TRANSLATION_LOCKED_X
-                | LockedAxes::TRANSLATION_LOCKED_Y
-                | LockedAxes::ROTATION_LOCKED,
-        )
-        .linear_damping(30.0)
-        .can_sleep(false);
-    let (ball, _) = world.insert(
-        ball_body,
-        ColliderBuilder::ball(BALL_RADIUS as f32).mass(BALL_MASS as f32),
-    );
-    let base = Pose::from_parts(
-        Vector::ZERO,
-        Rotation::from_axis_angle(Vector::Y, std::f32::consts::FRAC_PI_2),
-    );
-    let mut rods = Rods::new();
-    let contact = rodchain::rapier::RodContact {
-        friction: 0.5,
-        ..rodchain::rapier::RodContact::for_section(&rod().section)
-    };
-    let handle = rods
-        .insert(
-            &mut world,
-            RodLinkBuilder::free(rod(), wall)
-                .base_frame(base)
-                .weight(false)
-                .segments(30)
-                .contact(contact),
-        )
-        .expect("the rod is inserted");
+    let (mut world, mut rods, handle, ball) = scene_with_friction(30, 0.5);
     for step in 0..600 {
         assert_eq!(
             rods.step(&mut world).failed,
