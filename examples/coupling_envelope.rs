@@ -283,31 +283,33 @@ fn main() {
                 });
             }
         }
-        for drive in [WRIST_STEP, WRIST_RAMP] {
-            rows.push(Row {
-                scene: "wrist twist".into(),
-                file: "urdf/wrist_twist.urdf",
-                text: wrist.clone(),
-                dt,
-                drive,
-                steps: (steps / 10).max((5.0 / dt) as usize),
-                payload: None,
-                coupling: "implicit",
-                shipped: true,
-            });
-        }
-        for drive in [ARMS_STEP, ARMS_RAMP] {
-            rows.push(Row {
-                scene: "two arms, taut rod".into(),
-                file: "urdf/two_arms.urdf",
-                text: arms.clone(),
-                dt,
-                drive,
-                steps: (steps / 10).max((5.0 / dt) as usize),
-                payload: None,
-                coupling: "implicit",
-                shipped: true,
-            });
+        for (scene, file, text, drives) in [
+            (
+                "wrist twist",
+                "urdf/wrist_twist.urdf",
+                &wrist,
+                [WRIST_STEP, WRIST_RAMP],
+            ),
+            (
+                "two arms, taut rod",
+                "urdf/two_arms.urdf",
+                &arms,
+                [ARMS_STEP, ARMS_RAMP],
+            ),
+        ] {
+            for drive in drives {
+                rows.push(Row {
+                    scene: scene.into(),
+                    file,
+                    text: text.clone(),
+                    dt,
+                    drive,
+                    steps: (steps / 10).max((5.0 / dt) as usize),
+                    payload: None,
+                    coupling: "implicit",
+                    shipped: true,
+                });
+            }
         }
     }
     // explicit coupling where the user asks for it: refused, since the rods are stiff
