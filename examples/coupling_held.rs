@@ -8,36 +8,20 @@
 //! the springs still carry at rest; and against statics, the moment of the rod's end wrench
 //! and the arm's weight about the joint axis.
 
-use std::path::Path;
-
 use nalgebra::Vector3;
-use rapier3d::prelude::{PhysicsWorld, Vector};
 use rodchain::rapier::convert::vector_to_na;
-use rodchain::rapier::{Rods, StepReport};
-use rodchain::urdf::{load_str, UrdfLoadOptions};
+use rodchain::rapier::StepReport;
+
+#[path = "scenes/shipped.rs"]
+mod shipped;
+use shipped::load_shipped;
 
 const TARGETS: [(&str, f64); 2] = [("q1", -0.6), ("q2", 0.6)];
 
 fn row(dt: f64, sweeps: usize, held_sweeps: usize) -> String {
-    let mut w = PhysicsWorld {
-        gravity: Vector::new(0.0, 0.0, -9.81),
-        ..PhysicsWorld::default()
-    };
+    let (mut w, mut rods, scene) = load_shipped("two_arms.urdf", 32, sweeps);
     w.integration_parameters.dt = dt as f32;
-    w.integration_parameters.num_solver_iterations = 32;
-    w.integration_parameters.num_internal_pgs_iterations = sweeps;
-    let mut rods = Rods::new();
     rods.held_sweeps = held_sweeps;
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/two_arms.urdf");
-    let text = std::fs::read_to_string(path).expect("the shipped scene");
-    let scene = load_str(
-        &text,
-        "urdf/two_arms.urdf",
-        &mut w,
-        &mut rods,
-        &UrdfLoadOptions::default(),
-    )
-    .expect("the shipped scene loads");
     let (mut failed, mut report) = (0, StepReport::default());
     for _ in 0..(5.0 / dt).round() as usize {
         for (joint, target) in TARGETS {
