@@ -85,6 +85,11 @@ fn check(p_alpha: f64, pz_alpha: f64, mu: f64) -> bool {
             true
         }
         Friction::Slip { tip_z, .. } => {
+            // the figure the README quotes (L = 1 m): `-- --nocapture` prints it
+            println!(
+                "slipped tip {:.1e}·L from the pinned elastica's slip point",
+                (tip.z - tip_z).abs()
+            );
             assert!(
                 (tip.z - tip_z).abs() < 3e-4,
                 "slipped to {} vs {tip_z}",
