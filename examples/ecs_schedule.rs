@@ -102,6 +102,7 @@ fn main() {
             body_from_frame: Isometry3::identity(),
         }),
         coupling: Coupling::Implicit,
+        damping: 0.0,
         contact: None,
     };
     if let Err(e) = spawn_rod_link(&mut world, desc) {

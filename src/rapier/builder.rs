@@ -36,6 +36,7 @@ pub struct RodLinkBuilder {
     resolution: RodResolution,
     weight: bool,
     coupling: Coupling,
+    damping: f64,
     contact: Option<RodContact>,
 }
 
@@ -58,6 +59,7 @@ impl RodLinkBuilder {
             resolution: RodResolution::Segments(50),
             weight: true,
             coupling: Coupling::Implicit,
+            damping: 0.0,
             contact: None,
         }
     }
@@ -157,6 +159,19 @@ impl RodLinkBuilder {
         self
     }
 
+    /// The rod's structural damping: a Kelvin–Voigt retardation time τ \[s\] (damping
+    /// matrix τ·K on the rod's tangent stiffness K; a mode of angular frequency ω gets the
+    /// damping ratio ωτ/2). Default 0: no dissipation. Negative or non-finite values are
+    /// taken as 0.
+    pub fn damping(mut self, retardation_time: f64) -> Self {
+        self.damping = if retardation_time.is_finite() {
+            retardation_time.max(0.0)
+        } else {
+            0.0
+        };
+        self
+    }
+
     /// How the rod's wrench reaches the bodies. Default [`Coupling::Implicit`].
     pub fn coupling(mut self, coupling: Coupling) -> Self {
         self.coupling = coupling;
@@ -234,6 +249,7 @@ impl RodLinkBuilder {
             },
             tip,
             coupling: self.coupling,
+            damping: self.damping,
             contact: self.contact,
         }
     }

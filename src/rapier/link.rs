@@ -101,6 +101,11 @@ pub struct RodLinkDesc {
     pub tip: LinkTip,
     /// How the wrench reaches the bodies ([`Coupling::default`] is [`Coupling::Implicit`]).
     pub coupling: Coupling,
+    /// The rod's structural damping, as a Kelvin–Voigt retardation time τ \[s\]: the end
+    /// wrenches gain −τ·K·ξ_rel (K the rod's tangent stiffness, ξ_rel its ends' relative
+    /// twist), so that a mode of angular frequency ω on the rod's stiffness is damped with
+    /// ratio ζ = ωτ/2. Default 0: the rod dissipates nothing (`docs/coupling.md`).
+    pub damping: f64,
     /// Whether and how the rod collides with the world's colliders (`None`: it passes
     /// through them; [`RodLinkBuilder`](super::RodLinkBuilder) leaves it off unless told).
     pub contact: Option<RodContact>,

@@ -28,6 +28,7 @@ pub mod convert;
 mod error;
 mod explicit;
 mod handle;
+mod integrate;
 mod link;
 mod parallel;
 mod problem;

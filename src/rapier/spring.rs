@@ -225,6 +225,8 @@ pub(crate) fn update(world: &mut PhysicsWorld, link: &mut RodLink, damping_ratio
         return;
     };
     let tip = solution.tip.translation.vector;
+    // the rod's declared structural damping, C = τK, on each spring row
+    let retardation = link.desc.damping;
     // point 1: where the rows decouple in the bodies' inverse mass, else the elastic centre;
     // point 2: inflated to D ⪰ K wherever the springs go
     let decoupling = anchor_point(world, [base_body, tip_body], [b1, b2]);
@@ -312,7 +314,7 @@ pub(crate) fn update(world: &mut PhysicsWorld, link: &mut RodLink, damping_ratio
                 *axis,
                 0.0,
                 stiffness[i],
-                2.0 * damping_ratio * (stiffness[i] * m).sqrt(),
+                2.0 * damping_ratio * (stiffness[i] * m).sqrt() + retardation * stiffness[i],
             );
         }
     }
@@ -328,13 +330,27 @@ pub(crate) fn update(world: &mut PhysicsWorld, link: &mut RodLink, damping_ratio
             );
             if let Some(joint) = world.impulse_joints.get_mut(handle, true) {
                 joint.data.coupled_axes = JointAxesMask::LIN_AXES;
-                let c = 2.0 * damping_ratio * (k * mass).sqrt();
+                let c = 2.0 * damping_ratio * (k * mass).sqrt() + retardation * k;
                 set_motor(&mut joint.data, JointAxis::LinX, radius, k, c);
             }
         }
         None => {
             if let Some(joint) = world.impulse_joints.get_mut(handle, true) {
                 joint.data.motor_axes.remove(JointAxesMask::LIN_X);
+            }
+        }
+    }
+}
+
+/// Turns a link's springs off (its bodies are stepped by `integrate`): no motor on any
+/// axis, so that the joints constrain nothing.
+pub(crate) fn release(world: &mut PhysicsWorld, link: &mut RodLink) {
+    link.held_spring_rate = 0.0;
+    for h in &link.spring {
+        if let Some(joint) = world.impulse_joints.get_mut(*h, false) {
+            if !joint.data.motor_axes.is_empty() || !joint.data.coupled_axes.is_empty() {
+                joint.data.motor_axes = JointAxesMask::empty();
+                joint.data.coupled_axes = JointAxesMask::empty();
             }
         }
     }

@@ -9,7 +9,8 @@ use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
 use super::collide;
 use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
 use super::error::StepError;
-use super::link::{Attachment, Coupling, LinkTip, Pending};
+use super::integrate;
+use super::link::{Attachment, Coupling, LinkTip, Pending, RodLink};
 use super::parallel;
 use super::problem::{bodies_of, problem_of};
 use super::rods::{Rods, StepReport};
@@ -150,9 +151,19 @@ impl Rods {
                     b.set_next_kinematic_position(na_to_pose(&end));
                 }
             }
-            // after a failed solve the springs keep their frames (and the bodies their last
-            // good wrench), so that they pull the bodies back towards the last good state
-            if link.desc.coupling == Coupling::Implicit && link.last_error.is_none() {
+        }
+        // 4. the bodies that only rods hold are stepped with the rods' exact stiffness and
+        // their own mass; the other links carry theirs by springs. After a failed solve the
+        // springs keep their frames (and the bodies their last good wrench), so that they
+        // pull the bodies back towards the last good state
+        let mut memory = std::mem::take(&mut self.accelerations);
+        let links: Vec<&RodLink> = self.links().collect();
+        let stepped = integrate::step(world, &links, &mut memory);
+        self.accelerations = memory;
+        for (link, stepped) in self.links_mut().zip(stepped) {
+            if stepped {
+                spring::release(world, link);
+            } else if link.desc.coupling == Coupling::Implicit && link.last_error.is_none() {
                 spring::update(world, link, damping_ratio);
             }
         }

@@ -147,6 +147,7 @@ pub fn build(segments: usize) -> Manipulator {
                 carried: (i == 0).then_some(end_effector),
             },
             coupling: Coupling::Explicit,
+            damping: 0.0,
             contact: None,
         };
         rod_handles.push(rods.insert(&mut world, desc).expect("rod link"));

@@ -56,6 +56,7 @@ pub fn clamp_desc(
             body_from_frame: Isometry3::identity(),
         }),
         coupling,
+        damping: 0.0,
         contact: None,
     }
 }

@@ -83,6 +83,9 @@ fn scene() -> Scene {
             body_from_frame: Isometry3::identity(),
         }),
         coupling: Coupling::Implicit,
+        // the ball, held by the rod alone, would ring for ever without it: a retardation
+        // time of 0.05 s damps its 9.9 rad/s swing with ζ = ωτ/2 ≈ 0.25
+        damping: 0.05,
         contact: None,
     };
     let rod = spawn_rod_link(&mut world, desc).expect("the rod link inserts");
@@ -354,8 +357,8 @@ fn despawning_a_rod_entity_removes_its_link_and_springs() {
         .0
         .handle(NAME)
         .expect("the link");
-    let springs = world.resource::<Physics>().0.impulse_joints.iter().count();
-    assert!(springs > 0, "the implicit coupling inserted no springs");
+    // the ball, held by the rod alone, is stepped by the rods themselves: no spring joints
+    // (`docs/coupling.md`); whatever the link put into the world must go with it
     world.despawn(rod);
     world.flush();
     let links = &world.resource::<RodLinks>().0;

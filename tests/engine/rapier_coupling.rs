@@ -153,13 +153,15 @@ fn failed_solve_keeps_the_last_good_state_reports_and_recovers() {
 
 /// A ball clamped to a wall by the steel rod, settled: removing the rod removes its two
 /// spring joints and its wrench (the ball then falls freely), its handle reaches nothing,
-/// and a new rod takes the slot with a handle of its own.
+/// and a new rod takes the slot with a handle of its own. With one rapier substep the rods
+/// cannot step the ball themselves (`docs/coupling.md`), so the springs carry it.
 #[test]
 fn removing_a_rod_removes_its_springs_and_its_wrench() {
     use rapier3d::prelude::*;
     use rodchain::rapier::convert::na_to_pose;
     use rodchain::rapier::{RodLinkBuilder, Rods};
     let mut world = PhysicsWorld::default();
+    world.integration_parameters.num_solver_iterations = 1;
     let wall = world.insert_body(RigidBodyBuilder::fixed().pose(na_to_pose(&stiff_rod::base())));
     let (ball, _) = world.insert(
         RigidBodyBuilder::dynamic().can_sleep(false),

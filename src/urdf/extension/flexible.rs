@@ -37,6 +37,8 @@ pub struct FlexibleLink {
     pub weight: bool,
     /// `coupling`: `implicit` (default) or `explicit`.
     pub coupling: Coupling,
+    /// `damping`: the structural damping's Kelvin–Voigt retardation time τ (s); default 0.
+    pub damping: f64,
     /// `<rodchain:section>`; `None`: a solid circle of the link's `<cylinder radius>`.
     pub section: Option<Section>,
     /// `<rodchain:tip>`; `None`: clamped to the link's child link if it has one, else free
@@ -91,6 +93,7 @@ pub(crate) fn read(e: &Element<'_, '_>) -> Result<FlexibleLink, UrdfError> {
         "tolerance",
         "weight",
         "coupling",
+        "damping",
     ])?;
     let link = e.required("link")?.to_string();
     let youngs_modulus = required_positive(e, "youngs_modulus")?;
@@ -157,6 +160,7 @@ pub(crate) fn read(e: &Element<'_, '_>) -> Result<FlexibleLink, UrdfError> {
         resolution,
         weight,
         coupling,
+        damping: e.non_negative("damping")?.unwrap_or(0.0),
         section,
         tip,
     })

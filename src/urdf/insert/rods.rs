@@ -106,6 +106,7 @@ pub(crate) fn insert_rods(
             base: attach(&r.base_link, &r.link_from_base),
             tip,
             coupling: r.coupling,
+            damping: r.damping,
             // a flexible link with a <collision> collides with the world (when collisions
             // become colliders at all)
             contact: r

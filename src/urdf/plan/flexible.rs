@@ -93,6 +93,7 @@ pub(crate) fn rod_plan(
             resolution: f.resolution,
             weight: f.weight,
             coupling: f.coupling,
+            damping: f.damping,
             base_link: base_link.to_string(),
             link_from_base: cx.tree.link_from_link(base_link, &f.link),
             tip,

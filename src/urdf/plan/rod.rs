@@ -78,6 +78,8 @@ pub(crate) struct RodPlan {
     pub(crate) resolution: RodResolution,
     pub(crate) weight: bool,
     pub(crate) coupling: Coupling,
+    /// The structural damping's retardation time τ \[s\].
+    pub(crate) damping: f64,
     pub(crate) base_link: String,
     /// The rod's base frame in the base link (the flexible link's parent joint origin).
     pub(crate) link_from_base: Isometry3<f64>,
