@@ -1,11 +1,12 @@
 //! A rod link: its description (plain data) and its state between steps.
 
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::{
     CoefficientCombineRule, ColliderHandle, ImpulseJointHandle, InteractionGroups, RigidBodyHandle,
 };
 
 use super::error::StepError;
+use super::mass::{Lump, QuasiStatic};
 use crate::contact::Environment;
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Rod, Section};
@@ -143,6 +144,13 @@ pub struct RodLink {
     pub contacts: Vec<WorldContact>,
     /// The colliders of the last contact solve, in order, and its unknowns.
     pub(crate) contact_warm: Option<(Vec<ColliderHandle>, ContactState)>,
+    /// Whether the quasi-static rod is a good model at the last update: its ends' motion
+    /// against its first natural frequency (`docs/coupling.md`, "The rod's own mass").
+    pub quasi_static: QuasiStatic,
+    /// The rod's mass lumped into its end bodies (`mass`; none without weight).
+    pub(crate) lumps: Vec<Lump>,
+    /// The ends' relative velocity and angular velocity at the last update (W axes).
+    pub(crate) last_velocity: Option<(Vector3<f64>, Vector3<f64>)>,
 }
 
 /// A problem posed from the world, waiting to be solved (apart from the world, so that the

@@ -16,6 +16,7 @@
 //! | `rods` | [`Rods`]: insert, get, remove |
 //! | `update` | one step: read poses, solve, apply, springs, substeps |
 //! | `split`, `spring`, `explicit`, `substeps` | the coupling |
+//! | `mass` | the rod's mass lumped into its end bodies; [`QuasiStatic`], whether the quasi-static rod holds |
 //! | `shape` | [`RodShape`], the deformed rod with its material frames |
 //! | `contact` | the colliders near a rod, as obstacles ([`contact::nearby`]) |
 //! | `collide` | a colliding rod's step: its obstacles, warm contact state, reactions on the touched bodies |
@@ -29,6 +30,7 @@ mod error;
 mod explicit;
 mod handle;
 mod link;
+mod mass;
 mod parallel;
 mod problem;
 mod rods;
@@ -44,6 +46,7 @@ pub use handle::RodHandle;
 pub use link::{
     Attachment, Coupling, LinkTip, RodContact, RodLink, RodLinkDesc, RodResolution, WorldContact,
 };
+pub use mass::QuasiStatic;
 pub use rods::{Rods, StepReport};
 pub use shape::RodShape;
 

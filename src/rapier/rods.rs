@@ -12,6 +12,7 @@ use super::error::LinkError;
 use super::explicit;
 use super::handle::{Arena, RodHandle};
 use super::link::{Coupling, LinkTip, RodLink, RodLinkDesc, RodResolution};
+use super::mass;
 use super::problem::bodies_of;
 use crate::rod::ElementModel;
 use crate::solve::{solve_to_tolerance_with, Extrapolation, Problem, SolveParams, Solver};
@@ -35,6 +36,10 @@ pub struct StepReport {
     pub substep_dt: f64,
     /// Wall time of the world steps \[s\].
     pub world_seconds: f64,
+    /// The largest [`QuasiStatic::ratio`](super::QuasiStatic::ratio) of any rod in the step
+    /// (over its substeps): the rods' ends' motion rate against their first natural
+    /// frequency; well below 1 where quasi-static rods model the real ones.
+    pub quasi_static_ratio: f64,
     /// The most Gauss–Seidel sweeps per rapier substep of the step's world steps (rapier's
     /// `num_internal_pgs_iterations`, raised by [`Rods::step`] for rods whose ends joints
     /// hold: see [`Rods::held_sweeps`]; 0 for [`Rods::update`]).
@@ -74,6 +79,8 @@ pub struct Rods {
     pub(crate) links: Arena<RodLink>,
     names: HashMap<String, RodHandle>,
     inserted: usize,
+    /// The bodies' own additional mass properties, from before rods lumped mass into them.
+    mass_origins: mass::Origins,
     /// Solver parameters for every rod (stability assessment is off by default here, and
     /// an extensible rod may be stretched by up to 10 % before it is called unreachable;
     /// `max_total_iterations` and `max_warm_iterations` are set from the budgets below).
@@ -112,6 +119,7 @@ impl Default for Rods {
             links: Arena::default(),
             names: HashMap::new(),
             inserted: 0,
+            mass_origins: mass::Origins::new(),
             params: SolveParams {
                 assess_stability: false,
                 // a rod between moving bodies can be stretched for a step before the
@@ -141,7 +149,9 @@ impl Rods {
     /// effective length (the distance from the base to the guide, at most the total length)
     /// and n (solving once when n comes from a tolerance).
     ///
-    /// Bodies the rod touches are kept awake. If the world has never been stepped, it is
+    /// A rod with weight lumps its mass into its end bodies (added to their own additional
+    /// mass properties; `docs/coupling.md`, "The rod's own mass"). Bodies the rod touches
+    /// are kept awake. If the world has never been stepped, it is
     /// stepped once with dt = 0 so that the bodies' mass properties (and centres of mass,
     /// where the rod's forces become torques) are valid.
     pub fn insert(
@@ -229,6 +239,7 @@ impl Rods {
             }
         };
         let name = desc.name.clone();
+        let lumps = mass::lumps(&desc);
         let solver = solution.map_or_else(Solver::new, Solver::with_solution);
         let handle = self.links.insert(RodLink {
             desc,
@@ -247,7 +258,17 @@ impl Rods {
             pending: None,
             contacts: Vec::new(),
             contact_warm: None,
+            quasi_static: mass::QuasiStatic::default(),
+            lumps,
+            last_velocity: None,
         });
+        // the rod's mass into its end bodies (a rod with weight: see `mass`)
+        let lumped: Vec<RigidBodyHandle> = self
+            .links
+            .get(handle)
+            .map(|l| l.lumps.iter().map(|p| p.body).collect())
+            .unwrap_or_default();
+        mass::refresh(world, self.links.values(), &mut self.mass_origins, &lumped);
         self.names.insert(name, handle);
         self.inserted += 1;
         Ok(handle)
@@ -264,7 +285,8 @@ impl Rods {
         super::problem::problem_of(world, desc, model, 1)
     }
 
-    /// Removes a rod link and what it put into the world: its spring joints, and its last
+    /// Removes a rod link and what it put into the world: its spring joints, its lumped mass
+    /// (the bodies get their own mass properties back), and its last
     /// wrench on the bodies no other rod touches (their user forces are reset). The link, or
     /// `None` for a handle that is not (or no longer) in the set.
     pub fn remove(&mut self, world: &mut PhysicsWorld, handle: RodHandle) -> Option<RodLink> {
@@ -273,6 +295,8 @@ impl Rods {
         for joint in &link.spring {
             world.impulse_joints.remove(*joint, true);
         }
+        let lumped: Vec<RigidBodyHandle> = link.lumps.iter().map(|p| p.body).collect();
+        mass::refresh(world, self.links.values(), &mut self.mass_origins, &lumped);
         for (body, _) in bodies_of(&link.desc) {
             let shared = self
                 .links

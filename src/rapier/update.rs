@@ -10,6 +10,7 @@ use super::collide;
 use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
 use super::error::StepError;
 use super::link::{Attachment, Coupling, LinkTip, Pending};
+use super::mass;
 use super::parallel;
 use super::problem::{bodies_of, problem_of};
 use super::rods::{Rods, StepReport};
@@ -120,7 +121,11 @@ impl Rods {
         let damping_ratio = self.damping_ratio;
         for link in self.links_mut() {
             collide::apply(world, &link.contacts);
+            // the rod's own mass: whether it may be quasi-static, and its lumped weight once
+            mass::observe(world, link, dt);
+            report.quasi_static_ratio = report.quasi_static_ratio.max(link.quasi_static.ratio());
             let Some(s) = link.solution() else { continue };
+            mass::cancel_weight(world, link);
             // each wrench acts at its attachment point where the body is now (an explicit
             // link was solved at predicted poses: its moments are about the material points,
             // which are here now)
@@ -201,6 +206,7 @@ impl Rods {
             report.failed += r.failed;
             report.max_iterations = report.max_iterations.max(r.max_iterations);
             report.solve_seconds += r.solve_seconds;
+            report.quasi_static_ratio = report.quasi_static_ratio.max(r.quasi_static_ratio);
         }
         world.integration_parameters.dt = dt;
         report

@@ -126,6 +126,18 @@ impl UrdfScene {
         }
         for (_, link) in rods.iter() {
             load = sum(load, rod_on(link, &set));
+            // a rod's mass lumped into a body is in its mass, but its weight is cancelled
+            // there: the rod's reactions carry it (`rapier::mass`)
+            for p in link.lumps.iter().filter(|p| set.contains(&p.body)) {
+                let Some(b) = world.bodies.get(p.body) else {
+                    continue;
+                };
+                let at = pose_to_na(b.position()) * Point3::from(p.com);
+                load = sum(
+                    load,
+                    Wrench::at_point(-gravity * p.mass, Vector3::zeros(), &at.coords),
+                );
+            }
         }
         // the motor balances the loads: its effort on the child is minus their moment about
         // the axis (or their force along it)

@@ -20,6 +20,9 @@ struct RodSummary {
     first_failure: Option<(usize, String)>,
     /// The status of the rod's last solve.
     last_status: &'static str,
+    /// The largest quasi-static ratio seen at the end of a step, and ω₁ \[rad/s\].
+    quasi_static: f64,
+    first_frequency: f64,
 }
 
 /// The whole run.
@@ -31,6 +34,8 @@ pub(crate) struct Summary {
     solve_seconds: f64,
     rapier_seconds: f64,
     wall_seconds: f64,
+    /// The largest quasi-static ratio of any rod in any substep.
+    quasi_static: f64,
 }
 
 impl Summary {
@@ -60,11 +65,14 @@ impl Summary {
         self.substeps += report.substeps;
         self.solve_seconds += report.solve_seconds;
         self.rapier_seconds += report.world_seconds;
+        self.quasi_static = self.quasi_static.max(report.quasi_static_ratio);
         let mut failed = false;
         for r in &mut self.rods {
             let Some(link) = rods.by_name(&r.name) else {
                 continue;
             };
+            r.quasi_static = r.quasi_static.max(link.quasi_static.ratio());
+            r.first_frequency = link.quasi_static.first_frequency;
             // failures in any substep of this step, not only the last
             if link.total_failures > r.seen_failures {
                 r.seen_failures = link.total_failures;
@@ -124,7 +132,18 @@ impl fmt::Display for Summary {
                     r.failed_steps, r.last_status
                 )?,
             }
+            writeln!(
+                f,
+                "    quasi-static: the ends' motion rate reached {:.2e} of the rod's first natural frequency (f₁ = {:.4} Hz; ratio = max(rate/ω₁, acceleration/ω₁²))",
+                r.quasi_static,
+                r.first_frequency / std::f64::consts::TAU
+            )?;
         }
+        writeln!(
+            f,
+            "  the largest quasi-static ratio in any substep: {:.2e} (well below 1: the rods' own inertia is negligible)",
+            self.quasi_static
+        )?;
         Ok(())
     }
 }
