@@ -13,6 +13,9 @@ mod contact;
 mod ecs_schedule;
 /// A stiff rod in high tension between two light motor-driven arms: bounded, converged, statics.
 mod held_ends;
+/// Motion against closed forms (issue 17): ring-down, spinner, a falling heavy rod, a joint
+/// limit; the rod's lumped mass and its first natural frequency.
+mod motion;
 /// Rods between moving bodies: an arm's flexible forearm, a hub's payloads, a wrist.
 mod moving_bodies;
 /// The paper's compliant parallel manipulator against the fixed–guided closed form.
