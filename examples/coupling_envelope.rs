@@ -142,7 +142,9 @@ fn run(row: &Row) -> String {
         if let (Some(payload), true) = (row.payload, step + last_second >= row.steps) {
             let s = rods.iter().next().and_then(|(_, l)| l.solution());
             if let (Some(s), Some(&h)) = (s, scene.links.get(payload)) {
-                let weight = vector_to_na(w.gravity) * f64::from(w.bodies[h].mass());
+                // its own mass: rapier's includes the forearm's lumped half (the rod's weight)
+                let weight =
+                    vector_to_na(w.gravity) * rods.own_mass(&w, h).map_or(f64::NAN, |m| m.0);
                 let axis = s.tip.rotation * Vector3::z();
                 let e = s.tip_wrench.force - weight;
                 transverse += (e - axis * e.dot(&axis)) / (last_second as f64 * weight.norm());
@@ -220,9 +222,12 @@ fn two_arms_error(w: &PhysicsWorld, rods: &Rods, scene: &UrdfScene, step_dt: f64
     ];
     let mut pairs = Vec::new();
     for (joint, arm, pivot, wrench, point) in ends {
-        let body = &w.bodies[scene.links[arm]];
-        let weight = vector_to_na(w.gravity) * f64::from(body.mass());
-        let com = vector_to_na(body.center_of_mass());
+        // the arm's own mass (rapier's includes the rod's lumped half, whose weight the rod carries)
+        let (mass, com) = rods
+            .own_mass(w, scene.links[arm])
+            .unwrap_or((f64::NAN, nalgebra::Point3::origin()));
+        let weight = vector_to_na(w.gravity) * mass;
+        let com = com.coords;
         let rod = -wrench.moment + (point - pivot).cross(&-wrench.force);
         let load = Vector3::y().dot(&(rod + (com - pivot).cross(&weight)));
         let motor = scene

@@ -56,9 +56,12 @@ fn row(dt: f64, sweeps: usize, held_sweeps: usize) -> String {
             .joint_motor_effort(&w, joint, report.substep_dt)
             .unwrap_or(f64::NAN);
         // statics: the motor balances the moment of the rod's end wrench and the arm's weight
-        let body = &w.bodies[scene.links[arm]];
-        let weight = vector_to_na(w.gravity) * f64::from(body.mass());
-        let com = vector_to_na(body.center_of_mass());
+        // the arm's own mass (rapier's includes the rod's lumped half, whose weight the rod carries)
+        let (mass, com) = rods
+            .own_mass(&w, scene.links[arm])
+            .unwrap_or((f64::NAN, nalgebra::Point3::origin()));
+        let weight = vector_to_na(w.gravity) * mass;
+        let com = com.coords;
         let rod = -wrench.moment + (point - pivot).cross(&-wrench.force);
         let statics = -Vector3::y().dot(&(rod + (com - pivot).cross(&weight)));
         law_error = law_error.max(((motor - law) / law).abs());

@@ -77,8 +77,11 @@ fn main() {
             ((motor - statics) / statics).abs()
         );
     }
-    let payload = &world.bodies[scene.links["payload"]];
-    let weight = vector_to_na(world.gravity) * f64::from(payload.mass());
+    // the payload's own mass: rapier's includes half the forearm, lumped (its weight is the rod's)
+    let mass = rods
+        .own_mass(&world, scene.links["payload"])
+        .map_or(f64::NAN, |m| m.0);
+    let weight = vector_to_na(world.gravity) * mass;
     if let Some(s) = rods.by_name("forearm").and_then(|l| l.solution()) {
         // the payload hangs on the rod alone: the rod's tip force is its weight
         println!(

@@ -40,8 +40,18 @@ pub struct Tripod {
 
 impl Tripod {
     /// Loads the shipped file into `world`.
-    pub fn load(mut world: PhysicsWorld) -> Result<Self, String> {
-        Self::load_text(&mut world, None).map(|(rods, scene)| Self { world, rods, scene })
+    pub fn load(world: PhysicsWorld) -> Result<Self, String> {
+        Self::load_with(world, true)
+    }
+
+    /// Loads the shipped file into `world`, with the rods' mass lumped into their end bodies
+    /// or not (`Rods::lump_mass`).
+    pub fn load_with(mut world: PhysicsWorld, lump_mass: bool) -> Result<Self, String> {
+        Self::load_text_with(&mut world, None, lump_mass).map(|(rods, scene)| Self {
+            world,
+            rods,
+            scene,
+        })
     }
 
     /// Loads `text` (or the shipped file) into `world`.
@@ -49,7 +59,17 @@ impl Tripod {
         world: &mut PhysicsWorld,
         text: Option<&str>,
     ) -> Result<(Rods, UrdfScene), String> {
+        Self::load_text_with(world, text, true)
+    }
+
+    /// [`Tripod::load_text`], with the rods' mass lumped or not.
+    pub fn load_text_with(
+        world: &mut PhysicsWorld,
+        text: Option<&str>,
+        lump_mass: bool,
+    ) -> Result<(Rods, UrdfScene), String> {
         let mut rods = Rods::new();
+        rods.lump_mass = lump_mass;
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(FILE);
         let scene = match text {
             None => load(&path, world, &mut rods, &UrdfLoadOptions::default()),
@@ -94,8 +114,13 @@ impl Tripod {
     /// The residual of the platform's balance (the rods' reactions and its weight) over its
     /// weight: the settled state's statics.
     pub fn balance(&self) -> f64 {
-        let platform = &self.world.bodies[self.scene.links["platform"]];
-        let weight = vector_to_na(self.world.gravity) * f64::from(platform.mass());
+        // the platform's own mass: rapier's includes the rods' lumped halves, whose weight
+        // the rods carry
+        let (mass, _) = self
+            .rods
+            .own_mass(&self.world, self.scene.links["platform"])
+            .unwrap_or((f64::NAN, nalgebra::Point3::origin()));
+        let weight = vector_to_na(self.world.gravity) * mass;
         let force: Vector3<f64> = RODS
             .iter()
             .filter_map(|r| self.rods.by_name(r).and_then(|l| l.tip_reaction()))
@@ -125,7 +150,12 @@ pub struct Reference {
 impl Reference {
     /// The reference problem of the tripod's current state.
     pub fn of(t: &Tripod) -> Result<Self, String> {
-        let platform_body = &t.world.bodies[t.scene.links["platform"]];
+        // the platform's own mass and centre of mass (rapier's include the rods' lumped halves,
+        // whose weight the rods carry)
+        let (platform_mass, platform_com) = t
+            .rods
+            .own_mass(&t.world, t.scene.links["platform"])
+            .ok_or("no platform")?;
         let world_from_platform = t.platform();
         let gravity = vector_to_na(t.world.gravity);
         let mut rods = Vec::new();
@@ -161,8 +191,7 @@ impl Reference {
             rods.push(shot);
             platform_from_tip.push(tip.body_from_frame);
         }
-        let com = world_from_platform.inverse()
-            * Point3::from(vector_to_na(platform_body.center_of_mass()));
+        let com = world_from_platform.inverse() * platform_com;
         Ok(Self {
             rods: [rods[0], rods[1], rods[2]],
             platform_from_tip: [
@@ -170,7 +199,7 @@ impl Reference {
                 platform_from_tip[1],
                 platform_from_tip[2],
             ],
-            weight: gravity * f64::from(platform_body.mass()),
+            weight: gravity * platform_mass,
             com,
             guess: DVector::from_vec(guess),
         })

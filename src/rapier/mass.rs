@@ -342,3 +342,37 @@ pub(crate) fn observe(world: &PhysicsWorld, link: &mut RodLink, dt: f64) {
         acceleration,
     };
 }
+
+impl super::Rods {
+    /// A body's own mass \[kg\] and centre of mass (W) \[m\], without what rods lumped into it
+    /// (rapier's `RigidBody::mass` and `center_of_mass` include the lumps, whose weight the
+    /// rods cancel: the body's weight is its own, `g·mass` at this point). `None` for a body
+    /// not in the world.
+    pub fn own_mass(
+        &self,
+        world: &PhysicsWorld,
+        body: RigidBodyHandle,
+    ) -> Option<(f64, Point3<f64>)> {
+        let b = world.bodies.get(body)?;
+        let pose = pose_to_na(b.position());
+        let (mut mass, mut moment) = (
+            f64::from(b.mass()),
+            vector_to_na(b.center_of_mass()) * f64::from(b.mass()),
+        );
+        for p in self
+            .links
+            .values()
+            .flat_map(|l| l.lumps.iter())
+            .filter(|p| p.body == body)
+        {
+            mass -= p.mass;
+            moment -= (pose * Point3::from(p.com)).coords * p.mass;
+        }
+        let com = if mass > 0.0 {
+            Point3::from(moment / mass)
+        } else {
+            Point3::from(vector_to_na(b.center_of_mass()))
+        };
+        Some((mass.max(0.0), com))
+    }
+}

@@ -81,6 +81,11 @@ pub struct Rods {
     inserted: usize,
     /// The bodies' own additional mass properties, from before rods lumped mass into them.
     mass_origins: mass::Origins,
+    /// Whether [`Rods::insert`] lumps the mass of a rod that carries its weight into its
+    /// end bodies (its weight then acts once, through the rod's reactions; `docs/coupling.md`,
+    /// "The rod's own mass"). Default true; false leaves the rod massless to rapier (its
+    /// weight pulls its bodies without its inertia). Read at insertion.
+    pub lump_mass: bool,
     /// Solver parameters for every rod (stability assessment is off by default here, and
     /// an extensible rod may be stretched by up to 10 % before it is called unreachable;
     /// `max_total_iterations` and `max_warm_iterations` are set from the budgets below).
@@ -120,6 +125,7 @@ impl Default for Rods {
             names: HashMap::new(),
             inserted: 0,
             mass_origins: mass::Origins::new(),
+            lump_mass: true,
             params: SolveParams {
                 assess_stability: false,
                 // a rod between moving bodies can be stretched for a step before the
@@ -239,7 +245,11 @@ impl Rods {
             }
         };
         let name = desc.name.clone();
-        let lumps = mass::lumps(&desc);
+        let lumps = if self.lump_mass {
+            mass::lumps(&desc)
+        } else {
+            Vec::new()
+        };
         let solver = solution.map_or_else(Solver::new, Solver::with_solution);
         let handle = self.links.insert(RodLink {
             desc,

@@ -62,9 +62,10 @@ fn load_moment(
     } else {
         (&s.tip_wrench, Point3::from(s.tip.translation.vector))
     };
-    let body = &w.bodies[scene.links[arm]];
-    let weight = vector_to_na(w.gravity) * f64::from(body.mass());
-    let com = vector_to_na(body.center_of_mass());
+    // the arm's own mass (rapier's includes the rod's lumped half, whose weight the rod carries)
+    let (mass, com) = rods.own_mass(w, scene.links[arm]).expect("the arm");
+    let weight = vector_to_na(w.gravity) * mass;
+    let com = com.coords;
     let axis = Vector3::y();
     let rod = -wrench.moment + (point.coords - pivot).cross(&-wrench.force);
     axis.dot(&(rod + (com - pivot).cross(&weight)))
