@@ -401,6 +401,8 @@ pub fn spinner(
 pub struct Fall {
     /// The time step \[s\].
     pub dt: f64,
+    /// Whether the rod's mass was lumped into the bodies.
+    pub lumped: bool,
     /// The rod's mass over the two bodies' \[1\].
     pub mass_ratio: f64,
     /// The two bodies' mean vertical acceleration over the fall, (v_z(0) − v_z(T))/T, each
@@ -422,22 +424,34 @@ pub struct Fall {
 }
 
 impl Fall {
-    /// The end slope of a simply supported beam under its own weight w = ρAg,
-    /// θ = wL³/(24EI) \[rad\] (Euler–Bernoulli): lumping puts the rod's inertia on its ends,
-    /// so in free fall the solve's weight (ρAg along the rod) is not balanced by the rod's
-    /// own d'Alembert load along it but at the ends; its end moments turn the bodies until
-    /// they vanish, the simply supported shape, and they swing about it: each body turns by
-    /// at most 2θ, and the two in opposite senses, 4θ apart.
+    /// θ = wL³/(48EI) \[rad\], w = ρAg, the turn lumping leaves in free fall (Euler–Bernoulli).
+    /// The solve loads the rod with its weight along its length; the inertia that balances it
+    /// in free fall sits in the lumps, the half rods' centres L/4 inside the attachments. So in
+    /// the falling frame each body balances the lump's d'Alembert force wL/2 on an arm of L/4
+    /// by the rod's end moment: M₀ = wL²/8, where the straight clamped rod would carry wL²/12.
+    /// A beam under w with hogging end moments M₀ has the end slope wL³/(24EI) − M₀L/(2EI)
+    /// = −wL³/(48EI): the ends turn up by θ, and, released from the straight rod, swing about
+    /// it: each body by at most 2θ, the two in opposite senses, at most 4θ apart. (Lumps at the
+    /// attachment points would leave M₀ = 0, the simply supported shape: twice the turn.)
     pub fn turn_bound(rod: &Rod) -> f64 {
         let w = rod.material.density * rod.section.area * G;
-        w * rod.length.powi(3) / (24.0 * rod.bending_stiffness_y())
+        w * rod.length.powi(3) / (48.0 * rod.bending_stiffness_y())
     }
 }
 
 /// Two 0.1 kg balls (r = 2 cm) joined by a clamped steel rod (0.4 m, r = 4 mm, 158 g, with
 /// its weight), horizontal along x, released from rest for `seconds` without anything else
 /// in the world. Built as `docs/from-rust.md`'s readers would, with `RodLinkBuilder::clamp`.
-pub fn fall(dt: f64, substeps: usize, sweeps: usize, seconds: f64) -> Result<Fall, String> {
+///
+/// `lump_mass` false leaves the rod massless to rapier (`Rods::lump_mass`): the weight
+/// without the mass.
+pub fn fall(
+    dt: f64,
+    substeps: usize,
+    sweeps: usize,
+    seconds: f64,
+    lump_mass: bool,
+) -> Result<Fall, String> {
     let mut w = world(dt, substeps, sweeps);
     let ball = |w: &mut PhysicsWorld, x: f32| {
         w.insert(
@@ -450,6 +464,7 @@ pub fn fall(dt: f64, substeps: usize, sweeps: usize, seconds: f64) -> Result<Fal
     let (a, b) = (ball(&mut w, 0.0), ball(&mut w, length as f32));
     let rod = Rod::new(length, Section::circle(4e-3), Material::STEEL);
     let mut rods = Rods::new();
+    rods.lump_mass = lump_mass;
     // the rod's base frame turns its +z onto the world's +x
     let base_frame = rapier3d::prelude::Pose::from_parts(
         Vector::ZERO,
@@ -498,6 +513,7 @@ pub fn fall(dt: f64, substeps: usize, sweeps: usize, seconds: f64) -> Result<Fal
     let accelerations = [a, b].map(|h| -f64::from(w.bodies[h].linvel().z) / seconds);
     Ok(Fall {
         dt,
+        lumped: lump_mass,
         mass_ratio: rod_mass / bodies_mass,
         accelerations,
         rotation,

@@ -113,14 +113,15 @@ fn an_elbow_held_at_its_limit_beside_a_rod_settles() {
 /// pull them down at g (1 + 0.79) = 17.6 m/s². The lumping is exact for the translation, so
 /// the mean acceleration is g to f32 (the velocities' ulp at 10 m/s is 1e-6 of them); each
 /// body's own is within 1e-3 (the rod's weight is shared between its ends by its statics as
-/// the bodies turn, at most by the ratio of the turn bound below). The bodies turn by at most
-/// the bound lumping leaves, twice the simply supported end slope wL³/(24EI) = 2.6e-4 rad
-/// (each body) and twice that between them (`Fall::turn_bound`); their distance changes by
+/// the bodies turn, by a fraction of the order of the turn below). The bodies turn by at most
+/// twice what lumping leaves in free fall, θ = wL³/(48EI) = 1.3e-4 rad (each body), and
+/// twice that between them (`Fall::turn_bound`: the lumps' d'Alembert forces on their arms
+/// of L/4 against the rod's end moments; measured 1.6e-4 and 3.1e-4); their distance changes by
 /// less than 1e-6 m (the sag's chord shortening, (5e-5 m)²/L, and f32 noise of 3e-8 m).
 #[test]
 fn two_bodies_on_a_heavy_rod_fall_together_at_g() {
     for dt in [1.0 / 60.0, 1.0 / 240.0] {
-        let f = fall(dt, 32, 8, 1.0).expect("the scene builds");
+        let f = fall(dt, 32, 8, 1.0, true).expect("the scene builds");
         assert!(f.mass_ratio > 0.5, "the rod is not heavy: {f:?}");
         let mean = 0.5 * (f.accelerations[0] + f.accelerations[1]);
         assert!(((mean - G) / G).abs() < 1e-4, "dt = {dt}: {f:?}");
