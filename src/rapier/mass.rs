@@ -231,7 +231,7 @@ pub(crate) fn cancel_weight(world: &mut PhysicsWorld, link: &RodLink) {
 /// rate = |ω_rel| + |v_rel|/L \[1/s\]: ω_rel, v_rel the tip body's angular velocity and its
 /// velocity at the tip point relative to the base body's there (for a pinned tip, whose
 /// rotation does not load the rod, |v_rel|/L alone; for a free tip, the base body's angular
-/// velocity); acceleration = |Δω_rel| /dt + |Δv_rel|/(L dt) \[1/s²\] over the last update's
+/// speed, and in the acceleration its velocity at the base point too); acceleration = |Δω_rel| /dt + |Δv_rel|/(L dt) \[1/s²\] over the last update's
 /// time step. The rod's own inertia, which the solve leaves out, matters when either is not
 /// small against ω₁, the rod's first natural angular frequency with its ends held: a
 /// spring–mass of frequency ω₁ driven at a rate Ω lags it by Ω/ω₁, and driven by an
@@ -336,9 +336,11 @@ pub(crate) fn observe(world: &PhysicsWorld, link: &mut RodLink, dt: f64) {
         _ => 0.0,
     };
     link.last_velocity = Some((v, w));
+    // a free tip's base moving at a steady velocity does not load the rod: only its turning
+    let free = matches!(link.desc.tip, LinkTip::Free { .. });
     link.quasi_static = QuasiStatic {
         first_frequency: link.first_natural_frequency(),
-        rate: w.norm() + v.norm() / length,
+        rate: w.norm() + if free { 0.0 } else { v.norm() / length },
         acceleration,
     };
 }

@@ -296,3 +296,63 @@ fn the_first_natural_frequency_is_the_euler_bernoulli_root() {
     assert!(link.first_natural_frequency().is_infinite());
     assert_eq!(link.quasi_static.ratio(), 0.0);
 }
+
+/// The quasi-static check reads the ends' motion: a free-tip rod on a body turning at
+/// ω = 30 rad/s (no gravity, before any step) reports rate = |ω| (f32 of the body's angular
+/// velocity: 1e-6) and the ratio rate/ω₁; its acceleration is 0 at the first update.
+#[test]
+fn the_quasi_static_ratio_is_the_ends_motion_rate_over_the_first_frequency() {
+    let mut w = PhysicsWorld {
+        gravity: Vector::ZERO,
+        ..PhysicsWorld::default()
+    };
+    let spun = w
+        .insert(
+            RigidBodyBuilder::dynamic().angvel(Vector::new(0.0, 30.0, 0.0)),
+            ColliderBuilder::ball(0.05).mass(1.0),
+        )
+        .0;
+    let rod = Rod::new(0.5, Section::circle(2e-3), Material::STEEL);
+    let mut rods = Rods::new();
+    let h = rods
+        .insert(&mut w, RodLinkBuilder::free(rod, spun))
+        .expect("inserts");
+    let report = rods.update(&mut w);
+    let link = rods.get(h).expect("link");
+    let q = link.quasi_static;
+    assert!((q.rate - 30.0).abs() < 30.0 * 1e-6, "{q:?}");
+    assert_eq!(q.acceleration, 0.0, "{q:?}");
+    let omega1 = link.first_natural_frequency();
+    assert!(
+        (q.ratio() - 30.0 / omega1).abs() < 1e-6 * q.ratio(),
+        "{q:?}"
+    );
+    assert_eq!(report.quasi_static_ratio, q.ratio());
+}
+
+/// `rodchain simulate`'s summary names each rod's largest quasi-static ratio and its first
+/// natural frequency: for the ring-down's rod, clamped to its payload, f₁ = 4.7300² ·
+/// √(EI/(ρAL⁴)) / 2π = 169.98 Hz (aluminium, r = 3 mm, L = 0.4 m).
+#[test]
+fn simulate_reports_the_quasi_static_ratio_and_the_first_frequency() {
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/ring_down.urdf");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rodchain"))
+        .args(["simulate", file, "--steps", "30"])
+        .output()
+        .expect("the rodchain binary runs");
+    let stderr = String::from_utf8(out.stderr).expect("UTF-8");
+    assert!(out.status.success(), "{stderr}");
+    let section = Section::circle(3e-3);
+    let f1 = 4.730_040_744_862_704f64.powi(2)
+        * (70e9 * section.iyy / (2700.0 * section.area * 0.4f64.powi(4))).sqrt()
+        / TAU;
+    assert!((f1 - 169.98).abs() < 0.01, "{f1}");
+    assert!(
+        stderr.contains(&format!("f₁ = {f1:.4} Hz")),
+        "{stderr}\nexpected f₁ = {f1:.4} Hz"
+    );
+    assert!(
+        stderr.contains("the largest quasi-static ratio in any substep"),
+        "{stderr}"
+    );
+}
