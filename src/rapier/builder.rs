@@ -150,7 +150,8 @@ impl RodLinkBuilder {
         self
     }
 
-    /// Whether the rod carries its own weight (the world's gravity, `rod.material.density`).
+    /// Whether the rod carries its own weight (the world's gravity, `rod.material.density`),
+    /// and with it its inertia, lumped into its end bodies ([`Rods::lump_mass`](super::Rods::lump_mass)).
     /// Default true.
     pub fn weight(mut self, on: bool) -> Self {
         self.weight = on;

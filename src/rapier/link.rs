@@ -94,7 +94,9 @@ pub struct RodLinkDesc {
     /// n, or a tolerance to choose it from ([`RodLinkBuilder`](super::RodLinkBuilder) sets
     /// 50 elements unless told otherwise).
     pub resolution: RodResolution,
-    /// Whether the rod carries its own weight (world gravity, `rod.material.density`).
+    /// Whether the rod carries its own weight (world gravity, `rod.material.density`); its
+    /// mass then goes into its end bodies too (`Rods::lump_mass`, `docs/coupling.md`, "The
+    /// rod's own mass").
     pub weight: bool,
     /// The rod's base frame on the base body (the rod runs along its +z).
     pub base: Attachment,

@@ -72,7 +72,8 @@ fn piece(rod: &Rod, length: f64) -> (f64, Matrix3<f64>) {
 /// The lumps of a link (none without weight, density, or for a guide): see the module.
 pub(crate) fn lumps(desc: &RodLinkDesc) -> Vec<Lump> {
     let rod = &desc.rod;
-    if !desc.weight || !(rod.material.density > 0.0) || !(rod.length > 0.0) {
+    let positive = |x: f64| x > 0.0; // false for NaN too
+    if !desc.weight || !positive(rod.material.density) || !positive(rod.length) {
         return Vec::new();
     }
     let l = rod.length;
@@ -253,7 +254,7 @@ impl QuasiStatic {
     /// model of the real one; 0 for a massless rod.
     pub fn ratio(&self) -> f64 {
         let w = self.first_frequency;
-        if !(w < f64::INFINITY) {
+        if !w.is_finite() {
             return 0.0;
         }
         (self.rate / w).max(self.acceleration / (w * w))
@@ -286,7 +287,7 @@ impl RodLink {
         let length = self.effective_length().unwrap_or(rod.length);
         let ei = rod.bending_stiffness_x().min(rod.bending_stiffness_y());
         let mu = rod.material.density * rod.section.area;
-        if !(mu > 0.0) {
+        if mu.is_nan() || mu <= 0.0 {
             return f64::INFINITY;
         }
         beta_l * beta_l * (ei / (mu * length.powi(4))).sqrt()
