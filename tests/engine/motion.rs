@@ -18,7 +18,7 @@ use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, Vector}
 use rodchain::rapier::convert::vector_to_na;
 use rodchain::rapier::{RodLinkBuilder, Rods};
 use rodchain::rod::{Material, Rod, Section};
-use scenes::{fall, joint_limit, ring_down, spinner, Ring, G};
+use scenes::{fall, joint_limit, ring_down, spinner, Ring, RingReference, G};
 
 /// The ring-down's measurement itself, on a known signal sampled as the scene is at 60 Hz:
 /// x = e^(−ζω₀t) cos(ω_d t), f = ω_d/2π = 4.19 Hz, ζ = 0 and 0.01, 3 s. Linear
@@ -54,6 +54,39 @@ fn the_ring_measurement_recovers_a_known_decaying_sinusoid() {
             "{ring:?}"
         );
     }
+}
+
+/// The ring-down's reference, the small root of the quadratic in ω², is the lower
+/// eigenfrequency of K q = ω² M q computed another way: the symmetric eigenvalues of
+/// M^(−½) K M^(−½) (nalgebra), with K the inverse of the cantilever's tip compliance
+/// (1/EI)·[[L³/3, L²/2], [L²/2, L]] (inverted numerically, not the closed form), for the
+/// scene's payload and for one with ten thousand times its inertia (where the root is far
+/// from the point mass's).
+#[test]
+fn the_ring_reference_is_the_lower_eigenfrequency_of_the_tip_stiffness_and_payload() {
+    let (length, section) = (0.4f64, Section::circle(3e-3));
+    let ei = 70e9 * section.iyy;
+    for (mass, inertia) in [(0.3f64, 1.08e-4f64), (0.3, 1.08)] {
+        let compliance = nalgebra::Matrix2::new(
+            length.powi(3) / 3.0,
+            length * length / 2.0,
+            length * length / 2.0,
+            length,
+        ) / ei;
+        let k = compliance.try_inverse().expect("invertible");
+        let s = nalgebra::Matrix2::new(1.0 / mass.sqrt(), 0.0, 0.0, 1.0 / f64::sqrt(inertia));
+        let eig = (s * k * s).symmetric_eigen().eigenvalues;
+        let lower = eig.min().sqrt() / TAU;
+        let r = RingReference::new(mass, inertia, length, ei);
+        assert!(
+            ((r.frequency - lower) / lower).abs() < 1e-10,
+            "{r:?} against {lower}"
+        );
+        assert!(r.frequency < r.point_mass_frequency);
+    }
+    // the scene's payload: 4.1876 Hz, 0.25 % below the point mass's 4.1982 Hz
+    let r = RingReference::new(0.3, 1.08e-4, length, ei);
+    assert!((r.frequency - 4.1876).abs() < 1e-4, "{r:?}");
 }
 
 /// Issue 17: released from the straight rod, the payload rings at the massless rod's

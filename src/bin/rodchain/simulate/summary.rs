@@ -141,7 +141,7 @@ impl fmt::Display for Summary {
         }
         writeln!(
             f,
-            "  the largest quasi-static ratio in any substep: {:.2e} (well below 1: the rods' own inertia is negligible)",
+            "  the largest quasi-static ratio in any substep: {:.2e} (≪ 1: the rods' own inertia is negligible; near 1 the scene needs rod dynamics)",
             self.quasi_static
         )?;
         Ok(())
