@@ -176,7 +176,8 @@ pub fn joint_limit(
         .set_joint_target(&mut w, "elbow", target)
         .map_err(|e| e.to_string())?;
     let payload = scene.links["payload"];
-    let weight = f64::from(w.bodies[payload].mass()) * G;
+    // its own weight: rapier's mass includes half the forearm, lumped (the rod carries its weight)
+    let weight = rods.own_mass(&w, payload).map_or(f64::NAN, |m| m.0) * G;
     let steps = (seconds / dt).round() as usize;
     let window = (1.0 / dt).round() as usize;
     let mut failed = 0;

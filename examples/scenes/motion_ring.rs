@@ -163,6 +163,8 @@ pub fn ring_down(
     let rod = link.desc.rod;
     let payload = scene.links["payload"];
     let body = &w.bodies[payload];
+    // the rod is weightless, so nothing of it is lumped into the payload (with weight its half
+    // would be, and rapier's mass and inertia, which the motion carries, would include it)
     let (mass, inertia) = (
         f64::from(body.mass()),
         f64::from(body.mass_properties().local_mprops.principal_inertia().y),

@@ -74,7 +74,8 @@ pub fn spinner(
 ) -> Result<Spinner, String> {
     let (mut w, mut rods, scene) = load_scene("spinner.urdf", dt, substeps, sweeps)?;
     let payload = scene.links["payload"];
-    let mass = f64::from(w.bodies[payload].mass());
+    // its own mass (a rod with weight would have lumped part of itself into the body)
+    let mass = rods.own_mass(&w, payload).map_or(f64::NAN, |m| m.0);
     let steps = (seconds / dt).round() as usize;
     let window = (1.0 / dt).round() as usize;
     let (mut failed, mut wall) = (0, 0.0);
