@@ -134,7 +134,10 @@ fn mass_properties<'a>(lumps: impl Iterator<Item = &'a Lump>) -> MassProperties 
 }
 
 /// The additional mass properties a body had before any rod lumped mass into it.
-pub(crate) type Origins = HashMap<RigidBodyHandle, Option<RigidBodyAdditionalMassProps>>;
+/// For each body rods lumped into: its own additional mass properties as it had them (given
+/// back when the last lump goes), and what they amount to as mass properties.
+pub(crate) type Origins =
+    HashMap<RigidBodyHandle, (Option<RigidBodyAdditionalMassProps>, MassProperties)>;
 
 /// What a body's own additional mass properties amount to (its URDF `<inertial>`): rapier's
 /// `Mass(m)` variant is the body's total minus its colliders' contribution.
@@ -176,14 +179,17 @@ pub(crate) fn refresh<'a>(
         if !b.is_dynamic() {
             continue;
         }
-        let own = *origins.entry(h).or_insert_with(|| {
-            b.mass_properties()
+        // read once, before any lump is in the body's mass properties
+        let (own, own_props) = *origins.entry(h).or_insert_with(|| {
+            let own = b
+                .mass_properties()
                 .additional_local_mprops
                 .as_deref()
-                .copied()
+                .copied();
+            (own, own_additional(world, b, own))
         });
         let on_body: Vec<Lump> = all.iter().copied().filter(|p| p.body == h).collect();
-        let total = own_additional(world, b, own) + mass_properties(on_body.iter());
+        let total = own_props + mass_properties(on_body.iter());
         let colliders = &world.colliders;
         let Some(b) = world.bodies.get_mut(h) else {
             continue;

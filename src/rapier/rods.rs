@@ -84,7 +84,10 @@ pub struct Rods {
     /// Whether [`Rods::insert`] lumps the mass of a rod that carries its weight into its
     /// end bodies (its weight then acts once, through the rod's reactions; `docs/coupling.md`,
     /// "The rod's own mass"). Default true; false leaves the rod massless to rapier (its
-    /// weight pulls its bodies without its inertia). Read at insertion.
+    /// weight pulls its bodies without its inertia). Read at insertion. A body's own
+    /// additional mass properties are read when the first rod lumps into it and given back
+    /// when the last is removed; rapier's `RigidBody::mass` includes the lumps (see
+    /// [`Rods::own_mass`]).
     pub lump_mass: bool,
     /// Solver parameters for every rod (stability assessment is off by default here, and
     /// an extensible rod may be stretched by up to 10 % before it is called unreachable;

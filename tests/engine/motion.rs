@@ -389,3 +389,59 @@ fn simulate_reports_the_quasi_static_ratio_and_the_first_frequency() {
         "{stderr}"
     );
 }
+
+/// Two rods lumped into one body whose own mass is rapier's `additional_mass` (a mass that
+/// rapier spreads over the colliders' shape): its mass is its own plus both halves, each
+/// counted once, and removing the rods, in either order, gives it its own back (to f32).
+#[test]
+fn two_rods_on_one_body_with_its_own_additional_mass_are_each_counted_once() {
+    let mut w = PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -G as f32),
+        ..PhysicsWorld::default()
+    };
+    let hub = w
+        .insert(
+            RigidBodyBuilder::dynamic().additional_mass(0.5),
+            ColliderBuilder::ball(0.02).density(0.0),
+        )
+        .0;
+    let (left, right) = (ball(&mut w, -0.4), ball(&mut w, 0.4));
+    let rod = Rod::new(0.4, Section::circle(4e-3), Material::STEEL);
+    let half = rod.material.density * rod.section.area * rod.length / 2.0;
+    let along = |angle: f32| {
+        rapier3d::prelude::Pose::from_parts(
+            Vector::ZERO,
+            rapier3d::prelude::Rotation::from_rotation_y(angle),
+        )
+    };
+    let mut rods = Rods::new();
+    let a = rods
+        .insert(
+            &mut w,
+            RodLinkBuilder::clamp(rod, hub, right).base_frame(along(std::f32::consts::FRAC_PI_2)),
+        )
+        .expect("inserts");
+    let b = rods
+        .insert(
+            &mut w,
+            RodLinkBuilder::clamp(rod, hub, left).base_frame(along(-std::f32::consts::FRAC_PI_2)),
+        )
+        .expect("inserts");
+    let mass = |w: &PhysicsWorld| f64::from(w.bodies[hub].mass());
+    assert!(
+        (mass(&w) - (0.5 + 2.0 * half)).abs() < 1e-6,
+        "{} kg",
+        mass(&w)
+    );
+    // the two halves sit symmetrically: the hub's centre of mass stays at its centre
+    assert!(vector_to_na(w.bodies[hub].center_of_mass()).norm() < 1e-6);
+    let own = rods.own_mass(&w, hub).expect("the hub");
+    assert!(
+        (own.0 - 0.5).abs() < 1e-6 && own.1.coords.norm() < 1e-6,
+        "{own:?}"
+    );
+    rods.remove(&mut w, a).expect("removes");
+    assert!((mass(&w) - (0.5 + half)).abs() < 1e-6, "{} kg", mass(&w));
+    rods.remove(&mut w, b).expect("removes");
+    assert!((mass(&w) - 0.5).abs() < 1e-6, "{} kg", mass(&w));
+}
