@@ -36,18 +36,8 @@ fn world(dt: f64, sweeps: usize) -> PhysicsWorld {
     world
 }
 
-fn shipped(name: &str, dt: f64, sweeps: usize) -> (PhysicsWorld, Rods, UrdfScene) {
-    shipped_with(name, dt, sweeps, true)
-}
-
-/// [`shipped`], with the rods' mass lumped into their end bodies or not
-/// (`Rods::lump_mass`).
-fn shipped_with(
-    name: &str,
-    dt: f64,
-    sweeps: usize,
-    lump_mass: bool,
-) -> (PhysicsWorld, Rods, UrdfScene) {
+/// A shipped scene, the rods' mass lumped into their end bodies or not (`Rods::lump_mass`).
+fn shipped(name: &str, dt: f64, sweeps: usize, lump_mass: bool) -> (PhysicsWorld, Rods, UrdfScene) {
     let (mut w, mut rods) = (world(dt, sweeps), Rods::new());
     rods.lump_mass = lump_mass;
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -148,7 +138,7 @@ fn assert_motors_match_statics(world: &PhysicsWorld, rods: &Rods, scene: &UrdfSc
 /// Kirchhoff rod under the payload's weight and its own puts it.
 #[test]
 fn arm_settles_where_statics_and_a_kirchhoff_rod_put_it() {
-    let (mut w, mut rods, scene) = shipped("flexible_arm.urdf", 1.0 / 60.0, 32);
+    let (mut w, mut rods, scene) = shipped("flexible_arm.urdf", 1.0 / 60.0, 32, true);
     let run = drive(&mut w, &mut rods, &scene, 300, |t| {
         vec![
             ("yaw", ramp(1.0, 2.0, t)),
@@ -215,7 +205,7 @@ fn arm_settles_where_statics_and_a_kirchhoff_rod_put_it() {
 fn arm_step_targets_converge_every_step_at_60_and_240_hz() {
     for dt in [1.0 / 60.0, 1.0 / 240.0] {
         for target in [0.1, 0.5, 1.0] {
-            let (mut w, mut rods, scene) = shipped("flexible_arm.urdf", dt, 8);
+            let (mut w, mut rods, scene) = shipped("flexible_arm.urdf", dt, 8, true);
             let steps = (2.0 / dt) as usize;
             let run = drive(&mut w, &mut rods, &scene, steps, |_| {
                 vec![("shoulder", -target), ("elbow", target)]
@@ -322,7 +312,7 @@ fn wrist_twist_settles_where_statics_and_a_kirchhoff_rod_put_it() {
     // (`Rods::lump_mass`: 11 g of the steel rod on the 0.3 kg hand) the pitch motor reads
     // 1.3e-3 off statics at 1/60 s (7.3e-4 without; 8e-5 and 2e-5 at 1/240 s, with 8 to 32
     // sweeps alike), a step-size bias of today's coupling that issue 17's is to remove
-    let (mut w, mut rods, scene) = shipped_with("wrist_twist.urdf", 1.0 / 60.0, 32, false);
+    let (mut w, mut rods, scene) = shipped("wrist_twist.urdf", 1.0 / 60.0, 32, false);
     let run = drive(&mut w, &mut rods, &scene, 240, |t| {
         vec![
             ("wrist_roll", ramp(1.5, 2.0, t)),
@@ -373,7 +363,7 @@ fn wrist_twist_settles_where_statics_and_a_kirchhoff_rod_put_it() {
 /// step and the arm settles where statics puts it.
 #[test]
 fn a_failing_rod_holds_its_bodies_and_recovers() {
-    let (mut w, mut rods, scene) = shipped("flexible_arm.urdf", 1.0 / 60.0, 32);
+    let (mut w, mut rods, scene) = shipped("flexible_arm.urdf", 1.0 / 60.0, 32, true);
     drive(&mut w, &mut rods, &scene, 60, |_| vec![]);
     rods.iteration_budget = 1;
     rods.recovery_budget = 1;
