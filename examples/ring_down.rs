@@ -5,11 +5,12 @@
 //! crossings of the static sag level over all the full periods; the amplitude kept per
 //! period from the peaks above that level (nothing in the scene dissipates: the target is
 //! 1). Issue 17's targets: f within 3 % of the reference, ≥ 0.9 of the amplitude per period.
+//! `-- --dt S` (repeatable) runs other time steps instead.
 
 #[path = "scenes/motion.rs"]
 mod motion;
 
-use motion::{dt_label, ring_down};
+use motion::{dt_label, ring_down, steps_from_args};
 
 fn verdict(ok: bool) -> &'static str {
     if ok {
@@ -21,7 +22,7 @@ fn verdict(ok: bool) -> &'static str {
 
 fn main() {
     let mut rows = Vec::new();
-    for dt in [1.0 / 60.0, 1.0 / 240.0] {
+    for dt in steps_from_args() {
         match ring_down(dt, 32, 8, 3.0) {
             Ok(r) => rows.push(r),
             Err(e) => {

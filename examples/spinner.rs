@@ -6,14 +6,14 @@
 //! the payload is m ω² r inwards and m g upwards, with no tangential part and no motor torque
 //! in steady rotation. Issue 17's targets at 1/60: radial and vertical within 2 %,
 //! tangential ≤ 2 % of radial, motor torque ~ 0 (here: its tangential force at the payload,
-//! τ/r, ≤ 2 % of radial too).
+//! τ/r, ≤ 2 % of radial too). `-- --dt S` (repeatable) runs other time steps instead.
 
 #[path = "scenes/motion.rs"]
 mod motion;
 
 use std::f64::consts::TAU;
 
-use motion::{dt_label, spinner};
+use motion::{dt_label, spinner, steps_from_args};
 
 fn verdict(ok: bool) -> &'static str {
     if ok {
@@ -26,7 +26,7 @@ fn verdict(ok: bool) -> &'static str {
 fn main() {
     println!("| dt (s) | target ω (rad/s) | measured ω (rad/s) | r (m) | m ω² r (N) | radial (N) | radial error | tangential / m ω² r | vertical error | motor torque (N·m) | torque / (m ω² r · r) | radial swing (N) | failed rod steps | µs per step | within 2 % |");
     println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|");
-    for dt in [1.0 / 60.0, 1.0 / 240.0] {
+    for dt in steps_from_args() {
         for target in [TAU, 20.0] {
             let s = match spinner(dt, 32, 8, target, 2.0, 6.0) {
                 Ok(s) => s,

@@ -61,6 +61,27 @@ pub fn load_scene(
     Ok((w, rods, scene))
 }
 
+/// The time steps an example runs: 1/60 and 1/240 s, or those given as `--dt S` (repeatable)
+/// on its command line. An unreadable value ends the example with its message, exit code 2.
+pub fn steps_from_args() -> Vec<f64> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut steps = Vec::new();
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match (a.as_str(), it.next().map(|v| v.parse::<f64>())) {
+            ("--dt", Some(Ok(dt))) if dt > 0.0 && dt.is_finite() => steps.push(dt),
+            _ => {
+                eprintln!("usage: [--dt SECONDS]... (a positive time step; got `{a}`)");
+                std::process::exit(2);
+            }
+        }
+    }
+    if steps.is_empty() {
+        steps = vec![1.0 / 60.0, 1.0 / 240.0];
+    }
+    steps
+}
+
 /// "1/60" for dt = 1/60.
 pub fn dt_label(dt: f64) -> String {
     format!("1/{:.0}", 1.0 / dt)
