@@ -7,6 +7,7 @@
 //! | S = J K⁻¹ Jᵀ, K_s (tip stiffness) | `Factor::compliance`, `System::tip_stiffness_with` (`docs/solver.md` §7) |
 //! | F (tip wrench), f (pin force), l (effective length) | [`State::reaction`], [`State::length`] |
 //! | x* = x₂ + (x₂ − x₁)/3, g* = g₂·exp(⅓ log(g₁⁻¹g₂)) (Richardson on n, 2n) | [`extrapolate`], [`solve_richardson`] |
+//! | n(s), m(s) = Σ distal loads moved to p(s), in the section frame | [`SectionWrench`], [`Solution::sections`] |
 //! | n and extrapolation from a tolerance, e(x) (estimated error) | [`solve_to_tolerance`], [`Resolution::estimated_error`] |
 
 pub(crate) mod block_tridiagonal;
@@ -28,6 +29,7 @@ mod prolong;
 pub mod report;
 pub mod resolution;
 pub mod richardson;
+pub mod sections;
 mod setup;
 mod solver;
 mod stability;
@@ -46,6 +48,7 @@ pub use prolong::prolong;
 pub use report::{Report, Solution, Stability, State};
 pub use resolution::{solve_to_tolerance, solve_to_tolerance_with, Extrapolation, Resolution};
 pub use richardson::{extrapolate, solve_richardson, Extrapolated};
+pub use sections::{peak_stress, SectionWrench};
 pub use solver::Solver;
 pub use structured::SingularMatrix;
 
