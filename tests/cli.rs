@@ -16,6 +16,8 @@ mod bench;
 mod obstacles;
 #[path = "cli/rejections.rs"]
 mod rejections;
+#[path = "cli/sections.rs"]
+mod sections;
 
 /// One run of the binary.
 struct Run {

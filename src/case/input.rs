@@ -10,6 +10,9 @@ use serde::Deserialize;
 use serde_json::error::Category;
 
 use super::error::CaseError;
+pub use super::section_input::{
+    CircleInput, EllipseInput, GeneralInput, RectangleInput, SectionInput, TubeInput,
+};
 
 /// A 3-vector `[x, y, z]`, components in W.
 pub type Vec3 = [f64; 3];
@@ -64,61 +67,9 @@ pub struct RodInput {
     /// r \[m\], the radius of the tube the obstacles see about the centreline; default the
     /// circle's radius (required with obstacles for a `general` section).
     pub contact_radius: Option<f64>,
-}
-
-/// `rod.section`: exactly one of `circle` or `general`.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(try_from = "SectionFields")]
-pub enum SectionInput {
-    /// `{ "circle": { "radius": r } }`: a solid circle.
-    Circle(CircleInput),
-    /// `{ "general": { "area": A, "ixx": I_xx, "iyy": I_yy, "izz": J } }`.
-    General(GeneralInput),
-}
-
-/// `rod.section.circle`.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CircleInput {
-    /// r \[m\].
-    pub radius: f64,
-}
-
-/// `rod.section.general`: principal properties about B's x and y axes.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct GeneralInput {
-    /// A \[m²\].
-    pub area: f64,
-    /// I_xx \[m⁴\], about B's x axis.
-    pub ixx: f64,
-    /// I_yy \[m⁴\], about B's y axis.
-    pub iyy: f64,
-    /// J \[m⁴\], the torsion constant about z.
-    pub izz: f64,
-}
-
-// serde positions a `try_from` error at the end of the whole case, so it names its field.
-const SECTION_ONE_OF: &str = "`rod.section` must be exactly one of `circle` or `general`";
-
-/// The section as the JSON object holds it, before "exactly one" is checked.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SectionFields {
-    circle: Option<CircleInput>,
-    general: Option<GeneralInput>,
-}
-
-impl TryFrom<SectionFields> for SectionInput {
-    type Error = String;
-    fn try_from(fields: SectionFields) -> Result<Self, String> {
-        match (fields.circle, fields.general) {
-            (Some(c), None) => Ok(SectionInput::Circle(c)),
-            (None, Some(g)) => Ok(SectionInput::General(g)),
-            (None, None) => Err(SECTION_ONE_OF.to_string() + ", got none"),
-            (Some(_), Some(_)) => Err(SECTION_ONE_OF.to_string() + ", got both"),
-        }
-    }
+    /// σ_allow \[Pa\], the allowable stress: the output's `stress.utilisation` is the largest
+    /// von Mises stress over it. Optional.
+    pub allowable_stress: Option<f64>,
 }
 
 /// `model`: which joints each element has.
@@ -264,7 +215,7 @@ impl TryFrom<TipFields> for TipInput {
 
 /// The fields of an "exactly one of" object that were given, for its error: `a and b`, or
 /// `none`.
-fn given(fields: &[(&str, bool)]) -> String {
+pub(super) fn given(fields: &[(&str, bool)]) -> String {
     let names: Vec<&str> = fields
         .iter()
         .filter_map(|(name, present)| present.then_some(*name))

@@ -21,6 +21,8 @@ mod json_path;
 pub mod obstacles;
 pub mod output;
 pub mod run;
+pub mod section_input;
+pub mod section_output;
 pub mod validate;
 
 pub use error::CaseError;

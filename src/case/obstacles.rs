@@ -50,6 +50,9 @@ pub fn environment(
     let radius = match (case.rod.contact_radius, &case.rod.section) {
         (Some(r), _) => non_negative("rod.contact_radius", r)?,
         (None, SectionInput::Circle(c)) => c.radius,
+        (None, SectionInput::Tube(t)) => t.outer_radius,
+        (None, SectionInput::Ellipse(e)) => e.semi_x.max(e.semi_y),
+        (None, SectionInput::Rectangle(r)) => 0.5 * r.width.hypot(r.height),
         (None, SectionInput::General(_)) => {
             return Err(CaseError::invalid(
                 "rod.contact_radius",

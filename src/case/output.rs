@@ -6,7 +6,8 @@
 //! `tolerance` the tolerance is [`super::validate::DEFAULT_TOLERANCE`] = 1e-4) and
 //! `extrapolated_from` (when that choice was a Richardson-extrapolated pair: the tip,
 //! wrenches, shape, effective length and end are then the extrapolated ones), `contacts`
-//! (with `obstacles`: each contact's obstacle, arc length, point, normal and force). No number
+//! (with `obstacles`: each contact's obstacle, arc length, point, normal and force),
+//! `sections` (always with a solution) and `stress` (with a section shape). No number
 //! is ever NaN or infinite: [`super::run::solve_case`] turns such a result into `diverged`,
 //! and a non-finite residual of a failure is left out.
 
@@ -14,7 +15,9 @@ use nalgebra::Isometry3;
 use serde::Serialize;
 
 use super::run::{Outcome, Solved};
+use super::section_output::{self, SectionOutput, StressOutput};
 use crate::math::Wrench;
+use crate::rod::StressModel;
 use crate::solve::{Solution, SolveError, Stability};
 
 /// A 3×3 rotation, row-major: its columns are the frame's axes in W.
@@ -70,6 +73,13 @@ pub struct CaseOutput {
     /// Stability of the equilibrium.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stability: Option<StabilityOutput>,
+    /// The internal wrench at every cross-section, base to tip (s = 0, each element's joint,
+    /// s = l), from the solve at `segments` (not extrapolated).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sections: Option<Vec<SectionOutput>>,
+    /// The largest von Mises stress over the rod, with a section shape.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stress: Option<StressOutput>,
     /// With `obstacles`: every contact that carries a force, base to tip.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contacts: Option<Vec<ContactOutput>>,
@@ -165,7 +175,7 @@ impl CaseOutput {
                             })
                             .collect()
                     }),
-                    ..Self::solution(solution)
+                    ..Self::solution(solution, outcome.stress.as_ref())
                 };
                 let solved = match resolution.as_ref().and_then(|r| r.extrapolated.as_ref()) {
                     Some(e) => Self {
@@ -189,7 +199,9 @@ impl CaseOutput {
             }
             Err(error) => {
                 let base = match error {
-                    SolveError::Unstable { solution, .. } => Self::solution(solution),
+                    SolveError::Unstable { solution, .. } => {
+                        Self::solution(solution, outcome.stress.as_ref())
+                    }
                     SolveError::Diverged {
                         iterations,
                         residual,
@@ -213,7 +225,7 @@ impl CaseOutput {
     }
 
     /// The fields of a solution (status left empty).
-    fn solution(solution: &Solution) -> Self {
+    fn solution(solution: &Solution, stress: Option<&StressModel>) -> Self {
         let report = &solution.report;
         let guide = solution.end.is_some();
         Self {
@@ -228,6 +240,8 @@ impl CaseOutput {
             end: solution.end.as_ref().map(pose),
             shape: Some(solution.shape.iter().map(|p| p.coords.into()).collect()),
             stability: Some(stability(&report.stability)),
+            sections: Some(section_output::sections(&solution.sections, stress)),
+            stress: section_output::stress(&solution.sections, stress),
             ..Self::default()
         }
     }

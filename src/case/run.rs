@@ -30,6 +30,8 @@ pub struct Outcome {
     pub result: Result<Solved, SolveError>,
     /// Wall time of the solve alone (not reading, parsing or writing) \[s\].
     pub solve_seconds: f64,
+    /// The case's section shape for stresses, and its allowable stress ([`ValidCase::stress`]).
+    pub stress: Option<crate::rod::StressModel>,
 }
 
 /// Solves `case` with `params`. With the model chosen by `auto`, a planar case whose planar
@@ -102,6 +104,7 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
     Outcome {
         result,
         solve_seconds,
+        stress: case.stress.clone(),
     }
 }
 

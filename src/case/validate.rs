@@ -6,6 +6,8 @@
 //! |---|---|
 //! | `rod.section.circle.radius` | [`Section::circle`] |
 //! | `rod.section.general` {area, ixx, iyy, izz} | [`Section::general`] |
+//! | `rod.section` {tube, rectangle, ellipse}, `general.points` | [`SectionShape::section`], [`ValidCase::stress`] |
+//! | `rod.allowable_stress` | [`StressModel::allowable_stress`] |
 //! | `base` {position, rotation} | [`Problem::world_from_base`] |
 //! | `tip.load` {force, moment, frame} | [`TipCondition::Load`] |
 //! | `tip.pose`, `tip.pin`, `tip.guide` | [`TipCondition::Pose`], [`TipCondition::Pin`], [`TipCondition::Guide`] |
@@ -23,7 +25,7 @@ use super::input::{
 };
 use crate::contact::Environment;
 use crate::math::Wrench;
-use crate::rod::{ElementModel, Material, Rod, Section};
+use crate::rod::{ElementModel, Material, Rod, Section, SectionShape, StressModel};
 use crate::solve::{LoadFrame, Problem, TipCondition};
 
 /// The tolerance used when a case gives neither `segments` nor `tolerance`: the tip
@@ -56,13 +58,23 @@ pub struct ValidCase {
     /// Whether the model was chosen by `auto` (then a planar state found unstable out of
     /// its plane is solved again with the spatial model, [`super::solve_case`]).
     pub auto_model: bool,
+    /// The section's shape for its stresses, and the allowable stress (`None` for a
+    /// `general` section without recovery `points`).
+    pub stress: Option<StressModel>,
 }
 
 /// Checks `case` and builds its problem. The model is resolved here (`auto` →
 /// [`Problem::auto_model`]); a held tip with an inextensible model is left for the solver
 /// to reject (its [`crate::solve::SolveError::Invalid`] names `model`).
 pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
-    let rod = rod(&case.rod)?;
+    let (rod, shape) = rod(&case.rod)?;
+    let allowable_stress = allowable(&case.rod)?;
+    if let (None, Some(_)) = (&shape, allowable_stress) {
+        return Err(CaseError::invalid(
+            "rod.allowable_stress",
+            "needs the section's stresses: give a `circle`, `tube`, `rectangle` or `ellipse` section, or the `general` section's recovery `points`",
+        ));
+    }
     let discretisation = discretisation(case)?;
     let world_from_base = match &case.base {
         None => Isometry3::identity(),
@@ -98,10 +110,77 @@ pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
         discretisation,
         environment,
         auto_model: matches!(case.model, ModelChoice::Auto),
+        stress: shape.map(|shape| StressModel::new(shape, allowable_stress)),
     })
 }
 
-fn rod(input: &RodInput) -> Result<Rod, CaseError> {
+/// The section's properties, the field its errors name and its shape for stresses (none for
+/// a `general` section without `points`).
+fn section(
+    input: &SectionInput,
+) -> Result<(&'static str, Section, Option<SectionShape>), CaseError> {
+    let shape = match input {
+        SectionInput::Circle(c) => SectionShape::Circle { radius: c.radius },
+        SectionInput::Tube(t) => SectionShape::Tube {
+            outer_radius: t.outer_radius,
+            inner_radius: t.inner_radius,
+        },
+        SectionInput::Rectangle(r) => SectionShape::Rectangle {
+            width: r.width,
+            height: r.height,
+        },
+        SectionInput::Ellipse(e) => SectionShape::Ellipse {
+            semi_x: e.semi_x,
+            semi_y: e.semi_y,
+        },
+        SectionInput::General(g) => {
+            let section = Section::general(
+                positive("rod.section.general.area", g.area, "m²")?,
+                positive("rod.section.general.ixx", g.ixx, "m⁴")?,
+                positive("rod.section.general.iyy", g.iyy, "m⁴")?,
+                positive("rod.section.general.izz", g.izz, "m⁴")?,
+            );
+            let Some(points) = &g.points else {
+                return Ok(("rod.section.general", section, None));
+            };
+            SectionShape::General {
+                section,
+                points: points.clone(),
+            }
+        }
+    };
+    let name = match input {
+        SectionInput::Circle(_) => "circle",
+        SectionInput::Tube(_) => "tube",
+        SectionInput::Rectangle(_) => "rectangle",
+        SectionInput::Ellipse(_) => "ellipse",
+        SectionInput::General(_) => "general",
+    };
+    if let Err((parameter, message)) = shape.check() {
+        return Err(CaseError::invalid(
+            format!("rod.section.{name}.{parameter}"),
+            message,
+        ));
+    }
+    let field = match input {
+        SectionInput::Circle(_) => "rod.section.circle.radius",
+        SectionInput::Tube(_) => "rod.section.tube",
+        SectionInput::Rectangle(_) => "rod.section.rectangle",
+        SectionInput::Ellipse(_) => "rod.section.ellipse",
+        SectionInput::General(_) => "rod.section.general",
+    };
+    Ok((field, shape.section(), Some(shape)))
+}
+
+/// `rod.allowable_stress`, when given: positive and finite.
+fn allowable(input: &RodInput) -> Result<Option<f64>, CaseError> {
+    input
+        .allowable_stress
+        .map(|a| positive("rod.allowable_stress", a, "Pa"))
+        .transpose()
+}
+
+fn rod(input: &RodInput) -> Result<(Rod, Option<SectionShape>), CaseError> {
     let length = positive("rod.length", input.length, "m")?;
     let youngs_modulus = positive("rod.youngs_modulus", input.youngs_modulus, "Pa")?;
     let shear_modulus = positive("rod.shear_modulus", input.shear_modulus, "Pa")?;
@@ -114,21 +193,7 @@ fn rod(input: &RodInput) -> Result<Rod, CaseError> {
             ),
         ));
     }
-    let (field, section) = match &input.section {
-        SectionInput::Circle(c) => (
-            "rod.section.circle.radius",
-            Section::circle(positive("rod.section.circle.radius", c.radius, "m")?),
-        ),
-        SectionInput::General(g) => (
-            "rod.section.general",
-            Section::general(
-                positive("rod.section.general.area", g.area, "m²")?,
-                positive("rod.section.general.ixx", g.ixx, "m⁴")?,
-                positive("rod.section.general.iyy", g.iyy, "m⁴")?,
-                positive("rod.section.general.izz", g.izz, "m⁴")?,
-            ),
-        ),
-    };
+    let (field, section, shape) = section(&input.section)?;
     // A radius like 1e100 passes `positive` but its r⁴ overflows (or 1e-90 underflows).
     let derived = [section.area, section.ixx, section.iyy, section.izz];
     if !derived.iter().all(|v| v.is_finite() && *v > 0.0) {
@@ -140,7 +205,7 @@ fn rod(input: &RodInput) -> Result<Rod, CaseError> {
             ),
         ));
     }
-    Ok(Rod {
+    let rod = Rod {
         length,
         section,
         material: Material {
@@ -148,7 +213,8 @@ fn rod(input: &RodInput) -> Result<Rod, CaseError> {
             shear_modulus,
             density: input.density,
         },
-    })
+    };
+    Ok((rod, shape))
 }
 
 fn discretisation(case: &Case) -> Result<Discretisation, CaseError> {
