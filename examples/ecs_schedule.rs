@@ -103,6 +103,7 @@ fn main() {
         }),
         coupling: Coupling::Implicit,
         contact: None,
+        stress: None,
     };
     if let Err(e) = spawn_rod_link(&mut world, desc) {
         println!("{{\"error\": \"{e}\"}}");

@@ -9,7 +9,7 @@ use rapier3d::prelude::{PhysicsWorld, Pose, RigidBodyHandle, Vector};
 use super::convert::{pose_to_na, vector_to_na};
 use super::link::{Attachment, Coupling, LinkTip, RodContact, RodLinkDesc, RodResolution};
 use crate::math::Wrench;
-use crate::rod::{ElementModel, Rod};
+use crate::rod::{ElementModel, Rod, SectionShape, StressModel};
 use crate::solve::LoadFrame;
 
 /// What a builder's tip will be.
@@ -37,6 +37,7 @@ pub struct RodLinkBuilder {
     weight: bool,
     coupling: Coupling,
     contact: Option<RodContact>,
+    stress: Option<StressModel>,
 }
 
 impl RodLinkBuilder {
@@ -59,7 +60,39 @@ impl RodLinkBuilder {
             weight: true,
             coupling: Coupling::Implicit,
             contact: None,
+            stress: None,
         }
+    }
+
+    /// The rod's section is this shape (its properties replace the rod's section, so the
+    /// stiffness follows) and its stresses are evaluated at the shape's recovery points
+    /// ([`RodLink::stress`](super::RodLink::stress)); default: no stresses.
+    pub fn section_shape(mut self, shape: SectionShape) -> Self {
+        let allowable = self.stress.as_ref().and_then(|s| s.allowable_stress);
+        self.rod.section = shape.section();
+        self.stress = Some(StressModel::new(shape, allowable));
+        self
+    }
+
+    /// σ_allow \[Pa\]: the link's utilisation is its largest von Mises stress over it
+    /// ([`RodLink::utilisation`](super::RodLink::utilisation)). Without
+    /// [`RodLinkBuilder::section_shape`], the rod's section is taken for a circle of its
+    /// radius 2√(I/A) when I_xx = I_yy (a solid circle's own), else no stress is evaluated.
+    pub fn allowable_stress(mut self, stress: f64) -> Self {
+        match &mut self.stress {
+            Some(model) => model.allowable_stress = Some(stress),
+            None => {
+                let s = &self.rod.section;
+                if s.ixx == s.iyy {
+                    let radius = 2.0 * (s.ixx / s.area).sqrt();
+                    self.stress = Some(StressModel::new(
+                        SectionShape::Circle { radius },
+                        Some(stress),
+                    ));
+                }
+            }
+        }
+        self
     }
 
     /// The rod collides with the world's colliders (default: it does not): contact forces
@@ -235,6 +268,7 @@ impl RodLinkBuilder {
             tip,
             coupling: self.coupling,
             contact: self.contact,
+            stress: self.stress,
         }
     }
 }

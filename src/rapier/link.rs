@@ -8,8 +8,11 @@ use rapier3d::prelude::{
 use super::error::StepError;
 use crate::contact::Environment;
 use crate::math::Wrench;
-use crate::rod::{ElementModel, Rod, Section};
-use crate::solve::{ContactForce, ContactState, LoadFrame, Problem, Solution, SolveParams, Solver};
+use crate::rod::{ElementModel, Rod, Section, StressModel, StressPeak};
+use crate::solve::{
+    peak_stress, ContactForce, ContactState, LoadFrame, Problem, SectionWrench, Solution,
+    SolveParams, Solver,
+};
 
 /// A frame fixed on a rigid body: `body_from_frame` is its pose in the body's local frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -104,6 +107,9 @@ pub struct RodLinkDesc {
     /// Whether and how the rod collides with the world's colliders (`None`: it passes
     /// through them; [`RodLinkBuilder`](super::RodLinkBuilder) leaves it off unless told).
     pub contact: Option<RodContact>,
+    /// The section's shape for stresses and the allowable stress (`None`: no stresses;
+    /// [`RodLinkBuilder`](super::RodLinkBuilder) leaves it off unless told).
+    pub stress: Option<StressModel>,
 }
 
 /// A rod link in a world: its description, resolved discretisation and last state.
@@ -175,6 +181,21 @@ impl RodLink {
     pub fn tip_reaction(&self) -> Option<Wrench> {
         self.solution()
             .map(|s| Wrench::new(-s.tip_wrench.moment, -s.tip_wrench.force))
+    }
+    /// The internal wrench at every cross-section of the last good solution, base to tip
+    /// ([`Solution::sections`]: components in each section's principal frame).
+    pub fn sections(&self) -> Option<&[SectionWrench]> {
+        self.solution().map(|s| s.sections.as_slice())
+    }
+    /// The largest von Mises stress of the last good solution, where it is and its
+    /// utilisation (`None` without [`RodLinkDesc::stress`] or before a solution).
+    pub fn stress(&self) -> Option<StressPeak> {
+        let model = self.desc.stress.as_ref()?;
+        peak_stress(&self.solution()?.sections, model)
+    }
+    /// The largest von Mises stress over the allowable stress (`None` without one).
+    pub fn utilisation(&self) -> Option<f64> {
+        self.stress()?.utilisation
     }
     /// The effective length l (base to guide) for a guide, else the rod length.
     pub fn effective_length(&self) -> Option<f64> {

@@ -4,6 +4,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
 
 use super::link::RodLink;
 use crate::rod::chain::Frame;
+use crate::solve::SectionWrench;
 
 /// The rod's centreline and material frames at the element boundaries, in W, from its last
 /// converged solution: `frames[k]` sits at `points[k]`, its z axis along the rod's tangent
@@ -15,6 +16,12 @@ pub struct RodShape {
     pub points: Vec<Point3<f64>>,
     /// The material frames (world_from_section).
     pub frames: Vec<Isometry3<f64>>,
+    /// The internal wrench at every cross-section (s = 0, each element's centre, s = l;
+    /// [`SectionWrench::frame`] is where each sits), for drawing its loads.
+    pub sections: Vec<SectionWrench>,
+    /// The largest von Mises stress of each of `sections` \[Pa\] (empty without a section
+    /// shape, [`RodLinkDesc::stress`](super::RodLinkDesc::stress)), for colouring.
+    pub von_mises: Vec<f64>,
 }
 
 impl RodLink {
@@ -51,6 +58,19 @@ impl RodLink {
             .iter()
             .map(|f| Point3::from(f.translation.vector))
             .collect();
-        Some(RodShape { points, frames })
+        let von_mises = match &self.desc.stress {
+            Some(model) => s
+                .sections
+                .iter()
+                .map(|w| model.section_peak(&w.force, &w.moment).von_mises)
+                .collect(),
+            None => Vec::new(),
+        };
+        Some(RodShape {
+            points,
+            frames,
+            sections: s.sections.clone(),
+            von_mises,
+        })
     }
 }

@@ -148,6 +148,7 @@ pub fn build(segments: usize) -> Manipulator {
             },
             coupling: Coupling::Explicit,
             contact: None,
+            stress: None,
         };
         rod_handles.push(rods.insert(&mut world, desc).expect("rod link"));
     }

@@ -57,6 +57,7 @@ pub fn clamp_desc(
         }),
         coupling,
         contact: None,
+        stress: None,
     }
 }
 

@@ -84,6 +84,7 @@ fn scene() -> Scene {
         }),
         coupling: Coupling::Implicit,
         contact: None,
+        stress: None,
     };
     let rod = spawn_rod_link(&mut world, desc).expect("the rod link inserts");
     let mut schedule = Schedule::new(PhysicsTick);

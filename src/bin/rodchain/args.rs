@@ -119,6 +119,13 @@ pub(crate) struct SimulateArgs {
     /// material frames at the element boundaries (JSON records only).
     #[arg(long)]
     pub(crate) shape: bool,
+    /// Add each rod's section forces and stresses to its records: `sections` (the internal
+    /// wrench at every cross-section, in its principal frame, with its von Mises stress) and
+    /// `stress` (the largest von Mises stress, where, and the utilisation), JSON records
+    /// only; and a line per rod with a section shape to the summary: its peak stress over
+    /// the run (also printed without this flag for a rod with an `allowable_stress`).
+    #[arg(long)]
+    pub(crate) sections: bool,
     /// The record format.
     #[arg(long, value_enum, default_value_t = Format::Jsonl)]
     pub(crate) format: Format,

@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Vector3};
 
 use crate::math::Wrench;
 use crate::rapier::{Coupling, RodResolution};
-use crate::rod::{ElementModel, Section};
+use crate::rod::{ElementModel, Section, SectionShape};
 use crate::solve::LoadFrame;
 use crate::urdf::error::{UrdfError, XmlSite};
 use crate::urdf::xml::{Element, NAMESPACE};
@@ -39,6 +39,12 @@ pub struct FlexibleLink {
     pub coupling: Coupling,
     /// `<rodchain:section>`; `None`: a solid circle of the link's `<cylinder radius>`.
     pub section: Option<Section>,
+    /// The shape `<rodchain:section>` names (`radius`: a circle, with `inner_radius` a
+    /// tube; `width` and `height`: a rectangle), for stresses; `None` for its `area`, `ixx`,
+    /// `iyy`, `izz` form (and without it: the `<cylinder>`'s circle).
+    pub section_shape: Option<SectionShape>,
+    /// `allowable_stress` (Pa): the rod's utilisation is its largest von Mises stress over it.
+    pub allowable_stress: Option<f64>,
     /// `<rodchain:tip>`; `None`: clamped to the link's child link if it has one, else free
     /// and unloaded.
     pub tip: Option<Tip>,
@@ -91,6 +97,7 @@ pub(crate) fn read(e: &Element<'_, '_>) -> Result<FlexibleLink, UrdfError> {
         "tolerance",
         "weight",
         "coupling",
+        "allowable_stress",
     ])?;
     let link = e.required("link")?.to_string();
     let youngs_modulus = required_positive(e, "youngs_modulus")?;
@@ -142,9 +149,13 @@ pub(crate) fn read(e: &Element<'_, '_>) -> Result<FlexibleLink, UrdfError> {
         )?
         .unwrap_or_default();
     let children = e.children(&["section", "tip"], Some(NAMESPACE))?;
-    let section = Element::find(&children, "section")
-        .map(section)
-        .transpose()?;
+    let (section, section_shape) = match Element::find(&children, "section").map(section) {
+        Some(read) => {
+            let (s, shape) = read?;
+            (Some(s), shape)
+        }
+        None => (None, None),
+    };
     let tip = Element::find(&children, "tip").map(tip).transpose()?;
     Ok(FlexibleLink {
         site: e.site(),
@@ -158,21 +169,51 @@ pub(crate) fn read(e: &Element<'_, '_>) -> Result<FlexibleLink, UrdfError> {
         weight,
         coupling,
         section,
+        section_shape,
+        allowable_stress: e.positive("allowable_stress")?,
         tip,
     })
 }
 
-fn section(e: &Element<'_, '_>) -> Result<Section, UrdfError> {
-    e.check_attributes(&["radius", "area", "ixx", "iyy", "izz"])?;
+fn section(e: &Element<'_, '_>) -> Result<(Section, Option<SectionShape>), UrdfError> {
+    let shapes = ["radius", "inner_radius", "width", "height"];
+    e.check_attributes(&["radius", "inner_radius", "width", "height", "area", "ixx", "iyy", "izz"])?;
     let general = ["area", "ixx", "iyy", "izz"];
-    if let Some(r) = e.positive("radius")? {
-        if let Some(g) = general.iter().find(|g| e.text(g).is_some()) {
+    let given = |names: &[&'static str]| names.iter().copied().find(|g| e.text(g).is_some());
+    let (radius, inner) = (e.positive("radius")?, e.non_negative("inner_radius")?);
+    let (width, height) = (e.positive("width")?, e.positive("height")?);
+    let shape = match (radius, inner, width, height) {
+        (Some(r), None, None, None) => Some(SectionShape::Circle { radius: r }),
+        (Some(r), Some(i), None, None) if i < r => Some(SectionShape::Tube {
+            outer_radius: r,
+            inner_radius: i,
+        }),
+        (Some(r), Some(i), None, None) => {
+            return Err(e.error(
+                Some("inner_radius"),
+                format!("must be below `radius` = {r} m (a tube), got {i}"),
+            ))
+        }
+        (None, None, Some(w), Some(h)) => Some(SectionShape::Rectangle {
+            width: w,
+            height: h,
+        }),
+        (None, None, None, None) => None,
+        _ => {
+            return Err(e.error(
+                given(&shapes),
+                "give `radius` (a circle), `radius` and `inner_radius` (a tube), `width` and `height` (a rectangle), or `area`, `ixx`, `iyy` and `izz`",
+            ))
+        }
+    };
+    if let Some(shape) = shape {
+        if let Some(g) = given(&general) {
             return Err(e.error(
                 Some(g),
-                "give either `radius` or `area`, `ixx`, `iyy` and `izz`, not both",
+                "give either a shape (`radius`, `inner_radius`, `width`, `height`) or `area`, `ixx`, `iyy` and `izz`, not both",
             ));
         }
-        return Ok(Section::circle(r));
+        return Ok((shape.section(), Some(shape)));
     }
     let mut v = [0.0; 4];
     for (value, name) in v.iter_mut().zip(general) {
@@ -183,7 +224,7 @@ fn section(e: &Element<'_, '_>) -> Result<Section, UrdfError> {
             )
         })?;
     }
-    Ok(Section::general(v[0], v[1], v[2], v[3]))
+    Ok((Section::general(v[0], v[1], v[2], v[3]), None))
 }
 
 fn tip(e: &Element<'_, '_>) -> Result<Tip, UrdfError> {

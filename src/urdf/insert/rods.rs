@@ -115,6 +115,7 @@ pub(crate) fn insert_rods(
                     radius,
                     ..RodContact::for_section(&r.rod.section)
                 }),
+            stress: r.stress.clone(),
         };
         let handle = rods
             .insert(world, desc)

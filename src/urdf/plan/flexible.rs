@@ -7,7 +7,7 @@ use std::collections::HashSet;
 use rapier3d_urdf::urdf_rs::{JointType, Robot};
 use roxmltree::Document;
 
-use super::rod::{contact_radius_of, rod_of, tip_plan, RodPlan, TipPlan};
+use super::rod::{contact_radius_of, rod_of, stress_of, tip_plan, RodPlan, TipPlan};
 use crate::rod::Rod;
 use crate::solve::SolveParams;
 use crate::urdf::error::{UrdfError, XmlSite};
@@ -97,6 +97,7 @@ pub(crate) fn rod_plan(
             link_from_base: cx.tree.link_from_link(base_link, &f.link),
             tip,
             contact_radius: contact_radius_of(link, &rod),
+            stress: stress_of(f, &rod, &err)?,
         },
         orphan: orphan.map(str::to_string),
         carried: carried_link,

@@ -9,7 +9,7 @@ use rapier3d_urdf::urdf_rs::{Geometry, Link};
 
 use crate::math::Wrench;
 use crate::rapier::{Coupling, RodResolution};
-use crate::rod::{ElementModel, Material, Rod, Section};
+use crate::rod::{ElementModel, Material, Rod, Section, SectionShape, StressModel};
 use crate::solve::LoadFrame;
 use crate::urdf::error::{UrdfError, XmlSite};
 use crate::urdf::extension::{FlexibleLink, TipKind};
@@ -85,6 +85,8 @@ pub(crate) struct RodPlan {
     /// The radius of the tube the world's colliders see, when the flexible link has a
     /// `<collision>` (its cylinder's radius, else the section's): the rod then collides.
     pub(crate) contact_radius: Option<f64>,
+    /// The section's shape for stresses, and `allowable_stress`.
+    pub(crate) stress: Option<StressModel>,
 }
 
 impl RodPlan {
@@ -131,6 +133,31 @@ pub(crate) fn rod_of(
             density: f.density,
         },
     })
+}
+
+/// The stress model of `f`'s rod: its `<rodchain:section>`'s shape, or the circle of the
+/// `<cylinder>` the section came from, with `allowable_stress`; `None` for a section given
+/// by its properties (then `allowable_stress` is an error).
+pub(crate) fn stress_of(
+    f: &FlexibleLink,
+    rod: &Rod,
+    err: &dyn Fn(Option<&str>, String) -> UrdfError,
+) -> Result<Option<StressModel>, UrdfError> {
+    let shape = match (&f.section, &f.section_shape) {
+        (_, Some(shape)) => Some(shape.clone()),
+        (None, None) => Some(SectionShape::Circle {
+            // the cylinder's circle: I/A = r²/4
+            radius: 2.0 * (rod.section.ixx / rod.section.area).sqrt(),
+        }),
+        (Some(_), None) => None,
+    };
+    match (shape, f.allowable_stress) {
+        (None, Some(_)) => Err(err(
+            Some("allowable_stress"),
+            "needs the section's stresses: give <rodchain:section> a shape (`radius`, `inner_radius`, `width`, `height`) instead of `area`, `ixx`, `iyy`, `izz`".into(),
+        )),
+        (shape, allowable) => Ok(shape.map(|s| StressModel::new(s, allowable))),
+    }
 }
 
 /// The contact radius of a flexible link with a `<collision>`: its first `<cylinder>`'s

@@ -21,10 +21,19 @@
 //! - with `--shape`, `shape`: `points` (the centreline at the element boundaries) and
 //!   `rotations` (the material frames there, row-major, columns the section's x, y and the
 //!   tangent), base first;
+//! - with `--sections`, `sections` (as `rodchain solve`'s: `s`, `force` = \[V_x, V_y, N\],
+//!   `moment` = \[M_x, M_y, T\] in each section's principal frame, `von_mises` with a section
+//!   shape) and, with a section shape, `stress` (`max_von_mises` \[Pa\], `arc_length`,
+//!   `point`, `normal`, `shear`, and `allowable_stress`, `utilisation` with an allowable
+//!   stress);
 //!
 //! and for each motorised joint (sorted by name) its `position` (rad or m) and the `torque`
 //! (N·m, revolute) or `force` (N, prismatic) its motor applied to the child link about
 //! (along) the joint axis in the step's last substep (`UrdfScene::joint_motor_effort`).
+//!
+//! The summary names each rod whose utilisation (largest von Mises stress over its
+//! `allowable_stress`) exceeded 1, in how many steps and when first; exceeding it does not
+//! change the exit code, which is about the solves alone.
 //!
 //! Exit codes: 0 every rod's last solve converged; 4 some rod ended failed (or, with
 //! `--fail-fast`, failed at all); 2 invalid input; 1 the records could not be written.
@@ -179,6 +188,11 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
             "--shape adds nested arrays to the records: use it with --format jsonl",
         ));
     }
+    if args.sections && args.format == Format::Csv {
+        return Err(Failure::Usage(
+            "--sections adds nested arrays to the records: use it with --format jsonl",
+        ));
+    }
     let twice = |(k, r): &(usize, &Ramp)| args.ramps[..*k].iter().any(|o| o.joint == r.joint);
     if let Some((_, r)) = args.ramps.iter().enumerate().find(twice) {
         return Err(Failure::Invalid(format!(
@@ -252,7 +266,7 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
             .map_err(Failure::Output)?;
     }
     let progress = Progress::new(args.progress, args.steps);
-    let mut summary = Summary::new(&rod_names, &rods);
+    let mut summary = Summary::new(&rod_names, &rods, args.sections);
     let every = args.every as usize;
     let start = Instant::now();
     let mut stopped = false;
@@ -262,7 +276,7 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
         apply_trajectory(trajectory.as_ref(), &scene, &mut world, t0).map_err(Failure::Input)?;
         let report = rods.step(&mut world);
         progress.step(step);
-        let failed = summary.add(step, &report, &rods);
+        let failed = summary.add(step, step as f64 * args.dt, &report, &rods);
         stopped = failed && args.fail_fast;
         if step % every != 0 && step != args.steps && !stopped {
             continue;
@@ -274,6 +288,7 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
             scene: &scene,
             world: &world,
             shape: args.shape,
+            sections: args.sections,
         };
         let r = record(step, step as f64 * args.dt, &report, &sources);
         let line = match args.format {

@@ -2,6 +2,7 @@
 
 use nalgebra::Vector3;
 use rapier3d::prelude::PhysicsWorld;
+use rodchain::case::section_output::{self, SectionOutput, StressOutput};
 use rodchain::rapier::{RodLink, Rods, StepReport};
 use rodchain::urdf::UrdfScene;
 use serde::Serialize;
@@ -26,6 +27,12 @@ pub(crate) struct RodRecord<'a> {
     /// With `--shape`: the deformed rod.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(crate) shape: Option<ShapeRecord>,
+    /// With `--sections`: the internal wrench at every cross-section.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) sections: Option<Vec<SectionOutput>>,
+    /// With `--sections` and a section shape: the largest von Mises stress.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) stress: Option<StressOutput>,
 }
 
 /// A rod's shape: the centreline points and the material frames at the element
@@ -84,7 +91,12 @@ fn array(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-fn rod_record<'a>(name: &'a str, link: &RodLink, with_shape: bool) -> RodRecord<'a> {
+fn rod_record<'a>(
+    name: &'a str,
+    link: &RodLink,
+    with_shape: bool,
+    with_sections: bool,
+) -> RodRecord<'a> {
     let mut record = RodRecord {
         name,
         status: "converged",
@@ -101,6 +113,8 @@ fn rod_record<'a>(name: &'a str, link: &RodLink, with_shape: bool) -> RodRecord<
         iterations: None,
         solve_seconds: link.solve_seconds,
         shape: None,
+        sections: None,
+        stress: None,
     };
     match (link.solution(), &link.last_error) {
         (_, Some(error)) => {
@@ -127,6 +141,11 @@ fn rod_record<'a>(name: &'a str, link: &RodLink, with_shape: bool) -> RodRecord<
             if with_shape {
                 record.shape = link.shape().as_ref().map(ShapeRecord::of);
             }
+            if with_sections {
+                let model = link.desc.stress.as_ref();
+                record.sections = Some(section_output::sections(&s.sections, model));
+                record.stress = section_output::stress(&s.sections, model);
+            }
         }
     }
     record
@@ -141,6 +160,8 @@ pub(crate) struct Sources<'a> {
     pub(crate) world: &'a PhysicsWorld,
     /// Whether the records carry the rods' shapes.
     pub(crate) shape: bool,
+    /// Whether the records carry the rods' sections and stresses.
+    pub(crate) sections: bool,
 }
 
 /// The record of step `step` (1-based) ending at `time`.
@@ -162,7 +183,7 @@ pub(crate) fn record<'a>(
                 sources
                     .rods
                     .by_name(n)
-                    .map(|link| rod_record(n, link, sources.shape))
+                    .map(|link| rod_record(n, link, sources.shape, sources.sections))
             })
             .collect(),
         joints: sources

@@ -20,6 +20,65 @@ struct RodSummary {
     first_failure: Option<(usize, String)>,
     /// The status of the rod's last solve.
     last_status: &'static str,
+    /// Whether the summary prints the rod's stresses (it has a section shape, and
+    /// `--sections` or an allowable stress).
+    stresses: bool,
+    /// σ_allow \[Pa\], when given.
+    allowable: Option<f64>,
+    /// The largest von Mises stress over the run \[Pa\]: (σ, step, time, arc length).
+    peak: Option<(f64, usize, f64, f64)>,
+    /// Steps whose utilisation exceeded 1, and the first of them: (step, time, utilisation).
+    exceeded_steps: usize,
+    first_exceeded: Option<(usize, f64, f64)>,
+}
+
+impl RodSummary {
+    /// The stress of the rod's last good solution, at step `step` ending at `time`.
+    fn add_stress(&mut self, step: usize, time: f64, link: &rodchain::rapier::RodLink) {
+        let Some(peak) = link.stress() else {
+            return;
+        };
+        let vm = peak.stress.von_mises;
+        if self.peak.is_none_or(|(p, ..)| vm > p) {
+            self.peak = Some((vm, step, time, peak.arc_length));
+        }
+        if let Some(u) = peak.utilisation.filter(|u| *u > 1.0) {
+            self.exceeded_steps += 1;
+            self.first_exceeded.get_or_insert((step, time, u));
+        }
+    }
+
+    /// The summary's stress line of the rod (none when it prints no stresses).
+    fn stress_line(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if !self.stresses {
+            return Ok(());
+        }
+        let Some((vm, step, time, s)) = self.peak else {
+            return writeln!(f, "    {}: no converged step to take stresses from", self.name);
+        };
+        write!(
+            f,
+            "    {}: peak von Mises stress {:.1} MPa at s = {s:.4} m, step {step} (t = {time:.4} s)",
+            self.name,
+            vm * 1e-6
+        )?;
+        match (self.allowable, self.first_exceeded) {
+            (None, _) => writeln!(f),
+            (Some(a), None) => writeln!(
+                f,
+                "; utilisation {:.3} of the allowable {:.1} MPa, never exceeded",
+                vm / a,
+                a * 1e-6
+            ),
+            (Some(a), Some((first, t, u))) => writeln!(
+                f,
+                "; EXCEEDS the allowable {:.1} MPa (utilisation up to {:.3}) in {} steps, first at step {first} (t = {t:.4} s, utilisation {u:.3})",
+                a * 1e-6,
+                vm / a,
+                self.exceeded_steps
+            ),
+        }
+    }
 }
 
 /// The whole run.
@@ -35,13 +94,17 @@ pub(crate) struct Summary {
 
 impl Summary {
     /// An empty summary of the rods named `rod_names`.
-    pub(crate) fn new(rod_names: &[String], rods: &Rods) -> Self {
+    pub(crate) fn new(rod_names: &[String], rods: &Rods, sections: bool) -> Self {
         Self {
             rods: rod_names
                 .iter()
                 .map(|n| {
                     let link = rods.by_name(n);
+                    let model = link.and_then(|l| l.desc.stress.as_ref());
+                    let allowable = model.and_then(|m| m.allowable_stress);
                     RodSummary {
+                        stresses: model.is_some() && (sections || allowable.is_some()),
+                        allowable,
                         name: n.clone(),
                         model: link.map_or("", |l| l.model.name()),
                         segments: link.map_or(0, |l| l.segments),
@@ -55,7 +118,7 @@ impl Summary {
     }
 
     /// Adds one step; whether some rod failed in it.
-    pub(crate) fn add(&mut self, step: usize, report: &StepReport, rods: &Rods) -> bool {
+    pub(crate) fn add(&mut self, step: usize, time: f64, report: &StepReport, rods: &Rods) -> bool {
         self.steps += 1;
         self.substeps += report.substeps;
         self.solve_seconds += report.solve_seconds;
@@ -81,6 +144,9 @@ impl Summary {
                 (None, Some(s)) if link.failures == 0 => {
                     r.iterations.push(s.report.iterations);
                     r.last_status = "converged";
+                    if r.stresses {
+                        r.add_stress(step, time, link);
+                    }
                 }
                 _ => r.last_status = "not solved",
             }
@@ -124,6 +190,7 @@ impl fmt::Display for Summary {
                     r.failed_steps, r.last_status
                 )?,
             }
+            r.stress_line(f)?;
         }
         Ok(())
     }
