@@ -21,5 +21,8 @@ mod paper_mechanism;
 mod rapier_coupling;
 /// The paper's glass-fibre rig and the tripod against shooting and virtual work.
 mod spatial_scenes;
+/// Section forces and stresses: the builder, `RodShape`, URDF attributes, `simulate --sections`.
+#[cfg(all(feature = "urdf", feature = "cli"))]
+mod stresses;
 /// The URDF extension: loading, other tools' reading, rejections, `rodchain simulate`.
 mod urdf_loading;

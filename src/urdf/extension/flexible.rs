@@ -177,7 +177,16 @@ pub(crate) fn read(e: &Element<'_, '_>) -> Result<FlexibleLink, UrdfError> {
 
 fn section(e: &Element<'_, '_>) -> Result<(Section, Option<SectionShape>), UrdfError> {
     let shapes = ["radius", "inner_radius", "width", "height"];
-    e.check_attributes(&["radius", "inner_radius", "width", "height", "area", "ixx", "iyy", "izz"])?;
+    e.check_attributes(&[
+        "radius",
+        "inner_radius",
+        "width",
+        "height",
+        "area",
+        "ixx",
+        "iyy",
+        "izz",
+    ])?;
     let general = ["area", "ixx", "iyy", "izz"];
     let given = |names: &[&'static str]| names.iter().copied().find(|g| e.text(g).is_some());
     let (radius, inner) = (e.positive("radius")?, e.non_negative("inner_radius")?);

@@ -54,7 +54,11 @@ impl RodSummary {
             return Ok(());
         }
         let Some((vm, step, time, s)) = self.peak else {
-            return writeln!(f, "    {}: no converged step to take stresses from", self.name);
+            return writeln!(
+                f,
+                "    {}: no converged step to take stresses from",
+                self.name
+            );
         };
         write!(
             f,
