@@ -4,7 +4,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3, Vector6
 
 use super::problem::{Problem, TipCondition};
 use super::report::{Report, Solution, State};
-use super::sections::{section_wrenches, SectionWrench};
+use super::sections::{section_wrenches, SectionWrench, Statics};
 use super::system::{Eval, Kind, System};
 use crate::math::Wrench;
 
@@ -72,6 +72,17 @@ fn results(problem: &Problem, system: &System, x: &State, ev: &Eval) -> Results 
     }
 }
 
+/// What the sections of the equilibrium evaluated in `ev` are summed from.
+fn statics<'a>(system: &System, ev: &'a Eval, r: &Results, length: f64) -> Statics<'a> {
+    Statics {
+        kin: &ev.kin,
+        joint_loads: &ev.load_state.distal_weight,
+        tip: r.tip_spatial,
+        half_weight: system.loads.gravity * (0.5 * ev.load_state.element_mass),
+        length,
+    }
+}
+
 /// The section wrenches of the equilibrium `x` (evaluated in `ev`, whose distal loads may
 /// include contact forces) into `out`, with the end wrenches `base_wrench` and `tip_wrench`
 /// (W) of its solution.
@@ -85,14 +96,9 @@ pub(crate) fn sections_into(
     out: &mut Vec<SectionWrench>,
 ) {
     let r = results(problem, system, x, ev);
-    let half_weight = system.loads.gravity * (0.5 * ev.load_state.element_mass);
     section_wrenches(
         &problem.world_from_base,
-        &ev.kin,
-        &ev.load_state.distal_weight,
-        &r.tip_spatial,
-        &half_weight,
-        x.length,
+        &statics(system, ev, &r, x.length),
         base_wrench,
         tip_wrench,
         out,
@@ -114,11 +120,7 @@ pub(crate) fn express(
     let mut sections = Vec::with_capacity(ev.kin.joint_frames.len() + 2);
     section_wrenches(
         &wb,
-        &ev.kin,
-        &ev.load_state.distal_weight,
-        &r.tip_spatial,
-        &(system.loads.gravity * (0.5 * ev.load_state.element_mass)),
-        x.length,
+        &statics(system, &ev, &r, x.length),
         &r.base_wrench,
         &r.tip_wrench,
         &mut sections,
@@ -164,11 +166,7 @@ pub(crate) fn express_into(
     solution.tip_stiffness = stiffness.map(|k| stiffness_at_tip(&k, &p, &r.force_b, &wb));
     section_wrenches(
         &wb,
-        &ev.kin,
-        &ev.load_state.distal_weight,
-        &r.tip_spatial,
-        &(system.loads.gravity * (0.5 * ev.load_state.element_mass)),
-        solution.state.length,
+        &statics(system, ev, &r, solution.state.length),
         &r.base_wrench,
         &r.tip_wrench,
         &mut solution.sections,

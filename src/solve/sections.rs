@@ -47,27 +47,40 @@ pub struct SectionWrench {
     pub moment: Vector3<f64>,
 }
 
+/// What the sections of an equilibrium are summed from, in B.
+pub(crate) struct Statics<'a> {
+    /// The chain's kinematics.
+    pub(crate) kin: &'a Kinematics,
+    /// Per element e: the spatial wrench about B's origin of every load distal to e's joint
+    /// except the tip's (the distal weight, and the contact forces when there are any).
+    pub(crate) joint_loads: &'a [Vector6<f64>],
+    /// The tip wrench about B's origin.
+    pub(crate) tip: Vector6<f64>,
+    /// Half one element's weight \[N\].
+    pub(crate) half_weight: Vector3<f64>,
+    /// l \[m\].
+    pub(crate) length: f64,
+}
+
 /// The section wrenches of an equilibrium, base to tip, into `out` (n + 2 of them; no
-/// allocation when `out` has the room).
-///
-/// `kin` and `joint_loads` are the chain's kinematics and, per element e, the spatial
-/// wrench about B's origin of every load distal to e's joint except the tip's (the distal
-/// weight, and the contact forces when there are any); `tip` is the tip wrench in B about
-/// B's origin; `half_weight` is half one element's weight in B \[N\]; `length` is l.
-/// `world_from_base` takes the results to W, where `base_wrench` (the support's wrench on
-/// the rod at the base point, W) and `tip_wrench` (the outside's at the tip point, W) are.
-#[allow(clippy::too_many_arguments)]
+/// allocation when `out` has the room). `world_from_base` takes the results to W, where
+/// `base_wrench` (the support's wrench on the rod at the base point) and `tip_wrench` (the
+/// outside's at the tip point) are.
 pub(crate) fn section_wrenches(
     world_from_base: &Isometry3<f64>,
-    kin: &Kinematics,
-    joint_loads: &[Vector6<f64>],
-    tip: &Vector6<f64>,
-    half_weight: &Vector3<f64>,
-    length: f64,
+    statics: &Statics<'_>,
     base_wrench: &Wrench,
     tip_wrench: &Wrench,
     out: &mut Vec<SectionWrench>,
 ) {
+    let Statics {
+        kin,
+        joint_loads,
+        tip,
+        half_weight,
+        length,
+    } = statics;
+    let length = *length;
     out.clear();
     let rb = world_from_base.rotation.to_rotation_matrix().into_inner();
     let n = kin.joint_frames.len();
@@ -99,7 +112,7 @@ pub(crate) fn section_wrenches(
         let w = Wrench::from_vector(&total);
         let p = frame.position;
         let moment = w.moment_about(&p);
-        let force = w.force + half_weight;
+        let force = w.force + *half_weight;
         let mid = frame.rotation * so3::exp(&(kin.rotation_vectors[e] * 0.5)).into_inner();
         out.push(section(
             (e as f64 + 0.5) * delta,

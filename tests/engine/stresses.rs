@@ -138,16 +138,11 @@ fn urdf_stress_attributes_are_checked_naming_the_attribute() {
         ),
     ] {
         let (mut world, mut rods) = (PhysicsWorld::default(), Rods::new());
-        let error = load_str(
-            &text,
-            "m.urdf",
-            &mut world,
-            &mut rods,
-            &UrdfLoadOptions::default(),
-        )
-        .err()
-        .expect("rejected")
-        .to_string();
+        let options = UrdfLoadOptions::default();
+        let Err(error) = load_str(&text, "m.urdf", &mut world, &mut rods, &options) else {
+            panic!("accepted: the case of `{attribute}`");
+        };
+        let error = error.to_string();
         assert!(
             error.contains(attribute),
             "`{error}` does not name `{attribute}`"
