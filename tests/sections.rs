@@ -368,3 +368,70 @@ fn peak_stress_is_within_1e_3_at_n_100_and_converges_as_one_over_n_squared() {
         );
     }
 }
+
+#[test]
+fn a_contact_force_is_among_the_loads_distal_to_the_sections_before_it() {
+    // a cantilever (r = 5 mm, aluminium) pushed at its tip towards +x (α = 4) onto a sphere
+    // at mid-length (the contact tests' set-up): the sections before the contact carry the tip force and the sphere's,
+    // those beyond it the tip force alone (two elements off, as the contact force is spread
+    // over the control points of the touching element's curve)
+    use rodchain::contact::{Environment, Obstacle};
+    let rod = Rod::new(
+        1.0,
+        rodchain::rod::Section::circle(0.005),
+        rodchain::rod::Material {
+            density: 0.0,
+            ..rodchain::rod::Material::ALUMINIUM
+        },
+    );
+    let p = 4.0 * rod.bending_stiffness_y();
+    let problem = rodchain::solve::Problem::new(
+        rod,
+        ElementModel::Planar,
+        50,
+        dead(Vector3::new(p, 0.0, 0.0), Vector3::zeros()),
+    );
+    let sphere = Obstacle::Sphere {
+        center: Vector3::new(0.3, 0.0, 0.5),
+        radius: 0.245,
+    };
+    let env = Environment::frictionless(vec![sphere], 0.005);
+    let s = rodchain::solve::solve_with_obstacles(&problem, &env, &Default::default(), None)
+        .expect("contact solve");
+    assert!(!s.contacts.is_empty(), "the rod touches the sphere");
+    let total: Vector3<f64> = s.contacts.iter().map(|c| c.force).sum();
+    assert!(total.norm() > 0.1 * p, "the sphere carries load: {total:?}");
+    let first = s
+        .contacts
+        .iter()
+        .map(|c| c.arc_length)
+        .fold(f64::INFINITY, f64::min);
+    let last = s.contacts.iter().map(|c| c.arc_length).fold(0.0, f64::max);
+    let delta = 1.0 / 50.0;
+    let tip = Vector3::new(p, 0.0, 0.0);
+    let (mut before, mut beyond) = (0, 0);
+    for w in &s.solution.sections {
+        let force = w.frame.rotation * w.force;
+        if w.arc_length < first - 2.0 * delta {
+            before += 1;
+            assert!(
+                (force - tip - total).norm() < 1e-9 * p,
+                "s = {}: {force:?}",
+                w.arc_length
+            );
+        } else if w.arc_length > last + 2.0 * delta {
+            beyond += 1;
+            assert!(
+                (force - tip).norm() < 1e-9 * p,
+                "s = {}: {force:?}",
+                w.arc_length
+            );
+        }
+    }
+    assert!(
+        before > 5 && beyond > 5,
+        "{before} sections before, {beyond} beyond"
+    );
+    let b = &s.solution.base_wrench;
+    assert!((s.solution.sections[0].force + b.force).norm() < 1e-12 * p);
+}
