@@ -24,8 +24,8 @@ fn circle_model() -> StressModel {
 
 /// The moment about y carried by each joint section (s, M_y), base and tip excluded.
 fn joint_moments(s: &Solution) -> Vec<(f64, f64)> {
-    let k = s.sections.len();
-    s.sections[1..k - 1]
+    let k = s.sections().len();
+    s.sections()[1..k - 1]
         .iter()
         .map(|w| (w.arc_length, w.moment.y))
         .collect()
@@ -43,7 +43,7 @@ fn small_tip_force_moment_is_f_times_l_minus_s_and_peak_stress_is_flr_over_i() {
         100,
         dead(Vector3::new(f, 0.0, 0.0), Vector3::zeros()),
     );
-    assert_eq!(s.sections.len(), 102);
+    assert_eq!(s.sections().len(), 102);
     for (arc, m) in joint_moments(&s) {
         let exact = f * (1.0 - arc);
         assert!(
@@ -51,7 +51,7 @@ fn small_tip_force_moment_is_f_times_l_minus_s_and_peak_stress_is_flr_over_i() {
             "s = {arc}: M_y = {m:e}, F(L − s) = {exact:e}"
         );
     }
-    let peak = peak_stress(&s.sections, &circle_model()).expect("sections");
+    let peak = peak_stress(&s.sections(), &circle_model()).expect("sections");
     let exact = f * 1.0 * 1e-3 / rod.section.iyy;
     assert_eq!(peak.arc_length, 0.0, "the largest stress sits at the clamp");
     let rel = (peak.stress.von_mises - exact).abs() / exact;
@@ -79,7 +79,7 @@ fn pure_moment_is_constant_along_the_rod() {
         60,
         dead(Vector3::zeros(), Vector3::new(0.0, m, 0.0)),
     );
-    for w in &s.sections {
+    for w in &s.sections() {
         let err = (w.moment - Vector3::new(0.0, m, 0.0))
             .norm()
             .max(w.force.norm());
@@ -91,7 +91,7 @@ fn pure_moment_is_constant_along_the_rod() {
             w.force
         );
     }
-    let peak = peak_stress(&s.sections, &circle_model()).expect("sections");
+    let peak = peak_stress(&s.sections(), &circle_model()).expect("sections");
     let exact = m * 1e-3 / rod.section.iyy;
     assert!((peak.stress.von_mises - exact).abs() < 1e-9 * exact);
 }
@@ -183,14 +183,14 @@ fn large_deflection_curvature_obeys_the_elastica_first_integral() {
         dead(Vector3::new(p, 0.0, 0.0), Vector3::zeros()),
     );
     let base = (2.0 * ei * p * tip.angle.sin()).sqrt();
-    let got = s.sections[0].moment.y;
+    let got = s.sections()[0].moment.y;
     assert!(
         (got - base).abs() < 1e-3 * base,
         "clamp moment {got:e}, elastica {base:e}"
     );
-    let k = s.sections.len();
+    let k = s.sections().len();
     // squared, so that the root's infinite slope at the tip does not magnify θ's O(δ²)
-    for w in &s.sections[1..k - 1] {
+    for w in &s.sections()[1..k - 1] {
         let t = w.frame.rotation * Vector3::z();
         let theta = t.x.atan2(t.z);
         let lhs = w.moment.y.powi(2) / (2.0 * ei * p);
@@ -222,7 +222,7 @@ fn heavy_cantilever_error(n: usize) -> (f64, f64) {
     let q = rod.mass_per_length() * g;
     let _ = w;
     let (mut moment_err, mut force_err) = (0.0f64, 0.0f64);
-    for sec in &s.sections {
+    for sec in &s.sections() {
         let arm = 1.0 - sec.arc_length;
         // the weight pulls along −x: M_y = −q(L − s)²/2 (about +y), V_x = −q(L − s)
         moment_err = moment_err.max((sec.moment.y + 0.5 * q * arm * arm).abs() / (0.5 * q));
@@ -268,7 +268,7 @@ fn fixed_guided_limb_carries_its_largest_moment_at_both_ends() {
             total_length: 0.115,
         },
     );
-    let (first, last) = (s.sections[0], s.sections[s.sections.len() - 1]);
+    let (first, last) = (s.sections()[0], s.sections()[s.sections().len() - 1]);
     let m = exact.moment.abs();
     for (end, w) in [("clamp", first), ("guide", last)] {
         assert!(
@@ -279,15 +279,15 @@ fn fixed_guided_limb_carries_its_largest_moment_at_both_ends() {
     }
     // antisymmetric: opposite signs at the ends, zero at mid-length, smaller inside
     assert!(first.moment.y * last.moment.y < 0.0);
-    let inside = s.sections[1..s.sections.len() - 1]
+    let inside = s.sections()[1..s.sections().len() - 1]
         .iter()
         .fold(0.0f64, |a, w| a.max(w.moment.y.abs()));
     assert!(
         inside < m,
         "an interior moment {inside:e} exceeds the ends' {m:e}"
     );
-    let peak = peak_stress(&s.sections, &circle_model()).expect("sections");
-    let at_end = peak.section == 0 || peak.section == s.sections.len() - 1;
+    let peak = peak_stress(&s.sections(), &circle_model()).expect("sections");
+    let at_end = peak.section == 0 || peak.section == s.sections().len() - 1;
     assert!(
         at_end,
         "peak at section {} (s = {})",
@@ -321,10 +321,10 @@ fn section_moments_are_the_constitutive_laws_in_the_principal_frame() {
         rod.torsional_stiffness(),
     ];
     let scale = s
-        .sections
+        .sections()
         .iter()
         .fold(0.0f64, |a, w| a.max(w.moment.norm()));
-    for (e, w) in s.sections[1..=n].iter().enumerate() {
+    for (e, w) in s.sections()[1..=n].iter().enumerate() {
         let phi = Vector3::new(s.state.q[3 * e], s.state.q[3 * e + 1], s.state.q[3 * e + 2]);
         let law = Vector3::new(k[0] * phi.x, k[1] * phi.y, k[2] * phi.z) / delta;
         let err = (w.moment - law).norm() / scale;
@@ -351,7 +351,7 @@ fn peak_stress_error(n: usize) -> f64 {
         n,
         dead(Vector3::new(p, 0.0, 0.0), Vector3::zeros()),
     );
-    let peak = peak_stress(&s.sections, &circle_model()).expect("sections");
+    let peak = peak_stress(&s.sections(), &circle_model()).expect("sections");
     assert_eq!(peak.section, 0, "the peak is at the clamp");
     (peak.stress.von_mises - exact).abs() / exact
 }
@@ -410,7 +410,7 @@ fn a_contact_force_is_among_the_loads_distal_to_the_sections_before_it() {
     let delta = 1.0 / 50.0;
     let tip = Vector3::new(p, 0.0, 0.0);
     let (mut before, mut beyond) = (0, 0);
-    for w in &s.solution.sections {
+    for w in &s.sections() {
         let force = w.frame.rotation * w.force;
         if w.arc_length < first - 2.0 * delta {
             before += 1;
@@ -433,5 +433,5 @@ fn a_contact_force_is_among_the_loads_distal_to_the_sections_before_it() {
         "{before} sections before, {beyond} beyond"
     );
     let b = &s.solution.base_wrench;
-    assert!((s.solution.sections[0].force + b.force).norm() < 1e-12 * p);
+    assert!((s.sections()[0].force + b.force).norm() < 1e-12 * p);
 }

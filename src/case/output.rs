@@ -18,7 +18,7 @@ use super::run::{Outcome, Solved};
 use super::section_output::{self, SectionOutput, StressOutput};
 use crate::math::Wrench;
 use crate::rod::StressModel;
-use crate::solve::{Solution, SolveError, Stability};
+use crate::solve::{ContactForce, Solution, SolveError, Stability};
 
 /// A 3×3 rotation, row-major: its columns are the frame's axes in W.
 pub type RotationRows = [[f64; 3]; 3];
@@ -175,7 +175,11 @@ impl CaseOutput {
                             })
                             .collect()
                     }),
-                    ..Self::solution(solution, outcome.stress.as_ref())
+                    ..Self::solution(
+                        solution,
+                        outcome.stress.as_ref(),
+                        contacts.as_deref().unwrap_or(&[]),
+                    )
                 };
                 let solved = match resolution.as_ref().and_then(|r| r.extrapolated.as_ref()) {
                     Some(e) => Self {
@@ -200,7 +204,7 @@ impl CaseOutput {
             Err(error) => {
                 let base = match error {
                     SolveError::Unstable { solution, .. } => {
-                        Self::solution(solution, outcome.stress.as_ref())
+                        Self::solution(solution, outcome.stress.as_ref(), &[])
                     }
                     SolveError::Diverged {
                         iterations,
@@ -225,7 +229,12 @@ impl CaseOutput {
     }
 
     /// The fields of a solution (status left empty).
-    fn solution(solution: &Solution, stress: Option<&StressModel>) -> Self {
+    fn solution(
+        solution: &Solution,
+        stress: Option<&StressModel>,
+        contacts: &[ContactForce],
+    ) -> Self {
+        let sections = solution.sections_with_contacts(contacts);
         let report = &solution.report;
         let guide = solution.end.is_some();
         Self {
@@ -240,8 +249,8 @@ impl CaseOutput {
             end: solution.end.as_ref().map(pose),
             shape: Some(solution.shape.iter().map(|p| p.coords.into()).collect()),
             stability: Some(stability(&report.stability)),
-            sections: Some(section_output::sections(&solution.sections, stress)),
-            stress: section_output::stress(&solution.sections, stress),
+            sections: Some(section_output::sections(&sections, stress)),
+            stress: section_output::stress(&sections, stress),
             ..Self::default()
         }
     }

@@ -182,16 +182,18 @@ impl RodLink {
         self.solution()
             .map(|s| Wrench::new(-s.tip_wrench.moment, -s.tip_wrench.force))
     }
-    /// The internal wrench at every cross-section of the last good solution, base to tip
-    /// ([`Solution::sections`]: components in each section's principal frame).
-    pub fn sections(&self) -> Option<&[SectionWrench]> {
-        self.solution().map(|s| s.sections.as_slice())
+    /// The internal wrench at every cross-section of the last good solution, base to tip,
+    /// its contact forces among the loads ([`Solution::sections_with_contacts`]: components
+    /// in each section's principal frame), computed when asked for.
+    pub fn sections(&self) -> Option<Vec<SectionWrench>> {
+        let contacts: Vec<ContactForce> = self.contacts.iter().map(|c| c.contact).collect();
+        self.solution().map(|s| s.sections_with_contacts(&contacts))
     }
     /// The largest von Mises stress of the last good solution, where it is and its
     /// utilisation (`None` without [`RodLinkDesc::stress`] or before a solution).
     pub fn stress(&self) -> Option<StressPeak> {
         let model = self.desc.stress.as_ref()?;
-        peak_stress(&self.solution()?.sections, model)
+        peak_stress(&self.sections()?, model)
     }
     /// The largest von Mises stress over the allowable stress (`None` without one).
     pub fn utilisation(&self) -> Option<f64> {

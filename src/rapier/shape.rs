@@ -58,9 +58,9 @@ impl RodLink {
             .iter()
             .map(|f| Point3::from(f.translation.vector))
             .collect();
+        let sections = self.sections().unwrap_or_default();
         let von_mises = match &self.desc.stress {
-            Some(model) => s
-                .sections
+            Some(model) => sections
                 .iter()
                 .map(|w| model.section_peak(&w.force, &w.moment).von_mises)
                 .collect(),
@@ -69,7 +69,7 @@ impl RodLink {
         Some(RodShape {
             points,
             frames,
-            sections: s.sections.clone(),
+            sections,
             von_mises,
         })
     }

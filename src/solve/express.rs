@@ -4,7 +4,6 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3, Vector6
 
 use super::problem::{Problem, TipCondition};
 use super::report::{Report, Solution, State};
-use super::sections::{section_wrenches, SectionWrench, Statics};
 use super::system::{Eval, Kind, System};
 use crate::math::Wrench;
 
@@ -18,8 +17,6 @@ struct Results {
     end: Option<Isometry3<f64>>,
     /// The tip force in B (for the stiffness at the tip point).
     force_b: Vector3<f64>,
-    /// The tip wrench in B about B's origin.
-    tip_spatial: Vector6<f64>,
 }
 
 fn results(problem: &Problem, system: &System, x: &State, ev: &Eval) -> Results {
@@ -68,41 +65,7 @@ fn results(problem: &Problem, system: &System, x: &State, ev: &Eval) -> Results 
         weight: to_world(&weight_b),
         end,
         force_b,
-        tip_spatial,
     }
-}
-
-/// What the sections of the equilibrium evaluated in `ev` are summed from.
-fn statics<'a>(system: &System, ev: &'a Eval, r: &Results, length: f64) -> Statics<'a> {
-    Statics {
-        kin: &ev.kin,
-        joint_loads: &ev.load_state.distal_weight,
-        tip: r.tip_spatial,
-        half_weight: system.loads.gravity * (0.5 * ev.load_state.element_mass),
-        length,
-    }
-}
-
-/// The section wrenches of the equilibrium `x` (evaluated in `ev`, whose distal loads may
-/// include contact forces) into `out`, with the end wrenches `base_wrench` and `tip_wrench`
-/// (W) of its solution.
-pub(crate) fn sections_into(
-    problem: &Problem,
-    system: &System,
-    x: &State,
-    ev: &Eval,
-    base_wrench: &Wrench,
-    tip_wrench: &Wrench,
-    out: &mut Vec<SectionWrench>,
-) {
-    let r = results(problem, system, x, ev);
-    section_wrenches(
-        &problem.world_from_base,
-        &statics(system, ev, &r, x.length),
-        base_wrench,
-        tip_wrench,
-        out,
-    );
 }
 
 /// The results in W.
@@ -117,14 +80,6 @@ pub(crate) fn express(
     let ev = system.eval(x, 1.0);
     let r = results(problem, system, x, &ev);
     let p = ev.kin.tip.position;
-    let mut sections = Vec::with_capacity(ev.kin.joint_frames.len() + 2);
-    section_wrenches(
-        &wb,
-        &statics(system, &ev, &r, x.length),
-        &r.base_wrench,
-        &r.tip_wrench,
-        &mut sections,
-    );
     Solution {
         state: x.clone(),
         chain: ev.chain,
@@ -135,7 +90,6 @@ pub(crate) fn express(
         shape: ev.kin.shape.iter().map(|s| wb * Point3::from(*s)).collect(),
         end: r.end,
         tip_stiffness: stiffness.map(|k| stiffness_at_tip(&k, &p, &r.force_b, &wb)),
-        sections,
         report,
     }
 }
@@ -164,13 +118,6 @@ pub(crate) fn express_into(
         .shape
         .extend(ev.kin.shape.iter().map(|s| wb * Point3::from(*s)));
     solution.tip_stiffness = stiffness.map(|k| stiffness_at_tip(&k, &p, &r.force_b, &wb));
-    section_wrenches(
-        &wb,
-        &statics(system, ev, &r, solution.state.length),
-        &r.base_wrench,
-        &r.tip_wrench,
-        &mut solution.sections,
-    );
 }
 
 impl Solution {
@@ -190,10 +137,6 @@ impl Solution {
             && v(&self.base_wrench.force)
             && v(&self.base_wrench.moment)
             && self.shape.iter().all(|p| v(&p.coords))
-            && self
-                .sections
-                .iter()
-                .all(|s| v(&s.force) && v(&s.moment) && pose(&s.frame))
             && self
                 .tip_stiffness
                 .is_none_or(|k| k.iter().all(|c| c.is_finite()))

@@ -7,7 +7,7 @@
 //! | S = J K⁻¹ Jᵀ, K_s (tip stiffness) | `Factor::compliance`, `System::tip_stiffness_with` (`docs/solver.md` §7) |
 //! | F (tip wrench), f (pin force), l (effective length) | [`State::reaction`], [`State::length`] |
 //! | x* = x₂ + (x₂ − x₁)/3, g* = g₂·exp(⅓ log(g₁⁻¹g₂)) (Richardson on n, 2n) | [`extrapolate`], [`solve_richardson`] |
-//! | n(s), m(s) = Σ distal loads moved to p(s), in the section frame | [`SectionWrench`], [`Solution::sections`] |
+//! | n(s), m(s) = Σ distal loads moved to p(s), in the section frame | [`SectionWrench`], [`Solution::sections`] (on demand) |
 //! | n and extrapolation from a tolerance, e(x) (estimated error) | [`solve_to_tolerance`], [`Resolution::estimated_error`] |
 
 pub(crate) mod block_tridiagonal;

@@ -3,7 +3,6 @@
 use nalgebra::{DVector, Isometry3, Matrix6, Point3, Vector6};
 
 use super::boundary::Boundary;
-use super::sections::SectionWrench;
 use crate::math::Wrench;
 use crate::rod::Chain;
 
@@ -92,11 +91,6 @@ pub struct Solution {
     /// outside applies to the rod (W axes, moment about the tip point). Symmetric positive
     /// semidefinite at a stable equilibrium; zero along directions the tip is free in.
     pub tip_stiffness: Option<Matrix6<f64>>,
-    /// The internal wrench at every cross-section, base to tip: s = 0, every element's
-    /// joint s = (e + ½)δ, and s = l (n + 2 of them; sign convention and frames in
-    /// [`SectionWrench`]'s module). With obstacles, the contact forces are among the loads
-    /// distal to a section.
-    pub sections: Vec<SectionWrench>,
     /// How the solve went.
     pub report: Report,
 }

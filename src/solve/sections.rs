@@ -15,7 +15,12 @@
 //! `force = [V_x, V_y, N]` (N > 0 in tension) and `moment = [M_x, M_y, T]`, so that the
 //! constitutive law reads M_x = EI_xx κ_x, M_y = EI_yy κ_y, T = GJ κ_z with κ the rate of
 //! rotation of the section per unit arc length. The sums are the loads' suffix sums that
-//! the joint rows use (`LoadState::joint_wrench`, τ_k = K_θ θ_k − ξ′_kᵀ F_k): one O(N) pass.
+//! the joint rows use (`LoadState::joint_wrench`, τ_k = K_θ θ_k − ξ′_kᵀ F_k), taken from
+//! the solution alone — its joint coordinates (one forward pass), tip wrench, weight (each
+//! element's m_e g = weight/n at its joint) and, with obstacles, the contact forces as
+//! reported (each at its `rod_point`, distal to the sections before its arc length): one
+//! O(N) pass, computed when asked for ([`Solution::sections`]), so that a solve costs
+//! nothing more.
 //!
 //! **Where.** One section at the base (s = 0, the base frame), one at every element's joint
 //! (s = (e + ½)δ, the element's centre, frame R_G·exp(φ̂/2): halfway through the element's
@@ -25,10 +30,11 @@
 //! distribution of a uniform rod); it carries no moment about that point. The discrete
 //! moments and forces converge to the rod's like 1/n², as the shape does.
 
-use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 
-use crate::math::{so3, Wrench};
-use crate::rod::chain::Kinematics;
+use super::contact::{ContactForce, ContactSolution};
+use super::report::Solution;
+use crate::math::so3;
 use crate::rod::stress::{StressModel, StressPeak};
 
 /// The internal wrench at one cross-section (see the module's sign convention).
@@ -47,88 +53,89 @@ pub struct SectionWrench {
     pub moment: Vector3<f64>,
 }
 
-/// What the sections of an equilibrium are summed from, in B.
-pub(crate) struct Statics<'a> {
-    /// The chain's kinematics.
-    pub(crate) kin: &'a Kinematics,
-    /// Per element e: the spatial wrench about B's origin of every load distal to e's joint
-    /// except the tip's (the distal weight, and the contact forces when there are any).
-    pub(crate) joint_loads: &'a [Vector6<f64>],
-    /// The tip wrench about B's origin.
-    pub(crate) tip: Vector6<f64>,
-    /// Half one element's weight \[N\].
-    pub(crate) half_weight: Vector3<f64>,
-    /// l \[m\].
-    pub(crate) length: f64,
+fn section(
+    s: f64,
+    rotation: Matrix3<f64>,
+    point: Vector3<f64>,
+    f: Vector3<f64>,
+    m: Vector3<f64>,
+) -> SectionWrench {
+    SectionWrench {
+        arc_length: s,
+        frame: Isometry3::from_parts(
+            Translation3::from(point),
+            UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(
+                rotation,
+            )),
+        ),
+        force: rotation.transpose() * f,
+        moment: rotation.transpose() * m,
+    }
 }
 
-/// The section wrenches of an equilibrium, base to tip, into `out` (n + 2 of them; no
-/// allocation when `out` has the room). `world_from_base` takes the results to W, where
-/// `base_wrench` (the support's wrench on the rod at the base point) and `tip_wrench` (the
-/// outside's at the tip point) are.
-pub(crate) fn section_wrenches(
-    world_from_base: &Isometry3<f64>,
-    statics: &Statics<'_>,
-    base_wrench: &Wrench,
-    tip_wrench: &Wrench,
-    out: &mut Vec<SectionWrench>,
-) {
-    let Statics {
-        kin,
-        joint_loads,
-        tip,
-        half_weight,
-        length,
-    } = statics;
-    let length = *length;
-    out.clear();
-    let rb = world_from_base.rotation.to_rotation_matrix().into_inner();
-    let n = kin.joint_frames.len();
-    let delta = length / n.max(1) as f64;
-    let section =
-        |s: f64, r_world: Matrix3<f64>, p_world: Vector3<f64>, f: Vector3<f64>, m| SectionWrench {
-            arc_length: s,
-            frame: Isometry3::from_parts(
-                Translation3::from(p_world),
-                UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(
-                    r_world,
-                )),
-            ),
-            force: r_world.transpose() * f,
-            moment: r_world.transpose() * m,
-        };
-    let point = |p: Vector3<f64>| world_from_base.transform_point(&Point3::from(p)).coords;
-    // s = 0: what the rest of the rod applies to the support is −(the support's wrench)
-    let base_point = world_from_base.translation.vector;
-    out.push(section(
-        0.0,
-        rb,
-        base_point,
-        -base_wrench.force,
-        -base_wrench.moment,
-    ));
-    for (e, frame) in kin.joint_frames.iter().enumerate() {
-        let total = tip + joint_loads[e];
-        let w = Wrench::from_vector(&total);
-        let p = frame.position;
-        let moment = w.moment_about(&p);
-        let force = w.force + *half_weight;
-        let mid = frame.rotation * so3::exp(&(kin.rotation_vectors[e] * 0.5)).into_inner();
-        out.push(section(
-            (e as f64 + 0.5) * delta,
-            rb * mid,
-            point(p),
-            rb * force,
-            rb * moment,
-        ));
+impl Solution {
+    /// The internal wrench at every cross-section, base to tip: s = 0, every element's joint
+    /// s = (e + ½)δ, and s = l (n + 2 of them; sign convention and frames in
+    /// [`SectionWrench`]'s module). For a solution with obstacles, use
+    /// [`ContactSolution::sections`], which counts the contact forces.
+    pub fn sections(&self) -> Vec<SectionWrench> {
+        self.sections_with_contacts(&[])
     }
-    out.push(section(
-        length,
-        rb * kin.tip.rotation,
-        point(kin.tip.position),
-        tip_wrench.force,
-        tip_wrench.moment,
-    ));
+
+    /// [`Solution::sections`] with the contact forces `contacts` (W) among the loads: each
+    /// is distal to the sections before its arc length.
+    pub fn sections_with_contacts(&self, contacts: &[ContactForce]) -> Vec<SectionWrench> {
+        let kin = self.chain.forward(&self.state.q);
+        let n = kin.joint_frames.len();
+        let mut out = Vec::with_capacity(n + 2);
+        // W_from_B from the tip: world_from_tip · (base_from_tip)⁻¹
+        let wb = self.tip * kin.tip.isometry().inverse();
+        let rb = wb.rotation.to_rotation_matrix().into_inner();
+        let point = |p: &Vector3<f64>| wb.transform_point(&Point3::from(*p)).coords;
+        let delta = self.state.length / n.max(1) as f64;
+        // each element's weight m_e g, lumped at its joint
+        let w = self.weight.force / n.max(1) as f64;
+        let mut order: Vec<&ContactForce> = contacts.iter().collect();
+        order.sort_by(|a, b| b.arc_length.total_cmp(&a.arc_length));
+        let mut pending = order.into_iter().peekable();
+        // the running wrench of the loads beyond the current point q: force f, moment m about q
+        let (mut f, mut m) = (self.tip_wrench.force, self.tip_wrench.moment);
+        let mut q = self.tip.translation.vector;
+        out.push(section(self.state.length, rb * kin.tip.rotation, q, f, m));
+        for e in (0..n).rev() {
+            let s = (e as f64 + 0.5) * delta;
+            while let Some(c) = pending.next_if(|c| c.arc_length > s) {
+                m += (c.rod_point - q).cross(&c.force);
+                f += c.force;
+            }
+            let frame = &kin.joint_frames[e];
+            let c = point(&frame.position);
+            m += (q - c).cross(&f);
+            q = c;
+            let mid = frame.rotation * so3::exp(&(kin.rotation_vectors[e] * 0.5)).into_inner();
+            // half the element's weight is beyond its centre (no moment about it)
+            out.push(section(s, rb * mid, c, f + w * 0.5, m));
+            f += w;
+        }
+        // s = 0: what the rest of the rod applies to the support is −(the support's wrench)
+        out.push(section(
+            0.0,
+            rb,
+            wb.translation.vector,
+            -self.base_wrench.force,
+            -self.base_wrench.moment,
+        ));
+        out.reverse();
+        out
+    }
+}
+
+impl ContactSolution {
+    /// The internal wrench at every cross-section with the contact forces among the loads
+    /// ([`Solution::sections_with_contacts`]).
+    pub fn sections(&self) -> Vec<SectionWrench> {
+        self.solution.sections_with_contacts(&self.contacts)
+    }
 }
 
 /// The largest von Mises stress over `sections` for the section `model`: at which section,

@@ -50,14 +50,14 @@ fn torsion_peak(shape: SectionShape, torque: f64) -> f64 {
         100,
         dead(Vector3::zeros(), Vector3::new(0.0, 0.0, torque)),
     );
-    for w in &s.sections {
+    for w in &s.sections() {
         assert!(
             (w.moment.z - torque).abs() < 1e-9 * torque,
             "T = {:?}",
             w.moment
         );
     }
-    peak_stress(&s.sections, &model)
+    peak_stress(&s.sections(), &model)
         .expect("sections")
         .stress
         .von_mises

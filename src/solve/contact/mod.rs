@@ -238,16 +238,6 @@ fn finish(
         solution.base_wrench.moment - wb.rotation * m,
         solution.base_wrench.force - wb.rotation * f,
     );
-    // the sections again, with the contact forces among the distal loads
-    super::express::sections_into(
-        problem,
-        system,
-        &reached.state.state,
-        &reached.eval.ev,
-        &solution.base_wrench,
-        &solution.tip_wrench,
-        &mut solution.sections,
-    );
     let finite = solution.is_finite()
         && contacts.iter().all(|c| {
             c.force

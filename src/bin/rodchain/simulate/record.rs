@@ -143,8 +143,9 @@ fn rod_record<'a>(
             }
             if with_sections {
                 let model = link.desc.stress.as_ref();
-                record.sections = Some(section_output::sections(&s.sections, model));
-                record.stress = section_output::stress(&s.sections, model);
+                let sections = link.sections().unwrap_or_default();
+                record.sections = Some(section_output::sections(&sections, model));
+                record.stress = section_output::stress(&sections, model);
             }
         }
     }
