@@ -7,7 +7,9 @@
 //! rods are solid circles of r = 1 mm, from their `<cylinder>`), against a typical allowable
 //! stress of glass fibre.
 //!
-//! `cargo run --release --example peak_stress` prints one Markdown table.
+//! `cargo run --release --example peak_stress` prints one Markdown table; `-- --plot
+//! FILE.svg` also draws both scenes' rods at each pose of their paths coloured by their
+//! utilisation against that allowable (on a log scale, with its colour bar).
 
 #[path = "scenes/rig.rs"]
 mod rig;
@@ -70,7 +72,7 @@ fn row(scene: &str, rod: &str, p: &Peak, closed_form: Option<f64>) {
 /// The manipulator: q1 to 0.2, 0.4, …, 0.8 rad, 180 steps each (no gravity, as the
 /// example); per target, the peak over both rods in its 180 steps, and the fixed–guided
 /// closed form's |M| r/I at the q1 reached (its moment at both ends, the largest).
-fn manipulator() -> Result<(), Box<dyn std::error::Error>> {
+fn manipulator(snapshots: &mut Vec<Snapshot>) -> Result<(), Box<dyn std::error::Error>> {
     let (mut world, mut rods, scene) = shipped::load_shipped("planar_manipulator.urdf", 32, 32);
     world.gravity = rapier3d::prelude::Vector::ZERO;
     let mut failed = 0;
@@ -98,6 +100,9 @@ fn manipulator() -> Result<(), Box<dyn std::error::Error>> {
         let exact = reference::guided::fixed_guided_through(rod.bending_stiffness_y(), x, z)?;
         let radius = 2.0 * (rod.section.iyy / rod.section.area).sqrt();
         let closed = exact.moment.abs() * radius / rod.section.iyy;
+        for name in ["rod_left", "rod_right"] {
+            snapshots.extend(rods.by_name(name).and_then(snapshot));
+        }
         row(
             &format!("planar manipulator, q1 → {target:.1} rad"),
             which,
@@ -110,7 +115,7 @@ fn manipulator() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 /// The rig: the path P0 → P3 (three legs) and the hold, at 60 Hz; the peak of each.
-fn rig() -> Result<(), Box<dyn std::error::Error>> {
+fn rig(snapshots: &mut Vec<Snapshot>) -> Result<(), Box<dyn std::error::Error>> {
     let mut rig = Rig::load(1.0 / 60.0, 8)?;
     let dt = f64::from(rig.world.integration_parameters.dt);
     let waypoints = rig.waypoints()?;
@@ -122,6 +127,10 @@ fn rig() -> Result<(), Box<dyn std::error::Error>> {
         failed += rig.step_to(&Rig::path(&waypoints, t))?.failed;
         let part = ((t / LEG_SECONDS).ceil() as usize).clamp(1, 4) - 1;
         peaks[part].add(rig.rod(), || format!("t = {t:.3} s"));
+        let at_pose = (1..=3).any(|leg| (t - leg as f64 * LEG_SECONDS).abs() < 0.5 * dt);
+        if step == 1 || at_pose {
+            snapshots.extend(snapshot(rig.rod()));
+        }
     }
     let names = ["leg P0 → P1", "leg P1 → P2", "leg P2 → P3", "P3 held 4 s"];
     for (name, peak) in names.iter().zip(&peaks) {
@@ -137,7 +146,98 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         TYPICAL_ALLOWABLE * 1e-6
     );
     println!("|---|---|---:|---:|---:|---|---:|");
-    manipulator()?;
-    rig()?;
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let plot = match args.as_slice() {
+        [] => None,
+        [flag, file] if flag == "--plot" => Some(file.clone()),
+        _ => return Err("usage: peak_stress [--plot FILE.svg]".into()),
+    };
+    let (mut planar, mut spatial) = (Vec::new(), Vec::new());
+    manipulator(&mut planar)?;
+    rig(&mut spatial)?;
+    if let Some(file) = plot {
+        picture(&file, &planar, &spatial)?;
+        eprintln!("wrote {file}");
+    }
+    Ok(())
+}
+
+/// A rod's centreline (x, z: the manipulator's plane, and the rig's side view) and each
+/// element's utilisation (its joint section's von Mises stress over the allowable).
+struct Snapshot {
+    points: Vec<(f64, f64)>,
+    utilisation: Vec<f64>,
+}
+
+fn snapshot(link: &RodLink) -> Option<Snapshot> {
+    let shape = link.shape()?;
+    let k = shape.von_mises.len();
+    (k >= 3).then(|| Snapshot {
+        points: shape.points.iter().map(|p| (p.x, p.z)).collect(),
+        utilisation: shape.von_mises[1..k - 1]
+            .iter()
+            .map(|s| s / TYPICAL_ALLOWABLE)
+            .collect(),
+    })
+}
+
+/// The colour of a utilisation u on a log scale: blue at 0.1, green at 1, red from 10.
+fn colour(u: f64) -> plotters::style::HSLColor {
+    let t = ((u.max(1e-12).log10() + 1.0) / 2.0).clamp(0.0, 1.0);
+    plotters::style::HSLColor(240.0 / 360.0 * (1.0 - t), 0.9, 0.45)
+}
+
+fn picture(
+    file: &str,
+    planar: &[Snapshot],
+    spatial: &[Snapshot],
+) -> Result<(), Box<dyn std::error::Error>> {
+    use plotters::prelude::*;
+    let root = SVGBackend::new(file, (980, 560)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let (panels, bar) = root.split_horizontally(880);
+    let (left, right) = panels.split_horizontally(400);
+    let scenes = [
+        (left, "manipulator, q1 = 0.2 … 0.8 rad", planar),
+        (right, "glass-fibre rig, P0 … P3 (side view)", spatial),
+    ];
+    for (area, title, snaps) in scenes {
+        let all = snaps.iter().flat_map(|s| s.points.iter());
+        let (mut x0, mut x1, mut z0, mut z1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for &(x, z) in all {
+            (x0, x1, z0, z1) = (x0.min(x), x1.max(x), z0.min(z), z1.max(z));
+        }
+        let pad = 0.05 * (x1 - x0).max(z1 - z0);
+        let mut chart = ChartBuilder::on(&area)
+            .caption(title, ("sans-serif", 16))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(50)
+            .build_cartesian_2d((x0 - pad)..(x1 + pad), (z0 - pad)..(z1 + pad))?;
+        chart.configure_mesh().x_desc("x (m)").y_desc("z (m)").draw()?;
+        for snap in snaps {
+            for (pair, u) in snap.points.windows(2).zip(&snap.utilisation) {
+                chart.draw_series(LineSeries::new(pair.iter().copied(), colour(*u).stroke_width(4)))?;
+            }
+        }
+    }
+    // the colour bar: log10 u from −1 to 1
+    let mut chart = ChartBuilder::on(&bar)
+        .caption("σ_vM / 300 MPa", ("sans-serif", 13))
+        .margin(10)
+        .y_label_area_size(40)
+        .build_cartesian_2d(0.0..1.0, -1.0..1.0)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .disable_x_axis()
+        .y_labels(5)
+        .y_label_formatter(&|v| format!("{:.2}", 10f64.powf(*v)))
+        .draw()?;
+    chart.draw_series((0..100).map(|i| {
+        let v = -1.0 + 2.0 * f64::from(i) / 100.0;
+        Rectangle::new([(0.0, v), (1.0, v + 0.02)], colour(10f64.powf(v)).filled())
+    }))?;
+    root.present()?;
     Ok(())
 }
