@@ -214,10 +214,17 @@ fn picture(
             .x_label_area_size(30)
             .y_label_area_size(50)
             .build_cartesian_2d((x0 - pad)..(x1 + pad), (z0 - pad)..(z1 + pad))?;
-        chart.configure_mesh().x_desc("x (m)").y_desc("z (m)").draw()?;
+        chart
+            .configure_mesh()
+            .x_desc("x (m)")
+            .y_desc("z (m)")
+            .draw()?;
         for snap in snaps {
             for (pair, u) in snap.points.windows(2).zip(&snap.utilisation) {
-                chart.draw_series(LineSeries::new(pair.iter().copied(), colour(*u).stroke_width(4)))?;
+                chart.draw_series(LineSeries::new(
+                    pair.iter().copied(),
+                    colour(*u).stroke_width(4),
+                ))?;
             }
         }
     }

@@ -65,11 +65,16 @@ impl RodLinkBuilder {
     }
 
     /// The rod's section is this shape (its properties replace the rod's section, so the
-    /// stiffness follows) and its stresses are evaluated at the shape's recovery points
+    /// stiffness follows, and a colliding rod's tube radius becomes the shape's
+    /// [`SectionShape::outer_radius`]) and its stresses are evaluated at the shape's recovery points
     /// ([`RodLink::stress`](super::RodLink::stress)); default: no stresses.
     pub fn section_shape(mut self, shape: SectionShape) -> Self {
         let allowable = self.stress.as_ref().and_then(|s| s.allowable_stress);
         self.rod.section = shape.section();
+        // a colliding rod's tube is the shape's outer radius
+        if let Some(contact) = &mut self.contact {
+            contact.radius = shape.outer_radius();
+        }
         self.stress = Some(StressModel::new(shape, allowable));
         self
     }

@@ -216,6 +216,26 @@ impl SectionShape {
         }
     }
 
+    /// The radius of the smallest circle about the centroid that holds the shape \[m\]
+    /// (a tube's outer radius, an ellipse's larger semi-axis, half a rectangle's diagonal;
+    /// for a general section the farthest recovery point, or 2√(I_max/A) without any).
+    pub fn outer_radius(&self) -> f64 {
+        match self {
+            SectionShape::Circle { radius } => *radius,
+            SectionShape::Tube { outer_radius, .. } => *outer_radius,
+            SectionShape::Rectangle { width, height } => 0.5 * width.hypot(*height),
+            SectionShape::Ellipse { semi_x, semi_y } => semi_x.max(*semi_y),
+            SectionShape::General { section, points } => {
+                let farthest = points.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
+                if points.is_empty() {
+                    2.0 * (section.ixx.max(section.iyy) / section.area).sqrt()
+                } else {
+                    farthest
+                }
+            }
+        }
+    }
+
     /// Whether the shape is a circle, tube or ellipse (the boundary x²/a² + y²/b² = 1 on
     /// which the largest bending stress lies at a point found for each moment).
     pub fn round_boundary(&self) -> Option<(f64, f64)> {
