@@ -104,6 +104,7 @@ fn main() {
         coupling: Coupling::Implicit,
         damping: 0.0,
         contact: None,
+        stress: None,
     };
     if let Err(e) = spawn_rod_link(&mut world, desc) {
         println!("{{\"error\": \"{e}\"}}");

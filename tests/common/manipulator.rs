@@ -149,6 +149,7 @@ pub fn build(segments: usize) -> Manipulator {
             coupling: Coupling::Explicit,
             damping: 0.0,
             contact: None,
+            stress: None,
         };
         rod_handles.push(rods.insert(&mut world, desc).expect("rod link"));
     }

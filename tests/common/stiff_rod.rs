@@ -58,6 +58,7 @@ pub fn clamp_desc(
         coupling,
         damping: 0.0,
         contact: None,
+        stress: None,
     }
 }
 

@@ -87,6 +87,7 @@ fn scene() -> Scene {
         // time of 0.05 s damps its 9.9 rad/s swing with ζ = ωτ/2 ≈ 0.25
         damping: 0.05,
         contact: None,
+        stress: None,
     };
     let rod = spawn_rod_link(&mut world, desc).expect("the rod link inserts");
     let mut schedule = Schedule::new(PhysicsTick);
