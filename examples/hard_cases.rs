@@ -78,6 +78,7 @@ struct Row {
 fn result(s: &Solution) -> String {
     match s.report.stability {
         Stability::Stable { .. } => "converged, stable".into(),
+        Stability::Neutral { .. } => "converged, neutral".into(),
         Stability::Unstable { .. } => "unstable".into(),
         Stability::NotAssessed(_) => "converged (not assessed)".into(),
     }

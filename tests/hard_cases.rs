@@ -20,6 +20,8 @@ mod guides;
 mod held;
 #[path = "hard_cases/large_loads.rs"]
 mod large_loads;
+#[path = "hard_cases/neutral.rs"]
+mod neutral;
 #[path = "hard_cases/shortening.rs"]
 mod shortening;
 #[path = "hard_cases/snap.rs"]

@@ -243,8 +243,8 @@ fn no_error_carries_a_nan_or_an_infinity() {
 }
 
 /// A column under an axial dead load 1.3× the Euler load π²EI/4L²: the straight rod is a
-/// saddle of the energy; descent leaves it along its negative curvature onto the buckled,
-/// stable equilibrium, whose tip angle θ₀ solves √α = K(sin(θ₀/2)) (the elastica of a
+/// saddle of the energy; descent leaves it along its negative curvature onto the buckled
+/// equilibrium (neutral: stable but for its turn about the load axis), whose tip angle θ₀ solves √α = K(sin(θ₀/2)) (the elastica of a
 /// buckled cantilever column).
 #[test]
 fn compressed_column_above_euler_load_buckles_to_the_stable_elastica() {
@@ -257,8 +257,10 @@ fn compressed_column_above_euler_load_buckles_to_the_stable_elastica() {
         80,
         dead(Vector3::new(0.0, 0.0, -alpha * ei), Vector3::zeros()),
     );
+    // neutral, not stable: judged in 3-D, the round column's buckled shape turned about
+    // its load axis is an equilibrium of the same energy
     assert!(
-        matches!(s.report.stability, Stability::Stable { .. }),
+        matches!(s.report.stability, Stability::Neutral { .. }),
         "{:?}",
         s.report.stability
     );

@@ -123,7 +123,10 @@ pub struct StabilityOutput {
     /// Whether stability was assessed (it is not for non-conservative loads, sliding guides
     /// or a singular Hessian).
     pub assessed: bool,
-    /// Whether the equilibrium is stable; null when not assessed.
+    /// `stable`, `neutral` (the smallest eigenvalue is zero within the Hessian's rounding:
+    /// a neutral direction), `unstable` or `not assessed`.
+    pub verdict: &'static str,
+    /// Whether the equilibrium is stable; null when not assessed or neutral.
     pub stable: Option<bool>,
     /// The smallest eigenvalue; null when not assessed.
     pub min_eigenvalue: Option<f64>,
@@ -252,18 +255,28 @@ fn stability(s: &Stability) -> StabilityOutput {
     match s {
         Stability::Stable { min_eigenvalue } => StabilityOutput {
             assessed: true,
+            verdict: "stable",
             stable: Some(true),
+            min_eigenvalue: Some(*min_eigenvalue),
+            reason: None,
+        },
+        Stability::Neutral { min_eigenvalue } => StabilityOutput {
+            assessed: true,
+            verdict: "neutral",
+            stable: None,
             min_eigenvalue: Some(*min_eigenvalue),
             reason: None,
         },
         Stability::Unstable { min_eigenvalue, .. } => StabilityOutput {
             assessed: true,
+            verdict: "unstable",
             stable: Some(false),
             min_eigenvalue: Some(*min_eigenvalue),
             reason: None,
         },
         Stability::NotAssessed(reason) => StabilityOutput {
             assessed: false,
+            verdict: "not assessed",
             stable: None,
             min_eigenvalue: None,
             reason: Some(reason),

@@ -8,7 +8,7 @@ use crate::contact::Environment;
 use crate::rod::ElementModel;
 use crate::solve::{
     solve, solve_to_tolerance, solve_with_obstacles, ContactForce, Problem, Resolution, Solution,
-    SolveError, SolveParams, Stability,
+    SolveError, SolveParams,
 };
 
 /// A converged case.
@@ -140,12 +140,11 @@ pub fn is_finite(solution: &Solution) -> bool {
         pose.translation.vector.iter().all(|x| x.is_finite())
             && pose.rotation.coords.iter().all(|x| x.is_finite())
     };
-    let stability_finite = match solution.report.stability {
-        Stability::Stable { min_eigenvalue } | Stability::Unstable { min_eigenvalue, .. } => {
-            min_eigenvalue.is_finite()
-        }
-        Stability::NotAssessed(_) => true,
-    };
+    let stability_finite = solution
+        .report
+        .stability
+        .min_eigenvalue()
+        .is_none_or(f64::is_finite);
     solution.is_finite()
         && pose_finite(&solution.tip)
         && solution.end.as_ref().is_none_or(pose_finite)

@@ -105,7 +105,7 @@ pub(crate) fn settle(
                     }
                 )
                 .stability,
-                Stability::Stable { .. }
+                Stability::Stable { .. } | Stability::Neutral { .. }
             ) {
                 return shifted;
             }

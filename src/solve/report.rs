@@ -33,6 +33,16 @@ pub enum Stability {
         /// Its smallest eigenvalue \[N·m per rad², or N per unit strain²\].
         min_eigenvalue: f64,
     },
+    /// The (reduced) energy Hessian's smallest eigenvalue is zero within the rounding of the
+    /// Hessian itself, |λ_min| ≤ 16·D·ε·h (D the model's coordinates per element, h the
+    /// largest entry of a diagonal block), judged at the equilibrium polished to its
+    /// rounding floor, and no eigenvalue is below that: the energy has a neutral direction
+    /// (a round column's buckled shape turned about its load axis) and the second variation
+    /// cannot say whether it is stable (`docs/solver.md` §3.4).
+    Neutral {
+        /// Its smallest eigenvalue (within rounding of zero, of either sign).
+        min_eigenvalue: f64,
+    },
     /// The (reduced) energy Hessian has negative eigenvalues.
     Unstable {
         /// Its smallest eigenvalue.
@@ -42,6 +52,23 @@ pub enum Stability {
     },
     /// Not assessed, and why.
     NotAssessed(&'static str),
+}
+
+impl Stability {
+    /// Whether no eigenvalue is below the rounding of zero: stable, or neutral.
+    pub fn is_stable_or_neutral(&self) -> bool {
+        matches!(self, Stability::Stable { .. } | Stability::Neutral { .. })
+    }
+
+    /// The smallest eigenvalue, when assessed.
+    pub fn min_eigenvalue(&self) -> Option<f64> {
+        match *self {
+            Stability::Stable { min_eigenvalue }
+            | Stability::Neutral { min_eigenvalue }
+            | Stability::Unstable { min_eigenvalue, .. } => Some(min_eigenvalue),
+            Stability::NotAssessed(_) => None,
+        }
+    }
 }
 
 /// How the solve went.

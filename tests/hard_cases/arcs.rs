@@ -151,7 +151,10 @@ fn loops_are_asked_for_by_their_turns() {
 /// change it: the end-to-end distance changes only at second order, against a zero axial
 /// force). One turn (ML/2EI = πGJ/EI = 2.41) stays straight and stable; two turns (4.83) are
 /// beyond it, and the rod leaves the straight state for a helix whose amplitude stretching
-/// bounds (EA ≫ EI/L²), stable, instead of being returned straight.
+/// bounds (EA ≫ EI/L²), instead of being returned straight. That coil is `neutral`, not
+/// stable: the round rod's coil turned about the clamps' common axis is an equilibrium of
+/// the same energy (both clamps are on the axis and turned about it); the straight rod is
+/// its own turn, and stable.
 #[test]
 fn whole_twists_are_straight_below_greenhill_and_coil_above() {
     let rod = paper_rod(1.0, 0.0);
@@ -176,13 +179,18 @@ fn whole_twists_are_straight_below_greenhill_and_coil_above() {
             None,
         )
         .unwrap_or_else(|e| panic!("{turns} turns: {e}"));
+        let straight = gj * phi / (2.0 * ei) < critical;
         assert!(
-            matches!(s.report.stability, Stability::Stable { .. }),
+            if straight {
+                matches!(s.report.stability, Stability::Stable { .. })
+            } else {
+                matches!(s.report.stability, Stability::Neutral { .. })
+            },
             "{turns} turns: {:?}",
             s.report.stability
         );
         let bent = s.shape.iter().map(|p| p.x.hypot(p.y)).fold(0.0, f64::max);
-        if gj * phi / (2.0 * ei) < critical {
+        if straight {
             let torque = s.tip_wrench.moment.z;
             assert!(
                 (torque - gj * phi).abs() < 1e-6 * gj * phi,

@@ -87,7 +87,8 @@ fn euler_columns_with_small_imperfections_buckle_in_the_spatial_models() {
 /// model): stability is assessed at every n (no size cap), so the straight saddle is not
 /// returned; energy descent leaves it along its negative curvature onto the buckled
 /// elastica, whose tip angle θ₀ solves √α = K(sin(θ₀/2)) (either side: the load is exactly
-/// axial).
+/// axial). Its verdict is `neutral`: the round column's buckled shape turned about the load
+/// axis is an equilibrium too (`neutral.rs`).
 #[test]
 fn a_perfect_column_with_1800_elements_buckles_and_is_assessed() {
     let rod = paper_rod(1.0, 0.0);
@@ -105,7 +106,7 @@ fn a_perfect_column_with_1800_elements_buckles_and_is_assessed() {
         let s = solve(&problem, &SolveParams::default(), None)
             .unwrap_or_else(|e| panic!("{model}: {e}"));
         assert!(
-            matches!(s.report.stability, Stability::Stable { .. }),
+            matches!(s.report.stability, Stability::Neutral { .. }),
             "{model}: {:?}",
             s.report.stability
         );

@@ -8,7 +8,7 @@ use nalgebra::{DVector, Rotation3, Vector3};
 use super::super::energy::retract_into;
 use super::super::newton::{newton, Budget, Converged};
 use super::super::params::SolveParams;
-use super::super::report::{Stability, State};
+use super::super::report::State;
 use super::super::system::{Kind, System};
 use super::{assess, Assessment};
 
@@ -97,7 +97,7 @@ pub(crate) fn seek_stable_branch(
     if system.model.is_planar() && amplitudes == FLIP_AMPLITUDES {
         if let Some(c) = solve(system, mirrored(system, &converged.state), params, budget) {
             let a = assess(system, &c.state, &judge);
-            if matches!(a.stability, Stability::Stable { .. }) {
+            if a.stability.is_stable_or_neutral() {
                 return Some((c, a));
             }
         }
@@ -122,7 +122,7 @@ pub(crate) fn seek_stable_branch(
                 continue;
             };
             let a = assess(system, &c.state, &judge);
-            if !matches!(a.stability, Stability::Stable { .. }) {
+            if !a.stability.is_stable_or_neutral() {
                 continue;
             }
             let energy = system.energy(&c.state);
@@ -148,7 +148,7 @@ pub(crate) fn seek_stable_branch(
                 continue;
             };
             let a = assess(system, &c.state, &judge);
-            if !matches!(a.stability, Stability::Stable { .. }) {
+            if !a.stability.is_stable_or_neutral() {
                 continue;
             }
             let energy = system.energy(&c.state);

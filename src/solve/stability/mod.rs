@@ -52,6 +52,27 @@ struct Verdict {
     negative: usize,
     min_eigenvalue: f64,
     direction: Option<DVector<f64>>,
+    /// Whether λ_min is zero within the Hessian's rounding (see [`neutral_threshold`]).
+    neutral: bool,
+}
+
+/// The factor c of the rounding threshold c·D·ε·h below which |λ_min| is zero
+/// (`docs/solver.md` §3.4).
+const NEUTRAL_ROUNDING: f64 = 16.0;
+
+/// How much of a neutral direction's curvature a residual can fake: at a state whose
+/// gradient g is not zero, a direction X of exact symmetry (E(exp(tX)x) = E(x)) has
+/// XᵀHX = −gᵀ(DX·X), which is at most ‖g‖₂ for a unit rigid turn; with ‖g‖₂ ≤ √N·‖g‖_∞
+/// and ‖g‖_∞ ≤ r·h (r the scaled residual) this bounds |λ_min| by √N·r·h, with a
+/// margin of 10 (`docs/solver.md` §3.4).
+const RESIDUAL_MARGIN: f64 = 10.0;
+
+/// The rounding threshold of the Hessian's lowest eigenvalue: Weyl's bound
+/// |λ(H + δH) − λ(H)| ≤ ‖δH‖₂ ≤ ‖δH‖_∞, where each row of the block-tridiagonal H has 3D
+/// entries and each entry, a short sum of products, carries a few ε of the largest
+/// diagonal entry h: ‖δH‖_∞ ≲ 3D·5ε·h ≈ 16·D·ε·h.
+fn neutral_threshold(block: usize, scale: f64) -> f64 {
+    NEUTRAL_ROUNDING * block as f64 * f64::EPSILON * scale
 }
 
 /// Assesses the equilibrium x of `system`.
@@ -73,7 +94,7 @@ pub(crate) fn assess(system: &System, x: &State, params: &SolveParams) -> Assess
         _ => {}
     }
     let Some((spatial, x3)) = system.spatial_equivalent(x) else {
-        return match verdict(system, x) {
+        return match verdict(system, x, params) {
             Ok(v) => Assessment::from_verdict(v, None),
             Err(reason) => Assessment::not_assessed(reason),
         };
@@ -81,23 +102,25 @@ pub(crate) fn assess(system: &System, x: &State, params: &SolveParams) -> Assess
     // a planar chain: its spatial twin counts both parts; the in-plane verdict gives the
     // direction a planar chain can follow
     if system.loads.tip_couple != Vector3::zeros() {
-        return match verdict(system, x) {
-            Ok(v) if v.negative > 0 => Assessment::from_verdict(v, None),
+        return match verdict(system, x, params) {
+            Ok(v) if v.negative > 0 && !v.neutral => Assessment::from_verdict(v, None),
             Ok(_) => Assessment::not_assessed(
                 "stable in its plane; out of the plane a dead tip couple is not conservative, so the out-of-plane stability is not assessed",
             ),
             Err(reason) => Assessment::not_assessed(reason),
         };
     }
-    let whole = match verdict(&spatial, &x3) {
+    let whole = match verdict(&spatial, &x3, params) {
         Ok(v) => v,
         Err(reason) => return Assessment::not_assessed(reason),
     };
-    if whole.negative == 0 {
+    if whole.negative == 0 || whole.neutral {
         return Assessment::from_verdict(whole, None);
     }
-    match verdict(system, x) {
-        Ok(own) if own.negative > 0 => Assessment::from_verdict(own, Some(whole.negative)),
+    match verdict(system, x, params) {
+        Ok(own) if own.negative > 0 && !own.neutral => {
+            Assessment::from_verdict(own, Some(whole.negative))
+        }
         // unstable out of its plane only
         _ => Assessment {
             stability: Stability::Unstable {
@@ -112,7 +135,15 @@ pub(crate) fn assess(system: &System, x: &State, params: &SolveParams) -> Assess
 
 impl Assessment {
     fn from_verdict(v: Verdict, negative: Option<usize>) -> Self {
-        if v.negative == 0 {
+        if v.neutral {
+            Self {
+                stability: Stability::Neutral {
+                    min_eigenvalue: v.min_eigenvalue,
+                },
+                direction: None,
+                out_of_plane: false,
+            }
+        } else if v.negative == 0 {
             Self {
                 stability: Stability::Stable {
                     min_eigenvalue: v.min_eigenvalue,
@@ -165,9 +196,48 @@ fn constraint_rows(model: ElementModel, kind: &Kind) -> &'static [usize] {
     }
 }
 
-fn verdict(system: &System, x: &State) -> Result<Verdict, &'static str> {
-    with_block_size!(system.model, D => verdict_of::<D>(system, x))
+/// The verdict at the equilibrium x. A lowest eigenvalue small enough that the residual
+/// could account for it ([`RESIDUAL_MARGIN`]) is judged again at x polished to its
+/// rounding floor (the iteration at tolerance 0, a few iterations; its cost is not in the
+/// report's count), where only rounding is left: neutral if it is within
+/// [`neutral_threshold`] of zero.
+fn verdict(system: &System, x: &State, params: &SolveParams) -> Result<Verdict, &'static str> {
+    let first = with_block_size!(system.model, D => verdict_of::<D>(system, x))?;
+    let (v, scale) = first;
+    let block = system.model.dofs();
+    let rounding = neutral_threshold(block, scale);
+    let residual = system.eval(x, 1.0).norm;
+    let n = x.q.len() as f64;
+    let contaminated = rounding + RESIDUAL_MARGIN * n.sqrt() * residual * scale;
+    if v.min_eigenvalue.abs() > contaminated {
+        return Ok(v);
+    }
+    let polish = SolveParams {
+        tolerance: 0.0,
+        ..*params
+    };
+    let polished = crate::solve::descent::equilibrium(
+        system,
+        1.0,
+        x.clone(),
+        &polish,
+        &mut crate::solve::newton::Budget::new(POLISH_ITERATIONS),
+    )
+    .ok()
+    .filter(|c| system.configuration_distance(&c.state, x) < 1e-6);
+    let (mut v, scale) = match polished {
+        Some(c) => with_block_size!(system.model, D => verdict_of::<D>(system, &c.state))
+            .unwrap_or((v, scale)),
+        None => (v, scale),
+    };
+    // negative eigenvalues all within rounding (λ_min is the lowest), or none
+    v.neutral = v.min_eigenvalue.abs() <= neutral_threshold(block, scale);
+    Ok(v)
 }
+
+/// The iterations polishing an equilibrium may take (from a scaled residual of 1e-10,
+/// Newton's quadratic convergence reaches rounding in two or three).
+const POLISH_ITERATIONS: usize = 8;
 
 /// The Hessian at x reduced by the held tip's constraint rows, and its scale (the largest
 /// entry of a diagonal block).
@@ -208,7 +278,8 @@ fn reduced_at<const D: usize>(system: &System, x: &State) -> (Reduced<D>, f64) {
     (Reduced::new(hessian, a), scale)
 }
 
-fn verdict_of<const D: usize>(system: &System, x: &State) -> Result<Verdict, &'static str> {
+/// The verdict at x and the Hessian's scale h (the largest entry of a diagonal block).
+fn verdict_of<const D: usize>(system: &System, x: &State) -> Result<(Verdict, f64), &'static str> {
     let (mut reduced, scale) = reduced_at::<D>(system, x);
     // an exactly singular pivot at σ = 0 (a critical equilibrium): count below −ε·scale
     let mut negative = None;
@@ -239,9 +310,13 @@ fn verdict_of<const D: usize>(system: &System, x: &State) -> Result<Verdict, &'s
     } else {
         None
     };
-    Ok(Verdict {
-        negative,
-        min_eigenvalue,
-        direction,
-    })
+    Ok((
+        Verdict {
+            negative,
+            min_eigenvalue,
+            direction,
+            neutral: false,
+        },
+        scale,
+    ))
 }
