@@ -14,6 +14,8 @@ mod common;
 mod arcs;
 #[path = "hard_cases/columns.rs"]
 mod columns;
+#[path = "hard_cases/estimates.rs"]
+mod estimates;
 #[path = "hard_cases/guides.rs"]
 mod guides;
 #[path = "hard_cases/held.rs"]

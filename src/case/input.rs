@@ -29,6 +29,9 @@ pub struct Case {
     /// The wanted tip-position accuracy as a fraction of `rod.length`, in (0, 1). Used only
     /// without `segments`; with neither, 1e-4.
     pub tolerance: Option<f64>,
+    /// What `tolerance` bounds: `position` (default), `rotation` (the tip frame's, rad),
+    /// `force` or `moment` (the end wrenches', relative). Only where n is chosen for it.
+    pub tolerance_on: Option<String>,
     /// The element model. Default `auto`.
     #[serde(default)]
     pub model: ModelChoice,

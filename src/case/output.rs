@@ -63,6 +63,14 @@ pub struct CaseOutput {
     /// fraction of the length.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub estimated_error: Option<f64>,
+    /// When n was chosen from a tolerance: the estimated error of every quantity a user
+    /// reads, from the same results as `estimated_error`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub estimated_errors: Option<EstimatesOutput>,
+    /// What `tolerance` bounded, when n was chosen from one (`position`, `rotation`,
+    /// `force`, `moment`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance_on: Option<&'static str>,
     /// When the result is Richardson-extrapolated: the two n combined, `[n/2, n]`
     /// (`segments` is n, and `shape` has its n + 1 points).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -76,6 +84,27 @@ pub struct CaseOutput {
     /// Wall time of the solve alone \[s\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub solve_seconds: Option<f64>,
+    /// What the user should know about a converged result ([`super::run::warnings`]);
+    /// absent when there is nothing.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
+}
+
+/// The estimated errors of one result ([`crate::solve::Estimates`]).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct EstimatesOutput {
+    /// The position's over the length (equal to `estimated_error`).
+    pub position: f64,
+    /// The tip frame's rotation's \[rad\].
+    pub tip_rotation: f64,
+    /// The tip force's, relative to that end's wrench.
+    pub tip_force: f64,
+    /// The tip moment's, relative.
+    pub tip_moment: f64,
+    /// The base force's, relative.
+    pub base_force: f64,
+    /// The base moment's, relative.
+    pub base_moment: f64,
 }
 
 /// A pose in W.
@@ -186,7 +215,17 @@ impl CaseOutput {
                 Self {
                     status: "converged",
                     estimated_error: resolution.as_ref().map(|r| r.estimated_error),
+                    estimated_errors: resolution.as_ref().map(|r| EstimatesOutput {
+                        position: r.estimates.position,
+                        tip_rotation: r.estimates.rotation,
+                        tip_force: r.estimates.tip_force,
+                        tip_moment: r.estimates.tip_moment,
+                        base_force: r.estimates.base_force,
+                        base_moment: r.estimates.base_moment,
+                    }),
+                    tolerance_on: resolution.as_ref().map(|r| r.tolerance_on.name()),
                     solve_seconds: seconds,
+                    warnings: outcome.warnings.clone(),
                     ..solved
                 }
             }

@@ -7,8 +7,8 @@ use super::validate::{Discretisation, ValidCase};
 use crate::contact::Environment;
 use crate::rod::ElementModel;
 use crate::solve::{
-    solve, solve_to_tolerance, solve_with_obstacles, ContactForce, Problem, Resolution, Solution,
-    SolveError, SolveParams,
+    solve, solve_to_tolerance_on, solve_with_obstacles, ContactForce, Extrapolation, Problem,
+    Resolution, Solution, SolveError, SolveParams, TipCondition, ToleranceOn,
 };
 
 /// A converged case.
@@ -30,6 +30,8 @@ pub struct Outcome {
     pub result: Result<Solved, SolveError>,
     /// Wall time of the solve alone (not reading, parsing or writing) \[s\].
     pub solve_seconds: f64,
+    /// What the user should know about a converged result (see [`warnings`]).
+    pub warnings: Vec<String>,
 }
 
 /// Solves `case` with `params`. With the model chosen by `auto`, a planar case whose planar
@@ -43,6 +45,7 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
     let mut result = solve_with(
         &case.problem,
         case.discretisation,
+        case.tolerance_on,
         &case.environment,
         params,
     );
@@ -57,7 +60,13 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
         // the output counts every iteration spent; a spatial state unstable too is the
         // answer (judged in the model that can leave the plane), any other spatial failure
         // leaves the planar verdict
-        match solve_with(&spatial, case.discretisation, &case.environment, params) {
+        match solve_with(
+            &spatial,
+            case.discretisation,
+            case.tolerance_on,
+            &case.environment,
+            params,
+        ) {
             Ok(mut solved) => {
                 solved.solution.report.iterations += planar_iterations;
                 result = Ok(solved);
@@ -89,6 +98,7 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
         Ok(solved)
             if solved.resolution.as_ref().is_some_and(|r| {
                 !r.estimated_error.is_finite()
+                    || !r.estimates.is_finite()
                     || r.extrapolated.as_ref().is_some_and(|e| !e.is_finite())
             }) =>
         {
@@ -99,15 +109,64 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
         }
         other => other,
     };
+    let warnings = match &result {
+        Ok(solved) => warnings(&case.problem, solved),
+        Err(_) => Vec::new(),
+    };
     Outcome {
         result,
         solve_seconds,
+        warnings,
     }
+}
+
+/// The fewest elements a held tip's boundary layer √(EI/T) may span before its end
+/// wrenches are under-resolved.
+pub const LAYER_ELEMENTS: f64 = 2.0;
+
+/// Warnings on a converged result: a held tip (pose, pin, guide) whose tension T makes the
+/// boundary layer √(EI/T) shorter than [`LAYER_ELEMENTS`] elements (EI the smaller bending
+/// stiffness, T the larger of the axial forces at the two ends, the element length that of
+/// the coarser solution of an extrapolated pair). A tensioned rod bends only in layers of
+/// that width at its held ends, where the end moments and the tension are decided; with
+/// fewer elements there they carry errors (measured 19–46 % of the tension at n = 50 near
+/// full reach, issue 22) that the position's estimate does not show.
+pub fn warnings(problem: &Problem, solved: &Solved) -> Vec<String> {
+    if matches!(problem.tip, TipCondition::Load { .. }) {
+        return Vec::new();
+    }
+    let s = &solved.solution;
+    let along = |pose: &nalgebra::Isometry3<f64>| pose.rotation * nalgebra::Vector3::z();
+    let tip_tension = s.tip_wrench.force.dot(&along(&s.tip));
+    let base_tension = -s.base_wrench.force.dot(&along(&problem.world_from_base));
+    let tension = tip_tension.max(base_tension);
+    let ei = problem
+        .rod
+        .bending_stiffness_x()
+        .min(problem.rod.bending_stiffness_y());
+    let segments = solved
+        .resolution
+        .as_ref()
+        .and_then(|r| r.extrapolated.as_ref())
+        .map_or(s.chain.segments, |e| e.segments.0);
+    let element = s.chain.length / segments as f64;
+    if !(tension > 0.0) {
+        return Vec::new();
+    }
+    let layer = (ei / tension).sqrt();
+    if layer >= LAYER_ELEMENTS * element {
+        return Vec::new();
+    }
+    vec![format!(
+        "the held rod's tension {tension:.4e} N makes its boundary layer sqrt(EI/T) = {layer:.3e} m shorter than {LAYER_ELEMENTS} elements of {element:.3e} m (n = {segments}): the end moments and the tension are decided in that layer and may be far less accurate than the position; give `segments` of at least {} or `tolerance_on`: \"force\"",
+        (LAYER_ELEMENTS * s.chain.length / layer).ceil()
+    )]
 }
 
 fn solve_with(
     problem: &Problem,
     discretisation: Discretisation,
+    on: ToleranceOn,
     environment: &Environment,
     params: &SolveParams,
 ) -> Result<Solved, SolveError> {
@@ -125,11 +184,13 @@ fn solve_with(
             contacts: None,
         }),
         Discretisation::Tolerance(tolerance) => {
-            solve_to_tolerance(problem, tolerance, params).map(|(solution, resolution)| Solved {
-                solution,
-                resolution: Some(resolution),
-                contacts: None,
-            })
+            solve_to_tolerance_on(problem, tolerance, on, params, Extrapolation::Allowed).map(
+                |(solution, resolution)| Solved {
+                    solution,
+                    resolution: Some(resolution),
+                    contacts: None,
+                },
+            )
         }
     }
 }

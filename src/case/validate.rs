@@ -24,7 +24,7 @@ use super::input::{
 use crate::contact::Environment;
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Material, Rod, Section};
-use crate::solve::{LoadFrame, Problem, TipCondition};
+use crate::solve::{LoadFrame, Problem, TipCondition, ToleranceOn};
 
 /// The tolerance used when a case gives neither `segments` nor `tolerance`: the tip
 /// position to 1e-4 of the rod length.
@@ -56,6 +56,8 @@ pub struct ValidCase {
     /// Whether the model was chosen by `auto` (then a planar state found unstable out of
     /// its plane is solved again with the spatial model, [`super::solve_case`]).
     pub auto_model: bool,
+    /// What the tolerance bounds (`tolerance_on`; the position by default).
+    pub tolerance_on: ToleranceOn,
 }
 
 /// Checks `case` and builds its problem. The model is resolved here (`auto` →
@@ -98,6 +100,7 @@ pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
         discretisation,
         environment,
         auto_model: matches!(case.model, ModelChoice::Auto),
+        tolerance_on: tolerance_on(case, discretisation)?,
     })
 }
 
@@ -149,6 +152,31 @@ fn rod(input: &RodInput) -> Result<Rod, CaseError> {
             density: input.density,
         },
     })
+}
+
+/// `tolerance_on`: one of [`ToleranceOn::ALL`]'s names, and only where n is chosen for a
+/// tolerance.
+fn tolerance_on(case: &Case, discretisation: Discretisation) -> Result<ToleranceOn, CaseError> {
+    let Some(name) = &case.tolerance_on else {
+        return Ok(ToleranceOn::Position);
+    };
+    let names: Vec<_> = ToleranceOn::ALL.iter().map(|(n, _)| *n).collect();
+    let on = ToleranceOn::from_name(name).ok_or_else(|| {
+        CaseError::invalid(
+            "tolerance_on",
+            format!(
+                "must be one of {} (what `tolerance` bounds), got \"{name}\"",
+                names.join(", ")
+            ),
+        )
+    })?;
+    if matches!(discretisation, Discretisation::Segments(_)) {
+        return Err(CaseError::invalid(
+            "tolerance_on",
+            "names what `tolerance` bounds, so it goes with `tolerance`, not with `segments` (a fixed n has no tolerance)",
+        ));
+    }
+    Ok(on)
 }
 
 fn discretisation(case: &Case) -> Result<Discretisation, CaseError> {

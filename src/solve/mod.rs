@@ -19,6 +19,7 @@ mod descent;
 mod driver;
 pub(crate) mod energy;
 pub mod error;
+pub mod estimate;
 mod express;
 pub(crate) mod loads;
 mod newton;
@@ -40,11 +41,14 @@ mod tip_stiffness;
 pub use contact::{solve_with_obstacles, ContactForce, ContactSolution, ContactState};
 pub use driver::solve;
 pub use error::SolveError;
+pub use estimate::{Estimates, ToleranceOn};
 pub use params::{LinearSolver, SolveParams};
 pub use problem::{LoadFrame, Problem, TipCondition};
 pub use prolong::prolong;
 pub use report::{Report, Solution, Stability, State};
-pub use resolution::{solve_to_tolerance, solve_to_tolerance_with, Extrapolation, Resolution};
+pub use resolution::{
+    solve_to_tolerance, solve_to_tolerance_on, solve_to_tolerance_with, Extrapolation, Resolution,
+};
 pub use richardson::{extrapolate, solve_richardson, Extrapolated};
 pub use solver::Solver;
 pub use structured::SingularMatrix;

@@ -5,7 +5,7 @@
 //! | tol (a fraction of L) | `tolerance` |
 //! | e(x) (error of a result) | [`Resolution::estimated_error`] |
 //! | x_n (the plain solution at n), R(n, 2n) (extrapolated) | [`Solution`], [`Extrapolated`] |
-//! | d(a, b) | `distance`: the largest distance between the points two results share, over L |
+//! | d(a, b) | [`Quantity::distance`](super::estimate): for the position, the largest distance between the points two results share, over L |
 //!
 //! A result's error e is the distance of its tip position from the continuum rod's, over L.
 //! Where the tip position is prescribed it has no error, and e measures the next thing a
@@ -29,13 +29,18 @@
 //! 3. **Solve** it, from the last state, and estimate its error a posteriori over the gap
 //!    to the finest measured result c at n_c: e(x_n) ≈ d(c, x_n)/((n/n_c)ᵖ − 1). If that
 //!    is still above the tolerance, choose again from it (at most twice).
-
-use nalgebra::Point3;
+//!
+//! Every quantity a user reads (position, tip rotation, the end forces and moments:
+//! `solve::estimate`) has its own law from the same results, d replaced by its d_Q, and its
+//! own estimate a posteriori over the same gap ([`Resolution::estimates`]). The tolerance
+//! bounds the quantity [`ToleranceOn`] names: its law chooses n (for forces or moments,
+//! that of the end with the larger error) and its estimate is the one held to the tolerance.
 
 use super::driver::solve;
 use super::error::SolveError;
+use super::estimate::{Estimates, Measure, Quantity, Sample, ToleranceOn};
 use super::params::SolveParams;
-use super::problem::{Problem, TipCondition};
+use super::problem::Problem;
 use super::prolong::prolong;
 use super::report::Solution;
 use super::richardson::{extrapolate, Extrapolated};
@@ -50,8 +55,14 @@ pub struct Resolution {
     /// guide, the free end's; for a pose or a pin, whose tip is exact, the centreline's
     /// largest; see the module documentation).
     pub estimated_error: f64,
-    /// The requested tolerance, as a fraction of the length.
+    /// The estimated error of every quantity a user reads (`position` is
+    /// `estimated_error`), from the same results.
+    pub estimates: Estimates,
+    /// The requested tolerance: of the quantity `tolerance_on` names, in its units (a
+    /// fraction of the length, rad, or relative).
     pub tolerance: f64,
+    /// What the tolerance bounds.
+    pub tolerance_on: ToleranceOn,
     /// The Richardson-extrapolated result on (n/2, n), when that was the cheaper way to meet
     /// the tolerance; the returned [`Solution`] is then the one at n, its fine half.
     pub extrapolated: Option<Extrapolated>,
@@ -98,6 +109,25 @@ pub fn solve_to_tolerance_with(
     params: &SolveParams,
     extrapolation: Extrapolation,
 ) -> Result<(Solution, Resolution), SolveError> {
+    solve_to_tolerance_on(
+        problem,
+        tolerance,
+        ToleranceOn::Position,
+        params,
+        extrapolation,
+    )
+}
+
+/// [`solve_to_tolerance_with`], the tolerance bounding the quantity `on` names: the
+/// position (a fraction of the length), the tip rotation (rad), or the end forces or
+/// moments (relative).
+pub fn solve_to_tolerance_on(
+    problem: &Problem,
+    tolerance: f64,
+    on: ToleranceOn,
+    params: &SolveParams,
+    extrapolation: Extrapolation,
+) -> Result<(Solution, Resolution), SolveError> {
     if !(tolerance.is_finite() && tolerance > 0.0) {
         return Err(SolveError::Invalid {
             field: "tolerance",
@@ -126,7 +156,7 @@ pub fn solve_to_tolerance_with(
     };
     let measure = Measure::of(&problem.tip);
     let length = problem.rod.length;
-    let distance = |a: &Points, b: &Points| measure.distance(a, b) / length;
+    let d = |q: Quantity, a: &Sample, b: &Sample| q.distance(measure, a, b, length);
     let allowed = extrapolation == Extrapolation::Allowed;
     // 1. measure: plain results at 8, 16, 32 (and 64), and the pairs between them
     let first = solve(
@@ -149,23 +179,50 @@ pub fn solve_to_tolerance_with(
         .map(|w| extrapolate(&w[0], &w[1]))
         .collect::<Result<Vec<_>, _>>()?;
     let k = levels.len();
-    let plain_law = Law::fit(
-        distance(&plain(&levels[k - 3]), &plain(&levels[k - 2])),
-        distance(&plain(&levels[k - 2]), &plain(&levels[k - 1])),
-        levels[k - 1].chain.segments,
-        // second order: a property of the symmetric element (tests/accuracy.rs); fitting p
-        // at n ≤ 64 would catch the pre-asymptotic O(h³) of the shear joints instead
-        (2.0, 2.0, 2.0),
-    );
-    let pair_law = (pairs.len() >= 3).then(|| {
-        let j = pairs.len();
+    let plain_laws = Quantity::ALL.map(|q| {
+        let [a, b, c] = [&levels[k - 3], &levels[k - 2], &levels[k - 1]].map(Sample::plain);
         Law::fit(
-            distance(&richardson(&pairs[j - 3]), &richardson(&pairs[j - 2])),
-            distance(&richardson(&pairs[j - 2]), &richardson(&pairs[j - 1])),
-            pairs[j - 1].segments.0,
-            (2.0, 6.0, 4.0),
+            d(q, &a, &b),
+            d(q, &b, &c),
+            levels[k - 1].chain.segments,
+            // second order: a property of the symmetric element (tests/accuracy.rs); fitting
+            // p at n ≤ 64 would catch the pre-asymptotic O(h³) of the shear joints instead
+            (2.0, 2.0, 2.0),
         )
     });
+    let pair_laws = (pairs.len() >= 3).then(|| {
+        let j = pairs.len();
+        Quantity::ALL.map(|q| {
+            let [a, b, c] = [&pairs[j - 3], &pairs[j - 2], &pairs[j - 1]].map(Sample::richardson);
+            Law::fit(
+                d(q, &a, &b),
+                d(q, &b, &c),
+                pairs[j - 1].segments.0,
+                (2.0, 6.0, 4.0),
+            )
+        })
+    });
+    // the law of the bounded quantity (of forces or moments, the end with the larger error)
+    let bounded = |laws: &[Law; 6]| {
+        on.quantities()
+            .iter()
+            .map(|q| laws[*q as usize])
+            .fold(None, |best: Option<Law>, law| match best {
+                Some(b) if b.base_error >= law.base_error => Some(b),
+                _ => Some(law),
+            })
+            .unwrap_or(laws[0])
+    };
+    // every quantity's estimate a posteriori over the gap from the base result to x_n
+    let estimate = |laws: &[Law; 6], n: usize, base: &Sample, result: &Sample| {
+        let mut e = Estimates::default();
+        for q in Quantity::ALL {
+            e.set(q, laws[q as usize].posteriori(n, d(q, base, result)));
+        }
+        e
+    };
+    let plain_law = bounded(&plain_laws);
+    let pair_law = pair_laws.as_ref().map(bounded);
     // 2. choose
     let n_plain = plain_law.segments_for(tolerance, MAX_SEGMENTS);
     let pair_choice = pair_law
@@ -181,8 +238,8 @@ pub fn solve_to_tolerance_with(
         _ => false,
     };
     // 3. solve, estimate a posteriori, and choose again if the estimate is above tolerance
-    let (solution, estimated_error, extrapolated) = match (use_pair, &pair_law, pair_choice) {
-        (true, Some(law), Some(mut m)) => {
+    let (solution, estimates, extrapolated) = match (use_pair, &pair_law, &pair_laws, pair_choice) {
+        (true, Some(law), Some(laws), Some(mut m)) => {
             let base = &pairs[pairs.len() - 1];
             let mut from = levels[k - 1].clone();
             let mut rounds = ROUNDS;
@@ -197,12 +254,17 @@ pub fn solve_to_tolerance_with(
                     let result = extrapolate(&coarse, &fine)?;
                     (coarse, fine, result)
                 };
-                let estimate = law.posteriori(m, distance(&richardson(base), &richardson(&result)));
-                match law.next(m, estimate, tolerance, MAX_SEGMENTS / 2) {
+                let e = estimate(
+                    laws,
+                    m,
+                    &Sample::richardson(base),
+                    &Sample::richardson(&result),
+                );
+                match law.next(m, e.of(on), tolerance, MAX_SEGMENTS / 2) {
                     Some(bigger) if rounds > 0 => {
                         (rounds, m, from) = (rounds - 1, bigger, coarse);
                     }
-                    _ => break (fine, estimate, Some(result)),
+                    _ => break (fine, e, Some(result)),
                 }
             }
         }
@@ -212,12 +274,17 @@ pub fn solve_to_tolerance_with(
             let mut rounds = ROUNDS;
             loop {
                 let solution = at(n, params, &from)?;
-                let estimate = plain_law.posteriori(n, distance(&plain(base), &plain(&solution)));
-                match plain_law.next(n, estimate, tolerance, MAX_SEGMENTS) {
+                let e = estimate(
+                    &plain_laws,
+                    n,
+                    &Sample::plain(base),
+                    &Sample::plain(&solution),
+                );
+                match plain_law.next(n, e.of(on), tolerance, MAX_SEGMENTS) {
                     Some(bigger) if rounds > 0 => {
                         (rounds, n, from) = (rounds - 1, bigger, solution);
                     }
-                    _ => break (solution, estimate, None),
+                    _ => break (solution, e, None),
                 }
             }
         }
@@ -227,14 +294,17 @@ pub fn solve_to_tolerance_with(
     solution.report.iterations = iterations.get();
     let resolution = Resolution {
         segments: solution.chain.segments,
-        estimated_error,
+        estimated_error: estimates.position,
+        estimates,
         tolerance,
+        tolerance_on: on,
         extrapolated,
     };
     Ok((solution, resolution))
 }
 
 /// A measured power law e(n) ≈ C n⁻ᵖ of a sequence of results at n, 2n, 4n = `base_n`.
+#[derive(Clone, Copy)]
 struct Law {
     /// p, measured and clamped to the range given to [`Law::fit`].
     order: f64,
@@ -242,6 +312,10 @@ struct Law {
     base_n: usize,
     /// Its estimated error (over L).
     base_error: f64,
+    /// d(b, c), the newest measured difference.
+    last_gap: f64,
+    /// The range p is clamped to.
+    range: (f64, f64),
 }
 
 impl Law {
@@ -258,6 +332,8 @@ impl Law {
             order,
             base_n,
             base_error: d_bc / (order.exp2() - 1.0),
+            last_gap: d_bc,
+            range: (lo, hi),
         }
     }
 
@@ -277,9 +353,24 @@ impl Law {
     }
 
     /// e(x_n) from d(c, x_n): d/((n/n_c)ᵖ − 1), or e(c) itself at n = n_c.
+    ///
+    /// At n = 2n_c the results at n_c/2, n_c and n continue the measured sequence, whose
+    /// newest ratio d(b, c)/d(c, x_n) measures the order again: before the asymptotic range
+    /// (a boundary layer one or two elements wide at the coarsest n) the order measured
+    /// there is not the one at n. It is clamped to \[lo, min(hi, 4)\]: no result's error
+    /// falls faster than h⁴ for long (the h⁴ term of the even expansion is the first a pair
+    /// leaves), so a larger ratio is the pre-asymptotic error vanishing. Measured on a
+    /// clamp 0.997·L away (planar-extensible, pair (64, 128)): the force error 2.05e-3
+    /// against a solve at n = 3200, estimated 7.5 times too high with
+    /// the first order (2, from the pre-asymptotic pairs), 2.9 times too low with the newest
+    /// ratio unclamped (p = 5.9), within 1.5 with p ≤ 4 (`tests/hard_cases/estimates.rs`).
     fn posteriori(&self, n: usize, d: f64) -> f64 {
         if n <= self.base_n {
             self.base_error
+        } else if n == 2 * self.base_n && d > 0.0 && self.last_gap > 0.0 {
+            let hi = self.range.1.min(4.0).max(self.range.0);
+            let order = (self.last_gap / d).log2().clamp(self.range.0, hi);
+            d / (order.exp2() - 1.0)
         } else {
             d / ((n as f64 / self.base_n as f64).powf(self.order) - 1.0)
         }
@@ -303,76 +394,4 @@ fn round(n: f64, least: usize, most: usize) -> usize {
         most
     };
     (n.div_ceil(GRID) * GRID).clamp(least, most)
-}
-
-/// The points a result's error is measured on: its centreline (the tip last) and a guide's
-/// free end.
-struct Points<'a> {
-    shape: &'a [Point3<f64>],
-    end: Option<Point3<f64>>,
-}
-
-fn plain(s: &Solution) -> Points<'_> {
-    Points {
-        shape: &s.shape,
-        end: s.end.map(|e| Point3::from(e.translation.vector)),
-    }
-}
-
-fn richardson(r: &Extrapolated) -> Points<'_> {
-    Points {
-        shape: &r.shape,
-        end: r.end.map(|e| Point3::from(e.translation.vector)),
-    }
-}
-
-/// What a result's error is measured on (see the module documentation).
-#[derive(Clone, Copy)]
-enum Measure {
-    /// The tip position (a tip load).
-    Tip,
-    /// The free end beyond a guide.
-    End,
-    /// The centreline points two results share (a pose or a pin).
-    Centreline,
-}
-
-impl Measure {
-    fn of(tip: &TipCondition) -> Self {
-        match tip {
-            TipCondition::Load { .. } => Measure::Tip,
-            TipCondition::Guide { .. } => Measure::End,
-            TipCondition::Pose(_) | TipCondition::TurnedPose { .. } | TipCondition::Pin(_) => {
-                Measure::Centreline
-            }
-        }
-    }
-
-    /// d(a, b) \[m\]. Two centrelines of n_a and n_b elements share the g + 1 points at the
-    /// multiples of 1/g of the length, g = gcd(n_a, n_b).
-    fn distance(self, a: &Points, b: &Points) -> f64 {
-        let last = |p: &Points| p.shape[p.shape.len() - 1];
-        match self {
-            Measure::Tip => (last(a) - last(b)).norm(),
-            Measure::End => match (a.end, b.end) {
-                (Some(p), Some(q)) => (p - q).norm(),
-                _ => (last(a) - last(b)).norm(),
-            },
-            Measure::Centreline => {
-                let (na, nb) = (a.shape.len() - 1, b.shape.len() - 1);
-                let g = gcd(na, nb).max(1);
-                (0..=g)
-                    .map(|i| (a.shape[i * na / g] - b.shape[i * nb / g]).norm())
-                    .fold(0.0, f64::max)
-            }
-        }
-    }
-}
-
-fn gcd(a: usize, b: usize) -> usize {
-    if b == 0 {
-        a
-    } else {
-        gcd(b, a % b)
-    }
 }
