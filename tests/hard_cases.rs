@@ -20,6 +20,8 @@ mod estimates;
 mod guides;
 #[path = "hard_cases/held.rs"]
 mod held;
+#[path = "hard_cases/helices.rs"]
+mod helices;
 #[path = "hard_cases/large_loads.rs"]
 mod large_loads;
 #[path = "hard_cases/neutral.rs"]

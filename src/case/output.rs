@@ -78,6 +78,10 @@ pub struct CaseOutput {
     /// Stability of the equilibrium.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stability: Option<StabilityOutput>,
+    /// The load fractions λ of the turning points (folds) the load path from the straight
+    /// rod passed, in order (pseudo-arclength continuation); absent when none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub turning_points: Vec<f64>,
     /// With `obstacles`: every contact that carries a force, base to tip.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contacts: Option<Vec<ContactOutput>>,
@@ -270,6 +274,7 @@ impl CaseOutput {
             end: solution.end.as_ref().map(pose),
             shape: Some(solution.shape.iter().map(|p| p.coords.into()).collect()),
             stability: Some(stability(&report.stability)),
+            turning_points: report.turning_points.clone(),
             ..Self::default()
         }
     }

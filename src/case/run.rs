@@ -150,7 +150,7 @@ pub fn warnings(problem: &Problem, solved: &Solved) -> Vec<String> {
         .and_then(|r| r.extrapolated.as_ref())
         .map_or(s.chain.segments, |e| e.segments.0);
     let element = s.chain.length / segments as f64;
-    if !(tension > 0.0) {
+    if tension.is_nan() || tension <= 0.0 {
         return Vec::new();
     }
     let layer = (ei / tension).sqrt();
@@ -211,6 +211,7 @@ pub fn is_finite(solution: &Solution) -> bool {
         && solution.end.as_ref().is_none_or(pose_finite)
         && solution.state.length.is_finite()
         && solution.report.residual.is_finite()
+        && solution.report.turning_points.iter().all(|l| l.is_finite())
         && stability_finite
 }
 

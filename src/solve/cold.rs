@@ -11,6 +11,7 @@
 //!   square of the step), an equilibrium farther than
 //!   [`SolveParams::max_continuation_jump`] refused as a possible jump to another branch.
 
+use super::arclength;
 use super::continuation::Stopped;
 use super::descent::{self, equilibrium, minimize_penalised, minimize_spring, minimize_within};
 use super::newton::{newton, Budget, Converged};
@@ -25,20 +26,20 @@ use super::system::{advance, Kind, System, Target};
 /// the rod; 1e-2: the tip within about 1 % of its target's reach).
 const SPRING_SCALES: [f64; 2] = [0.2, 2e-2];
 
-/// From the straight, unloaded rod (see the module docs). Returns the equilibrium and the
-/// number of continuation steps.
+/// From the straight, unloaded rod (see the module docs). Returns the equilibrium, the
+/// number of continuation steps and the λ of every turning point the path passed (pseudo-arclength continuation only).
 pub(crate) fn from_straight(
     system: &System,
     params: &SolveParams,
     budget: &mut Budget,
-) -> Result<(Converged, usize), Stopped> {
+) -> Result<(Converged, usize, Vec<f64>), Stopped> {
     // a spatial chain under an in-plane problem: its in-plane equilibrium through the planar
     // twin, lifted and polished (the stability assessment then judges it in 3-D)
     if let Some(twin) = system.planar_twin() {
-        if let Ok((planar, steps)) = from_straight(&twin, params, budget) {
+        if let Ok((planar, steps, turning)) = from_straight(&twin, params, budget) {
             if let Some((_, lifted)) = twin.spatial_equivalent(&planar.state) {
                 if let Ok(c) = equilibrium(system, 1.0, lifted, params, budget) {
-                    return Ok((c, steps));
+                    return Ok((c, steps, turning));
                 }
             }
         }
@@ -47,14 +48,32 @@ pub(crate) fn from_straight(
         let in_plane = system.is_in_plane();
         let start = system.cold_start();
         if let Ok(c) = minimize_within(system, 1.0, in_plane, start, params, budget) {
-            return Ok((c, 1));
+            return Ok((c, 1, Vec::new()));
         }
     } else if !matches!(system.kind, Kind::Load) {
-        if let Some(found) = penalised(system, params, budget) {
-            return Ok(found);
+        if let Some((c, steps)) = penalised(system, params, budget) {
+            return Ok((c, steps, Vec::new()));
         }
     }
-    follow_tangent(system, params, budget)
+    // continuation in λ; where it stops (a fold of the load path), pseudo-arclength
+    // continuation from the straight rod with what is left of the budget, continuation in λ
+    // then having had at most `arclength::HANDOVER` iterations of it
+    if !arclength::applies(system) {
+        return follow_tangent(system, params, budget).map(|(c, steps)| (c, steps, Vec::new()));
+    }
+    let left = budget.limit.saturating_sub(budget.used);
+    let mut first = Budget::new(left.min(arclength::HANDOVER));
+    let tried = follow_tangent(system, params, &mut first);
+    budget.used += first.used;
+    match tried {
+        Ok((c, steps)) => Ok((c, steps, Vec::new())),
+        Err(stopped) if !budget.exhausted() => {
+            // the last way tried says why it stopped
+            let _ = stopped;
+            arclength::follow(system, params, budget)
+        }
+        Err(stopped) => Err(stopped),
+    }
 }
 
 /// The equilibrium reached from a perturbed `start` (the stable-branch search): energy

@@ -73,11 +73,14 @@ pub fn solve(
         result
     });
     let warm_start_lost = matches!(warm_result, Some(Err(_)));
-    let (converged, steps) = match warm_result {
-        Some(Ok(found)) => found,
+    let (converged, steps, turning_points) = match warm_result {
+        Some(Ok((found, steps))) => (found, steps, Vec::new()),
         _ => from_straight(&system, params, &mut budget).map_err(|s| diverged(s, &budget))?,
     };
     let mut solution = finish(problem, &system, params, converged, steps, &mut budget);
+    if let Ok(s) = &mut solution {
+        s.report.turning_points = turning_points;
+    }
     match &mut solution {
         Ok(s) => s.report.warm_start_lost = warm_start_lost,
         Err(SolveError::Unstable { solution, .. }) => {
@@ -158,6 +161,7 @@ fn finish(
         stability: assessment.stability.clone(),
         stable_branch_search: searched,
         warm_start_lost: false,
+        turning_points: Vec::new(),
     };
     let solution = express(problem, system, &converged.state, report, stiffness);
     if !solution.is_finite() {

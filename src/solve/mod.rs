@@ -9,6 +9,7 @@
 //! | x* = x₂ + (x₂ − x₁)/3, g* = g₂·exp(⅓ log(g₁⁻¹g₂)) (Richardson on n, 2n) | [`extrapolate`], [`solve_richardson`] |
 //! | n and extrapolation from a tolerance, e(x) (estimated error) | [`solve_to_tolerance`], [`Resolution::estimated_error`] |
 
+mod arclength;
 pub(crate) mod block_tridiagonal;
 mod boundary;
 mod cold;

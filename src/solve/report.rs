@@ -91,6 +91,11 @@ pub struct Report {
     /// warm state's branch ended (a limit point, where a displacement-driven arch snaps
     /// through), and the result may lie on another branch.
     pub warm_start_lost: bool,
+    /// The load fractions λ (0 < λ, in the order passed) of the turning points of the load
+    /// path from the straight rod: where pseudo-arclength continuation passed a fold of the
+    /// proportional load path (`docs/solver.md` §5.4); empty when the path had none or was
+    /// not followed that way.
+    pub turning_points: Vec<f64>,
 }
 
 /// A converged equilibrium.

@@ -205,6 +205,7 @@ fn finish(
         ),
         stable_branch_search: false,
         warm_start_lost: false,
+        turning_points: Vec::new(),
     };
     let mut solution = express(problem, system, &reached.state.state, report, None);
     let wb = problem.world_from_base;
