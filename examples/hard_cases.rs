@@ -369,6 +369,51 @@ fn main() {
         }),
         reference: "Greenhill/Zajac, ML/2EI = 4.4934",
     });
+    // Kirchhoff's helix of N turns about an axis tilted ϑ from the clamp's, held by the dead
+    // force P = C·w·k and couple EI·w·k + C·e₃ (w = 2πN/L, α = PL²/EI;
+    // tests/hard_cases/helices.rs): the proportional load path folds on the way
+    for (turns, tilt, alpha) in [(2.0, 30.0, 50.0), (3.0, 60.0, 70.0), (2.0, 60.0, 50.0)] {
+        let theta = f64::to_radians(tilt);
+        let k = Vector3::new(theta.sin(), 0.0, theta.cos());
+        let w = 2.0 * PI * turns;
+        let c = alpha * ei / w;
+        let case: &'static str = Box::leak(
+            format!("{turns}-turn helix tilted {tilt}°: dead force α = {alpha} and couple")
+                .into_boxed_str(),
+        );
+        rows.push(Row {
+            case,
+            problem: Problem::new(
+                rod,
+                ElementModel::Thin,
+                50,
+                dead(k * (c * w), k * (ei * w) + Vector3::z() * c),
+            ),
+            check: Box::new(move |s| {
+                let n = s.shape.len() - 1;
+                let off = s
+                    .shape
+                    .iter()
+                    .enumerate()
+                    .skip(1)
+                    .map(|(i, p)| {
+                        let at = i as f64 / n as f64;
+                        reference::helix::pure_couple(at, ei, gj, k * (w * ei))
+                            .map_or(f64::INFINITY, |h| (p.coords - h.position).norm())
+                    })
+                    .fold(0.0, f64::max);
+                (
+                    format!(
+                        "centreline off the helix / L ({} turning points)",
+                        s.report.turning_points.len()
+                    ),
+                    0.0,
+                    off,
+                )
+            }),
+            reference: "Kirchhoff's helix (closed form)",
+        });
+    }
     println!("| case | model, n | result | iterations | continuation steps | residual | time (ms) | checked | reference | solution |");
     println!("|---|---|---|---:|---:|---:|---:|---|---:|---:|");
     for row in &rows {

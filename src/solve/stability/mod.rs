@@ -196,7 +196,8 @@ fn constraint_rows(model: ElementModel, kind: &Kind) -> &'static [usize] {
     }
 }
 
-/// The verdict at the equilibrium x. A lowest eigenvalue small enough that the residual
+/// The verdict at the equilibrium x: neutral if its lowest eigenvalue is within
+/// [`neutral_threshold`] of zero there. One above that but small enough that the residual
 /// could account for it ([`RESIDUAL_MARGIN`]) is judged again at x polished to its
 /// rounding floor (the iteration at tolerance 0, a few iterations; its cost is not in the
 /// report's count), where only rounding is left: neutral if it is within
@@ -210,6 +211,12 @@ fn verdict(system: &System, x: &State, params: &SolveParams) -> Result<Verdict, 
     let n = x.q.len() as f64;
     let contaminated = rounding + RESIDUAL_MARGIN * n.sqrt() * residual * scale;
     if v.min_eigenvalue.abs() > contaminated {
+        return Ok(v);
+    }
+    // already within rounding where it was found: no polishing needed to say so
+    if v.min_eigenvalue.abs() <= rounding {
+        let mut v = v;
+        v.neutral = true;
         return Ok(v);
     }
     let polish = SolveParams {
