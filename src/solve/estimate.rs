@@ -5,7 +5,7 @@
 //!
 //! | symbol | identifier |
 //! |---|---|
-//! | d_Q(a, b), the difference of quantity Q between two results | [`Quantity::distance`] |
+//! | d_Q(a, b), the difference of quantity Q between two results | `Quantity::distance` |
 //! | e_Q, Q's estimated error | [`Estimates`] |
 //!
 //! - **Position** (over L): the tip point's distance; where the tip position is prescribed,

@@ -5,7 +5,7 @@
 //! | tol (a fraction of L) | `tolerance` |
 //! | e(x) (error of a result) | [`Resolution::estimated_error`] |
 //! | x_n (the plain solution at n), R(n, 2n) (extrapolated) | [`Solution`], [`Extrapolated`] |
-//! | d(a, b) | [`Quantity::distance`](super::estimate): for the position, the largest distance between the points two results share, over L |
+//! | d(a, b) | `Quantity::distance` (`solve::estimate`): for the position, the largest distance between the points two results share, over L |
 //!
 //! A result's error e is the distance of its tip position from the continuum rod's, over L.
 //! Where the tip position is prescribed it has no error, and e measures the next thing a
