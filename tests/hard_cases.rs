@@ -32,3 +32,5 @@ mod shortening;
 mod snap;
 #[path = "hard_cases/stretched.rs"]
 mod stretched;
+#[path = "hard_cases/strips.rs"]
+mod strips;

@@ -134,8 +134,23 @@ pub(crate) fn settle(
             .and_then(|found| newton(system, 1.0, found.state, params, budget).ok());
         return plain.or(shifted);
     }
+    // energy descent from a perturbed start may take many more iterations than one
+    // continuation step: a slender strip past lateral–torsional buckling (b/h = 30–100,
+    // its stiff axis 900–10⁴ times the weak one) twists out of the plane in 24–201
+    // (`tests/hard_cases/strips.rs`), where a step's 25 left it unstable in the plane; the
+    // search's own budget bounds the whole
+    if descent::applies(system) {
+        let patient = SolveParams {
+            max_iterations: params.max_iterations.max(PATIENT_DESCENT),
+            ..*params
+        };
+        return equilibrium(system, 1.0, start, &patient, budget).ok();
+    }
     equilibrium(system, 1.0, start, params, budget).ok()
 }
+
+/// The iterations one restart of the stable-branch search by energy descent may take.
+const PATIENT_DESCENT: usize = 300;
 
 /// The compliance scale of a spring shifted to carry the reaction `w` (spatial, about B's
 /// origin): c ≤ 1e-2, and small enough that 2|f₀|/W_p ≤ 0.01·L and 2|μ₀|/W_r ≤ 0.01 rad
