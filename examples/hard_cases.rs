@@ -13,6 +13,9 @@ use rodchain::solve::{
 };
 use rodchain_reference as reference;
 
+#[path = "hard_cases/issue22.rs"]
+mod issue22;
+
 fn glass(length: f64) -> Rod {
     Rod {
         length,
@@ -78,6 +81,7 @@ struct Row {
 fn result(s: &Solution) -> String {
     match s.report.stability {
         Stability::Stable { .. } => "converged, stable".into(),
+        Stability::Neutral { .. } => "converged, neutral".into(),
         Stability::Unstable { .. } => "unstable".into(),
         Stability::NotAssessed(_) => "converged (not assessed)".into(),
     }
@@ -368,6 +372,7 @@ fn main() {
         }),
         reference: "Greenhill/Zajac, ML/2EI = 4.4934",
     });
+    issue22::push_rows(&mut rows, rod, ei, gj);
     println!("| case | model, n | result | iterations | continuation steps | residual | time (ms) | checked | reference | solution |");
     println!("|---|---|---|---:|---:|---:|---:|---|---:|---:|");
     for row in &rows {

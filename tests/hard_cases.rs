@@ -14,15 +14,23 @@ mod common;
 mod arcs;
 #[path = "hard_cases/columns.rs"]
 mod columns;
+#[path = "hard_cases/estimates.rs"]
+mod estimates;
 #[path = "hard_cases/guides.rs"]
 mod guides;
 #[path = "hard_cases/held.rs"]
 mod held;
+#[path = "hard_cases/helices.rs"]
+mod helices;
 #[path = "hard_cases/large_loads.rs"]
 mod large_loads;
+#[path = "hard_cases/neutral.rs"]
+mod neutral;
 #[path = "hard_cases/shortening.rs"]
 mod shortening;
 #[path = "hard_cases/snap.rs"]
 mod snap;
 #[path = "hard_cases/stretched.rs"]
 mod stretched;
+#[path = "hard_cases/strips.rs"]
+mod strips;

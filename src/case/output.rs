@@ -66,6 +66,14 @@ pub struct CaseOutput {
     /// fraction of the length.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub estimated_error: Option<f64>,
+    /// When n was chosen from a tolerance: the estimated error of every quantity a user
+    /// reads, from the same results as `estimated_error`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub estimated_errors: Option<EstimatesOutput>,
+    /// What `tolerance` bounded, when n was chosen from one (`position`, `rotation`,
+    /// `force`, `moment`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance_on: Option<&'static str>,
     /// When the result is Richardson-extrapolated: the two n combined, `[n/2, n]`
     /// (`segments` is n, and `shape` has its n + 1 points).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -80,12 +88,37 @@ pub struct CaseOutput {
     /// The largest von Mises stress over the rod, with a section shape.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stress: Option<StressOutput>,
+    /// The load fractions λ of the turning points (folds) the load path from the straight
+    /// rod passed, in order (pseudo-arclength continuation); absent when none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub turning_points: Vec<f64>,
     /// With `obstacles`: every contact that carries a force, base to tip.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contacts: Option<Vec<ContactOutput>>,
     /// Wall time of the solve alone \[s\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub solve_seconds: Option<f64>,
+    /// What the user should know about a converged result ([`super::run::warnings`]);
+    /// absent when there is nothing.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
+}
+
+/// The estimated errors of one result ([`crate::solve::Estimates`]).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct EstimatesOutput {
+    /// The position's over the length (equal to `estimated_error`).
+    pub position: f64,
+    /// The tip frame's rotation's \[rad\].
+    pub tip_rotation: f64,
+    /// The tip force's, relative to that end's wrench.
+    pub tip_force: f64,
+    /// The tip moment's, relative.
+    pub tip_moment: f64,
+    /// The base force's, relative.
+    pub base_force: f64,
+    /// The base moment's, relative.
+    pub base_moment: f64,
 }
 
 /// A pose in W.
@@ -133,7 +166,10 @@ pub struct StabilityOutput {
     /// Whether stability was assessed (it is not for non-conservative loads, sliding guides
     /// or a singular Hessian).
     pub assessed: bool,
-    /// Whether the equilibrium is stable; null when not assessed.
+    /// `stable`, `neutral` (the smallest eigenvalue is zero within the Hessian's rounding:
+    /// a neutral direction), `unstable` or `not assessed`.
+    pub verdict: &'static str,
+    /// Whether the equilibrium is stable; null when not assessed or neutral.
     pub stable: Option<bool>,
     /// The smallest eigenvalue; null when not assessed.
     pub min_eigenvalue: Option<f64>,
@@ -197,7 +233,17 @@ impl CaseOutput {
                 Self {
                     status: "converged",
                     estimated_error: resolution.as_ref().map(|r| r.estimated_error),
+                    estimated_errors: resolution.as_ref().map(|r| EstimatesOutput {
+                        position: r.estimates.position,
+                        tip_rotation: r.estimates.rotation,
+                        tip_force: r.estimates.tip_force,
+                        tip_moment: r.estimates.tip_moment,
+                        base_force: r.estimates.base_force,
+                        base_moment: r.estimates.base_moment,
+                    }),
+                    tolerance_on: resolution.as_ref().map(|r| r.tolerance_on.name()),
                     solve_seconds: seconds,
+                    warnings: outcome.warnings.clone(),
                     ..solved
                 }
             }
@@ -251,6 +297,7 @@ impl CaseOutput {
             stability: Some(stability(&report.stability)),
             sections: Some(section_output::sections(&sections, stress)),
             stress: section_output::stress(&sections, stress),
+            turning_points: report.turning_points.clone(),
             ..Self::default()
         }
     }
@@ -275,18 +322,28 @@ fn stability(s: &Stability) -> StabilityOutput {
     match s {
         Stability::Stable { min_eigenvalue } => StabilityOutput {
             assessed: true,
+            verdict: "stable",
             stable: Some(true),
+            min_eigenvalue: Some(*min_eigenvalue),
+            reason: None,
+        },
+        Stability::Neutral { min_eigenvalue } => StabilityOutput {
+            assessed: true,
+            verdict: "neutral",
+            stable: None,
             min_eigenvalue: Some(*min_eigenvalue),
             reason: None,
         },
         Stability::Unstable { min_eigenvalue, .. } => StabilityOutput {
             assessed: true,
+            verdict: "unstable",
             stable: Some(false),
             min_eigenvalue: Some(*min_eigenvalue),
             reason: None,
         },
         Stability::NotAssessed(reason) => StabilityOutput {
             assessed: false,
+            verdict: "not assessed",
             stable: None,
             min_eigenvalue: None,
             reason: Some(reason),

@@ -26,7 +26,7 @@ use super::input::{
 use crate::contact::Environment;
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Material, Rod, Section, SectionShape, StressModel};
-use crate::solve::{LoadFrame, Problem, TipCondition};
+use crate::solve::{LoadFrame, Problem, TipCondition, ToleranceOn};
 
 /// The tolerance used when a case gives neither `segments` nor `tolerance`: the tip
 /// position to 1e-4 of the rod length.
@@ -61,6 +61,8 @@ pub struct ValidCase {
     /// The section's shape for its stresses, and the allowable stress (`None` for a
     /// `general` section without recovery `points`).
     pub stress: Option<StressModel>,
+    /// What the tolerance bounds (`tolerance_on`; the position by default).
+    pub tolerance_on: ToleranceOn,
 }
 
 /// Checks `case` and builds its problem. The model is resolved here (`auto` →
@@ -111,6 +113,7 @@ pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
         environment,
         auto_model: matches!(case.model, ModelChoice::Auto),
         stress: shape.map(|shape| StressModel::new(shape, allowable_stress)),
+        tolerance_on: tolerance_on(case, discretisation)?,
     })
 }
 
@@ -215,6 +218,31 @@ fn rod(input: &RodInput) -> Result<(Rod, Option<SectionShape>), CaseError> {
         },
     };
     Ok((rod, shape))
+}
+
+/// `tolerance_on`: one of [`ToleranceOn::ALL`]'s names, and only where n is chosen for a
+/// tolerance.
+fn tolerance_on(case: &Case, discretisation: Discretisation) -> Result<ToleranceOn, CaseError> {
+    let Some(name) = &case.tolerance_on else {
+        return Ok(ToleranceOn::Position);
+    };
+    let names: Vec<_> = ToleranceOn::ALL.iter().map(|(n, _)| *n).collect();
+    let on = ToleranceOn::from_name(name).ok_or_else(|| {
+        CaseError::invalid(
+            "tolerance_on",
+            format!(
+                "must be one of {} (what `tolerance` bounds), got \"{name}\"",
+                names.join(", ")
+            ),
+        )
+    })?;
+    if matches!(discretisation, Discretisation::Segments(_)) {
+        return Err(CaseError::invalid(
+            "tolerance_on",
+            "names what `tolerance` bounds, so it goes with `tolerance`, not with `segments` (a fixed n has no tolerance)",
+        ));
+    }
+    Ok(on)
 }
 
 fn discretisation(case: &Case) -> Result<Discretisation, CaseError> {

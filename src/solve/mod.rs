@@ -10,6 +10,7 @@
 //! | n(s), m(s) = Σ distal loads moved to p(s), in the section frame | [`SectionWrench`], [`Solution::sections`] (on demand) |
 //! | n and extrapolation from a tolerance, e(x) (estimated error) | [`solve_to_tolerance`], [`Resolution::estimated_error`] |
 
+mod arclength;
 pub(crate) mod block_tridiagonal;
 mod boundary;
 mod cold;
@@ -20,6 +21,7 @@ mod descent;
 mod driver;
 pub(crate) mod energy;
 pub mod error;
+pub mod estimate;
 mod express;
 pub(crate) mod loads;
 mod newton;
@@ -42,11 +44,14 @@ mod tip_stiffness;
 pub use contact::{solve_with_obstacles, ContactForce, ContactSolution, ContactState};
 pub use driver::solve;
 pub use error::SolveError;
+pub use estimate::{Estimates, ToleranceOn};
 pub use params::{LinearSolver, SolveParams};
 pub use problem::{LoadFrame, Problem, TipCondition};
 pub use prolong::prolong;
 pub use report::{Report, Solution, Stability, State};
-pub use resolution::{solve_to_tolerance, solve_to_tolerance_with, Extrapolation, Resolution};
+pub use resolution::{
+    solve_to_tolerance, solve_to_tolerance_on, solve_to_tolerance_with, Extrapolation, Resolution,
+};
 pub use richardson::{extrapolate, solve_richardson, Extrapolated};
 pub use sections::{peak_stress, SectionWrench};
 pub use solver::Solver;
