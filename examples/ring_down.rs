@@ -1,7 +1,7 @@
 //! Releases the payload of `urdf/ring_down.urdf` (0.3 kg on a 0.4 m aluminium cantilever) from the straight rod and measures its ringing against the massless rod's two-degree-of-freedom closed form.
 //!
-//! `cargo run --release --example ring_down`: 3 s at dt = 1/60 and 1/240 with
-//! `rodchain simulate`'s 32 substeps × 8 sweeps. The frequency comes from the upward
+//! `cargo run --release --example ring_down`: 3 s at dt = 1/60 and 1/240, at rapier's
+//! default 4 substeps × 1 sweep and at `rodchain simulate`'s 32 × 8. The frequency comes from the upward
 //! crossings of the static sag level over all the full periods; the amplitude kept per
 //! period from the peaks above that level (nothing in the scene dissipates: the target is
 //! 1). Issue 17's targets: f within 3 % of the reference, ≥ 0.9 of the amplitude per period.
@@ -23,11 +23,13 @@ fn verdict(ok: bool) -> &'static str {
 fn main() {
     let mut rows = Vec::new();
     for dt in steps_from_args() {
-        match ring_down(dt, 32, 8, 3.0) {
-            Ok(r) => rows.push(r),
-            Err(e) => {
-                eprintln!("ring_down: {e}");
-                std::process::exit(2);
+        for (substeps, sweeps) in [(4, 1), (32, 8)] {
+            match ring_down(dt, substeps, sweeps, 3.0) {
+                Ok(r) => rows.push(r),
+                Err(e) => {
+                    eprintln!("ring_down: {e}");
+                    std::process::exit(2);
+                }
             }
         }
     }

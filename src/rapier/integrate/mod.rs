@@ -1,8 +1,8 @@
 //! Bodies that only rods hold, stepped with the rods' exact tangent stiffness and their
 //! own mass (`docs/coupling.md`, "Bodies that only rods hold").
 //!
-//! A payload on a rod, two free bodies joined by a rod, a platform on rods from fixed or
-//! kinematic supports: no joint of the world holds them, so their motion is the rods' and
+//! A payload on a rod from a wall, a platform on rods from fixed or kinematic supports: no
+//! joint of the world holds them, so their motion is the rods' and
 //! their own inertia alone. rapier's joint motors cannot carry a rod's coupled 6×6
 //! stiffness without inflating it (which slows the modes and dissipates their energy) or
 //! leaving its Gauss–Seidel rows coupled (which needs many sweeps). These bodies are stepped
@@ -21,17 +21,21 @@
 //! \[(1 − α_m) I + (1 − α_f) M⁻¹(βh²K + γhC)\] a = M⁻¹\[F_n − (1 − α_f)(K s − e + h(1 − γ) C a_n)\] − α_m a_n,
 //! then Δ = s + βh² a, V = ξ + h((1 − γ)a_n + γ a); e is what the rods' other ends (fixed or
 //! kinematic) and the lever arms' arcs contribute to the relative motion. With the spectral
-//! radius ρ∞ = 0.9 the rule is second order, damps nothing below (ωh)³ (a payload ringing on
-//! a cantilever at 60 Hz keeps 0.9998 of its amplitude per period) and damps the rods' stiff
-//! axial directions, which no step resolves, by 10 % a step. A rod far stiffer along its
+//! radius ρ∞ = 0.6 the rule is second order, damps a resolved mode by O((ωh)³) a step (a
+//! payload ringing on a cantilever at 60 Hz keeps 0.996 of its amplitude per period) and the
+//! directions no step resolves (a rod's axial stiffness on a payload) by 40 % a step. (With
+//! ρ∞ = 0.9 a payload released from an S-bent rod, whose rotation rings at ωh ≈ 1, grew
+//! until its rod failed.) A rod far stiffer along its
 //! chord than across keeps its length: its tip moves on the circle of radius L/1.2 that a
 //! bent cantilever's tip follows, not along the linearisation's straight line.
 //!
 //! rapier's n substeps of symplectic Euler with a held acceleration ā from a start twist ξ₀
 //! end at ξ₀ + hā and Δ = hξ₀ + c h²ā, c = (n + 1)/(2n): so ξ₀ = (Δ/h − cV)/(1 − c), and the
 //! body gets ξ₀ and the load M ā − m g for the step (n ≥ 2: with one substep the links keep
-//! their springs). A body whose rod ends on a dynamic body that is not stepped here (an
-//! arm's link, which would feel the rod's stiffness explicitly) keeps its springs too.
+//! their springs). A body whose rod ends on another dynamic body keeps its springs too: an
+//! arm's link would feel the rod's stiffness explicitly (the shipped arm blew up), and two
+//! free bodies stepped together on a rod released bent blew up within three steps (a fault
+//! not found yet).
 
 mod terms;
 
@@ -45,7 +49,7 @@ use super::link::RodLink;
 use terms::{stepped_bodies, terms, Body, Terms};
 
 /// ρ∞, the generalised-α rule's spectral radius at infinite frequency.
-const SPECTRAL_RADIUS: f64 = 0.9;
+const SPECTRAL_RADIUS: f64 = 0.6;
 
 /// Steps the bodies that only rods hold (see the module docs), after the rods' wrenches at
 /// the step's start have been applied as user loads. `memory` keeps the rule's

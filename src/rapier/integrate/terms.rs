@@ -159,8 +159,10 @@ fn axial_path(
 }
 
 /// The dynamic bodies no joint holds that the eligible links touch, less those that some
-/// link touches in a way not stepped here, and less those whose rod ends on a dynamic body
-/// that is not stepped (and so on, across rods).
+/// link touches in a way not stepped here, and less those whose rod ends on another
+/// dynamic body (and so on, across rods): a rod between two stepped bodies released from a
+/// bent shape was measured to blow up within three steps, so only rods from fixed or
+/// kinematic bodies are stepped here for now.
 pub(super) fn stepped_bodies(world: &PhysicsWorld, links: &[&RodLink]) -> Vec<RigidBodyHandle> {
     let mut excluded: Vec<RigidBodyHandle> = Vec::new();
     let mut candidates: Vec<RigidBodyHandle> = Vec::new();
@@ -194,7 +196,7 @@ pub(super) fn stepped_bodies(world: &PhysicsWorld, links: &[&RodLink]) -> Vec<Ri
             .iter()
             .filter_map(|l| ends(l))
             .flat_map(|[a, b]| [(a, b), (b, a)])
-            .filter(|(h, other)| stepped(h) && dynamic(other) && !stepped(other))
+            .filter(|(h, other)| stepped(h) && dynamic(other))
             .map(|(h, _)| h)
             .collect();
         if more.is_empty() {
