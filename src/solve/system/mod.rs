@@ -12,6 +12,7 @@
 //! Each step eliminates δθ with Y = K⁻¹\[Jᵀ … τ\] (one O(N) solve with a few right-hand sides)
 //! and solves a 3×3, 6×6 or 7×7 system for the reaction and length.
 
+mod body;
 mod definition;
 mod equivalent;
 mod eval;
@@ -22,5 +23,7 @@ pub(crate) use definition::{active_components, Kind, System, Target};
 pub(crate) use eval::{rows_converged, Eval};
 pub(crate) use step::{advance, advance_into, Work};
 
+#[cfg(test)]
+mod body_tests;
 #[cfg(test)]
 mod tests;

@@ -1,10 +1,9 @@
 //! The Newton step of each problem: δθ eliminated by O(N) solves, then a small bordered
 //! system for the reaction and length; its storage ([`Work`]) kept between steps.
 
-use nalgebra::{DMatrix, DVector, Matrix3x6, Matrix6, SMatrix, SVector, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
 use super::super::dense::dense_tangent;
-use super::super::loads::point_velocity_map;
 use super::super::loads::Loads;
 use super::super::params::LinearSolver;
 use super::super::report::State;
@@ -274,15 +273,7 @@ impl System {
         regularise: bool,
     ) -> Result<Border, SingularMatrix> {
         let (rows, offset) = self.border_rows();
-        let mut map = Matrix6::zeros();
-        let lam: Matrix3x6<f64> = point_velocity_map(&ev.kin.tip.position);
-        for (i, &r) in rows.iter().enumerate() {
-            if offset == 3 {
-                map.set_row(i, &lam.row(r));
-            } else {
-                map[(i, r)] = 1.0;
-            }
-        }
+        let map = self.constraint_map(&ev.kin.tip.position);
         let weights = self.regularising_weights(x, regularise);
         // M = Lᵀ W L on tip twists (A = L J)
         let spring = (weights != Vector6::zeros())
@@ -321,7 +312,8 @@ impl System {
     /// A K⁻¹ Aᵀ = L S Lᵀ (S = J K⁻¹ Jᵀ the tip compliance, one O(N) sweep),
     /// δλ = (L S Lᵀ + C)⁻¹ (A K⁻¹τ − e) and δθ = K⁻¹(Aᵀδλ − τ). Guide: with y_l = K⁻¹ ∂τ/∂l,
     /// \[L S Lᵀ + C, j_l − A y_l; (0, z_g)ᵀ, 0\] \[δF; δl\] = \[A K⁻¹τ − e; −z_gᵀ f\] and
-    /// δθ = K⁻¹(Jᵀ δF − τ) − y_l δl.
+    /// δθ = K⁻¹(Jᵀ δF − τ) − y_l δl. A clamp or pin in tension (kL ≥ 6, where the sweep
+    /// loses digits) takes the same step in body coordinates instead (`system::body`).
     pub(crate) fn step_into(
         &self,
         x: &State,
@@ -337,6 +329,25 @@ impl System {
         dx.reaction = Vector6::zeros();
         dx.length = 0.0;
         dx.boundary = None;
+        // a tensioned clamp or pin: the sweep loses ~e^(2kL)·ε, the body-coordinate step not
+        if self.body_step_applies(x, ev) {
+            if self.body_step_into(x, ev, lambda, dx) {
+                return Ok(());
+            }
+            dx.reaction = Vector6::zeros();
+        }
+        self.sweep_step_into(x, ev, lambda, work, dx)
+    }
+
+    /// [`System::step_into`] by the joint-coordinate sweep alone (`dx` sized and cleared).
+    pub(crate) fn sweep_step_into(
+        &self,
+        x: &State,
+        ev: &Eval,
+        lambda: f64,
+        work: &mut Work,
+        dx: &mut State,
+    ) -> Result<(), SingularMatrix> {
         let reuse = lambda >= 1.0;
         if let Kind::Load = self.kind {
             work.k.factor(self.solver, x, ev, None, reuse)?;

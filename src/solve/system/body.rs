@@ -1,0 +1,321 @@
+//! A held tip's Newton step in body coordinates: the Hessian of the Lagrangian is block
+//! tridiagonal there, factored by block LDLᵀ, and the tip's constraint rows border it as a
+//! few extra right-hand sides (`docs/solver.md` §5.3, design §10).
+//!
+//! The joint-coordinate step solves K δθ − Aᵀδλ = −τ, A δθ + C δλ = −e by a forward sweep
+//! that carries the chain's lever arms like a shooting method and loses ~e^(2kL)·ε on a
+//! tensioned rod (kL = L√(T/EI)). Substituting δθ = T δψ (T the block-bidiagonal map of
+//! `docs/solver.md` §1, exact to first order) and multiplying the joint rows by Tᵀ gives the
+//! same step as
+//!
+//!   (TᵀKT) δψ − Bᵀ δF = −g,   L B δψ + C L δF = −e,   g = Tᵀτ,  B = J T,
+//!
+//! B δψ the tip's spatial twist \[ω_s; v_s\] = \[R_n ψ_n; δp + p × ω_s\] (only the last body n
+//! turns the tip frame; δp = Σ_e ∂p/∂ψ_e ψ_e). TᵀKT is the body Hessian H of the energy
+//! with the reaction force f as a dead force at the tip (`energy::assemble_hessian`), up to
+//! terms in τ (zero at an equilibrium, so Newton stays quadratic), and up to the reaction
+//! couple's own term: the reaction F = \[m; f\] about B's origin does virtual work
+//! Fᵀ B δψ = μ·ψ_n + f·δp with μ = R_nᵀ(m − p × f) the couple in the tip frame, which moves
+//! with the chain: δμ = μ × ψ_n + R_nᵀ(f × δp). H is the symmetric Hessian along the
+//! retraction, while the body gradient at the moved chain is measured in the moved bodies:
+//! exp(ψ̂)exp(η̂) = exp((ψ + η + ½ψ × η)^) + O(3) (Baker–Campbell–Hausdorff) makes the
+//! Jacobian of body n's gradient H + ½ĝ_n^ on its own block, and at an equilibrium the
+//! energy's gradient on body n balances the couple, g_n = μ. Together, the joint rows'
+//! Jacobian at fixed F is TᵀKT = H − P_nᵀG (P_n picks ψ_n) with
+//!
+//!   G δψ = ½ μ × ψ_n + R_nᵀ(f × δp)
+//!
+//! (checked against central differences in `body_tests`). Since P_nᵀu = Bᵀ\[R_n u; 0\], the substitution δF′ = δF + Γ δψ, Γ = \[R_n G; 0\], makes
+//! the joint rows the symmetric H δψ − Bᵀ δF′ = −g, and with A = L B:
+//!
+//!   δψ = Y δλ′ − y_g,  Y = H⁻¹Aᵀ, y_g = H⁻¹g,
+//!   \[(A − C L Γ) Y + C\] δλ′ = (A − C L Γ) y_g − e,   δF = Lᵀδλ′ − Γ δψ.
+//!
+//! A pin's reaction is a force at the tip point alone (μ = 0, Γ = 0, A = ∂p/∂ψ). Every
+//! product with H⁻¹ is one O(N) block solve, so the step costs one factorisation and m + 1
+//! solves (m = 3 or 6, 2 or 3 planar) and no sweep through the lever arms.
+
+use nalgebra::{DVector, Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
+
+use super::super::block_tridiagonal::{BlockTridiagonal, Factor};
+use super::super::energy::{
+    assemble_hessian, body_coordinates, body_gradient, tip_jacobian, with_block_size,
+};
+use super::super::loads::point_velocity_map;
+use super::super::params::LinearSolver;
+use super::super::report::State;
+use super::step::{solve_small, BORDER};
+use super::{Eval, Kind, System};
+use crate::math::so3;
+use crate::rod::ElementModel;
+
+/// The tension, in units of EI/L², above which a clamp's or pin's Newton step is taken in
+/// body coordinates: kL = L√(T/EI) ≥ 6, where the sweep's error e^(2kL)·ε passes ~10⁻¹¹
+/// (measured in `docs/solver.md` §5.3: 10⁻¹² at kL = 8). Below it the sweep, which reuses
+/// the factorisation the tip stiffness keeps, is exact and cheaper.
+pub(crate) const BODY_TENSION: f64 = 36.0;
+
+/// The bordered system in body coordinates at one evaluation, dense (for the tests that
+/// check it against central differences): H − P_nᵀG (the joint rows' Jacobian in ψ at
+/// fixed F), B (the tip's spatial twist, 6 × N) and −Bᵀ (the joint rows in F).
+#[cfg(test)]
+pub(crate) struct DenseKkt {
+    pub(crate) hessian: nalgebra::DMatrix<f64>,
+    pub(crate) twist: nalgebra::DMatrix<f64>,
+}
+
+impl System {
+    /// Whether the step at `ev` is taken in body coordinates: a clamp or a pin with the
+    /// O(N) solver, its reaction pulling along the tip's tangent by more than
+    /// [`BODY_TENSION`]·EI/L².
+    pub(crate) fn body_step_applies(&self, x: &State, ev: &Eval) -> bool {
+        if self.solver != LinearSolver::Structured
+            || !matches!(self.kind, Kind::Pose(_) | Kind::Pin(_))
+        {
+            return false;
+        }
+        let l = self.rod.length;
+        let tangent = ev.kin.tip.rotation.column(2);
+        let tension = x.reaction.fixed_rows::<3>(3).dot(&tangent);
+        tension * l * l > BODY_TENSION * self.reference_bending()
+    }
+
+    /// The Newton step δx at `ev` in body coordinates (see the module's equations) into
+    /// `dx`; false (and `dx` unusable) when H has a singular pivot or the small system is
+    /// singular, or for a problem it does not cover (loads alone, a guide).
+    pub(crate) fn body_step_into(&self, x: &State, ev: &Eval, lambda: f64, dx: &mut State) -> bool {
+        if !matches!(self.kind, Kind::Pose(_) | Kind::Pin(_)) {
+            return false;
+        }
+        with_block_size!(self.model, D => self.body_step_blocks::<D>(x, ev, lambda, dx))
+    }
+
+    /// The constraint rows as a map L of the tip twist (its first a rows): the active
+    /// components of a pose, Λ(p) = \[−p̂, I\] for a pin (so that L B δψ = δp).
+    pub(crate) fn constraint_map(&self, tip: &Vector3<f64>) -> Matrix6<f64> {
+        let (rows, offset) = self.border_rows();
+        let mut map = Matrix6::zeros();
+        let lam = point_velocity_map(tip);
+        for (i, &r) in rows.iter().enumerate() {
+            if offset == 3 {
+                map.set_row(i, &lam.row(r));
+            } else {
+                map[(i, r)] = 1.0;
+            }
+        }
+        map
+    }
+
+    fn body_step_blocks<const D: usize>(
+        &self,
+        x: &State,
+        ev: &Eval,
+        lambda: f64,
+        dx: &mut State,
+    ) -> bool {
+        let (n, size) = (self.segments, x.q.len());
+        let mut h = BlockTridiagonal::<D>::zeros(n);
+        assemble_hessian::<D>(
+            &ev.chain,
+            &ev.kin,
+            &ev.stiffness,
+            &ev.load_state,
+            &x.q,
+            &mut h,
+        );
+        let mut factor = Factor::<D>::default();
+        if !h.factor_into(0.0, None, &mut factor) {
+            return false;
+        }
+        let twist = tip_twist::<D>(x, ev);
+        let (rows, offset) = self.border_rows();
+        let a = rows.len();
+        let map = self.constraint_map(&ev.kin.tip.position);
+        let constraint_rows: Vec<DVector<f64>> = (0..a)
+            .map(|i| {
+                DVector::from_fn(size, |k, _| {
+                    map.row(i).transpose().dot(&twist[k / D].column(k % D))
+                })
+            })
+            .collect();
+        let mut solved = constraint_rows.clone();
+        for y in solved.iter_mut() {
+            factor.solve_in_place(y);
+        }
+        let mut y_g = DVector::zeros(size);
+        body_gradient(self.model, &x.q, &ev.tau, &mut y_g);
+        factor.solve_in_place(&mut y_g);
+        let couple = Couple::new(self, x, ev, &twist);
+        let spring = self.spring(lambda);
+        // (A − C L Γ) v, a rows
+        let constrained = |v: &DVector<f64>| -> SVector<f64, BORDER> {
+            let lg = map * couple.apply::<D>(self.model, v);
+            SVector::from_fn(|i, _| {
+                if i < a {
+                    constraint_rows[i].dot(v) - spring[offset + rows[i]] * lg[i]
+                } else {
+                    0.0
+                }
+            })
+        };
+        let mut m = SMatrix::<f64, BORDER, BORDER>::identity();
+        for (j, y) in solved.iter().enumerate() {
+            let column = constrained(y);
+            for i in 0..a {
+                m[(i, j)] = column[i];
+            }
+            m[(j, j)] += spring[offset + rows[j]];
+        }
+        let mut b = constrained(&y_g);
+        for i in 0..a {
+            b[i] -= ev.constraint[rows[i]];
+        }
+        let Some(z) = solve_small(&m, &b) else {
+            return false;
+        };
+        // δψ = Y δλ′ − y_g, then δF = Lᵀδλ′ − Γ δψ and δθ = T δψ
+        let mut psi = -y_g;
+        for (j, y) in solved.iter().enumerate() {
+            psi.axpy(z[j], y, 1.0);
+        }
+        dx.reaction = -couple.apply::<D>(self.model, &psi);
+        for (j, &r) in rows.iter().enumerate() {
+            dx.reaction[offset + r] += z[j];
+        }
+        joint_step(self.model, &x.q, &psi, &mut dx.q);
+        dx.q.iter().all(|v| v.is_finite()) && dx.reaction.iter().all(|v| v.is_finite())
+    }
+
+    /// The dense pieces of [`System::body_step_into`]'s bordered system at `ev`.
+    #[cfg(test)]
+    pub(crate) fn body_kkt(&self, x: &State, ev: &Eval) -> DenseKkt {
+        with_block_size!(self.model, D => {
+            let size = x.q.len();
+            let mut h = BlockTridiagonal::<D>::zeros(self.segments);
+            assemble_hessian::<D>(&ev.chain, &ev.kin, &ev.stiffness, &ev.load_state, &x.q, &mut h);
+            let twist = tip_twist::<D>(x, ev);
+            let couple = Couple::new(self, x, ev, &twist);
+            let mut hessian = h.to_dense();
+            let last = body_coordinates(self.model);
+            for k in 0..size {
+                let unit = DVector::from_fn(size, |i, _| if i == k { 1.0 } else { 0.0 });
+                // −P_nᵀ G: G's 3 rows on the last body's rotation coordinates
+                let gk = couple.g::<D>(self.model, &unit);
+                for (i, &c) in last.iter().enumerate() {
+                    if c < 3 {
+                        hessian[((self.segments - 1) * D + i, k)] -= gk[c];
+                    }
+                }
+            }
+            let twist = nalgebra::DMatrix::from_fn(6, size, |i, k| twist[k / D][(i, k % D)]);
+            DenseKkt { hessian, twist }
+        })
+    }
+}
+
+/// B per body: the tip's spatial twist \[R_n ψ_n; δp + p × ω_s\] per unit body coordinate.
+fn tip_twist<const D: usize>(x: &State, ev: &Eval) -> Vec<SMatrix<f64, 6, D>> {
+    let mut jac = Vec::new();
+    tip_jacobian::<D>(&ev.chain, &ev.kin, &x.q, &mut jac);
+    let (r, p) = (ev.kin.tip.rotation, ev.kin.tip.position);
+    jac.iter()
+        .map(|block| {
+            let rot = r * block.fixed_rows::<3>(0);
+            let lin = block.fixed_rows::<3>(3) + so3::hat(&p) * rot;
+            let mut out = SMatrix::<f64, 6, D>::zeros();
+            out.fixed_rows_mut::<3>(0).copy_from(&rot);
+            out.fixed_rows_mut::<3>(3).copy_from(&lin);
+            out
+        })
+        .collect()
+}
+
+/// The reaction couple's term: μ = R_nᵀ(m − p × f) and the position rows of B, so that
+/// G v = ½ μ × v_n + R_nᵀ(f × δp(v)) and Γ v = \[R_n G v; 0\] (zero for a pin).
+struct Couple {
+    active: bool,
+    mu: Vector3<f64>,
+    force: Vector3<f64>,
+    rotation: Matrix3<f64>,
+    /// ∂p/∂ψ, 3 × N.
+    position: nalgebra::Matrix3xX<f64>,
+}
+
+impl Couple {
+    fn new<const D: usize>(
+        system: &System,
+        x: &State,
+        ev: &Eval,
+        twist: &[SMatrix<f64, 6, D>],
+    ) -> Self {
+        let (r, p) = (ev.kin.tip.rotation, ev.kin.tip.position);
+        let m: Vector3<f64> = x.reaction.fixed_rows::<3>(0).into();
+        let force: Vector3<f64> = x.reaction.fixed_rows::<3>(3).into();
+        // δp = v_s − p × ω_s
+        let position = nalgebra::Matrix3xX::from_fn(twist.len() * D, |i, k| {
+            let b = &twist[k / D];
+            let w = Vector3::new(b[(0, k % D)], b[(1, k % D)], b[(2, k % D)]);
+            b[(3 + i, k % D)] - p.cross(&w)[i]
+        });
+        Self {
+            active: matches!(system.kind, Kind::Pose(_)),
+            mu: r.transpose() * (m - p.cross(&force)),
+            force,
+            rotation: r,
+            position,
+        }
+    }
+
+    /// G v (3: a couple in the tip frame).
+    fn g<const D: usize>(&self, model: ElementModel, v: &DVector<f64>) -> Vector3<f64> {
+        if !self.active {
+            return Vector3::zeros();
+        }
+        let n = v.len() / D;
+        let mut psi = Vector3::zeros();
+        for (i, &c) in body_coordinates(model).iter().enumerate() {
+            if c < 3 {
+                psi[c] = v[(n - 1) * D + i];
+            }
+        }
+        let dp = &self.position * v;
+        self.mu.cross(&psi) * 0.5 + self.rotation.transpose() * self.force.cross(&dp)
+    }
+
+    /// Γ v = \[R_n G v; 0\].
+    fn apply<const D: usize>(&self, model: ElementModel, v: &DVector<f64>) -> Vector6<f64> {
+        let w = self.rotation * self.g::<D>(model, v);
+        Vector6::new(w.x, w.y, w.z, 0.0, 0.0, 0.0)
+    }
+}
+
+/// δθ = T δψ (`docs/solver.md` §1): δφ_e = J_r⁻¹(φ_e) ψ_e − J_l⁻¹(φ_e) ψ_{e−1}, the strains
+/// unchanged (planar: δθ_e = ψ_e − ψ_{e−1}), into `out` (resized if needed).
+pub(crate) fn joint_step(
+    model: ElementModel,
+    q: &DVector<f64>,
+    psi: &DVector<f64>,
+    out: &mut DVector<f64>,
+) {
+    if out.len() != q.len() {
+        *out = DVector::zeros(q.len());
+    }
+    out.copy_from(psi);
+    let d = model.dofs();
+    let n = q.len() / d;
+    if model.is_planar() {
+        for e in 1..n {
+            out[e * d] -= psi[(e - 1) * d];
+        }
+        return;
+    }
+    let v = |x: &DVector<f64>, e: usize| Vector3::new(x[e * d], x[e * d + 1], x[e * d + 2]);
+    for e in 0..n {
+        let phi = v(q, e);
+        let mut step = so3::left_jacobian_inv(&-phi) * v(psi, e);
+        if e > 0 {
+            step -= so3::left_jacobian_inv(&phi) * v(psi, e - 1);
+        }
+        out.fixed_rows_mut::<3>(e * d).copy_from(&step);
+    }
+}
