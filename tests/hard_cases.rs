@@ -26,3 +26,5 @@ mod shortening;
 mod snap;
 #[path = "hard_cases/stretched.rs"]
 mod stretched;
+#[path = "hard_cases/taut.rs"]
+mod taut;

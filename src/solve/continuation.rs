@@ -12,7 +12,6 @@ use super::descent::{self, equilibrium};
 use super::newton::{Budget, Converged, Failure};
 use super::params::SolveParams;
 use super::report::State;
-use super::stretch::{in_string_regime, polish};
 use super::system::{advance, System};
 
 /// Where a continuation stopped short.
@@ -108,13 +107,6 @@ pub(crate) fn from_warm(
     params: &SolveParams,
     budget: &mut Budget,
 ) -> Result<(Converged, usize), Stopped> {
-    // a rod stretched between its held ends: the Newton iteration from its tensioned state
-    // stalls near its attainable accuracy, energy descent does not (`solve::stretch`)
-    if in_string_regime(system, warm) {
-        if let Some(found) = polish(system, warm, system.is_in_plane(), params, budget) {
-            return Ok((found, 1));
-        }
-    }
     let wanted = system.boundary();
     let solved = warm.boundary.filter(|b| b.towards(&wanted, 1.0).is_some());
     let Some(solved) = solved else {

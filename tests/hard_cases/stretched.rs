@@ -214,34 +214,40 @@ fn the_carriages_clamps_solve_cold_in_a_bounded_number_of_iterations() {
     }
 }
 
-/// `rodchain simulate` of the carriages with the step target that failed in 513 of 600 rod
-/// steps: every step converges, and the settled rod's lateral force balances the motors'
-/// springs, k·(target − q) on each carriage (statics; rapier's f32 poses: 1e-3 relative).
-/// Not yet met: 3 of the 600 steps still run out of the 30 iterations a step may spend
-/// (each recovers in the next step), so the test is ignored until they do.
-#[test]
-#[ignore = "3 of 600 steps still spend more than the step budget of 30 iterations"]
-fn the_carriages_after_a_step_target_converge_at_every_step() {
+/// `rodchain simulate` of the carriages (`args`): the summary's failure line, and the last
+/// step record.
+fn simulate_carriages(args: &[&str]) -> (String, serde_json::Value) {
     let file = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/data/limits/carriages.urdf"
     );
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_rodchain"))
-        .args([
-            "simulate", file, "--steps", "600", "--target", "jb=0.05", "--target", "ja=-0.03",
-        ])
+        .args(["simulate", file, "--steps", "600"])
+        .args(args)
         .output()
         .expect("the rodchain binary runs");
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    println!("{stderr}");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    println!("{args:?}: {stderr}");
     assert_eq!(out.status.code(), Some(0), "{stderr}");
-    assert!(stderr.contains("converged at every step"), "{stderr}");
     let stdout = String::from_utf8_lossy(&out.stdout);
     let last: serde_json::Value = stdout
         .lines()
         .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
         .rfind(|v| v.get("step").is_some())
         .expect("a step record");
+    (stderr, last)
+}
+
+/// `rodchain simulate` of the carriages with the step target that failed in 513 of 600 rod
+/// steps with the joint-coordinate sweep alone (10 with the method of multipliers that
+/// the body-coordinate Newton step replaced): every step converges, and the settled rod's
+/// lateral force balances the motors' springs, k·(target − q) on each carriage (statics;
+/// rapier's f32 poses: 1e-3 relative). The 2 s ramp to 0.08 m (344 failed steps with the
+/// sweep alone, 13 with the multipliers) converges at every step too.
+#[test]
+fn the_carriages_after_a_step_target_converge_at_every_step() {
+    let (stderr, last) = simulate_carriages(&["--target", "jb=0.05", "--target", "ja=-0.03"]);
+    assert!(stderr.contains("converged at every step"), "{stderr}");
     let force = last["rods"][0]["tip_force"][0].as_f64().expect("tip force");
     let joint = |name: &str| {
         last["joints"]
@@ -258,4 +264,6 @@ fn the_carriages_after_a_step_target_converge_at_every_step() {
             "carriage {what}: the rod's lateral force {force} N, the motor's spring {spring} N"
         );
     }
+    let (stderr, _) = simulate_carriages(&["--ramp", "jb=0.08@2"]);
+    assert!(stderr.contains("converged at every step"), "{stderr}");
 }
