@@ -58,5 +58,6 @@ pub mod oracle {
     pub use super::dense::{dense_solve, dense_tangent};
     pub use super::energy::{body_derivatives, potential, retract};
     pub use super::loads::{point_velocity_map, LoadState, Loads};
+    pub use super::system::{held_tip_residual, held_tip_step};
     pub use super::tangent::{joint_residual, Tangent};
 }

@@ -86,8 +86,7 @@ fn shooting(pin: bool) -> Vector3<f64> {
 /// iterations, and at n = 200 their tip force is the shooting's within 1 %: the chain is a
 /// second-order discretisation, its error falling 4× per doubling of n (measured 8 %,
 /// 1.9 %, 0.45 %, 0.10 %, 0.022 % for the pin at n = 50 to 800 at kL = 24; 14 %, 3.3 %,
-/// 0.81 %, 0.20 %, 0.051 % for the clamp at kL = 32), and the shooting's is ~10⁻⁸. Before
-/// the body-coordinate Newton step a pin at 0.999 L diverged at every n.
+/// 0.81 %, 0.20 %, 0.051 % for the clamp at kL = 32).
 #[test]
 fn pin_and_pose_at_0999_length_converge_at_every_n_with_the_shootings_tension() {
     for pin in [true, false] {

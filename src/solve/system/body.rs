@@ -50,10 +50,11 @@ use crate::math::so3;
 use crate::rod::ElementModel;
 
 /// The tension, in units of EI/L², above which a clamp's or pin's Newton step is taken in
-/// body coordinates: kL = L√(T/EI) ≥ 6, where the sweep's error e^(2kL)·ε passes ~10⁻¹¹
-/// (measured in `docs/solver.md` §5.3: 10⁻¹² at kL = 8). Below it the sweep, which reuses
-/// the factorisation the tip stiffness keeps, is exact and cheaper.
-pub(crate) const BODY_TENSION: f64 = 36.0;
+/// body coordinates: kL = L√(T/EI) ≥ 20. The sweep's error grows like e^(2kL)·ε; measured
+/// (`cargo bench --bench held_step`, `body_tests`), its steps are as good as the body
+/// step's up to kL ≈ 26 and wrong at 50, and it is ~2.2 times faster and reuses the
+/// factorisation the tip stiffness keeps, so it keeps the steps below.
+pub(crate) const BODY_TENSION: f64 = 400.0;
 
 /// The bordered system in body coordinates at one evaluation, dense (for the tests that
 /// check it against central differences): H − P_nᵀG (the joint rows' Jacobian in ψ at
@@ -318,4 +319,37 @@ pub(crate) fn joint_step(
         }
         out.fixed_rows_mut::<3>(e * d).copy_from(&step);
     }
+}
+
+/// One Newton step of a held tip at `state` (the full step δx), in body coordinates
+/// (`body`) or by the joint-coordinate sweep, from one evaluation: what
+/// `benches/newton.rs` times. `None` for a problem that is not a clamp or pin, or a
+/// singular step.
+pub fn held_tip_step(problem: &super::super::Problem, state: &State, body: bool) -> Option<State> {
+    let params = super::super::SolveParams::default();
+    let system = super::super::setup::system_of(problem, &params).ok()?;
+    if !matches!(system.kind, Kind::Pose(_) | Kind::Pin(_)) {
+        return None;
+    }
+    let ev = system.eval(state, 1.0);
+    let mut dx = State {
+        q: DVector::zeros(state.q.len()),
+        ..State::default()
+    };
+    let ok = if body {
+        system.body_step_into(state, &ev, 1.0, &mut dx)
+    } else {
+        system
+            .sweep_step_into(state, &ev, 1.0, &mut super::Work::default(), &mut dx)
+            .is_ok()
+    };
+    ok.then_some(dx)
+}
+
+/// The scaled residual ‖r‖∞ of a held tip's problem at `state` (the exact problem, λ = 1):
+/// what `benches/held_step.rs` reads after a step.
+pub fn held_tip_residual(problem: &super::super::Problem, state: &State) -> Option<f64> {
+    let system =
+        super::super::setup::system_of(problem, &super::super::SolveParams::default()).ok()?;
+    Some(system.eval(state, 1.0).norm)
 }

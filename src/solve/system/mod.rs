@@ -16,9 +16,11 @@ mod body;
 mod definition;
 mod equivalent;
 mod eval;
+mod kfactor;
 mod predictor;
 mod step;
 
+pub use body::{held_tip_residual, held_tip_step};
 pub(crate) use definition::{active_components, Kind, System, Target};
 pub(crate) use eval::{rows_converged, Eval};
 pub(crate) use step::{advance, advance_into, Work};
