@@ -12,7 +12,7 @@ mod medians;
 
 use std::time::Duration;
 
-use criterion::{black_box, BenchmarkId, Criterion};
+use criterion::{black_box, BenchmarkId};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use rodchain::rod::{ElementModel, Material, Rod, Section};
 use rodchain::solve::oracle::{held_tip_residual, held_tip_step};

@@ -190,27 +190,37 @@ impl System {
     /// The dense pieces of [`System::body_step_into`]'s bordered system at `ev`.
     #[cfg(test)]
     pub(crate) fn body_kkt(&self, x: &State, ev: &Eval) -> DenseKkt {
-        with_block_size!(self.model, D => {
-            let size = x.q.len();
-            let mut h = BlockTridiagonal::<D>::zeros(self.segments);
-            assemble_hessian::<D>(&ev.chain, &ev.kin, &ev.stiffness, &ev.load_state, &x.q, &mut h);
-            let twist = tip_twist::<D>(x, ev);
-            let couple = Couple::new(self, x, ev, &twist);
-            let mut hessian = h.to_dense();
-            let last = body_coordinates(self.model);
-            for k in 0..size {
-                let unit = DVector::from_fn(size, |i, _| if i == k { 1.0 } else { 0.0 });
-                // −P_nᵀ G: G's 3 rows on the last body's rotation coordinates
-                let gk = couple.g::<D>(self.model, &unit);
-                for (i, &c) in last.iter().enumerate() {
-                    if c < 3 {
-                        hessian[((self.segments - 1) * D + i, k)] -= gk[c];
-                    }
+        with_block_size!(self.model, D => self.body_kkt_blocks::<D>(x, ev))
+    }
+
+    #[cfg(test)]
+    fn body_kkt_blocks<const D: usize>(&self, x: &State, ev: &Eval) -> DenseKkt {
+        let size = x.q.len();
+        let mut h = BlockTridiagonal::<D>::zeros(self.segments);
+        assemble_hessian::<D>(
+            &ev.chain,
+            &ev.kin,
+            &ev.stiffness,
+            &ev.load_state,
+            &x.q,
+            &mut h,
+        );
+        let twist = tip_twist::<D>(x, ev);
+        let couple = Couple::new(self, x, ev, &twist);
+        let mut hessian = h.to_dense();
+        let last = body_coordinates(self.model);
+        for k in 0..size {
+            let unit = DVector::from_fn(size, |i, _| if i == k { 1.0 } else { 0.0 });
+            // −P_nᵀ G: G's 3 rows on the last body's rotation coordinates
+            let gk = couple.g::<D>(self.model, &unit);
+            for (i, &c) in last.iter().enumerate() {
+                if c < 3 {
+                    hessian[((self.segments - 1) * D + i, k)] -= gk[c];
                 }
             }
-            let twist = nalgebra::DMatrix::from_fn(6, size, |i, k| twist[k / D][(i, k % D)]);
-            DenseKkt { hessian, twist }
-        })
+        }
+        let twist = nalgebra::DMatrix::from_fn(6, size, |i, k| twist[k / D][(i, k % D)]);
+        DenseKkt { hessian, twist }
     }
 }
 
