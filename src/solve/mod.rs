@@ -35,7 +35,7 @@ mod stretch;
 pub(crate) mod structured;
 mod system;
 pub(crate) mod tangent;
-mod tip_stiffness;
+pub(crate) mod tip_stiffness;
 
 pub use contact::{solve_with_obstacles, ContactForce, ContactSolution, ContactState};
 pub use driver::solve;

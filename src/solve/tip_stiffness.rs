@@ -33,7 +33,25 @@ impl System {
     ///   condition z_gᵀ f = 0 turning with the guide: −(z_g × f)·δθ on its right-hand side.
     ///
     /// Inactive components (planar chains: all but ω_y, v_x, v_z) are zero.
+    ///
+    /// A clamp or pin in tension (kL ≥ 20), where the sweep loses digits, takes it from the
+    /// body-coordinate border instead (`System::body_tip_stiffness`).
     pub(crate) fn tip_stiffness_with(
+        &self,
+        x: &State,
+        ev: &Eval,
+        work: &mut Work,
+    ) -> Option<Matrix6<f64>> {
+        if self.body_step_applies(x, ev) {
+            if let Some(k) = self.body_tip_stiffness(x, ev) {
+                return Some(k);
+            }
+        }
+        self.sweep_tip_stiffness_with(x, ev, work)
+    }
+
+    /// [`System::tip_stiffness_with`] from the sweep's factorisation alone.
+    pub(crate) fn sweep_tip_stiffness_with(
         &self,
         x: &State,
         ev: &Eval,
@@ -68,22 +86,14 @@ impl System {
             Kind::Pin(_) => {
                 let inv = unregularised()?;
                 let p = ev.kin.tip.position;
-                let lam = point_velocity_map(&p);
                 let mut kp = Matrix3::zeros();
                 for (a, &i) in rows.iter().enumerate() {
                     for (b, &j) in rows.iter().enumerate() {
                         kp[(i, j)] = inv[(a, b)];
                     }
                 }
-                // F_s = [p × f; f] moves with p too: δm_s = p × δf + δp × f
                 let f: Vector3<f64> = x.reaction.fixed_rows::<3>(3).into();
-                let mut lift = nalgebra::Matrix6x3::zeros();
-                lift.fixed_view_mut::<3, 3>(0, 0).copy_from(&hat(&p));
-                lift.fixed_view_mut::<3, 3>(3, 0)
-                    .copy_from(&Matrix3::identity());
-                let mut moved = nalgebra::Matrix6x3::zeros();
-                moved.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-hat(&f)));
-                k = (lift * kp + moved) * lam;
+                k = pin_lift(&p, &f, &kp);
             }
             Kind::Guide { target: t, .. } => {
                 let z = t.rotation.column(2);
@@ -102,4 +112,17 @@ impl System {
         }
         k.iter().all(|v| v.is_finite()).then_some(k)
     }
+}
+
+/// A pin's force block K_p (force per tip displacement δp = Λ(p)δξ) lifted to the spatial
+/// wrench \[p × f; f\], which moves with p too (δm_s = p × δf + δp × f):
+/// K_s = (\[p̂; I\] K_p + \[−f̂; 0\]) Λ(p).
+pub(crate) fn pin_lift(p: &Vector3<f64>, f: &Vector3<f64>, kp: &Matrix3<f64>) -> Matrix6<f64> {
+    let mut lift = nalgebra::Matrix6x3::zeros();
+    lift.fixed_view_mut::<3, 3>(0, 0).copy_from(&hat(p));
+    lift.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&Matrix3::identity());
+    let mut moved = nalgebra::Matrix6x3::zeros();
+    moved.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-hat(f)));
+    (lift * kp + moved) * point_velocity_map(p)
 }

@@ -107,13 +107,8 @@ impl System {
         map
     }
 
-    fn body_step_blocks<const D: usize>(
-        &self,
-        x: &State,
-        ev: &Eval,
-        lambda: f64,
-        dx: &mut State,
-    ) -> bool {
+    /// H factored at `ev`, the constraint rows A = L B, Y = H⁻¹Aᵀ and the couple's term.
+    fn body_border<const D: usize>(&self, x: &State, ev: &Eval) -> Option<BodyBorder<D>> {
         let (n, size) = (self.segments, x.q.len());
         let mut h = BlockTridiagonal::<D>::zeros(n);
         assemble_hessian::<D>(
@@ -126,27 +121,54 @@ impl System {
         );
         let mut factor = Factor::<D>::default();
         if !h.factor_into(0.0, None, &mut factor) {
-            return false;
+            return None;
         }
         let twist = tip_twist::<D>(x, ev);
-        let (rows, offset) = self.border_rows();
-        let a = rows.len();
+        let a = self.border_rows().0.len();
         let map = self.constraint_map(&ev.kin.tip.position);
-        let constraint_rows: Vec<DVector<f64>> = (0..a)
+        let rows: Vec<DVector<f64>> = (0..a)
             .map(|i| {
                 DVector::from_fn(size, |k, _| {
                     map.row(i).transpose().dot(&twist[k / D].column(k % D))
                 })
             })
             .collect();
-        let mut solved = constraint_rows.clone();
+        let mut solved = rows.clone();
         for y in solved.iter_mut() {
             factor.solve_in_place(y);
         }
-        let mut y_g = DVector::zeros(size);
+        let couple = Couple::new(self, x, ev, &twist);
+        Some(BodyBorder {
+            factor,
+            rows,
+            solved,
+            couple,
+            map,
+        })
+    }
+
+    fn body_step_blocks<const D: usize>(
+        &self,
+        x: &State,
+        ev: &Eval,
+        lambda: f64,
+        dx: &mut State,
+    ) -> bool {
+        let Some(border) = self.body_border::<D>(x, ev) else {
+            return false;
+        };
+        let BodyBorder {
+            factor,
+            rows: constraint_rows,
+            solved,
+            couple,
+            map,
+        } = &border;
+        let (rows, offset) = self.border_rows();
+        let a = rows.len();
+        let mut y_g = DVector::zeros(x.q.len());
         body_gradient(self.model, &x.q, &ev.tau, &mut y_g);
         factor.solve_in_place(&mut y_g);
-        let couple = Couple::new(self, x, ev, &twist);
         let spring = self.spring(lambda);
         // (A − C L Γ) v, a rows
         let constrained = |v: &DVector<f64>| -> SVector<f64, BORDER> {
@@ -187,6 +209,58 @@ impl System {
         dx.q.iter().all(|v| v.is_finite()) && dx.reaction.iter().all(|v| v.is_finite())
     }
 
+    /// A clamp's or pin's tip stiffness at the equilibrium x from the body-coordinate
+    /// border: moving the target by δξ asks L B δψ = L δξ with H δψ = Bᵀ δF′, so
+    /// δλ′ = (A Y)⁻¹ L δξ and δF = (Lᵀ − Γ Y)(A Y)⁻¹ L δξ. A clamp's K_s is that matrix
+    /// (`tip_stiffness`); a pin's force block (A Y)⁻¹ (Γ = 0) is lifted to the spatial
+    /// wrench as the sweep's is ([`super::super::tip_stiffness`]). `None` for other
+    /// problems or a singular factor.
+    pub(crate) fn body_tip_stiffness(&self, x: &State, ev: &Eval) -> Option<Matrix6<f64>> {
+        if !matches!(self.kind, Kind::Pose(_) | Kind::Pin(_)) {
+            return None;
+        }
+        with_block_size!(self.model, D => self.body_tip_stiffness_blocks::<D>(x, ev))
+    }
+
+    fn body_tip_stiffness_blocks<const D: usize>(
+        &self,
+        x: &State,
+        ev: &Eval,
+    ) -> Option<Matrix6<f64>> {
+        let border = self.body_border::<D>(x, ev)?;
+        let (rows, offset) = self.border_rows();
+        let a = rows.len();
+        let mut m = SMatrix::<f64, BORDER, BORDER>::identity();
+        for (i, row) in border.rows.iter().enumerate() {
+            for (j, y) in border.solved.iter().enumerate() {
+                m[(i, j)] = row.dot(y);
+            }
+        }
+        let inv = m.try_inverse()?;
+        // (Lᵀ − Γ Y) in the six-layout, a columns
+        let mut lift = SMatrix::<f64, 6, BORDER>::zeros();
+        for (j, y) in border.solved.iter().enumerate() {
+            let column = -border.couple.apply::<D>(self.model, y);
+            lift.set_column(j, &SVector::<f64, 6>::from_fn(|i, _| column[i]));
+            lift[(offset + rows[j], j)] += 1.0;
+        }
+        let mut held = Matrix6::zeros();
+        for i in 0..6 {
+            for (q, &r) in rows.iter().enumerate() {
+                held[(i, offset + r)] = (0..a).map(|p| lift[(i, p)] * inv[(p, q)]).sum();
+            }
+        }
+        let k = match self.kind {
+            Kind::Pin(_) => {
+                let kp: Matrix3<f64> = held.fixed_view::<3, 3>(3, 3).into_owned();
+                let f: Vector3<f64> = x.reaction.fixed_rows::<3>(3).into();
+                super::super::tip_stiffness::pin_lift(&ev.kin.tip.position, &f, &kp)
+            }
+            _ => held,
+        };
+        k.iter().all(|v| v.is_finite()).then_some(k)
+    }
+
     /// The dense pieces of [`System::body_step_into`]'s bordered system at `ev`.
     #[cfg(test)]
     pub(crate) fn body_kkt(&self, x: &State, ev: &Eval) -> DenseKkt {
@@ -222,6 +296,16 @@ impl System {
         let twist = nalgebra::DMatrix::from_fn(6, size, |i, k| twist[k / D][(i, k % D)]);
         DenseKkt { hessian, twist }
     }
+}
+
+/// The body-coordinate border at one evaluation: H factored, A = L B (a rows),
+/// Y = H⁻¹Aᵀ, the reaction couple's term and L.
+struct BodyBorder<const D: usize> {
+    factor: Factor<D>,
+    rows: Vec<DVector<f64>>,
+    solved: Vec<DVector<f64>>,
+    couple: Couple,
+    map: Matrix6<f64>,
 }
 
 /// B per body: the tip's spatial twist \[R_n ψ_n; δp + p × ω_s\] per unit body coordinate.

@@ -303,3 +303,47 @@ fn the_joint_step_is_the_retractions_derivative() {
         assert!(err < 1e-8, "{model:?}: off by {err:.1e}");
     }
 }
+
+/// The tip stiffness of a clamp and a pin on the carriages' S-bend (24.6 mm aside, 0.3009 m
+/// apart, ~1130 N, kL ≈ 48, n = 50) from the body-coordinate border is the dense oracle's
+/// (`LinearSolver::Dense`, K regularised by the tip spring, exact here: its LU has
+/// cond ≈ 3·10⁹, so ~10⁻⁶ of max|K_s| at worst), where the sweep's has lost its digits.
+#[test]
+#[expect(
+    clippy::print_stdout,
+    reason = "the measured figures, with --nocapture"
+)]
+fn the_tensioned_tip_stiffness_from_the_body_border_is_the_dense_oracles() {
+    for pin in [false, true] {
+        let problem = held(50, 1e-3, 0.0246, 0.3009, pin, ElementModel::ThinExtensible);
+        let params = SolveParams::default();
+        let solution = super::super::solve(&problem, &params, None)
+            .unwrap_or_else(|e| panic!("pin {pin}: {e}"));
+        let x = solution.state.clone();
+        let system = system_of(&problem, &params).expect("a valid problem");
+        let dense_params = SolveParams {
+            linear_solver: super::super::params::LinearSolver::Dense,
+            ..params
+        };
+        let dense_system = system_of(&problem, &dense_params).expect("a valid problem");
+        let dense = dense_system.tip_stiffness(&x).expect("the dense stiffness");
+        let body = system.tip_stiffness(&x).expect("the body stiffness");
+        let ev = system.eval(&x, 1.0);
+        let sweep = system.sweep_tip_stiffness_with(&x, &ev, &mut Work::default());
+        let scale = dense.amax();
+        let body_error = (body - dense).amax() / scale;
+        let sweep_error = sweep.map_or(f64::INFINITY, |s| (s - dense).amax() / scale);
+        println!(
+            "pin {pin}: kL = {:.1}, |K_s − dense| / max: body {body_error:.1e}, sweep {sweep_error:.1e}",
+            kl(&system, &x)
+        );
+        assert!(
+            body_error < 1e-6,
+            "pin {pin}: body {body:.4e}, dense {dense:.4e}"
+        );
+        assert!(
+            sweep_error > 1e-3,
+            "pin {pin}: the sweep is exact here, {sweep_error:.1e}"
+        );
+    }
+}
