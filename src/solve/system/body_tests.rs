@@ -347,3 +347,57 @@ fn the_tensioned_tip_stiffness_from_the_body_border_is_the_dense_oracles() {
         );
     }
 }
+
+/// Under the continuation spring (λ < 1: the rows e + C F, the C L Γ terms of the body
+/// step) at a tensioned equilibrium of the exact problem (kL ≈ 11, where the sweep is exact
+/// to ~10⁻¹⁰): τ = 0 there, so the two linearisations are the same system and the body
+/// step must be the sweep's to the sweep's accuracy (10⁻⁷ of the step; a dropped or
+/// mis-signed C L Γ term is an O(1) difference, the spring C F being O(1) of e).
+#[test]
+#[expect(
+    clippy::print_stdout,
+    reason = "the measured figures, with --nocapture"
+)]
+fn under_the_continuation_spring_the_body_step_is_the_sweeps() {
+    for pin in [false, true] {
+        let problem = held(
+            50,
+            1e-3,
+            0.003,
+            0.3 * (1.0 + 3e-4),
+            pin,
+            ElementModel::ThinExtensible,
+        );
+        let params = SolveParams::default();
+        let solution = super::super::solve(&problem, &params, None)
+            .unwrap_or_else(|e| panic!("pin {pin}: {e}"));
+        let system = system_of(&problem, &params).expect("a valid problem");
+        let x = solution.state.clone();
+        for lambda in [0.5, 0.9] {
+            let ev = system.eval(&x, lambda);
+            let empty = || State {
+                q: DVector::zeros(x.q.len()),
+                ..State::default()
+            };
+            let (mut body, mut sweep) = (empty(), empty());
+            assert!(
+                system.body_step_into(&x, &ev, lambda, &mut body),
+                "pin {pin}"
+            );
+            system
+                .sweep_step_into(&x, &ev, lambda, &mut Work::default(), &mut sweep)
+                .expect("a sweep step");
+            let dq = (&body.q - &sweep.q).norm() / sweep.q.norm();
+            let df = (body.reaction - sweep.reaction).norm() / sweep.reaction.norm();
+            println!(
+                "pin {pin} λ = {lambda}: kL = {:.1}, |δq| = {:.1e}, body − sweep: δq {dq:.1e}, δF {df:.1e}",
+                kl(&system, &x),
+                sweep.q.norm()
+            );
+            assert!(
+                dq < 1e-7 && df < 1e-7,
+                "pin {pin} λ = {lambda}: δq {dq:.1e}, δF {df:.1e}"
+            );
+        }
+    }
+}
