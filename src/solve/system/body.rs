@@ -126,13 +126,15 @@ impl System {
         let twist = tip_twist::<D>(x, ev);
         let a = self.border_rows().0.len();
         let map = self.constraint_map(&ev.kin.tip.position);
-        let rows: Vec<DVector<f64>> = (0..a)
-            .map(|i| {
-                DVector::from_fn(size, |k, _| {
-                    map.row(i).transpose().dot(&twist[k / D].column(k % D))
-                })
-            })
-            .collect();
+        let mut rows = vec![DVector::zeros(size); a];
+        for (e, block) in twist.iter().enumerate() {
+            let held = map * block;
+            for (i, row) in rows.iter_mut().enumerate() {
+                for j in 0..D {
+                    row[e * D + j] = held[(i, j)];
+                }
+            }
+        }
         let mut solved = rows.clone();
         for y in solved.iter_mut() {
             factor.solve_in_place(y);
@@ -347,11 +349,12 @@ impl Couple {
         let m: Vector3<f64> = x.reaction.fixed_rows::<3>(0).into();
         let force: Vector3<f64> = x.reaction.fixed_rows::<3>(3).into();
         // δp = v_s − p × ω_s
-        let position = nalgebra::Matrix3xX::from_fn(twist.len() * D, |i, k| {
-            let b = &twist[k / D];
-            let w = Vector3::new(b[(0, k % D)], b[(1, k % D)], b[(2, k % D)]);
-            b[(3 + i, k % D)] - p.cross(&w)[i]
-        });
+        let mut position = nalgebra::Matrix3xX::zeros(twist.len() * D);
+        let turn = so3::hat(&p);
+        for (e, b) in twist.iter().enumerate() {
+            let dp = b.fixed_rows::<3>(3) - turn * b.fixed_rows::<3>(0);
+            position.columns_mut(e * D, D).copy_from(&dp);
+        }
         Self {
             active: matches!(system.kind, Kind::Pose(_)),
             mu: r.transpose() * (m - p.cross(&force)),
@@ -406,10 +409,11 @@ pub(crate) fn joint_step(
     }
     let v = |x: &DVector<f64>, e: usize| Vector3::new(x[e * d], x[e * d + 1], x[e * d + 2]);
     for e in 0..n {
-        let phi = v(q, e);
-        let mut step = so3::left_jacobian_inv(&-phi) * v(psi, e);
+        // J_l⁻¹(φ) = J_r⁻¹(φ)ᵀ (J_l(φ) = J_r(φ)ᵀ)
+        let right_inverse = so3::left_jacobian_inv(&-v(q, e));
+        let mut step = right_inverse * v(psi, e);
         if e > 0 {
-            step -= so3::left_jacobian_inv(&phi) * v(psi, e - 1);
+            step -= right_inverse.transpose() * v(psi, e - 1);
         }
         out.fixed_rows_mut::<3>(e * d).copy_from(&step);
     }
