@@ -52,7 +52,7 @@ use crate::rod::ElementModel;
 /// The tension, in units of EI/L², above which a clamp's or pin's Newton step is taken in
 /// body coordinates: kL = L√(T/EI) ≥ 20. The sweep's error grows like e^(2kL)·ε; measured
 /// (`cargo bench --bench held_step`, `body_tests`), its steps are as good as the body
-/// step's up to kL ≈ 26 and wrong at 50, and it is ~2.2 times faster and reuses the
+/// step's up to kL ≈ 26 and wrong at 50, and it is about twice as fast and reuses the
 /// factorisation the tip stiffness keeps, so it keeps the steps below.
 pub(crate) const BODY_TENSION: f64 = 400.0;
 
