@@ -34,3 +34,5 @@ mod snap;
 mod stretched;
 #[path = "hard_cases/strips.rs"]
 mod strips;
+#[path = "hard_cases/taut.rs"]
+mod taut;

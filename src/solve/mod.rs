@@ -39,7 +39,7 @@ mod stretch;
 pub(crate) mod structured;
 mod system;
 pub(crate) mod tangent;
-mod tip_stiffness;
+pub(crate) mod tip_stiffness;
 
 pub use contact::{solve_with_obstacles, ContactForce, ContactSolution, ContactState};
 pub use driver::solve;
@@ -66,5 +66,6 @@ pub mod oracle {
     pub use super::dense::{dense_solve, dense_tangent};
     pub use super::energy::{body_derivatives, potential, retract};
     pub use super::loads::{point_velocity_map, LoadState, Loads};
+    pub use super::system::{held_tip_residual, held_tip_step};
     pub use super::tangent::{joint_residual, Tangent};
 }
