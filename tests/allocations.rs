@@ -207,3 +207,58 @@ fn a_warm_rods_update_of_settled_rods_allocates_nothing() {
         assert!(link.solution().is_some_and(|s| s.tip_stiffness.is_some()));
     }
 }
+
+/// A ball that only its rod holds, from a fixed wall, is stepped by the rods themselves with
+/// the rod's tip stiffness and its mass (`docs/coupling.md`): settled (the rod's declared
+/// damping, τ = 0.05 s, brings it to rest), ten `Rods::update`s of it allocate no more than
+/// the same ball on the springs does at one rapier substep (where the rods do not step it):
+/// one allocation an update, rapier's own, the first mark of a dynamic body as modified
+/// after a step (its step empties that list). The world steps between updates, uncounted.
+#[test]
+fn a_warm_update_of_a_body_the_rods_step_allocates_no_more_than_the_springs() {
+    use rapier3d::prelude::ColliderBuilder;
+    let _turn = TURN.lock().unwrap_or_else(|e| e.into_inner());
+    let run = |substeps: usize| {
+        let mut world = PhysicsWorld::default();
+        world.integration_parameters.num_solver_iterations = substeps;
+        let mut rods = Rods::new();
+        let wall = world.insert_body(RigidBodyBuilder::fixed());
+        let (ball, _) = world.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(0.0, 0.0, 0.3))
+                .can_sleep(false),
+            ColliderBuilder::ball(0.02).mass(0.1),
+        );
+        let rod = Rod::new(0.3, Section::circle(2e-3), Material::STEEL);
+        rods.insert(
+            &mut world,
+            RodLinkBuilder::clamp(rod, wall, ball)
+                .segments(20)
+                .damping(0.05),
+        )
+        .expect("a clamped rod");
+        for _ in 0..600 {
+            rods.update(&mut world);
+            world.step();
+        }
+        let mut count = 0;
+        for _ in 0..10 {
+            count += allocations(|| {
+                let report = rods.update(&mut world);
+                assert_eq!(report.failed, 0);
+            });
+            world.step();
+        }
+        (count, world.impulse_joints.iter().count())
+    };
+    let (stepped, joints) = run(4);
+    let (springs, spring_joints) = run(1);
+    assert!(
+        joints == 0 && spring_joints > 0,
+        "{joints} and {spring_joints} joints"
+    );
+    assert!(
+        stepped <= springs && stepped <= 10,
+        "{stepped} allocations in ten warm updates, {springs} on the springs"
+    );
+}

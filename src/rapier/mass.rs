@@ -220,12 +220,14 @@ pub(crate) fn refresh<'a>(
 pub(crate) fn cancel_weight(world: &mut PhysicsWorld, link: &RodLink) {
     let g = vector_to_na(world.gravity);
     for p in &link.lumps {
+        // `get_mut` marks a body modified, and the first mark after a step allocates: only
+        // a dynamic body feels user forces
+        if !world.bodies.get(p.body).is_some_and(|b| b.is_dynamic()) {
+            continue;
+        }
         let Some(b) = world.bodies.get_mut(p.body) else {
             continue;
         };
-        if !b.is_dynamic() {
-            continue;
-        }
         let point = pose_to_na(b.position()) * Point3::from(p.com);
         let force = -g * p.mass * f64::from(b.gravity_scale());
         b.add_force_at_point(na_to_vector(&force), na_to_vector(&point.coords), true);

@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use nalgebra::{Isometry3, Vector6};
+use nalgebra::Isometry3;
 use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
 
 use super::builder::IntoRodLink;
@@ -119,9 +119,8 @@ pub struct Rods {
     /// soft enough for them (a = k·w·h² ≤ 1: `docs/coupling.md`, "Rods between jointed
     /// bodies"). Default 32; 0 to disable.
     pub held_sweeps: usize,
-    /// The algorithmic accelerations of the bodies that only rods hold, from their last
-    /// step (`integrate`).
-    pub(crate) accelerations: HashMap<RigidBodyHandle, Vector6<f64>>,
+    /// The bodies that only rods hold: their step's state and buffers (`integrate`).
+    pub(crate) integration: super::integrate::Work,
 }
 
 impl Default for Rods {
@@ -145,7 +144,7 @@ impl Default for Rods {
             max_step_motion: 0.05,
             max_substeps: 16,
             held_sweeps: 32,
-            accelerations: HashMap::new(),
+            integration: super::integrate::Work::default(),
         }
     }
 }

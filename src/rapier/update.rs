@@ -10,7 +10,7 @@ use super::collide;
 use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
 use super::error::StepError;
 use super::integrate;
-use super::link::{Attachment, Coupling, LinkTip, Pending, RodLink};
+use super::link::{Attachment, Coupling, LinkTip, Pending};
 use super::mass;
 use super::parallel;
 use super::problem::{bodies_of, problem_of};
@@ -161,11 +161,11 @@ impl Rods {
         // their own mass; the other links carry theirs by springs. After a failed solve the
         // springs keep their frames (and the bodies their last good wrench), so that they
         // pull the bodies back towards the last good state
-        let mut memory = std::mem::take(&mut self.accelerations);
-        let links: Vec<&RodLink> = self.links().collect();
-        let stepped = integrate::step(world, &links, &mut memory);
-        self.accelerations = memory;
-        for (link, stepped) in self.links_mut().zip(stepped) {
+        integrate::step(world, &self.links, &mut self.integration);
+        let Rods {
+            links, integration, ..
+        } = self;
+        for (link, &stepped) in links.values_mut().zip(&integration.flags) {
             if stepped {
                 spring::release(world, link);
             } else if link.desc.coupling == Coupling::Implicit && link.last_error.is_none() {

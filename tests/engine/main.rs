@@ -22,6 +22,8 @@ mod moving_bodies;
 mod paper_mechanism;
 /// A stiff rod on a light body: implicit coupling bounded and settled, explicit refused.
 mod rapier_coupling;
+/// A body released from a bent rod: it rings, a free pair keeps its momentum.
+mod release;
 /// The paper's glass-fibre rig and the tripod against shooting and virtual work.
 mod spatial_scenes;
 /// Section forces and stresses: the builder, `RodShape`, URDF attributes, `simulate --sections`.

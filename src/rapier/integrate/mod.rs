@@ -41,191 +41,161 @@ mod terms;
 
 use std::collections::HashMap;
 
-use nalgebra::{DMatrix, DVector, Vector3, Vector6};
+use nalgebra::{Matrix6, Vector3, Vector6};
 use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
 
 use super::convert::{na_to_vector, vector_to_na};
+use super::handle::Arena;
 use super::link::RodLink;
 use terms::{stepped_bodies, terms, Body, Terms};
 
 /// ρ∞, the generalised-α rule's spectral radius at infinite frequency.
 const SPECTRAL_RADIUS: f64 = 0.6;
 
+/// What the step keeps between calls: the rule's accelerations of each stepped body, and
+/// buffers, so that a settled step allocates nothing.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Work {
+    memory: HashMap<RigidBodyHandle, Vector6<f64>>,
+    bodies: Vec<Body>,
+    index: HashMap<RigidBodyHandle, usize>,
+    terms: Vec<Option<Terms>>,
+    pub(super) candidates: Vec<RigidBodyHandle>,
+    pub(super) excluded: Vec<RigidBodyHandle>,
+    /// For each link in the arena's order, whether its bodies were stepped here.
+    pub(crate) flags: Vec<bool>,
+}
+
 /// Steps the bodies that only rods hold (see the module docs), after the rods' wrenches at
-/// the step's start have been applied as user loads. `memory` keeps the rule's
-/// accelerations between steps. Returns, for each link in `links`' order, whether its
-/// bodies were stepped here (its springs are then not needed).
-pub(crate) fn step(
-    world: &mut PhysicsWorld,
-    links: &[&RodLink],
-    memory: &mut HashMap<RigidBodyHandle, Vector6<f64>>,
-) -> Vec<bool> {
-    let mut flags = vec![false; links.len()];
+/// the step's start have been applied as user loads; `work.flags` then tells, for each link
+/// in `links`' order, whether its bodies were stepped here (its springs are then not
+/// needed). Each stepped body's rods end on fixed or kinematic bodies, so each body is its
+/// own 6×6 system.
+pub(crate) fn step(world: &mut PhysicsWorld, links: &Arena<RodLink>, work: &mut Work) {
+    work.flags.clear();
+    work.flags.extend(links.values().map(|_| false));
     let substeps = world.integration_parameters.num_solver_iterations;
     if substeps < 2 {
-        memory.clear();
-        return flags;
+        work.memory.clear();
+        return;
     }
     let g = vector_to_na(world.gravity);
-    let mut bodies: Vec<Body> = Vec::new();
-    let mut index: HashMap<RigidBodyHandle, usize> = HashMap::new();
-    for h in stepped_bodies(world, links) {
+    stepped_bodies(world, links, work);
+    work.bodies.clear();
+    work.index.clear();
+    for &h in &work.candidates {
         if let Some(body) = world.bodies.get(h).and_then(|b| Body::of(h, b, &g)) {
-            index.insert(h, bodies.len());
-            bodies.push(body);
+            work.index.insert(h, work.bodies.len());
+            work.bodies.push(body);
         }
     }
-    memory.retain(|h, _| index.contains_key(h));
-    if bodies.is_empty() {
-        return flags;
+    let index = &work.index;
+    work.memory.retain(|h, _| index.contains_key(h));
+    if work.bodies.is_empty() {
+        return;
     }
     let dt = f64::from(world.integration_parameters.dt);
-    let all: Vec<Option<Terms>> = links
-        .iter()
-        .map(|l| terms(world, l, &bodies, &index, dt))
-        .collect();
-    let size = 6 * bodies.len();
-    let (mut stiffness, mut damping) = (DMatrix::zeros(size, size), DMatrix::zeros(size, size));
-    let mut known = DVector::<f64>::zeros(size);
-    let mut load = DVector::<f64>::zeros(size);
-    let mut xi = DVector::<f64>::zeros(size);
-    let mut minv = DMatrix::<f64>::zeros(size, size);
-    for (j, b) in bodies.iter().enumerate() {
-        minv.view_mut((6 * j, 6 * j), (6, 6))
-            .copy_from(&b.inverse_mass);
-        xi.rows_mut(6 * j, 6).copy_from(&b.twist);
-        load.rows_mut(6 * j, 6).copy_from(&b.load);
+    work.terms.clear();
+    for link in links.values() {
+        let t = terms(world, link, &work.bodies, &work.index, dt);
+        work.terms.push(t);
     }
-    for (flag, terms) in flags.iter_mut().zip(&all) {
+    // each body's stiffness, damping, the known motion's force and the damping at the
+    // step's start: the wrench on end e about its centre of mass is −σ_e T_eᵀ(K δ_rel + C ξ_rel)
+    for (flag, terms) in work.flags.iter_mut().zip(&work.terms) {
         let Some(t) = terms else { continue };
         *flag = true;
-        // the wrench on end e about its centre of mass: −σ_e T_eᵀ (K δ_rel + C ξ_rel)
-        let (e, v_rel) = (
-            t.known(),
-            t.ends
-                .iter()
-                .map(|x| x.velocity * x.sign)
-                .sum::<Vector6<f64>>(),
-        );
+        let (e, v_rel) = (t.known(), t.relative_velocity());
         for a in &t.ends {
             let Some(j) = a.slot else { continue };
             let (row_k, row_c) = (
                 a.map.transpose() * t.stiffness,
                 a.map.transpose() * t.damping,
             );
-            for b in &t.ends {
-                if let Some(l) = b.slot {
-                    let s = a.sign * b.sign;
-                    let mut view = stiffness.view_mut((6 * j, 6 * l), (6, 6));
-                    view += row_k * b.map * s;
-                    let mut view = damping.view_mut((6 * j, 6 * l), (6, 6));
-                    view += row_c * b.map * s;
-                }
-            }
-            let mut view = known.rows_mut(6 * j, 6);
-            view -= row_k * e * a.sign;
-            let mut view = load.rows_mut(6 * j, 6);
-            view -= row_c * v_rel * a.sign;
+            let b = &mut work.bodies[j];
+            b.stiffness += row_k * a.map;
+            b.damping += row_c * a.map;
+            b.known -= row_k * e * a.sign;
+            b.load -= row_c * v_rel * a.sign;
         }
     }
     let rho = SPECTRAL_RADIUS;
     let (alpha_m, alpha_f) = ((2.0 * rho - 1.0) / (rho + 1.0), rho / (rho + 1.0));
     let gamma = 0.5 - alpha_m + alpha_f;
     let beta = 0.25 * (1.0 - alpha_m + alpha_f).powi(2);
-    let physical = &minv * &load;
-    let mut a_n = physical.clone();
-    for (j, b) in bodies.iter().enumerate() {
-        if let Some(stored) = memory.get(&b.handle) {
-            a_n.rows_mut(6 * j, 6).copy_from(stored);
-        }
+    for b in work.bodies.iter_mut() {
+        // (1 − α_m)I + (1 − α_f)M⁻¹(βh²K + γhC) a = M⁻¹[F_n − (1 − α_f)(K s − e + h(1 − γ)C a_n)] − α_m a_n
+        let physical = b.inverse_mass * b.load;
+        let a_n = work.memory.get(&b.handle).copied().unwrap_or(physical);
+        let s = b.twist * dt + a_n * ((0.5 - beta) * dt * dt);
+        let rhs = physical
+            - a_n * alpha_m
+            - b.inverse_mass
+                * (b.stiffness * s - b.known + b.damping * a_n * (dt * (1.0 - gamma)))
+                * (1.0 - alpha_f);
+        let system = Matrix6::identity() * (1.0 - alpha_m)
+            + b.inverse_mass
+                * (b.stiffness * (beta * dt * dt) + b.damping * (gamma * dt))
+                * (1.0 - alpha_f);
+        let Some(a) = system
+            .lu()
+            .solve(&rhs)
+            .filter(|a| a.iter().all(|v| v.is_finite()))
+        else {
+            work.memory.clear();
+            work.flags.iter_mut().for_each(|f| *f = false);
+            return;
+        };
+        work.memory.insert(b.handle, a);
+        b.delta = s + a * (beta * dt * dt);
+        b.end = b.twist + (a_n * (1.0 - gamma) + a * gamma) * dt;
     }
-    let s = &xi * dt + &a_n * ((0.5 - beta) * dt * dt);
-    let rhs = &physical
-        - &a_n * alpha_m
-        - &minv
-            * (&stiffness * &s - &known + &damping * &a_n * (dt * (1.0 - gamma)))
-            * (1.0 - alpha_f);
-    let system = DMatrix::<f64>::identity(size, size) * (1.0 - alpha_m)
-        + &minv * (&stiffness * (beta * dt * dt) + &damping * (gamma * dt)) * (1.0 - alpha_f);
-    let a = match system.lu().solve(&rhs) {
-        Some(a) if a.iter().all(|v| v.is_finite()) => a,
-        _ => {
-            memory.clear();
-            return vec![false; links.len()];
-        }
-    };
-    for (j, b) in bodies.iter().enumerate() {
-        memory.insert(b.handle, a.fixed_rows::<6>(6 * j).into_owned());
-    }
-    let mut delta = &s + &a * (beta * dt * dt);
-    let mut end = &xi + (&a_n * (1.0 - gamma) + &a * gamma) * dt;
-    for t in all.iter().flatten() {
+    for t in work.terms.iter().flatten() {
         if let Some((axis, radius)) = t.path {
-            keep_length(t, &bodies, &axis, radius, dt, &mut delta, &mut end);
+            keep_length(t, &mut work.bodies, &axis, radius, dt);
         }
     }
-    hand_over(world, &bodies, &delta, &end, dt, substeps);
-    flags
+    hand_over(world, &work.bodies, dt, substeps);
 }
 
 /// The tip of a rod far stiffer along its chord than across moves on a circle of radius
 /// R: the relative displacement d (lateral part d⊥) shortens the chord by |d⊥|²/2R and the
-/// relative velocity v by d⊥·v⊥/R, shared by the stepped ends in proportion to their
-/// inverse masses.
-fn keep_length(
-    t: &Terms,
-    bodies: &[Body],
-    axis: &Vector3<f64>,
-    radius: f64,
-    dt: f64,
-    delta: &mut DVector<f64>,
-    end: &mut DVector<f64>,
-) {
+/// relative velocity v by d⊥·v⊥/R, taken by the stepped end.
+fn keep_length(t: &Terms, bodies: &mut [Body], axis: &Vector3<f64>, radius: f64, dt: f64) {
+    let Some(end) = t.ends.iter().find(|e| e.slot.is_some()) else {
+        return;
+    };
+    let Some(j) = end.slot else { return };
     let lateral = |x: Vector3<f64>| x - axis * axis.dot(&x);
-    let d = lateral(t.relative(delta, t.known()).fixed_rows::<3>(3).into_owned());
+    let (known, b) = (t.known(), &bodies[j]);
+    let d = lateral(
+        (end.map * b.delta * end.sign + known)
+            .fixed_rows::<3>(3)
+            .into_owned(),
+    );
     let v = lateral(
-        t.relative(end, t.known() / dt)
+        (end.map * b.end * end.sign + known / dt)
             .fixed_rows::<3>(3)
             .into_owned(),
     );
     let (shift, rate) = (-d.norm_squared() / (2.0 * radius), -d.dot(&v) / radius);
-    let stepped: Vec<(usize, f64)> = t
-        .ends
-        .iter()
-        .filter_map(|e| e.slot.map(|j| (j, e.sign)))
-        .collect();
-    let total: f64 = stepped
-        .iter()
-        .map(|(j, _)| bodies[*j].inverse_mass[(3, 3)])
-        .sum();
-    if !(total > 0.0 && shift.is_finite() && rate.is_finite()) {
+    if !(shift.is_finite() && rate.is_finite()) {
         return;
     }
-    for (j, sign) in stepped {
-        let share = bodies[j].inverse_mass[(3, 3)] / total * sign;
-        let mut dl = delta.fixed_rows_mut::<3>(6 * j + 3);
-        dl += axis * (shift * share);
-        let mut vl = end.fixed_rows_mut::<3>(6 * j + 3);
-        vl += axis * (rate * share);
-    }
+    let b = &mut bodies[j];
+    let mut dl = b.delta.fixed_rows_mut::<3>(3);
+    dl += axis * (shift * end.sign);
+    let mut vl = b.end.fixed_rows_mut::<3>(3);
+    vl += axis * (rate * end.sign);
 }
 
 /// Gives each stepped body the start twist ξ₀ and the held load with which rapier's
 /// substeps end at (Δ, V) (module docs).
-fn hand_over(
-    world: &mut PhysicsWorld,
-    bodies: &[Body],
-    delta: &DVector<f64>,
-    end: &DVector<f64>,
-    dt: f64,
-    substeps: usize,
-) {
+fn hand_over(world: &mut PhysicsWorld, bodies: &[Body], dt: f64, substeps: usize) {
     let c = (substeps as f64 + 1.0) / (2.0 * substeps as f64);
-    for (j, b) in bodies.iter().enumerate() {
-        let d = delta.fixed_rows::<6>(6 * j).into_owned();
-        let v = end.fixed_rows::<6>(6 * j).into_owned();
-        let start = (d / dt - v * c) / (1.0 - c);
-        let acceleration = (v - start) / dt;
+    for b in bodies {
+        let start = (b.delta / dt - b.end * c) / (1.0 - c);
+        let acceleration = (b.end - start) / dt;
         let torque = b.inertia * acceleration.fixed_rows::<3>(0);
         let force = (acceleration.fixed_rows::<3>(3) - b.gravity) * b.mass;
         if let Some(rb) = world.bodies.get_mut(b.handle) {

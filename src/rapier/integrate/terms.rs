@@ -4,12 +4,14 @@
 
 use std::collections::HashMap;
 
-use nalgebra::{DVector, Matrix3, Matrix6, Point3, Rotation3, SymmetricEigen, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Point3, Rotation3, SymmetricEigen, Vector3, Vector6};
 use rapier3d::prelude::{PhysicsWorld, RigidBody, RigidBodyHandle, RigidBodyType};
 
 use super::super::convert::{pose_to_na, rotation_to_na, vector_to_na};
+use super::super::handle::Arena;
 use super::super::link::{Coupling, LinkTip, RodLink};
 use super::super::spring::held_by_joints;
+use super::Work;
 use crate::math::so3::hat;
 
 /// A translational stiffness this many times the next one is the rod's axial direction.
@@ -31,6 +33,7 @@ fn six(angular: Vector3<f64>, linear: Vector3<f64>) -> Vector6<f64> {
 }
 
 /// One body that only rods hold.
+#[derive(Clone, Debug)]
 pub(super) struct Body {
     pub(super) handle: RigidBodyHandle,
     pub(super) com: Vector3<f64>,
@@ -40,6 +43,14 @@ pub(super) struct Body {
     pub(super) inertia: Matrix3<f64>,
     pub(super) gravity: Vector3<f64>,
     pub(super) load: Vector6<f64>,
+    /// Σ TᵀKT and Σ TᵀCT over the body's rods.
+    pub(super) stiffness: Matrix6<f64>,
+    pub(super) damping: Matrix6<f64>,
+    /// −Σ σ TᵀK e over the body's rods: what the known motion adds to F_{n+1}.
+    pub(super) known: Vector6<f64>,
+    /// The step's result: Δ and V.
+    pub(super) delta: Vector6<f64>,
+    pub(super) end: Vector6<f64>,
 }
 
 impl Body {
@@ -77,11 +88,17 @@ impl Body {
             inertia,
             gravity,
             load,
+            stiffness: Matrix6::zeros(),
+            damping: Matrix6::zeros(),
+            known: Vector6::zeros(),
+            delta: Vector6::zeros(),
+            end: Vector6::zeros(),
         })
     }
 }
 
 /// One end of a rod, at the rod's tip point p.
+#[derive(Clone, Debug)]
 pub(super) struct End {
     /// The body's place among the stepped bodies, `None` for a fixed or kinematic end.
     pub(super) slot: Option<usize>,
@@ -98,6 +115,7 @@ pub(super) struct End {
 }
 
 /// A rod between stepped bodies (or one stepped body and a fixed or kinematic one).
+#[derive(Clone, Debug)]
 pub(super) struct Terms {
     pub(super) ends: [End; 2],
     pub(super) stiffness: Matrix6<f64>,
@@ -112,15 +130,9 @@ impl Terms {
         self.ends.iter().map(|e| e.motion * e.sign).sum()
     }
 
-    /// Σ σ T x_j over the stepped ends, plus `plus`: the ends' relative twist at p.
-    pub(super) fn relative(&self, x: &DVector<f64>, plus: Vector6<f64>) -> Vector6<f64> {
-        let mut sum = plus;
-        for e in &self.ends {
-            if let Some(j) = e.slot {
-                sum += e.map * x.fixed_rows::<6>(6 * j) * e.sign;
-            }
-        }
-        sum
+    /// ξ_rel = Σ σ T ξ over both ends, at the step's start.
+    pub(super) fn relative_velocity(&self) -> Vector6<f64> {
+        self.ends.iter().map(|e| e.velocity * e.sign).sum()
     }
 }
 
@@ -163,10 +175,11 @@ fn axial_path(
 /// dynamic body (and so on, across rods): a rod between two stepped bodies released from a
 /// bent shape was measured to blow up within three steps, so only rods from fixed or
 /// kinematic bodies are stepped here for now.
-pub(super) fn stepped_bodies(world: &PhysicsWorld, links: &[&RodLink]) -> Vec<RigidBodyHandle> {
-    let mut excluded: Vec<RigidBodyHandle> = Vec::new();
-    let mut candidates: Vec<RigidBodyHandle> = Vec::new();
-    for link in links {
+pub(super) fn stepped_bodies(world: &PhysicsWorld, links: &Arena<RodLink>, work: &mut Work) {
+    let (candidates, excluded) = (&mut work.candidates, &mut work.excluded);
+    candidates.clear();
+    excluded.clear();
+    for link in links.values() {
         let ok = eligible(link);
         for h in [Some(link.desc.base.body), link.desc.tip.body()]
             .into_iter()
@@ -190,22 +203,14 @@ pub(super) fn stepped_bodies(world: &PhysicsWorld, links: &[&RodLink]) -> Vec<Ri
         }
     }
     let dynamic = |h: &RigidBodyHandle| world.bodies.get(*h).is_some_and(|b| b.is_dynamic());
-    loop {
-        let stepped = |h: &RigidBodyHandle| candidates.contains(h) && !excluded.contains(h);
-        let more: Vec<RigidBodyHandle> = links
-            .iter()
-            .filter_map(|l| ends(l))
-            .flat_map(|[a, b]| [(a, b), (b, a)])
-            .filter(|(h, other)| stepped(h) && dynamic(other))
-            .map(|(h, _)| h)
-            .collect();
-        if more.is_empty() {
-            break;
+    for [a, b] in links.values().filter_map(ends) {
+        for (h, other) in [(a, b), (b, a)] {
+            if candidates.contains(&h) && dynamic(&other) && !excluded.contains(&h) {
+                excluded.push(h);
+            }
         }
-        excluded.extend(more);
     }
     candidates.retain(|h| !excluded.contains(h));
-    candidates
 }
 
 /// A link's terms over the step, or `None` when neither end is stepped.
