@@ -57,7 +57,9 @@ fn shot_tip(world: &PhysicsWorld, rods: &Rods, scene: &UrdfScene) -> Option<Vect
     let base = pose_to_na(world.bodies.get(link.desc.base.body)?.position())
         * link.desc.base.body_from_frame;
     let g = vector_to_na(world.gravity);
-    let payload = f64::from(world.bodies[scene.links["payload"]].mass());
+    // the payload's own mass: rapier's includes the half rod lumped into it, whose weight
+    // the rod carries
+    let payload = rods.own_mass(world, scene.links["payload"])?.0;
     let (ei_x, ei_y, gj) = (
         rod.bending_stiffness_x(),
         rod.bending_stiffness_y(),
@@ -133,8 +135,10 @@ fn run(
     }
     let payload = vector_to_na(world.bodies[scene.links["payload"]].translation());
     let bounded = payload.iter().all(|v| v.is_finite()) && payload.norm() < 10.0;
-    let weight =
-        vector_to_na(world.gravity) * f64::from(world.bodies[scene.links["payload"]].mass());
+    let weight = vector_to_na(world.gravity)
+        * rods
+            .own_mass(&world, scene.links["payload"])
+            .map_or(f64::NAN, |m| m.0);
     let solution = rods.by_name("forearm").and_then(|l| l.solution());
     let tip = solution.map(|s| s.tip.translation.vector);
     let (tip_error, force_error) = if flexible {

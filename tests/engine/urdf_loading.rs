@@ -380,3 +380,29 @@ mod errors;
 /// `rodchain simulate` on the shipped robots.
 #[path = "urdf_loading/simulate.rs"]
 mod simulate;
+
+/// `damping` on `<rodchain:flexible>` is the rod's Kelvin–Voigt retardation time τ (s): it
+/// reaches the link as read (default 0: no dissipation), and a negative one is refused with
+/// a message that names the attribute.
+#[test]
+fn the_rods_declared_damping_is_read_and_a_negative_one_refused() {
+    let flexible = |extra: &str| {
+        format!(
+            r#"<rodchain:flexible link="rod" youngs_modulus="200e9" shear_modulus="80e9" weight="false" {extra}/>"#
+        )
+    };
+    let damping = |text: &str| {
+        let (_, rods, scene) = load_text(text).unwrap_or_else(|e| panic!("{e}"));
+        rods.get(scene.rods["rod"]).expect("the rod").desc.damping
+    };
+    assert_eq!(damping(&arm_urdf(&flexible(""), "fixed", CYLINDER)), 0.0);
+    assert_eq!(
+        damping(&arm_urdf(&flexible(r#"damping="0.02""#), "fixed", CYLINDER)),
+        0.02
+    );
+    let error = load_text(&arm_urdf(&flexible(r#"damping="-1""#), "fixed", CYLINDER))
+        .err()
+        .expect("a negative damping is refused")
+        .to_string();
+    assert!(error.contains("damping"), "{error}");
+}
