@@ -40,6 +40,7 @@ use rapier3d::prelude::{
     MassProperties, PhysicsWorld, RigidBody, RigidBodyAdditionalMassProps, RigidBodyHandle,
 };
 
+use super::substeps::velocity_at;
 use super::convert::{na_to_vector, pose_to_na, vector_to_na};
 use super::link::{LinkTip, RodLink, RodLinkDesc};
 use crate::rod::Rod;
@@ -302,12 +303,6 @@ impl RodLink {
     }
 }
 
-/// A body's velocity at the world point `p` and its angular velocity, f64.
-fn velocity_at(b: &RigidBody, p: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let w = vector_to_na(b.angvel());
-    let v = vector_to_na(b.linvel()) + w.cross(&(p - vector_to_na(b.center_of_mass())));
-    (v, w)
-}
 
 /// Updates the link's [`QuasiStatic`] from the bodies' velocities now; `dt` the time step
 /// since the last update.

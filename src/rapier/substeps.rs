@@ -21,7 +21,7 @@ use super::convert::{pose_to_na, vector_to_na};
 use super::link::{LinkTip, RodLink};
 
 /// A body's velocity at the world point `p` and its angular velocity, f64.
-fn velocity_at(b: &RigidBody, p: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+pub(crate) fn velocity_at(b: &RigidBody, p: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     let w = vector_to_na(b.angvel());
     let v = vector_to_na(b.linvel()) + w.cross(&(p - vector_to_na(b.center_of_mass())));
     (v, w)
