@@ -40,9 +40,9 @@ use rapier3d::prelude::{
     MassProperties, PhysicsWorld, RigidBody, RigidBodyAdditionalMassProps, RigidBodyHandle,
 };
 
-use super::substeps::velocity_at;
 use super::convert::{na_to_vector, pose_to_na, vector_to_na};
 use super::link::{LinkTip, RodLink, RodLinkDesc};
+use super::substeps::velocity_at;
 use crate::rod::Rod;
 
 /// Part of a rod's mass carried by one body: its mass \[kg\], centre of mass in the body's
@@ -302,7 +302,6 @@ impl RodLink {
         beta_l * beta_l * (ei / (mu * length.powi(4))).sqrt()
     }
 }
-
 
 /// Updates the link's [`QuasiStatic`] from the bodies' velocities now; `dt` the time step
 /// since the last update.
