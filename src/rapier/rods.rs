@@ -94,8 +94,10 @@ pub struct Rods {
     /// `max_total_iterations` and `max_warm_iterations` are set from the budgets below).
     pub params: SolveParams,
     /// Damping ratio ζ of the implicit springs (relative to critical for the two bodies'
-    /// series mass or rotational inertia at the anchor). Default 0.1: a little structural
-    /// damping so that quasi-static scenes settle.
+    /// series mass or rotational inertia at the anchor), for the links that keep springs (a
+    /// rod ending on a body that joints hold, or between two free bodies). Default 0.1. A
+    /// body that only rods hold from fixed or kinematic bodies is stepped without springs
+    /// and feels only the rods' declared damping (`RodLinkDesc::damping`).
     pub damping_ratio: f64,
     /// Newton iterations a rod may spend in one step (warm from its last state, along the
     /// way from the last poses to the new ones), per `max_step_motion` its ends moved since
