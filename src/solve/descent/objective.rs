@@ -16,7 +16,7 @@
 use nalgebra::{DVector, Matrix3, UnitQuaternion, Vector3, Vector6};
 
 use super::super::energy::{
-    add_rotation_block, assemble_hessian, body_coordinates, joint, potential_energy, tip_jacobian,
+    add_rotation_block, body_coordinates, joint, potential_energy, tip_jacobian,
 };
 use super::super::loads::Loads;
 use super::super::report::State;
@@ -243,14 +243,7 @@ impl Objective {
         jacobian: &mut Vec<nalgebra::SMatrix<f64, 6, D>>,
     ) {
         let ev = &point.ev;
-        assemble_hessian::<D>(
-            &ev.chain,
-            &ev.kin,
-            &ev.stiffness,
-            &ev.load_state,
-            q,
-            &mut h.tri,
-        );
+        ev.assemble_hessian::<D>(q, &mut h.tri);
         let Some(spring) = &self.spring else {
             h.set_low_rank(0, q.len(), [0.0; 3]);
             self.restrict_hessian::<D>(h, &ev.stiffness);

@@ -16,7 +16,7 @@ pub(crate) use branch::{seek_stable_branch, AMPLITUDES, FLIP_AMPLITUDES};
 use nalgebra::{DVector, Vector3};
 
 use super::block_tridiagonal::BlockTridiagonal;
-use super::energy::{assemble_hessian, tip_jacobian, with_block_size};
+use super::energy::{tip_jacobian, with_block_size};
 use super::params::SolveParams;
 use super::report::{Stability, State};
 use super::system::{Kind, System};
@@ -251,14 +251,7 @@ const POLISH_ITERATIONS: usize = 8;
 fn reduced_at<const D: usize>(system: &System, x: &State) -> (Reduced<D>, f64) {
     let ev = system.eval(x, 1.0);
     let mut hessian = BlockTridiagonal::<D>::zeros(system.segments);
-    assemble_hessian::<D>(
-        &ev.chain,
-        &ev.kin,
-        &ev.stiffness,
-        &ev.load_state,
-        &x.q,
-        &mut hessian,
-    );
+    ev.assemble_hessian::<D>(&x.q, &mut hessian);
     let scale = hessian
         .diagonal
         .iter()

@@ -38,9 +38,7 @@
 use nalgebra::{DVector, Matrix3, Matrix6, SMatrix, SVector, Vector3, Vector6};
 
 use super::super::block_tridiagonal::{BlockTridiagonal, Factor};
-use super::super::energy::{
-    assemble_hessian, body_coordinates, body_gradient, tip_jacobian, with_block_size,
-};
+use super::super::energy::{body_coordinates, body_gradient, tip_jacobian, with_block_size};
 use super::super::loads::point_velocity_map;
 use super::super::params::LinearSolver;
 use super::super::report::State;
@@ -111,14 +109,7 @@ impl System {
     fn body_border<const D: usize>(&self, x: &State, ev: &Eval) -> Option<BodyBorder<D>> {
         let (n, size) = (self.segments, x.q.len());
         let mut h = BlockTridiagonal::<D>::zeros(n);
-        assemble_hessian::<D>(
-            &ev.chain,
-            &ev.kin,
-            &ev.stiffness,
-            &ev.load_state,
-            &x.q,
-            &mut h,
-        );
+        ev.assemble_hessian::<D>(&x.q, &mut h);
         let mut factor = Factor::<D>::default();
         if !h.factor_into(0.0, None, &mut factor) {
             return None;
@@ -273,14 +264,7 @@ impl System {
     fn body_kkt_blocks<const D: usize>(&self, x: &State, ev: &Eval) -> DenseKkt {
         let size = x.q.len();
         let mut h = BlockTridiagonal::<D>::zeros(self.segments);
-        assemble_hessian::<D>(
-            &ev.chain,
-            &ev.kin,
-            &ev.stiffness,
-            &ev.load_state,
-            &x.q,
-            &mut h,
-        );
+        ev.assemble_hessian::<D>(&x.q, &mut h);
         let twist = tip_twist::<D>(x, ev);
         let couple = Couple::new(self, x, ev, &twist);
         let mut hessian = h.to_dense();

@@ -98,6 +98,23 @@ impl Default for Eval {
 }
 
 impl Eval {
+    /// The energy Hessian in body coordinates at this evaluation, block tridiagonal
+    /// (`energy::assemble`, `docs/solver.md` §2), into `out`.
+    pub(crate) fn assemble_hessian<const D: usize>(
+        &self,
+        q: &DVector<f64>,
+        out: &mut super::super::block_tridiagonal::BlockTridiagonal<D>,
+    ) {
+        super::super::energy::assemble_hessian::<D>(
+            &self.chain,
+            &self.kin,
+            &self.stiffness,
+            &self.load_state,
+            q,
+            out,
+        );
+    }
+
     /// Adds a constant spatial wrench w (about B's origin) on the tip to an evaluation of a
     /// load problem (no constraint rows): τ_i −= ξ′_iᵀw, the loads, the scaled residual and
     /// its rounding floor follow. (The continuation spring of energy descent is such a
