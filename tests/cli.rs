@@ -18,6 +18,9 @@ mod obstacles;
 mod rejections;
 #[path = "cli/sections.rs"]
 mod sections;
+#[cfg(feature = "urdf")]
+#[path = "cli/urdf_sections.rs"]
+mod urdf_sections;
 
 /// One run of the binary.
 struct Run {

@@ -27,6 +27,17 @@ pub enum LinkError {
         /// The largest k·dt²/m.
         ratio: f64,
     },
+    /// The section shape for stresses ([`RodLinkDesc::stress`](super::RodLinkDesc::stress))
+    /// has a dimension that is not valid, or the allowable stress is not a positive number.
+    #[error("rod link `{link}`: section `{parameter}` {message}")]
+    Section {
+        /// The link's name.
+        link: String,
+        /// The shape's parameter (`radius`, `semi_y`, `points`, …) or `allowable_stress`.
+        parameter: &'static str,
+        /// What is wrong with it.
+        message: String,
+    },
     /// The initial solve failed (choosing n from a tolerance solves the rod once).
     #[error("rod link `{link}`: {source}")]
     Solve {

@@ -158,8 +158,9 @@ impl Rods {
     }
 
     /// Inserts a rod link (a [`RodLinkBuilder`](super::RodLinkBuilder) or a plain
-    /// [`RodLinkDesc`]): checks the bodies and the coupling, resolves the model (unset: the
-    /// least a spatial rod with this tip needs, [`ElementModel::least`]), a guide's starting
+    /// [`RodLinkDesc`]): checks the bodies, the section shape and the coupling, resolves
+    /// the model (unset: the least a spatial rod with this tip needs,
+    /// [`ElementModel::least`]), a guide's starting
     /// effective length (the distance from the base to the guide, at most the total length)
     /// and n (solving once when n comes from a tolerance).
     ///
@@ -176,6 +177,22 @@ impl Rods {
         let mut desc = link.into_desc(world, self.inserted);
         if self.names.contains_key(&desc.name) {
             return Err(LinkError::DuplicateName(desc.name));
+        }
+        if let Some(model) = &desc.stress {
+            let allowable = match model.allowable_stress {
+                Some(a) if !(a.is_finite() && a > 0.0) => Err((
+                    "allowable_stress",
+                    format!("must be a positive finite number [Pa], got {a}"),
+                )),
+                _ => Ok(()),
+            };
+            if let Err((parameter, message)) = model.shape.check().and(allowable) {
+                return Err(LinkError::Section {
+                    link: desc.name.clone(),
+                    parameter,
+                    message,
+                });
+            }
         }
         for (body, end) in bodies_of(&desc) {
             if world.bodies.get(body).is_none() {

@@ -193,3 +193,67 @@ fn simulate_sections_records_and_the_summary_names_the_rod_that_exceeded_its_all
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A weightless cantilever built with `shape`, its free tip under a dead moment M about W's
+/// x (the section's principal x axis: it bends in the y–z plane, M_x = M at every
+/// section), after one step; or the insertion's error.
+fn bent_by_a_moment(shape: SectionShape, moment: f64) -> Result<(f64, Option<f64>), String> {
+    let mut world = PhysicsWorld {
+        gravity: Vector::ZERO,
+        ..PhysicsWorld::default()
+    };
+    let wall = world.insert_body(RigidBodyBuilder::fixed());
+    let rod = Rod::new(0.3, Section::circle(1e-3), Material::STEEL);
+    let builder = RodLinkBuilder::free(rod, wall)
+        .weight(false)
+        .load(Vector::ZERO, Vector::new(moment as f32, 0.0, 0.0), LoadFrame::World)
+        .section_shape(shape)
+        .allowable_stress(300e6)
+        .segments(20);
+    let mut rods = Rods::new();
+    let handle = rods
+        .insert(&mut world, builder)
+        .map_err(|e| e.to_string())?;
+    rods.step(&mut world);
+    let link = rods.get(handle).expect("the link");
+    let peak = link.stress().expect("a shape");
+    Ok((peak.stress.von_mises, link.utilisation()))
+}
+
+#[test]
+fn the_builder_takes_ellipses_and_general_sections_with_their_points() {
+    // pure bending: σ = M y/I_xx, largest at the farthest point from the x axis, at every n
+    // (the moment is the load's at every section), so only rounding separates them
+    let m = f64::from(0.01f32);
+    let (a, b) = (1.2e-3, 0.8e-3);
+    let ellipse = SectionShape::Ellipse {
+        semi_x: a,
+        semi_y: b,
+    };
+    let ixx = std::f64::consts::PI * a * b.powi(3) / 4.0;
+    let (vm, u) = bent_by_a_moment(ellipse, m).expect("inserted");
+    let exact = m * b / ixx;
+    assert!((vm - exact).abs() < 1e-9 * exact, "σ_vM {vm:e}, M b/I {exact:e}");
+    assert!(u.is_some_and(|u| (u - exact / 300e6).abs() < 1e-12));
+    let section = Section::general(2.5e-6, 4e-13, 6e-13, 5e-13);
+    let general = SectionShape::General {
+        section,
+        points: vec![[1e-3, 0.0], [5e-4, -6e-4], [0.0, 8e-4]],
+    };
+    let (vm, _) = bent_by_a_moment(general, m).expect("inserted");
+    let exact = m * 8e-4 / 4e-13;
+    assert!((vm - exact).abs() < 1e-9 * exact, "σ_vM {vm:e}, M y/I {exact:e}");
+    // a shape the case format would reject is rejected at insertion, naming its parameter
+    let flat = SectionShape::Ellipse {
+        semi_x: 1e-3,
+        semi_y: -1.0,
+    };
+    let error = bent_by_a_moment(flat, m).expect_err("rejected");
+    assert!(error.contains("semi_y"), "{error}");
+    let nan = SectionShape::General {
+        section,
+        points: vec![[f64::NAN, 0.0]],
+    };
+    let error = bent_by_a_moment(nan, m).expect_err("rejected");
+    assert!(error.contains("points"), "{error}");
+}

@@ -42,8 +42,10 @@ pub struct FlexibleLink {
     /// `<rodchain:section>`; `None`: a solid circle of the link's `<cylinder radius>`.
     pub section: Option<Section>,
     /// The shape `<rodchain:section>` names (`radius`: a circle, with `inner_radius` a
-    /// tube; `width` and `height`: a rectangle), for stresses; `None` for its `area`, `ixx`,
-    /// `iyy`, `izz` form (and without it: the `<cylinder>`'s circle).
+    /// tube; `width` and `height`: a rectangle; `semi_x` and `semi_y`: an ellipse; `area`,
+    /// `ixx`, `iyy`, `izz` with `points`: a general section), for stresses; `None` for the
+    /// `area`, `ixx`, `iyy`, `izz` form without `points` (and without a `<rodchain:section>`:
+    /// the `<cylinder>`'s circle).
     pub section_shape: Option<SectionShape>,
     /// `allowable_stress` (Pa): the rod's utilisation is its largest von Mises stress over it.
     pub allowable_stress: Option<f64>,
@@ -180,50 +182,56 @@ pub(crate) fn read(e: &Element<'_, '_>) -> Result<FlexibleLink, UrdfError> {
 }
 
 fn section(e: &Element<'_, '_>) -> Result<(Section, Option<SectionShape>), UrdfError> {
-    let shapes = ["radius", "inner_radius", "width", "height"];
-    e.check_attributes(&[
+    let shapes = [
         "radius",
         "inner_radius",
         "width",
         "height",
-        "area",
-        "ixx",
-        "iyy",
-        "izz",
-    ])?;
+        "semi_x",
+        "semi_y",
+    ];
     let general = ["area", "ixx", "iyy", "izz"];
+    let mut allowed = shapes.to_vec();
+    allowed.extend(general);
+    allowed.push("points");
+    e.check_attributes(&allowed)?;
     let given = |names: &[&'static str]| names.iter().copied().find(|g| e.text(g).is_some());
     let (radius, inner) = (e.positive("radius")?, e.non_negative("inner_radius")?);
     let (width, height) = (e.positive("width")?, e.positive("height")?);
-    let shape = match (radius, inner, width, height) {
-        (Some(r), None, None, None) => Some(SectionShape::Circle { radius: r }),
-        (Some(r), Some(i), None, None) if i < r => Some(SectionShape::Tube {
+    let (semi_x, semi_y) = (e.positive("semi_x")?, e.positive("semi_y")?);
+    let shape = match (radius, inner, width, height, semi_x, semi_y) {
+        (Some(r), None, None, None, None, None) => Some(SectionShape::Circle { radius: r }),
+        (Some(r), Some(i), None, None, None, None) if i < r => Some(SectionShape::Tube {
             outer_radius: r,
             inner_radius: i,
         }),
-        (Some(r), Some(i), None, None) => {
+        (Some(r), Some(i), None, None, None, None) => {
             return Err(e.error(
                 Some("inner_radius"),
                 format!("must be below `radius` = {r} m (a tube), got {i}"),
             ))
         }
-        (None, None, Some(w), Some(h)) => Some(SectionShape::Rectangle {
+        (None, None, Some(w), Some(h), None, None) => Some(SectionShape::Rectangle {
             width: w,
             height: h,
         }),
-        (None, None, None, None) => None,
+        (None, None, None, None, Some(a), Some(b)) => Some(SectionShape::Ellipse {
+            semi_x: a,
+            semi_y: b,
+        }),
+        (None, None, None, None, None, None) => None,
         _ => {
             return Err(e.error(
                 given(&shapes),
-                "give `radius` (a circle), `radius` and `inner_radius` (a tube), `width` and `height` (a rectangle), or `area`, `ixx`, `iyy` and `izz`",
+                "give `radius` (a circle), `radius` and `inner_radius` (a tube), `width` and `height` (a rectangle), `semi_x` and `semi_y` (an ellipse), or `area`, `ixx`, `iyy` and `izz` (with `points` for stresses)",
             ))
         }
     };
     if let Some(shape) = shape {
-        if let Some(g) = given(&general) {
+        if let Some(g) = given(&general).or(given(&["points"])) {
             return Err(e.error(
                 Some(g),
-                "give either a shape (`radius`, `inner_radius`, `width`, `height`) or `area`, `ixx`, `iyy` and `izz`, not both",
+                "give either a shape (`radius`, `inner_radius`, `width`, `height`, `semi_x`, `semi_y`) or `area`, `ixx`, `iyy` and `izz` (and `points`), not both",
             ));
         }
         return Ok((shape.section(), Some(shape)));
@@ -233,11 +241,44 @@ fn section(e: &Element<'_, '_>) -> Result<(Section, Option<SectionShape>), UrdfE
         *value = e.positive(name)?.ok_or_else(|| {
             e.error(
                 Some(name),
-                "is required (give `radius`, or all of `area` (m²), `ixx`, `iyy` and `izz` (m⁴))",
+                "is required (give a shape such as `radius`, or all of `area` (m²), `ixx`, `iyy` and `izz` (m⁴))",
             )
         })?;
     }
-    Ok((Section::general(v[0], v[1], v[2], v[3]), None))
+    let section = Section::general(v[0], v[1], v[2], v[3]);
+    Ok(match points(e)? {
+        Some(points) => (section, Some(SectionShape::General { section, points })),
+        None => (section, None),
+    })
+}
+
+/// `points="x₁ y₁ x₂ y₂ …"`: a general section's recovery points (m), in its principal axes.
+fn points(e: &Element<'_, '_>) -> Result<Option<Vec<[f64; 2]>>, UrdfError> {
+    let Some(text) = e.text("points") else {
+        return Ok(None);
+    };
+    let values = text
+        .split(|c: char| c.is_whitespace() || c == ',')
+        .filter(|s| !s.is_empty())
+        .map(|s| {
+            s.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
+                e.error(
+                    Some("points"),
+                    format!("`{s}` is not a finite number (expected `x₁ y₁ x₂ y₂ …` in m)"),
+                )
+            })
+        })
+        .collect::<Result<Vec<f64>, _>>()?;
+    if values.is_empty() || values.len() % 2 != 0 {
+        return Err(e.error(
+            Some("points"),
+            format!(
+                "expected pairs `x₁ y₁ x₂ y₂ …` (m), got {} numbers",
+                values.len()
+            ),
+        ));
+    }
+    Ok(Some(values.chunks(2).map(|p| [p[0], p[1]]).collect()))
 }
 
 fn tip(e: &Element<'_, '_>) -> Result<Tip, UrdfError> {

@@ -139,7 +139,7 @@ pub(crate) fn rod_of(
 
 /// The stress model of `f`'s rod: its `<rodchain:section>`'s shape, or the circle of the
 /// `<cylinder>` the section came from, with `allowable_stress`; `None` for a section given
-/// by its properties (then `allowable_stress` is an error).
+/// by its properties without `points` (then `allowable_stress` is an error).
 pub(crate) fn stress_of(
     f: &FlexibleLink,
     rod: &Rod,
@@ -156,7 +156,7 @@ pub(crate) fn stress_of(
     match (shape, f.allowable_stress) {
         (None, Some(_)) => Err(err(
             Some("allowable_stress"),
-            "needs the section's stresses: give <rodchain:section> a shape (`radius`, `inner_radius`, `width`, `height`) instead of `area`, `ixx`, `iyy`, `izz`".into(),
+            "needs the section's stresses: give <rodchain:section> a shape (`radius`, `inner_radius`, `width`, `height`, `semi_x`, `semi_y`), or `points` with its `area`, `ixx`, `iyy`, `izz`".into(),
         )),
         (shape, allowable) => Ok(shape.map(|s| StressModel::new(s, allowable))),
     }
