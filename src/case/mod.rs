@@ -9,7 +9,8 @@
 //!    checked, errors naming the field;
 //! 3. [`run::solve_case`]: [`ValidCase`] → [`Outcome`] (timed; non-finite results are
 //!    failures);
-//! 4. [`output::CaseOutput::of`]: [`Outcome`] → the output object.
+//! 4. [`output::CaseOutput::of`]: [`Outcome`] → the output object (and, on request,
+//!    [`section_picture::draw_case`]: its picture coloured by the stresses).
 //!
 //! Failures of steps 1–2 are [`CaseError`] (status `invalid`); of step 3,
 //! [`crate::solve::SolveError`] with its [`crate::solve::SolveError::status`].
@@ -23,6 +24,7 @@ pub mod output;
 pub mod run;
 pub mod section_input;
 pub mod section_output;
+pub mod section_picture;
 pub mod validate;
 
 pub use error::CaseError;

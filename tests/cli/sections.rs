@@ -145,3 +145,77 @@ fn bad_shapes_and_allowable_stresses_are_rejected_naming_their_field() {
         );
     }
 }
+
+/// The 4-px polylines of an SVG (the rod's elements), their stroke colours in order.
+fn element_strokes(svg: &str) -> Vec<String> {
+    svg.split("<polyline")
+        .skip(1)
+        .filter(|p| p.contains(r#"stroke-width="4""#))
+        .map(|p| {
+            let at = p.find(r#"stroke=""#).expect("a stroke") + 8;
+            p[at..at + 7].to_string()
+        })
+        .collect()
+}
+
+#[test]
+fn svg_draws_each_element_in_the_colour_of_its_stress_and_leaves_the_json_alone() {
+    use rodchain::case::section_picture::StressScale;
+    let dir = std::env::temp_dir().join(format!("rodchain-svg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let file = dir.join("case.svg");
+    let path = file.to_str().expect("UTF-8");
+    // an allowable below the clamp's stress: the clamp's elements exceed it
+    let c = case(
+        json!({ "ellipse": { "semi_x": 1.2e-3, "semi_y": 0.8e-3 } }),
+        json!({ "allowable_stress": 4e6 }),
+    );
+    let plain = super::rodchain(&["-"], Some(&c.to_string()));
+    let drawn = super::rodchain(&["-", "--svg", path], Some(&c.to_string()));
+    let (mut a, mut b) = (converged(&plain).clone(), converged(&drawn).clone());
+    a["solve_seconds"] = Value::Null;
+    b["solve_seconds"] = Value::Null;
+    assert_eq!(a, b, "--svg changes nothing on stdout");
+    let svg = std::fs::read_to_string(&file).expect("the picture is written");
+    // each view draws the 40 elements, each in the scale's colour of its centre section's
+    // von Mises stress (sections 1..=n) as the JSON reports it
+    let stress = &b["stress"];
+    let peak = stress["max_von_mises"].as_f64().expect("a peak");
+    let scale = StressScale::new(peak, Some(4e6));
+    let expected: Vec<String> = b["sections"].as_array().expect("sections")[1..41]
+        .iter()
+        .map(|s| {
+            let c = scale.colour(s["von_mises"].as_f64().expect("σ_vM"));
+            format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+        })
+        .collect();
+    let strokes = element_strokes(&svg);
+    assert_eq!(strokes.len(), 80, "two views of 40 elements");
+    assert_eq!(strokes[..40], expected[..]);
+    assert_eq!(strokes[40..], expected[..]);
+    // past the allowable the clamp's element is a dark red, the unloaded tip's blue
+    let rgb = |h: &str| [1, 3, 5].map(|i| u16::from_str_radix(&h[i..i + 2], 16).expect("hex"));
+    let (clamp, tip) = (rgb(&strokes[0]), rgb(&strokes[39]));
+    assert!(clamp[0] > 2 * clamp[1].max(clamp[2]), "clamp {clamp:?}");
+    assert!(tip[2] > 2 * tip[0].max(tip[1]), "tip {tip:?}");
+    let u = stress["utilisation"].as_f64().expect("a utilisation");
+    assert!(
+        u > 1.0 && svg.contains(&format!("utilisation {u:.3}")),
+        "{u}"
+    );
+    assert!(svg.contains(&format!("{:.4} MPa", peak * 1e-6)));
+    // no solution: no picture, and the exit code stays the solve's; an unwritable file: 1
+    std::fs::remove_file(&file).ok();
+    let bad = case(json!({ "circle": { "radius": -1.0 } }), json!({}));
+    let run = super::rodchain(&["-", "--svg", path], Some(&bad.to_string()));
+    assert_eq!(run.code, 2);
+    assert!(!file.exists(), "no picture of an invalid case");
+    let nowhere = dir.join("missing-dir").join("case.svg");
+    let run = super::rodchain(
+        &["-", "--svg", nowhere.to_str().expect("UTF-8")],
+        Some(&c.to_string()),
+    );
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    assert!(run.stderr.contains("missing-dir"), "{}", run.stderr);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -85,12 +85,23 @@ fn same_stresses(rod: &Value, out: &Value) {
             x["von_mises"].as_f64().expect("σ_vM"),
             y["von_mises"].as_f64().expect("σ_vM"),
         );
-        assert!((x - y).abs() < 1e-6 * peak, "σ_vM {x:e} (URDF) vs {y:e} (case)");
+        assert!(
+            (x - y).abs() < 1e-6 * peak,
+            "σ_vM {x:e} (URDF) vs {y:e} (case)"
+        );
     }
     let (p, q) = (&rod["stress"], &out["stress"]);
-    for key in ["max_von_mises", "arc_length", "utilisation", "allowable_stress"] {
+    for key in [
+        "max_von_mises",
+        "arc_length",
+        "utilisation",
+        "allowable_stress",
+    ] {
         let (x, y) = (p[key].as_f64().expect(key), q[key].as_f64().expect(key));
-        assert!((x - y).abs() <= 1e-6 * y.abs().max(1e-3), "{key}: {x} vs {y}");
+        assert!(
+            (x - y).abs() <= 1e-6 * y.abs().max(1e-3),
+            "{key}: {x} vs {y}"
+        );
     }
     for i in 0..2 {
         let (x, y) = (p["point"][i].as_f64(), q["point"][i].as_f64());
@@ -110,8 +121,17 @@ fn a_urdf_ellipse_has_the_stresses_of_the_same_case() {
 
 #[test]
 fn a_urdf_general_section_with_points_has_the_stresses_of_the_same_case() {
-    let points = [[1e-3, 0.0], [0.0, 8e-4], [-1e-3, 0.0], [0.0, -8e-4], [7e-4, 5e-4]];
-    let text: Vec<String> = points.iter().map(|p| format!("{} {}", p[0], p[1])).collect();
+    let points = [
+        [1e-3, 0.0],
+        [0.0, 8e-4],
+        [-1e-3, 0.0],
+        [0.0, -8e-4],
+        [7e-4, 5e-4],
+    ];
+    let text: Vec<String> = points
+        .iter()
+        .map(|p| format!("{} {}", p[0], p[1]))
+        .collect();
     let rod = simulated(
         "general",
         &urdf(&format!(

@@ -66,6 +66,12 @@ pub(crate) struct SolveArgs {
     /// Indent the output JSON.
     #[arg(long)]
     pub(crate) pretty: bool,
+    /// Also draw the solution into this SVG file: the centreline in two views (x–z, y–z)
+    /// coloured by the von Mises stress over `rod.allowable_stress` (or in MPa without
+    /// one), with a colour bar and the peak marked. The JSON on stdout is unchanged; a
+    /// picture that cannot be written exits 1.
+    #[arg(long, value_name = "FILE.svg")]
+    pub(crate) svg: Option<PathBuf>,
 }
 
 /// The record formats of `rodchain simulate`.

@@ -58,10 +58,23 @@ fn solve(args: &SolveArgs) -> ExitCode {
         Ok(()) => failure,
         Err(error) => Some(Failure::Output(error)),
     };
+    let failure = match (&args.svg, failure) {
+        (Some(file), None) => {
+            let title = args.case.display().to_string();
+            case::section_picture::draw_case(&output, &title, file)
+                .err()
+                .map(|e| Failure::Output(std::io::Error::other(e)))
+        }
+        (Some(_), Some(failure)) => {
+            eprintln!("rodchain: no picture drawn: the case did not converge");
+            Some(failure)
+        }
+        (None, failure) => failure,
+    };
     match &failure {
         Some(Failure::Input(error)) => eprintln!("rodchain: invalid: {error}"),
         Some(Failure::Solve(error)) => eprintln!("rodchain: {}: {error}", error.status()),
-        Some(Failure::Output(error)) => eprintln!("rodchain: cannot write the result: {error}"),
+        Some(Failure::Output(error)) => eprintln!("rodchain: cannot write the output: {error}"),
         None => {}
     }
     ExitCode::from(exit_code(failure.as_ref()))
