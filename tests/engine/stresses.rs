@@ -206,7 +206,11 @@ fn bent_by_a_moment(shape: SectionShape, moment: f64) -> Result<(f64, Option<f64
     let rod = Rod::new(0.3, Section::circle(1e-3), Material::STEEL);
     let builder = RodLinkBuilder::free(rod, wall)
         .weight(false)
-        .load(Vector::ZERO, Vector::new(moment as f32, 0.0, 0.0), LoadFrame::World)
+        .load(
+            Vector::ZERO,
+            Vector::new(moment as f32, 0.0, 0.0),
+            LoadFrame::World,
+        )
         .section_shape(shape)
         .allowable_stress(300e6)
         .segments(20);
@@ -233,7 +237,10 @@ fn the_builder_takes_ellipses_and_general_sections_with_their_points() {
     let ixx = std::f64::consts::PI * a * b.powi(3) / 4.0;
     let (vm, u) = bent_by_a_moment(ellipse, m).expect("inserted");
     let exact = m * b / ixx;
-    assert!((vm - exact).abs() < 1e-9 * exact, "σ_vM {vm:e}, M b/I {exact:e}");
+    assert!(
+        (vm - exact).abs() < 1e-9 * exact,
+        "σ_vM {vm:e}, M b/I {exact:e}"
+    );
     assert!(u.is_some_and(|u| (u - exact / 300e6).abs() < 1e-12));
     let section = Section::general(2.5e-6, 4e-13, 6e-13, 5e-13);
     let general = SectionShape::General {
@@ -242,7 +249,10 @@ fn the_builder_takes_ellipses_and_general_sections_with_their_points() {
     };
     let (vm, _) = bent_by_a_moment(general, m).expect("inserted");
     let exact = m * 8e-4 / 4e-13;
-    assert!((vm - exact).abs() < 1e-9 * exact, "σ_vM {vm:e}, M y/I {exact:e}");
+    assert!(
+        (vm - exact).abs() < 1e-9 * exact,
+        "σ_vM {vm:e}, M y/I {exact:e}"
+    );
     // a shape the case format would reject is rejected at insertion, naming its parameter
     let flat = SectionShape::Ellipse {
         semi_x: 1e-3,

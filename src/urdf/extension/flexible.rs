@@ -261,12 +261,15 @@ fn points(e: &Element<'_, '_>) -> Result<Option<Vec<[f64; 2]>>, UrdfError> {
         .split(|c: char| c.is_whitespace() || c == ',')
         .filter(|s| !s.is_empty())
         .map(|s| {
-            s.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                e.error(
-                    Some("points"),
-                    format!("`{s}` is not a finite number (expected `x₁ y₁ x₂ y₂ …` in m)"),
-                )
-            })
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    e.error(
+                        Some("points"),
+                        format!("`{s}` is not a finite number (expected `x₁ y₁ x₂ y₂ …` in m)"),
+                    )
+                })
         })
         .collect::<Result<Vec<f64>, _>>()?;
     if values.is_empty() || values.len() % 2 != 0 {
