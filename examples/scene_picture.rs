@@ -5,10 +5,15 @@
 //! Options: `--ramp joint=value@T` or `joint=value@T0..T1` (from the file's target at t = 0,
 //! repeatable), `--seconds S` (default 4), `--snapshots t1,t2,…` (default 0 and the end),
 //! `--dt S` (default 1/60), `--yaw A`, `--pitch A` (the projection, rad), `--out FILE.svg`,
-//! `--title TEXT`. Rods are drawn from their solved centrelines (`Solution::shape`); rigid
-//! links as segments from each joint's parent link frame to its child's (a prismatic joint:
-//! its rail, 0.15 m either way along the axis through the child), and from the bodies
-//! holding a rod's ends to those ends, as rapier has the bodies; one colour per snapshot,
+//! `--title TEXT`, `--allowable PA` (an allowable stress for the rods without their own).
+//! Rods are drawn from their solved centrelines (`Solution::shape`), each element
+//! coloured by the von Mises stress at its centre section when the rod has a section shape
+//! (`RodLink::shape`), with the colour bar: the utilisation σ_vM / σ_allow when every such
+//! rod has an allowable stress (its `allowable_stress`, or `--allowable`), else σ_vM in
+//! MPa; rigid links as segments from each joint's parent link frame to its child's (a
+//! prismatic joint: its rail, 0.15 m either way along the axis through the child), and from
+//! the bodies holding a rod's ends to those ends, as rapier has the bodies; one colour per
+//! snapshot (the legend's; greys from light to black when the rods show their stresses),
 //! with shadows.
 
 #[path = "scenes/draw.rs"]
@@ -18,6 +23,7 @@ use std::collections::HashMap;
 
 use nalgebra::{Point3, Vector3};
 use rapier3d::prelude::{PhysicsWorld, Vector};
+use rodchain::case::section_picture::StressScale;
 use rodchain::rapier::convert::pose_to_na;
 use rodchain::rapier::Rods;
 use rodchain::urdf::{insert, parse, UrdfLoadOptions, UrdfScene};
@@ -59,6 +65,7 @@ struct Args {
     title: Option<String>,
     yaw: f64,
     pitch: f64,
+    allowable: Option<f64>,
 }
 
 fn args() -> Result<Args, String> {
@@ -73,6 +80,7 @@ fn args() -> Result<Args, String> {
         title: None,
         yaw: 0.6,
         pitch: 0.3,
+        allowable: None,
     };
     while let Some(arg) = it.next() {
         let mut value = || it.next().ok_or(format!("{arg} needs a value"));
@@ -85,6 +93,7 @@ fn args() -> Result<Args, String> {
             "--title" => a.title = Some(value()?),
             "--yaw" => a.yaw = number(value()?)?,
             "--pitch" => a.pitch = number(value()?)?,
+            "--allowable" => a.allowable = Some(number(value()?)?).filter(|v| *v > 0.0),
             "--snapshots" => {
                 a.snapshots = Some(
                     value()?
@@ -98,7 +107,7 @@ fn args() -> Result<Args, String> {
         }
     }
     if a.file.is_empty() || a.out.is_empty() {
-        return Err("usage: scene_picture FILE.urdf [--ramp j=v@T]… [--seconds S] [--snapshots t,…] [--dt S] [--yaw A] [--pitch A] --out FILE.svg [--title T]".into());
+        return Err("usage: scene_picture FILE.urdf [--ramp j=v@T]… [--seconds S] [--snapshots t,…] [--dt S] [--yaw A] [--pitch A] [--allowable PA] --out FILE.svg [--title T]".into());
     }
     Ok(a)
 }
@@ -110,13 +119,16 @@ struct Joint {
     prismatic_axis: Option<Vector3<f64>>,
 }
 
+/// A polyline of a snapshot: a rod's centreline with, when the rod has a section shape,
+/// each element's von Mises stress (its centre section's) and its allowable stress; or a
+/// rigid link's segment.
+struct Drawn {
+    points: Vec<Point3<f64>>,
+    stress: Option<(Vec<f64>, Option<f64>)>,
+}
+
 /// The rods' centrelines, then the rigid links' segments.
-fn lines(
-    world: &PhysicsWorld,
-    rods: &Rods,
-    scene: &UrdfScene,
-    joints: &[Joint],
-) -> Vec<Vec<Point3<f64>>> {
+fn lines(world: &PhysicsWorld, rods: &Rods, scene: &UrdfScene, joints: &[Joint]) -> Vec<Drawn> {
     let pose = |link: &str| {
         scene
             .links
@@ -124,17 +136,30 @@ fn lines(
             .map(|h| pose_to_na(world.bodies[*h].position()))
     };
     let origin = |p: nalgebra::Isometry3<f64>| Point3::from(p.translation.vector);
-    let mut out: Vec<Vec<Point3<f64>>> = rods
+    let mut out: Vec<Drawn> = rods
         .iter()
-        .filter_map(|(_, l)| l.solution().map(|s| s.shape.clone()))
+        .filter_map(|(_, l)| {
+            let points = l.solution()?.shape.clone();
+            let stress = l.desc.stress.as_ref().and_then(|model| {
+                let shape = l.shape()?;
+                let k = shape.von_mises.len();
+                (k == points.len() + 1)
+                    .then(|| (shape.von_mises[1..k - 1].to_vec(), model.allowable_stress))
+            });
+            Some(Drawn { points, stress })
+        })
         .collect();
+    let plain = |points: Vec<Point3<f64>>| Drawn {
+        points,
+        stress: None,
+    };
     for j in joints {
         match (pose(&j.parent), pose(&j.child), j.prismatic_axis) {
             (Some(_), Some(c), Some(axis)) => {
                 let a = c.rotation * axis * 0.15;
-                out.push(vec![origin(c) - a, origin(c) + a]);
+                out.push(plain(vec![origin(c) - a, origin(c) + a]));
             }
-            (Some(p), Some(c), None) => out.push(vec![origin(p), origin(c)]),
+            (Some(p), Some(c), None) => out.push(plain(vec![origin(p), origin(c)])),
             _ => {}
         }
     }
@@ -144,12 +169,12 @@ fn lines(
         };
         let body_origin =
             |b: rapier3d::prelude::RigidBodyHandle| origin(pose_to_na(world.bodies[b].position()));
-        out.push(vec![body_origin(link.desc.base.body), s.shape[0]]);
+        out.push(plain(vec![body_origin(link.desc.base.body), s.shape[0]]));
         if let Some(body) = link.desc.tip.body() {
-            out.push(vec![
+            out.push(plain(vec![
                 body_origin(body),
                 Point3::from(s.tip.translation.vector),
-            ]);
+            ]));
         }
     }
     out
@@ -191,7 +216,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect::<Result<_, rodchain::urdf::UrdfError>>()?;
     let steps = (a.seconds / a.dt).round() as usize;
     let snapshots = a.snapshots.clone().unwrap_or(vec![0.0, a.seconds]);
-    let mut taken: Vec<(f64, Vec<Vec<Point3<f64>>>)> = Vec::new();
+    let mut taken: Vec<(f64, Vec<Drawn>)> = Vec::new();
     let mut failed = 0;
     for step in 1..=steps {
         let t = step as f64 * a.dt;
@@ -213,7 +238,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let points: Vec<Point3<f64>> = taken
         .iter()
-        .flat_map(|(_, ls)| ls.iter().flatten().copied())
+        .flat_map(|(_, ls)| ls.iter().flat_map(|l| l.points.iter().copied()))
         .collect();
     let range = |f: fn(&Point3<f64>) -> f64| {
         let (lo, hi) = points
@@ -236,12 +261,45 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         yaw: a.yaw,
         pitch: a.pitch,
     };
+    // the rods with stresses share one scale: their utilisation when each has an allowable
+    // stress (its own, or --allowable), else von Mises in MPa; each element's drawn value
+    let per_allowable = taken
+        .iter()
+        .flat_map(|(_, ls)| ls.iter().filter_map(|l| l.stress.as_ref()))
+        .all(|(_, own)| own.or(a.allowable).is_some());
+    let value = |vm: f64, own: Option<f64>| match own.or(a.allowable) {
+        Some(allowable) if per_allowable => vm / allowable,
+        _ => vm * 1e-6,
+    };
+    let peak = taken
+        .iter()
+        .flat_map(|(_, ls)| ls.iter().filter_map(|l| l.stress.as_ref()))
+        .flat_map(|(vm, own)| vm.iter().map(|s| value(*s, *own)))
+        .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
+    let scale = peak.map(|p| match per_allowable {
+        true => StressScale::utilisation(p),
+        false => StressScale::new(p * 1e6, None),
+    });
     let mut drawn = Vec::new();
     for (i, (t, ls)) in taken.iter().enumerate() {
-        let c = draw::snapshot_color(i);
+        // with the rods in stress colours, the snapshots are greys, light to black
+        let c = match scale {
+            Some(_) => {
+                let v = (170 * (taken.len() - 1 - i) / (taken.len() - 1).max(1)) as u8;
+                plotters::style::RGBColor(v, v, v)
+            }
+            None => draw::snapshot_color(i),
+        };
         for (k, l) in ls.iter().enumerate() {
             let width = if k < rods.iter().count() { 3 } else { 2 };
-            let line = draw::Line::new(l.clone(), c, width);
+            let mut line = draw::Line::new(l.points.clone(), c, width);
+            if let (Some((vm, own)), Some(scale)) = (&l.stress, &scale) {
+                let colours = vm
+                    .iter()
+                    .map(|s| scale.colour_of_value(value(*s, *own)))
+                    .collect();
+                line = line.segments_coloured(colours);
+            }
             drawn.push(if k == 0 {
                 line.labelled(format!("t = {t:.2} s"))
             } else {
@@ -250,7 +308,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     let title = a.title.clone().unwrap_or_else(|| a.file.clone());
-    draw::figure(&a.out, &title, &view, &drawn)?;
+    draw::figure_with_bar(&a.out, &title, &view, &drawn, scale.as_ref())?;
     eprintln!(
         "{}: {steps} steps, {failed} failed rod steps; wrote {}",
         a.file, a.out

@@ -13,8 +13,9 @@ use rodchain::case::{parse, solve_case, validate};
 use rodchain::solve::SolveParams;
 
 /// (case file, the most iterations it may take from the straight rod).
-const CASES: [(&str, usize); 18] = [
+const CASES: [(&str, usize); 19] = [
     ("examples/cases/cantilever-alpha-10.json", 5),
+    ("examples/cases/ellipse-stress-allowable.json", 10),
     ("examples/cases/clamped-pose-with-gravity.json", 13),
     ("examples/cases/guide-paper-mechanism.json", 9),
     ("examples/cases/helix-1.5-turns.json", 16),

@@ -6,6 +6,7 @@ use std::ops::Range;
 
 use nalgebra::Point3;
 use plotters::prelude::*;
+use rodchain::case::section_picture::StressScale;
 
 /// A polyline in world coordinates \[m\].
 pub struct Line {
@@ -17,6 +18,9 @@ pub struct Line {
     pub width: u32,
     /// A legend entry, if any.
     pub label: Option<String>,
+    /// One colour per segment (points i to i + 1), replacing `color` along the line (a rod
+    /// coloured by its stresses); the legend keeps `color`.
+    pub segment_colors: Option<Vec<RGBColor>>,
 }
 
 impl Line {
@@ -27,11 +31,17 @@ impl Line {
             color,
             width,
             label: None,
+            segment_colors: None,
         }
     }
     /// The same line with a legend entry.
     pub fn labelled(mut self, label: impl Into<String>) -> Self {
         self.label = Some(label.into());
+        self
+    }
+    /// The same line with one colour per segment.
+    pub fn segments_coloured(mut self, colors: Vec<RGBColor>) -> Self {
+        self.segment_colors = Some(colors);
         self
     }
 }
@@ -65,8 +75,25 @@ pub fn figure(
     view: &View,
     lines: &[Line],
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let root = SVGBackend::new(file, (760, 640)).into_drawing_area();
-    root.fill(&WHITE)?;
+    figure_with_bar(file, title, view, lines, None)
+}
+
+/// [`figure`] with the colour bar of `bar` at its right (the scale of the lines'
+/// segment colours).
+pub fn figure_with_bar(
+    file: &str,
+    title: &str,
+    view: &View,
+    lines: &[Line],
+    bar: Option<&StressScale>,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let width = if bar.is_some() { 900 } else { 760 };
+    let whole = SVGBackend::new(file, (width, 640)).into_drawing_area();
+    whole.fill(&WHITE)?;
+    let (root, bar_area) = whole.split_horizontally(760);
+    if let Some(scale) = bar {
+        scale.draw_bar(&bar_area)?;
+    }
     // plotters' 3-D charts draw their second axis vertical: pass (x, z, y)
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 18))
@@ -94,16 +121,33 @@ pub fn figure(
         ))?;
     }
     for line in lines {
-        let style = line.color.stroke_width(line.width);
-        let series = chart.draw_series(LineSeries::new(
-            line.points.iter().map(|p| (p.x, p.z, p.y)),
-            style,
-        ))?;
-        if let Some(label) = &line.label {
-            let c = line.color;
-            series
-                .label(label.as_str())
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 16, y)], c.stroke_width(2)));
+        let c = line.color;
+        let legend = |series: &mut plotters::chart::SeriesAnno<'_, SVGBackend<'_>>| {
+            if let Some(label) = &line.label {
+                series.label(label.as_str()).legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 16, y)], c.stroke_width(2))
+                });
+            }
+        };
+        match &line.segment_colors {
+            Some(colors) => {
+                for (i, (pair, s)) in line.points.windows(2).zip(colors).enumerate() {
+                    let series = chart.draw_series(LineSeries::new(
+                        pair.iter().map(|p| (p.x, p.z, p.y)),
+                        s.stroke_width(line.width),
+                    ))?;
+                    if i == 0 {
+                        legend(series);
+                    }
+                }
+            }
+            None => {
+                let series = chart.draw_series(LineSeries::new(
+                    line.points.iter().map(|p| (p.x, p.z, p.y)),
+                    line.color.stroke_width(line.width),
+                ))?;
+                legend(series);
+            }
         }
     }
     chart
@@ -112,6 +156,6 @@ pub fn figure(
         .background_style(WHITE.mix(0.9))
         .border_style(BLACK)
         .draw()?;
-    root.present()?;
+    whole.present()?;
     Ok(())
 }

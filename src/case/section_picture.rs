@@ -22,6 +22,8 @@ pub struct StressScale {
     pub allowable: Option<f64>,
     /// The top of the scale in the drawn quantity (u, or MPa).
     pub top: f64,
+    /// The bar's caption, when not the default (`σ_vM / σ_allow MPa`, or `σ_vM (MPa)`).
+    pub caption: Option<&'static str>,
 }
 
 impl StressScale {
@@ -34,7 +36,20 @@ impl StressScale {
             None if peak > 0.0 => peak * 1e-6,
             None => 1.0,
         };
-        Self { allowable, top }
+        Self {
+            allowable,
+            top,
+            caption: None,
+        }
+    }
+
+    /// The scale of utilisations u = σ_vM / σ_allow up to `peak` (rods of different
+    /// allowable stresses in one picture): [`StressScale::colour_of_value`] takes u.
+    pub fn utilisation(peak: f64) -> Self {
+        Self {
+            caption: Some("σ_vM / σ_allow"),
+            ..Self::new(peak, Some(1.0))
+        }
     }
 
     /// The drawn quantity of σ_vM \[Pa\]: u, or MPa.
@@ -71,16 +86,18 @@ impl StressScale {
         &self,
         area: &DrawingArea<DB, Shift>,
     ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-        let caption = match self.allowable {
-            Some(a) => format!("σ_vM / {:.0} MPa", a * 1e-6),
-            None => "σ_vM (MPa)".to_string(),
+        let caption = match (self.caption, self.allowable) {
+            (Some(c), _) => c.to_string(),
+            (None, Some(a)) => format!("σ_vM / {:.0} MPa", a * 1e-6),
+            (None, None) => "σ_vM (MPa)".to_string(),
         };
         let mut chart = ChartBuilder::on(area)
             .caption(caption, ("sans-serif", 13))
             .margin(10)
-            .margin_top(40)
+            .margin_top(30)
             .y_label_area_size(45)
-            .build_cartesian_2d(0.0..1.0, 0.0..self.top)?;
+            // room above the top label for the caption
+            .build_cartesian_2d(0.0..1.0, 0.0..1.04 * self.top)?;
         chart
             .configure_mesh()
             .disable_x_mesh()
