@@ -86,6 +86,11 @@ impl StressScale {
         &self,
         area: &DrawingArea<DB, Shift>,
     ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        let label = |v: f64| match self.top {
+            t if t >= 20.0 => format!("{v:.0}"),
+            t if t >= 2.0 => format!("{v:.1}"),
+            _ => format!("{v:.2}"),
+        };
         let caption = match (self.caption, self.allowable) {
             (Some(c), _) => c.to_string(),
             (None, Some(a)) => format!("σ_vM / {:.0} MPa", a * 1e-6),
@@ -105,11 +110,7 @@ impl StressScale {
             .disable_y_mesh()
             .y_labels(6)
             .y_label_style(("sans-serif", 12))
-            .y_label_formatter(&|v| match self.top {
-                t if t >= 20.0 => format!("{v:.0}"),
-                t if t >= 2.0 => format!("{v:.1}"),
-                _ => format!("{v:.2}"),
-            })
+            .y_label_formatter(&|v| label(*v))
             .draw()?;
         let bins = 120;
         chart.draw_series((0..bins).map(|i| {
@@ -122,6 +123,14 @@ impl StressScale {
                 self.colour_of_value(0.5 * (a + b)).filled(),
             )
         }))?;
+        // the top of the scale (the peak), inside the bar's top, unless it is the allowable's
+        if self.allowable.is_none() || self.top > 1.15 {
+            chart.draw_series([Text::new(
+                format!("max {}", label(self.top)),
+                (0.05, 0.985 * self.top),
+                ("sans-serif", 11).into_font().color(&WHITE),
+            )])?;
+        }
         if self.allowable.is_some() {
             chart.draw_series([PathElement::new(
                 [(0.0, 1.0), (1.0, 1.0)],
