@@ -105,6 +105,7 @@ pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
         world_from_base,
         gravity,
         tip,
+        base: crate::solve::BaseCondition::Clamp,
     };
     problem.model = model(case.model, &problem)?;
     Ok(ValidCase {

@@ -62,6 +62,9 @@ pub fn solve(
     params: &SolveParams,
     warm: Option<&super::State>,
 ) -> Result<Solution, SolveError> {
+    if problem.base != super::base::BaseCondition::Clamp {
+        return super::base_outer::solve_base(problem, params, warm);
+    }
     let system = system_of(problem, params)?;
     let mut budget = Budget::new(params.max_total_iterations);
     let n = system.chain(system.rod.length).num_coordinates();

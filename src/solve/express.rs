@@ -83,6 +83,7 @@ pub(crate) fn express(
     Solution {
         state: x.clone(),
         chain: ev.chain,
+        base: wb,
         tip: r.tip,
         tip_wrench: r.tip_wrench,
         base_wrench: r.base_wrench,
@@ -108,6 +109,7 @@ pub(crate) fn express_into(
     let r = results(problem, system, &solution.state, ev);
     let p = ev.kin.tip.position;
     solution.chain = ev.chain;
+    solution.base = wb;
     solution.tip = r.tip;
     solution.tip_wrench = r.tip_wrench;
     solution.base_wrench = r.base_wrench;
@@ -127,7 +129,8 @@ impl Solution {
         let pose = |p: &Isometry3<f64>| {
             v(&p.translation.vector) && p.rotation.coords.iter().all(|c| c.is_finite())
         };
-        self.state.q.iter().all(|c| c.is_finite())
+        pose(&self.base)
+            && self.state.q.iter().all(|c| c.is_finite())
             && self.state.length.is_finite()
             && self.state.reaction.iter().all(|c| c.is_finite())
             && pose(&self.tip)

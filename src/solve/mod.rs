@@ -11,6 +11,8 @@
 //! | n and extrapolation from a tolerance, e(x) (estimated error) | [`solve_to_tolerance`], [`Resolution::estimated_error`] |
 
 mod arclength;
+pub mod base;
+mod base_outer;
 pub(crate) mod block_tridiagonal;
 mod boundary;
 mod cold;
@@ -46,6 +48,7 @@ pub use driver::solve;
 pub use error::SolveError;
 pub use estimate::{Estimates, ToleranceOn};
 pub use params::{LinearSolver, SolveParams};
+pub use base::BaseCondition;
 pub use problem::{LoadFrame, Problem, TipCondition};
 pub use prolong::prolong;
 pub use report::{Report, Solution, Stability, State};

@@ -5,6 +5,7 @@
 
 use nalgebra::{Isometry3, Vector3};
 
+pub use super::base::BaseCondition;
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Rod};
 
@@ -122,6 +123,9 @@ pub struct Problem {
     pub gravity: Vector3<f64>,
     /// The tip condition.
     pub tip: TipCondition,
+    /// The base condition: clamped at `world_from_base` (the default), pinned there, sliding
+    /// along a guide, or free ([`BaseCondition`]).
+    pub base: BaseCondition,
 }
 
 impl Problem {
@@ -134,13 +138,19 @@ impl Problem {
             world_from_base: Isometry3::identity(),
             gravity: Vector3::zeros(),
             tip,
+            base: BaseCondition::Clamp,
         }
     }
 
     /// Whether every load and target stays in the base frame's x–z plane (deflection along
     /// x, rotation about y), so that the planar models apply. `tol` is relative.
     pub fn is_planar(&self, tol: f64) -> bool {
-        self.tip
+        let base = match self.base {
+            BaseCondition::Guide { axis, .. } => axis.y.abs() <= tol * axis.norm(),
+            _ => true,
+        };
+        base && self
+            .tip
             .is_planar(&self.world_from_base, &self.gravity, self.rod.length, tol)
     }
 

@@ -105,6 +105,9 @@ pub struct Solution {
     pub state: State,
     /// The chain that was solved (model, n, effective length).
     pub chain: Chain,
+    /// The base frame in W (world_from_base): the problem's for a clamped base, the one
+    /// found for a pinned, guided or free base.
+    pub base: Isometry3<f64>,
     /// The tip frame in W (world_from_tip).
     pub tip: Isometry3<f64>,
     /// The wrench the outside applies to the rod at the tip: components in W, moment about the tip point.

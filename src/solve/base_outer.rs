@@ -1,0 +1,359 @@
+//! The outer iteration on the base's free motion u (module `base`): Newton on ∂E*/∂u = 0
+//! with each evaluation a warm clamped solve, H = ∂²E*/∂u² by central differences of those
+//! solves, and the equilibrium's stability from the clamped rod's and H's inertia
+//! ([docs/solver.md](../../docs/solver.md) §8).
+
+use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
+
+use super::base::{check, conservative, BaseCondition};
+use super::driver::solve;
+use super::error::SolveError;
+use super::params::SolveParams;
+use super::problem::Problem;
+use super::report::{Solution, Stability, State};
+
+/// The outer iterations allowed before the base condition is reported as not met.
+const MAX_OUTER: usize = 60;
+/// The central-difference step of H: rad for a turn, a fraction of L for a move. With the
+/// base wrench accurate to ε_r (scaled, ~1e-10 from the inner tolerance) the column's error
+/// is ε_r/h + O(h²)·|∂³E*| ≈ 1e-6 + 1e-8 (scaled by EI/L).
+const STEP: f64 = 1e-4;
+/// The longest outer step (rad, or fraction of L) before it is scaled down.
+const MAX_STEP: f64 = 0.5;
+/// |λ| of H below this times max(1, max|λ|) (scaled by EI/L) is zero within the
+/// central differences' error (≈ 1e-6, see [`STEP`]): a neutral direction of the base (the
+/// turn about the line between two pins with nothing off it).
+const NEUTRAL: f64 = 1e-5;
+
+/// One free motion of the base, in B's axes.
+#[derive(Clone, Copy, Debug)]
+enum Dof {
+    /// A turn about B's axis i \[rad\].
+    Turn(usize),
+    /// A move along B's axis i \[fraction of L\].
+    Move(usize),
+    /// Travel along the guide's axis \[fraction of L\].
+    Slide,
+}
+
+struct Outer<'a> {
+    problem: &'a Problem,
+    /// The clamped problems' parameters while iterating: no stability, no search.
+    quiet: SolveParams,
+    dofs: Vec<Dof>,
+    /// EI/L: the scale of a moment (and of f·L).
+    scale: f64,
+    length: f64,
+    /// Inner Newton iterations spent.
+    iterations: usize,
+}
+
+impl Outer<'_> {
+    fn clamped(
+        &mut self,
+        base: &Isometry3<f64>,
+        warm: Option<&State>,
+        params: &SolveParams,
+    ) -> Result<Solution, SolveError> {
+        let mut p = *self.problem;
+        p.base = BaseCondition::Clamp;
+        p.world_from_base = *base;
+        let s = match solve(&p, params, warm) {
+            Ok(s) => s,
+            Err(SolveError::Unstable { solution, .. }) => *solution,
+            Err(e) => return Err(e),
+        };
+        self.iterations += s.report.iterations;
+        Ok(s)
+    }
+
+    /// The base moved by u (B's axes): R exp(φ̂), p + R v.
+    fn moved(&self, base: &Isometry3<f64>, u: &DVector<f64>) -> Isometry3<f64> {
+        let (mut phi, mut v) = (Vector3::zeros(), Vector3::zeros());
+        for (k, d) in self.dofs.iter().enumerate() {
+            match *d {
+                Dof::Turn(i) => phi[i] += u[k],
+                Dof::Move(i) => v[i] += u[k] * self.length,
+                Dof::Slide => v += self.axis() * (u[k] * self.length),
+            }
+        }
+        base * Isometry3::new(v, phi)
+    }
+
+    fn axis(&self) -> Vector3<f64> {
+        match self.problem.base {
+            BaseCondition::Guide { axis, .. } => axis.normalize(),
+            _ => Vector3::zeros(),
+        }
+    }
+
+    /// ∂E*/∂u over EI/L: the support's moment (about the base point) and force on the rod
+    /// in B's axes, a guide's aᵀf − P + k s.
+    fn residual(&self, s: &Solution, base: &Isometry3<f64>) -> DVector<f64> {
+        let to_b = base.rotation.inverse();
+        let (m, f) = (
+            to_b * s.base_wrench.moment,
+            to_b * s.base_wrench.force,
+        );
+        let l = self.length;
+        DVector::from_iterator(
+            self.dofs.len(),
+            self.dofs.iter().map(|d| match *d {
+                Dof::Turn(i) => m[i],
+                Dof::Move(i) => f[i] * l,
+                Dof::Slide => {
+                    let BaseCondition::Guide {
+                        force, stiffness, ..
+                    } = self.problem.base
+                    else {
+                        unreachable!("a slide is a guide's")
+                    };
+                    let start = &self.problem.world_from_base;
+                    let travel = self
+                        .axis()
+                        .dot(&(start.rotation.inverse() * (base.translation.vector - start.translation.vector)));
+                    (self.axis().dot(&f) - force + stiffness * travel) * l
+                }
+            }),
+        ) / self.scale
+    }
+
+    /// H by central differences of warm clamped solves from `s`.
+    fn jacobian(
+        &mut self,
+        base: &Isometry3<f64>,
+        s: &Solution,
+    ) -> Result<DMatrix<f64>, SolveError> {
+        let d = self.dofs.len();
+        let mut h = DMatrix::zeros(d, d);
+        let quiet = self.quiet;
+        for k in 0..d {
+            let mut col = DVector::zeros(d);
+            for sign in [1.0, -1.0] {
+                let mut u = DVector::zeros(d);
+                u[k] = sign * STEP;
+                let b = self.moved(base, &u);
+                let sk = self.clamped(&b, Some(&s.state), &quiet)?;
+                col += self.residual(&sk, &b) * (sign / (2.0 * STEP));
+            }
+            h.set_column(k, &col);
+        }
+        Ok(h)
+    }
+
+    /// Newton on ∂E*/∂u = 0 from `base`: the step −Σ vᵢ(vᵢᵀr)/max(|λᵢ|, floor) on the
+    /// eigenvectors of H's symmetric part (downhill in E* also where H is indefinite or
+    /// singular, as at a pendulum held level; no motion along a neutral direction with no
+    /// residual), at most [`MAX_STEP`] long, halved until |r| or E* (its change
+    /// ½(r₀ + r₁)ᵀδ) decreases.
+    fn iterate(
+        &mut self,
+        mut base: Isometry3<f64>,
+        warm: Option<&State>,
+        tol: f64,
+    ) -> Result<(Isometry3<f64>, Solution), SolveError> {
+        let quiet = self.quiet;
+        let mut s = self.clamped(&base, warm, &quiet)?;
+        let mut r = self.residual(&s, &base);
+        let energy = conservative(self.problem);
+        for _ in 0..MAX_OUTER {
+            if r.amax() <= tol {
+                return Ok((base, s));
+            }
+            let h = self.jacobian(&base, &s)?;
+            let mut step = if energy {
+                let eig = ((&h + h.transpose()) * 0.5).symmetric_eigen();
+                let lmax = eig.eigenvalues.amax();
+                let floor = if lmax > 0.0 { 1e-3 * lmax } else { 1.0 };
+                let mut step = DVector::zeros(r.len());
+                for (i, lambda) in eig.eigenvalues.iter().enumerate() {
+                    let v = eig.eigenvectors.column(i);
+                    step -= v * (v.dot(&r) / lambda.abs().max(floor));
+                }
+                step
+            } else {
+                h.clone()
+                    .svd(true, true)
+                    .solve(&(-&r), 1e-10 * h.amax().max(1e-300))
+                    .map_err(|e| self.failed(r.amax(), format!("the base's Newton step: {e}")))?
+            };
+            let longest = step.amax();
+            if longest > MAX_STEP {
+                step *= MAX_STEP / longest;
+            }
+            let mut accepted = None;
+            for _ in 0..8 {
+                let b = self.moved(&base, &step);
+                if let Ok(sb) = self.clamped(&b, Some(&s.state), &quiet) {
+                    let rb = self.residual(&sb, &b);
+                    let descends = energy && (&r + &rb).dot(&step) < 0.0;
+                    if rb.norm() < r.norm() || descends {
+                        accepted = Some((b, sb, rb));
+                        break;
+                    }
+                }
+                step *= 0.5;
+            }
+            let Some((b, sb, rb)) = accepted else {
+                return Err(self.failed(
+                    r.amax(),
+                    format!(
+                        "the {} base found no step that lowers its residual: the base condition has no equilibrium near this start (a load along a free direction of the base that nothing balances?)",
+                        self.problem.base.name()
+                    ),
+                ));
+            };
+            (base, s, r) = (b, sb, rb);
+        }
+        Err(self.failed(
+            r.amax(),
+            format!(
+                "the {} base's condition was not met in {MAX_OUTER} outer iterations",
+                self.problem.base.name()
+            ),
+        ))
+    }
+
+    fn failed(&self, residual: f64, reason: String) -> SolveError {
+        SolveError::diverged(self.iterations, residual, 1.0, reason)
+    }
+}
+
+/// The stability of the whole system from the clamped rod's verdict and H's eigenvalues
+/// (Haynsworth: In(H_total) = In(H_clamped) + In(H)); H's are scaled back to N·m/rad².
+fn combined(inner: &Stability, h: &[f64], scale: f64) -> Stability {
+    let band = NEUTRAL * h.iter().fold(1.0f64, |a, l| a.max(l.abs()));
+    let negative = h.iter().filter(|l| **l < -band).count();
+    let least = h.iter().copied().fold(f64::INFINITY, f64::min) * scale;
+    match *inner {
+        Stability::Unstable {
+            min_eigenvalue,
+            negative: n,
+        } => Stability::Unstable {
+            min_eigenvalue: min_eigenvalue.min(least),
+            negative: n + negative,
+        },
+        Stability::NotAssessed(why) => Stability::NotAssessed(why),
+        Stability::Stable { min_eigenvalue } | Stability::Neutral { min_eigenvalue } => {
+            if negative > 0 {
+                Stability::Unstable {
+                    min_eigenvalue: least,
+                    negative,
+                }
+            } else if h.iter().any(|l| l.abs() <= band)
+                || matches!(inner, Stability::Neutral { .. })
+            {
+                Stability::Neutral {
+                    min_eigenvalue: min_eigenvalue.min(least),
+                }
+            } else {
+                Stability::Stable {
+                    min_eigenvalue: min_eigenvalue.min(least),
+                }
+            }
+        }
+    }
+}
+
+/// Solves a problem whose base is not clamped (see module `base`).
+pub(crate) fn solve_base(
+    problem: &Problem,
+    params: &SolveParams,
+    warm: Option<&State>,
+) -> Result<Solution, SolveError> {
+    check(problem)?;
+    let planar = problem.model.is_planar();
+    let dofs: Vec<Dof> = match problem.base {
+        BaseCondition::Clamp => unreachable!("a clamped base is solved directly"),
+        BaseCondition::Pin if planar => vec![Dof::Turn(1)],
+        BaseCondition::Pin => (0..3).map(Dof::Turn).collect(),
+        BaseCondition::Free if planar => vec![Dof::Turn(1), Dof::Move(0), Dof::Move(2)],
+        BaseCondition::Free => (0..3)
+            .map(Dof::Turn)
+            .chain((0..3).map(Dof::Move))
+            .collect(),
+        BaseCondition::Guide { .. } => vec![Dof::Slide],
+    };
+    let rod = &problem.rod;
+    let scale = rod.bending_stiffness_x().max(rod.bending_stiffness_y()) / rod.length;
+    let quiet = SolveParams {
+        assess_stability: false,
+        seek_stable_branch: false,
+        tip_stiffness: false,
+        ..*params
+    };
+    let mut outer = Outer {
+        problem,
+        quiet,
+        dofs,
+        scale,
+        length: rod.length,
+        iterations: 0,
+    };
+    let tol = 100.0 * params.tolerance;
+    let (base, s) = outer.iterate(problem.world_from_base, warm, tol)?;
+    let (mut base, mut solution, turn) = finish(&mut outer, params, base, s)?;
+    // an unstable base: restart turned by π about its most unstable turn, once (a pendulum
+    // standing up hangs down; an arch between two pins sags)
+    if let (true, Some(turn)) = (params.seek_stable_branch, turn) {
+        let start = base * Isometry3::new(Vector3::zeros(), turn * std::f64::consts::PI);
+        if let Ok((b, s)) = outer.iterate(start, None, tol) {
+            if let Ok((b, s, _)) = finish(&mut outer, params, b, s) {
+                if s.report.stability.is_stable_or_neutral() {
+                    (base, solution) = (b, s);
+                    solution.report.stable_branch_search = true;
+                }
+            }
+        }
+    }
+    solution.base = base;
+    solution.report.iterations = outer.iterations;
+    match solution.report.stability {
+        Stability::Unstable { min_eigenvalue, .. } if min_eigenvalue.is_finite() => {
+            Err(SolveError::Unstable {
+                min_eigenvalue,
+                solution: Box::new(solution),
+            })
+        }
+        _ => Ok(solution),
+    }
+}
+
+/// The converged base's final clamped solve (stability, tip stiffness as asked) and the
+/// whole system's verdict, and the most unstable turn (unit axis, B) for the restart.
+fn finish(
+    outer: &mut Outer,
+    params: &SolveParams,
+    base: Isometry3<f64>,
+    s: Solution,
+) -> Result<(Isometry3<f64>, Solution, Option<Vector3<f64>>), SolveError> {
+    let last = SolveParams {
+        seek_stable_branch: false,
+        ..*params
+    };
+    let mut solution = outer.clamped(&base, Some(&s.state), &last)?;
+    let mut unstable = None;
+    if params.assess_stability && conservative(outer.problem) {
+        let h = outer.jacobian(&base, &solution)?;
+        let eig = ((&h + h.transpose()) * 0.5).symmetric_eigen();
+        let values: Vec<f64> = eig.eigenvalues.iter().copied().collect();
+        solution.report.stability = combined(&solution.report.stability, &values, outer.scale);
+        let (i, least) = eig.eigenvalues.argmin();
+        if least < 0.0 {
+            let v = eig.eigenvectors.column(i);
+            let mut turn = Vector3::zeros();
+            for (k, d) in outer.dofs.iter().enumerate() {
+                if let Dof::Turn(j) = *d {
+                    turn[j] = v[k];
+                }
+            }
+            if turn.norm() > 1e-3 {
+                unstable = Some(turn.normalize());
+            }
+        }
+    } else if !conservative(outer.problem) {
+        solution.report.stability =
+            Stability::NotAssessed("a follower load has no energy: the base's stability is not assessed");
+    }
+    Ok((base, solution, unstable))
+}

@@ -1,0 +1,8 @@
+//! Rods whose base is not clamped: pinned, guided, free (`BaseCondition`), against
+//! independent references (the pinned–pinned elastica's elliptic integrals, a heavy
+//! elastica shooting, the reversed clamped problem).
+
+mod common;
+
+#[path = "base/pinned.rs"]
+mod pinned;
