@@ -32,6 +32,8 @@
 //!   boundary-value problem (RK4 + Richardson, quaternion attitude), with
 //!   the multiple-shooting Newton engine in [`shooting`].
 //! * [`guided`] – planar fixed–guided rod by antisymmetry.
+//! * [`pinned`] – the pinned–pinned elastica (elliptic integrals) and a heavy rod hanging
+//!   between two pins (clamp–pin shooting with the base angle found by Brent).
 //! * [`guide_shooting`] – a planar rod through a guide at any axis angle, by shooting.
 //! * [`helix`] – exact helical solution for a tip couple on an isotropic rod.
 //! * [`contact`] – planar rods against a wall (frictionless, and Coulomb stick/slip), a
@@ -48,6 +50,7 @@ pub mod guide_shooting;
 pub mod guided;
 pub mod helix;
 pub mod kirchhoff;
+pub mod pinned;
 pub mod second_variation;
 pub mod shooting;
 
