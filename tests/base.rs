@@ -6,3 +6,6 @@ mod common;
 
 #[path = "base/pinned.rs"]
 mod pinned;
+
+#[path = "base/ends.rs"]
+mod ends;

@@ -91,10 +91,7 @@ impl Outer<'_> {
     /// in B's axes, a guide's aᵀf − P + k s.
     fn residual(&self, s: &Solution, base: &Isometry3<f64>) -> DVector<f64> {
         let to_b = base.rotation.inverse();
-        let (m, f) = (
-            to_b * s.base_wrench.moment,
-            to_b * s.base_wrench.force,
-        );
+        let (m, f) = (to_b * s.base_wrench.moment, to_b * s.base_wrench.force);
         let l = self.length;
         DVector::from_iterator(
             self.dofs.len(),
@@ -109,9 +106,10 @@ impl Outer<'_> {
                         unreachable!("a slide is a guide's")
                     };
                     let start = &self.problem.world_from_base;
-                    let travel = self
-                        .axis()
-                        .dot(&(start.rotation.inverse() * (base.translation.vector - start.translation.vector)));
+                    let travel = self.axis().dot(
+                        &(start.rotation.inverse()
+                            * (base.translation.vector - start.translation.vector)),
+                    );
                     (self.axis().dot(&f) - force + stiffness * travel) * l
                 }
             }),
@@ -164,7 +162,9 @@ impl Outer<'_> {
             let mut step = if energy {
                 let eig = ((&h + h.transpose()) * 0.5).symmetric_eigen();
                 let lmax = eig.eigenvalues.amax();
-                let floor = if lmax > 0.0 { 1e-3 * lmax } else { 1.0 };
+                // only a guard against dividing by a zero (a level pendulum's swing); the
+                // step's length is capped below
+                let floor = (1e-9 * lmax).max(1e-12);
                 let mut step = DVector::zeros(r.len());
                 for (i, lambda) in eig.eigenvalues.iter().enumerate() {
                     let v = eig.eigenvectors.column(i);
@@ -268,10 +268,7 @@ pub(crate) fn solve_base(
         BaseCondition::Pin if planar => vec![Dof::Turn(1)],
         BaseCondition::Pin => (0..3).map(Dof::Turn).collect(),
         BaseCondition::Free if planar => vec![Dof::Turn(1), Dof::Move(0), Dof::Move(2)],
-        BaseCondition::Free => (0..3)
-            .map(Dof::Turn)
-            .chain((0..3).map(Dof::Move))
-            .collect(),
+        BaseCondition::Free => (0..3).map(Dof::Turn).chain((0..3).map(Dof::Move)).collect(),
         BaseCondition::Guide { .. } => vec![Dof::Slide],
     };
     let rod = &problem.rod;
@@ -338,8 +335,8 @@ fn finish(
         let eig = ((&h + h.transpose()) * 0.5).symmetric_eigen();
         let values: Vec<f64> = eig.eigenvalues.iter().copied().collect();
         solution.report.stability = combined(&solution.report.stability, &values, outer.scale);
-        let (i, least) = eig.eigenvalues.argmin();
-        if least < 0.0 {
+        let (i, _) = eig.eigenvalues.argmin();
+        if matches!(solution.report.stability, Stability::Unstable { .. }) {
             let v = eig.eigenvectors.column(i);
             let mut turn = Vector3::zeros();
             for (k, d) in outer.dofs.iter().enumerate() {
@@ -352,8 +349,9 @@ fn finish(
             }
         }
     } else if !conservative(outer.problem) {
-        solution.report.stability =
-            Stability::NotAssessed("a follower load has no energy: the base's stability is not assessed");
+        solution.report.stability = Stability::NotAssessed(
+            "a follower load has no energy: the base's stability is not assessed",
+        );
     }
     Ok((base, solution, unstable))
 }

@@ -43,12 +43,12 @@ mod system;
 pub(crate) mod tangent;
 pub(crate) mod tip_stiffness;
 
+pub use base::BaseCondition;
 pub use contact::{solve_with_obstacles, ContactForce, ContactSolution, ContactState};
 pub use driver::solve;
 pub use error::SolveError;
 pub use estimate::{Estimates, ToleranceOn};
 pub use params::{LinearSolver, SolveParams};
-pub use base::BaseCondition;
 pub use problem::{LoadFrame, Problem, TipCondition};
 pub use prolong::prolong;
 pub use report::{Report, Solution, Stability, State};

@@ -1,39 +1,118 @@
-//! A rod pinned at both ends, compressed: the pinned–pinned elastica.
+//! A rod pinned at both ends: compressed (the pinned–pinned elastica) and heavy (the
+//! catenary with bending stiffness), against independent references.
 
 use nalgebra::{Isometry3, Vector3};
-use rodchain::rod::ElementModel;
-use rodchain::solve::{solve, BaseCondition, Problem, SolveParams, TipCondition};
-use rodchain_reference::elliptic::complete_agm;
+use rodchain::rod::{ElementModel, Material, Rod, Section};
+use rodchain::solve::{solve, BaseCondition, Problem, SolveParams, Stability, TipCondition};
+use rodchain_reference::kirchhoff::{Rod as KRod, ShootOptions};
+use rodchain_reference::pinned::{hanging_between_pins, pinned_pinned_elastica};
 
-use crate::common::paper_rod;
+use crate::common::{loglog_slope, paper_rod, planar_angle};
 
-/// The pinned–pinned elastica with end rotation α (the tangent's angle to the chord at
-/// either pin): k = sin(α/2), P L²/EI = 4K(k)², d/L = 2E(k)/K(k) − 1 (Timoshenko & Gere
-/// §2.7, the first mode).
-fn pinned_pinned(alpha: f64) -> (f64, f64) {
-    let k = (alpha / 2.0).sin();
-    let (kk, ee) = complete_agm((1.0 - k * k).sqrt());
-    (4.0 * kk * kk, 2.0 * ee / kk - 1.0)
+/// A rod pinned at the origin and at (0, 0, d), the base's rotation a guess turned by
+/// `guess` about y.
+fn pinned_pinned(rod: Rod, model: ElementModel, n: usize, d: f64, guess: f64) -> Problem {
+    let mut problem = Problem::new(rod, model, n, TipCondition::Pin(Vector3::new(0.0, 0.0, d)));
+    problem.base = BaseCondition::Pin;
+    problem.world_from_base = Isometry3::new(Vector3::zeros(), Vector3::new(0.0, guess, 0.0));
+    problem
 }
 
+/// The compressed pinned–pinned elastica at end rotation α = 1 rad (chord d from
+/// `pinned_pinned_elastica`): the base turns to α (it started at 0.8 α) with zero base
+/// moment, the end force is P = 4K(k)²EI/L², and both errors fall as 1/n². The measured
+/// constants are err(α)·n² ≈ 0.042 and err(P)/P·n² ≈ 0.83; the bounds leave 50 % over
+/// them, while a wrong base condition (a clamp's moment left, the wrong branch) is off
+/// by O(1).
 #[test]
-fn scratch_pinned_pinned() {
+fn pinned_pinned_elastica_end_rotation_and_force_converge_as_one_over_n_squared() {
     let alpha = 1.0;
-    let (p, d) = pinned_pinned(alpha);
+    let (p, d) = pinned_pinned_elastica(alpha).expect("elastica");
+    let rod = paper_rod(1.0, 0.0);
+    let ei = rod.bending_stiffness_y();
+    let (mut e_angle, mut e_force) = (Vec::new(), Vec::new());
     for n in [20, 40, 80] {
-        let rod = paper_rod(1.0, 0.0);
-        let ei = rod.bending_stiffness_y();
-        let mut problem = Problem::new(rod, ElementModel::Planar, n, TipCondition::Pin(Vector3::new(0.0, 0.0, d)));
-        problem.base = BaseCondition::Pin;
-        problem.world_from_base = Isometry3::new(Vector3::zeros(), Vector3::new(0.0, 0.8, 0.0));
-        let s = solve(&problem, &SolveParams::default(), None);
-        match s {
-            Ok(s) => {
-                let r = s.base.rotation.to_rotation_matrix();
-                let angle = r[(0, 2)].atan2(r[(2, 2)]);
-                println!("n {n} angle {angle} (exact {alpha}) P {} (exact {p}) base m {:?} it {} stab {:?}", -s.tip_wrench.force.z / ei, s.base_wrench.moment, s.report.iterations, s.report.stability);
-            }
-            Err(e) => println!("n {n}: {e}"),
-        }
+        let problem = pinned_pinned(rod, ElementModel::Planar, n, d, 0.8 * alpha);
+        let s = solve(&problem, &SolveParams::default(), None).expect("solves");
+        let angle = planar_angle(&s.base);
+        let force = -s.tip_wrench.force.z * rod.length.powi(2) / ei;
+        let n2 = (n * n) as f64;
+        assert!((angle - alpha).abs() < 0.063 / n2, "n {n}: α {angle}");
+        assert!((force - p).abs() / p < 1.25 / n2, "n {n}: P {force} vs {p}");
+        assert!(
+            s.base_wrench.moment.norm() < 1e-8 * ei,
+            "{:?}",
+            s.base_wrench
+        );
+        assert!(s.tip_wrench.moment.norm() < 1e-8 * ei);
+        // the tip's angle mirrors the base's (the first mode is symmetric)
+        assert!((planar_angle(&s.tip) + alpha).abs() < 0.063 / n2);
+        assert!(
+            matches!(s.report.stability, Stability::Stable { .. }),
+            "{:?}",
+            s.report.stability
+        );
+        e_angle.push((n, (angle - alpha).abs()));
+        e_force.push((n, (force - p).abs()));
     }
+    for (what, e) in [("α", e_angle), ("P", e_force)] {
+        let slope = loglog_slope(&e);
+        assert!((-2.2..-1.8).contains(&slope), "{what}: slope {slope}");
+    }
+}
+
+/// The rod of cosseratbench's catenary (L = 1 m, r = 1 cm, ρ = 1000 kg/m³, E = 1 MPa:
+/// wL³/EI ≈ 390) hanging between pins 0.9 m apart, against the heavy-elastica shooting
+/// (the same axial stiffness EA): base angle, the pins' forces and the sag. The errors
+/// fall as 1/n² (measured constant below); the pins carry the weight wL by statics at
+/// any n.
+#[test]
+fn heavy_rod_between_pins_matches_the_heavy_elastica_shooting() {
+    let rod = Rod {
+        length: 1.0,
+        section: Section::circle(0.01),
+        material: Material {
+            youngs_modulus: 1e6,
+            shear_modulus: 1e6 / 3.0,
+            density: 1000.0,
+        },
+    };
+    let (ei, ea) = (
+        rod.bending_stiffness_y(),
+        rod.material.youngs_modulus * rod.section.area,
+    );
+    let w = rod.mass_per_length() * 9.81;
+    let span = 0.9;
+    let krod = KRod::isotropic(1.0, ei, rod.torsional_stiffness())
+        .and_then(|r| r.with_strains(ea, f64::INFINITY, f64::INFINITY))
+        .expect("rod");
+    let exact =
+        hanging_between_pins(&krod, w, span, 2, &ShootOptions::default()).expect("shooting");
+    let sag = exact.centreline[1].x;
+    let mut errors = Vec::new();
+    for n in [25, 50, 100] {
+        let mut problem = pinned_pinned(rod, ElementModel::PlanarExtensible, n, span, -0.5);
+        problem.gravity = Vector3::new(-9.81, 0.0, 0.0);
+        let s = solve(&problem, &SolveParams::default(), None).expect("solves");
+        let angle = planar_angle(&s.base);
+        let mid = s.shape[n / 2].x;
+        let e = [
+            (angle - exact.base_angle).abs(),
+            (s.base_wrench.force - exact.base_force).norm() / (w * rod.length),
+            (s.tip_wrench.force - exact.tip_force).norm() / (w * rod.length),
+            (mid - sag).abs() / rod.length,
+        ];
+        // measured max(e)·n² ≈ 1.7–1.9 (the base angle's error)
+        assert!(e.iter().all(|e| *e < 2.8 / (n * n) as f64), "n {n}: {e:?}");
+        let vertical = s.base_wrench.force.x + s.tip_wrench.force.x;
+        assert!((vertical - w * rod.length).abs() < 1e-9 * w, "{vertical}");
+        assert!(
+            s.report.stability.is_stable_or_neutral(),
+            "{:?}",
+            s.report.stability
+        );
+        errors.push((n, e.iter().copied().fold(0.0, f64::max)));
+    }
+    let slope = loglog_slope(&errors);
+    assert!((-2.3..-1.7).contains(&slope), "slope {slope}: {errors:?}");
 }
