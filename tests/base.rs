@@ -9,3 +9,6 @@ mod pinned;
 
 #[path = "base/ends.rs"]
 mod ends;
+
+#[path = "base/case.rs"]
+mod case;

@@ -103,6 +103,27 @@ pub struct BaseInput {
     pub position: Vec3,
     /// B's axes in W (columns), row-major; default identity.
     pub rotation: Option<Rows3>,
+    /// What holds the base: `clamp` (default), `pin` (ball joint: the point held, free to
+    /// turn), `guide` (a carriage sliding along `guide.axis`) or `free`. For all but a
+    /// clamp, `position` and `rotation` are the start (a guide's carriage keeps the
+    /// rotation; its spring's rest is `position`).
+    pub hold: Option<String>,
+    /// With `hold: "guide"`: the carriage.
+    pub guide: Option<BaseGuideInput>,
+}
+
+/// `base.guide`: a carriage sliding without friction along an axis of the base frame.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BaseGuideInput {
+    /// The sliding axis in B (any nonzero vector).
+    pub axis: Vec3,
+    /// P \[N\], a dead load on the carriage along `axis`; default 0.
+    #[serde(default)]
+    pub force: f64,
+    /// k \[N/m\] ≥ 0, a spring holding the carriage at `base.position`; default 0.
+    #[serde(default)]
+    pub stiffness: f64,
 }
 
 /// `tip`: exactly one tip condition.

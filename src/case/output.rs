@@ -43,6 +43,10 @@ pub struct CaseOutput {
     /// The element model used (`ElementModel::name`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model: Option<&'static str>,
+    /// The base frame found, for a base that is not clamped (`base.hold` `pin`, `guide`,
+    /// `free`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub base: Option<PoseOutput>,
     /// The tip frame T in W.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tip: Option<PoseOutput>,
@@ -191,6 +195,18 @@ impl CaseOutput {
     /// The output of a solve: the solution when converged; otherwise the status, message,
     /// and what the error knows (iterations, residual; the whole unstable solution).
     pub fn of(outcome: &Outcome) -> Self {
+        let found = match &outcome.result {
+            Ok(solved) => Some(&solved.solution),
+            Err(SolveError::Unstable { solution, .. }) => Some(solution.as_ref()),
+            Err(_) => None,
+        };
+        Self {
+            base: found.filter(|_| outcome.base_found).map(|s| pose(&s.base)),
+            ..Self::of_solve(outcome)
+        }
+    }
+
+    fn of_solve(outcome: &Outcome) -> Self {
         let seconds = Some(outcome.solve_seconds);
         match &outcome.result {
             Ok(Solved {

@@ -34,6 +34,9 @@ pub struct Outcome {
     pub stress: Option<crate::rod::StressModel>,
     /// What the user should know about a converged result (see [`warnings`]).
     pub warnings: Vec<String>,
+    /// Whether the base is other than clamped (`base.hold`), so that the output reports the
+    /// base frame found.
+    pub base_found: bool,
 }
 
 /// Solves `case` with `params`. With the model chosen by `auto`, a planar case whose planar
@@ -120,6 +123,7 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
         solve_seconds,
         stress: case.stress.clone(),
         warnings,
+        base_found: case.problem.base != crate::solve::BaseCondition::Clamp,
     }
 }
 

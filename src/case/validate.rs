@@ -26,7 +26,7 @@ use super::input::{
 use crate::contact::Environment;
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Material, Rod, Section, SectionShape, StressModel};
-use crate::solve::{LoadFrame, Problem, TipCondition, ToleranceOn};
+use crate::solve::{BaseCondition, LoadFrame, Problem, TipCondition, ToleranceOn};
 
 /// The tolerance used when a case gives neither `segments` nor `tolerance`: the tip
 /// position to 1e-4 of the rod length.
@@ -105,8 +105,17 @@ pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
         world_from_base,
         gravity,
         tip,
-        base: crate::solve::BaseCondition::Clamp,
+        base: match &case.base {
+            None => BaseCondition::Clamp,
+            Some(base) => base_condition(base)?,
+        },
     };
+    if problem.base != BaseCondition::Clamp && !environment.is_empty() {
+        return Err(CaseError::invalid(
+            "base.hold",
+            "a base other than a clamp is not solved with `obstacles` yet: clamp the base, or leave out the obstacles",
+        ));
+    }
     problem.model = model(case.model, &problem)?;
     Ok(ValidCase {
         problem,
@@ -345,6 +354,55 @@ fn model(choice: ModelChoice, problem: &Problem) -> Result<ElementModel, CaseErr
         ));
     }
     Ok(model)
+}
+
+/// `base.hold` and `base.guide` as a [`BaseCondition`]; unknown values refused by name.
+fn base_condition(base: &BaseInput) -> Result<BaseCondition, CaseError> {
+    let hold = base.hold.as_deref().unwrap_or("clamp");
+    if hold != "guide" && base.guide.is_some() {
+        return Err(CaseError::invalid(
+            "base.guide",
+            format!("is for `hold: \"guide\"`, but `base.hold` is `{hold}`"),
+        ));
+    }
+    match hold {
+        "clamp" => Ok(BaseCondition::Clamp),
+        "pin" => Ok(BaseCondition::Pin),
+        "free" => Ok(BaseCondition::Free),
+        "guide" => {
+            let guide = base.guide.as_ref().ok_or_else(|| {
+                CaseError::invalid(
+                    "base.guide",
+                    "`hold: \"guide\"` needs `base.guide`: { \"axis\": [x, y, z], \"force\": P, \"stiffness\": k }",
+                )
+            })?;
+            let axis = vector("base.guide.axis", &guide.axis)?;
+            if axis.norm() == 0.0 {
+                return Err(CaseError::invalid("base.guide.axis", "must not be zero"));
+            }
+            if !guide.force.is_finite() {
+                return Err(CaseError::invalid(
+                    "base.guide.force",
+                    "must be a finite number",
+                ));
+            }
+            if !(guide.stiffness.is_finite() && guide.stiffness >= 0.0) {
+                return Err(CaseError::invalid(
+                    "base.guide.stiffness",
+                    "must be a non-negative finite number",
+                ));
+            }
+            Ok(BaseCondition::Guide {
+                axis,
+                force: guide.force,
+                stiffness: guide.stiffness,
+            })
+        }
+        other => Err(CaseError::invalid(
+            "base.hold",
+            format!("unknown base condition `{other}`; expected `clamp`, `pin`, `guide` or `free`"),
+        )),
+    }
 }
 
 fn base_pose(base: &BaseInput) -> Result<Isometry3<f64>, CaseError> {
