@@ -116,27 +116,32 @@ impl Outer<'_> {
         ) / self.scale
     }
 
-    /// H by central differences of warm clamped solves from `s`.
+    /// H by central differences of warm clamped solves from `s`, and B = ∂W/∂u, the tip
+    /// wrench's (\[m; f\], W axes, moment about the tip point) from the same solves.
     fn jacobian(
         &mut self,
         base: &Isometry3<f64>,
         s: &Solution,
-    ) -> Result<DMatrix<f64>, SolveError> {
+    ) -> Result<(DMatrix<f64>, DMatrix<f64>), SolveError> {
         let d = self.dofs.len();
         let mut h = DMatrix::zeros(d, d);
+        let mut tip = DMatrix::zeros(6, d);
         let quiet = self.quiet;
         for k in 0..d {
             let mut col = DVector::zeros(d);
+            let mut wrench = nalgebra::Vector6::zeros();
             for sign in [1.0, -1.0] {
                 let mut u = DVector::zeros(d);
                 u[k] = sign * STEP;
                 let b = self.moved(base, &u);
                 let sk = self.clamped(&b, Some(&s.state), &quiet)?;
                 col += self.residual(&sk, &b) * (sign / (2.0 * STEP));
+                wrench += sk.tip_wrench.as_vector() * (sign / (2.0 * STEP));
             }
             h.set_column(k, &col);
+            tip.set_column(k, &wrench);
         }
-        Ok(h)
+        Ok((h, tip))
     }
 
     /// Newton on ∂E*/∂u = 0 from `base`: the step −Σ vᵢ(vᵢᵀr)/max(|λᵢ|, floor) on the
@@ -158,7 +163,7 @@ impl Outer<'_> {
             if r.amax() <= tol {
                 return Ok((base, s));
             }
-            let h = self.jacobian(&base, &s)?;
+            let (h, _) = self.jacobian(&base, &s)?;
             let mut step = if energy {
                 let eig = ((&h + h.transpose()) * 0.5).symmetric_eigen();
                 let lmax = eig.eigenvalues.amax();
@@ -255,6 +260,28 @@ fn combined(inner: &Stability, h: &[f64], scale: f64) -> Stability {
     }
 }
 
+/// What the base's freedom takes off the clamped rod's tip stiffness K_c: with W = ∂E/∂x
+/// (x the tip's motion) and r·EI/L = ∂E/∂u, the base follows a tip motion δx by
+/// H δu = −Bᵀδx/(EI/L) (B = ∂W/∂u; the mixed derivatives are symmetric, x and u moving
+/// different ends), so K = K_c − B H⁺ Bᵀ/(EI/L), H⁺ the pseudo-inverse over H's non-neutral
+/// directions (a neutral turn carries no load).
+fn reduction(
+    eig: &nalgebra::SymmetricEigen<f64, nalgebra::Dyn>,
+    b: &DMatrix<f64>,
+    scale: f64,
+) -> nalgebra::Matrix6<f64> {
+    let band = NEUTRAL * eig.eigenvalues.iter().fold(1.0f64, |a, l| a.max(l.abs()));
+    let mut k = nalgebra::Matrix6::zeros();
+    for (i, lambda) in eig.eigenvalues.iter().enumerate() {
+        if lambda.abs() > band {
+            let bv =
+                nalgebra::Vector6::from_iterator((b * eig.eigenvectors.column(i)).iter().copied());
+            k += bv * bv.transpose() / (lambda * scale);
+        }
+    }
+    k
+}
+
 /// Solves a problem whose base is not clamped (see module `base`).
 pub(crate) fn solve_base(
     problem: &Problem,
@@ -330,28 +357,35 @@ fn finish(
     };
     let mut solution = outer.clamped(&base, Some(&s.state), &last)?;
     let mut unstable = None;
-    if params.assess_stability && conservative(outer.problem) {
-        let h = outer.jacobian(&base, &solution)?;
+    let energy = conservative(outer.problem);
+    if energy && (params.assess_stability || solution.tip_stiffness.is_some()) {
+        let (h, b) = outer.jacobian(&base, &solution)?;
         let eig = ((&h + h.transpose()) * 0.5).symmetric_eigen();
-        let values: Vec<f64> = eig.eigenvalues.iter().copied().collect();
-        solution.report.stability = combined(&solution.report.stability, &values, outer.scale);
-        let (i, _) = eig.eigenvalues.argmin();
-        if matches!(solution.report.stability, Stability::Unstable { .. }) {
-            let v = eig.eigenvectors.column(i);
-            let mut turn = Vector3::zeros();
-            for (k, d) in outer.dofs.iter().enumerate() {
-                if let Dof::Turn(j) = *d {
-                    turn[j] = v[k];
+        if let Some(k) = &mut solution.tip_stiffness {
+            *k -= reduction(&eig, &b, outer.scale);
+        }
+        if params.assess_stability {
+            let values: Vec<f64> = eig.eigenvalues.iter().copied().collect();
+            solution.report.stability = combined(&solution.report.stability, &values, outer.scale);
+            let (i, _) = eig.eigenvalues.argmin();
+            if matches!(solution.report.stability, Stability::Unstable { .. }) {
+                let v = eig.eigenvectors.column(i);
+                let mut turn = Vector3::zeros();
+                for (k, d) in outer.dofs.iter().enumerate() {
+                    if let Dof::Turn(j) = *d {
+                        turn[j] = v[k];
+                    }
+                }
+                if turn.norm() > 1e-3 {
+                    unstable = Some(turn.normalize());
                 }
             }
-            if turn.norm() > 1e-3 {
-                unstable = Some(turn.normalize());
-            }
         }
-    } else if !conservative(outer.problem) {
+    } else if !energy {
         solution.report.stability = Stability::NotAssessed(
             "a follower load has no energy: the base's stability is not assessed",
         );
+        solution.tip_stiffness = None;
     }
     Ok((base, solution, unstable))
 }

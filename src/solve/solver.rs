@@ -122,6 +122,23 @@ impl Solver {
         problem: &Problem,
         params: &SolveParams,
     ) -> Result<&Solution, SolveError> {
+        if problem.base != super::base::BaseCondition::Clamp {
+            // the base's last frame is the best start (for a pin, its rotation: the pin's
+            // is only a guess; a free base, its pose); a guide's start is its spring's rest
+            let mut start = *problem;
+            if let Some(last) = &self.solution {
+                match problem.base {
+                    super::base::BaseCondition::Pin => {
+                        start.world_from_base.rotation = last.base.rotation
+                    }
+                    super::base::BaseCondition::Free => start.world_from_base = last.base,
+                    _ => {}
+                }
+            }
+            let warm = self.solution.as_ref().map(|s| &s.state);
+            let found = solve(&start, params, warm)?;
+            return Ok(self.solution.insert(found));
+        }
         let system = system_of(problem, params)?;
         let kept = self.kept(problem, &system, params);
         if matches!(kept, Kept::Settled)

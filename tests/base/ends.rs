@@ -193,3 +193,70 @@ fn free_base_with_a_loaded_tip_is_refused_as_a_mechanism() {
         other => panic!("expected a refusal, got {other:?}"),
     }
 }
+
+/// The tip stiffness of a rod with a pinned base (the clamped rod's, less what the base's
+/// turning takes off it) against central differences of whole pinned solves with the tip
+/// target moved (h = 1e-5 rad or m: truncation O(h²)·|∂³W| ~ 1e-10 and the solves' rounding
+/// 1e-8·|W|/h of the stiffness scale, far below the 1e-4 allowed; the clamped rod's own
+/// stiffness differs by O(1)).
+#[test]
+fn pinned_base_tip_stiffness_matches_central_differences_of_pinned_solves() {
+    let rod = paper_rod(1.0, 1900.0);
+    let tip = Isometry3::from_parts(
+        Translation3::new(0.3, 0.2, 0.8),
+        UnitQuaternion::from_scaled_axis(Vector3::new(0.4, -0.3, 0.2)),
+    );
+    let mut problem = Problem::new(rod, ElementModel::Thin, 20, TipCondition::Pose(tip));
+    problem.base = BaseCondition::Pin;
+    problem.gravity = G;
+    let params = SolveParams {
+        tip_stiffness: true,
+        ..SolveParams::default()
+    };
+    let s = solve(&problem, &params, None).expect("solves");
+    let k = s.tip_stiffness.expect("a held tip's stiffness");
+    let quiet = SolveParams {
+        assess_stability: false,
+        ..SolveParams::default()
+    };
+    let h = 1e-5;
+    let mut fd = nalgebra::Matrix6::zeros();
+    for c in 0..6 {
+        let mut w = nalgebra::Vector6::zeros();
+        for sign in [1.0, -1.0] {
+            let mut d = Vector3::zeros();
+            d[c % 3] = sign * h;
+            let moved = if c < 3 {
+                Isometry3::from_parts(
+                    tip.translation,
+                    UnitQuaternion::from_scaled_axis(d) * tip.rotation,
+                )
+            } else {
+                Isometry3::from_parts(Translation3::from(tip.translation.vector + d), tip.rotation)
+            };
+            let p = Problem {
+                tip: TipCondition::Pose(moved),
+                ..problem
+            };
+            let sp = solve(&p, &quiet, Some(&s.state)).expect("moved");
+            w += sp.tip_wrench.as_vector() * (sign / (2.0 * h));
+        }
+        fd.set_column(c, &w);
+    }
+    let scale = fd.amax();
+    let err = (k - fd).amax() / scale;
+    assert!(err < 1e-4, "K {k:.4e}\nfd {fd:.4e}\nerror {err:e}");
+    let clamped = Problem {
+        base: BaseCondition::Clamp,
+        world_from_base: s.base,
+        ..problem
+    };
+    let kc = solve(&clamped, &params, None)
+        .expect("clamped")
+        .tip_stiffness
+        .expect("K");
+    assert!(
+        (kc - fd).amax() / scale > 0.1,
+        "the base's turning changes K"
+    );
+}
