@@ -93,6 +93,7 @@ fn main() {
         model: None,
         resolution: RodResolution::Segments(20),
         weight: false,
+        base_hold: rodchain::solve::BaseCondition::Clamp,
         base: Attachment {
             body: wall,
             body_from_frame: world_from_base,

@@ -10,7 +10,7 @@ use super::convert::{pose_to_na, vector_to_na};
 use super::link::{Attachment, Coupling, LinkTip, RodContact, RodLinkDesc, RodResolution};
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Rod, SectionShape, StressModel};
-use crate::solve::LoadFrame;
+use crate::solve::{BaseCondition, LoadFrame};
 
 /// What a builder's tip will be.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,6 +29,7 @@ pub struct RodLinkBuilder {
     name: Option<String>,
     base: RigidBodyHandle,
     base_frame: Isometry3<f64>,
+    base_hold: BaseCondition,
     tip_body: Option<RigidBodyHandle>,
     tip_frame: Option<Isometry3<f64>>,
     tip: TipKind,
@@ -53,6 +54,7 @@ impl RodLinkBuilder {
             name: None,
             base,
             base_frame: Isometry3::identity(),
+            base_hold: BaseCondition::Clamp,
             tip_body,
             tip_frame: None,
             tip,
@@ -145,6 +147,20 @@ impl RodLinkBuilder {
                 frame: LoadFrame::World,
             },
         )
+    }
+
+    /// What holds the rod's base on the base body (see [`RodLinkDesc::base_hold`]). Default
+    /// [`BaseCondition::Clamp`].
+    pub fn base_hold(mut self, hold: BaseCondition) -> Self {
+        self.base_hold = hold;
+        self
+    }
+
+    /// The rod's base is a ball joint on the base body at the base frame's origin
+    /// ([`BaseCondition::Pin`]): with [`RodLinkBuilder::pin`] the rod hangs between two
+    /// bodies by ball joints.
+    pub fn pinned_base(self) -> Self {
+        self.base_hold(BaseCondition::Pin)
     }
 
     /// The link's name. Default: `rod` and the link's number in [`Rods`](super::Rods).
@@ -282,6 +298,7 @@ impl RodLinkBuilder {
             model: self.model,
             resolution: self.resolution,
             weight: self.weight,
+            base_hold: self.base_hold,
             base: Attachment {
                 body: self.base,
                 body_from_frame: self.base_frame,

@@ -11,8 +11,8 @@ use crate::contact::Environment;
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Rod, Section, StressModel, StressPeak};
 use crate::solve::{
-    peak_stress, ContactForce, ContactState, LoadFrame, Problem, SectionWrench, Solution,
-    SolveParams, Solver,
+    peak_stress, BaseCondition, ContactForce, ContactState, LoadFrame, Problem, SectionWrench,
+    Solution, SolveParams, Solver,
 };
 
 /// A frame fixed on a rigid body: `body_from_frame` is its pose in the body's local frame.
@@ -101,6 +101,11 @@ pub struct RodLinkDesc {
     /// mass then goes into its end bodies too (`Rods::lump_mass`, `docs/coupling.md`, "The
     /// rod's own mass").
     pub weight: bool,
+    /// What holds the rod's base: [`BaseCondition::Clamp`] (the base frame fixed to the
+    /// base body), `Pin` (a ball joint at the base frame's origin: the rod applies no moment
+    /// to the base body, and its frame's rotation is only the first step's guess), `Guide`
+    /// (a carriage sliding along an axis of the base frame) or `Free`.
+    pub base_hold: BaseCondition,
     /// The rod's base frame on the base body (the rod runs along its +z).
     pub base: Attachment,
     /// The tip condition.

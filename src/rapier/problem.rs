@@ -74,6 +74,6 @@ pub(crate) fn problem_of(
         world_from_base,
         gravity,
         tip,
-        base: crate::solve::BaseCondition::Clamp,
+        base: link.base_hold,
     })
 }

@@ -134,6 +134,7 @@ pub fn build(segments: usize) -> Manipulator {
             model: Some(ElementModel::Planar),
             resolution: RodResolution::Segments(segments),
             weight: false,
+            base_hold: rodchain::solve::BaseCondition::Clamp,
             base: Attachment {
                 body: base,
                 body_from_frame: Isometry3::translation(0.0, *y, 0.0),

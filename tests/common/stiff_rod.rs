@@ -47,6 +47,7 @@ pub fn clamp_desc(
         model: None,
         resolution: RodResolution::Segments(segments),
         weight: false,
+        base_hold: rodchain::solve::BaseCondition::Clamp,
         base: Attachment {
             body: wall,
             body_from_frame: base(),

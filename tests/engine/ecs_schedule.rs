@@ -74,6 +74,7 @@ fn scene() -> Scene {
         model: None,
         resolution: RodResolution::Segments(20),
         weight: false,
+        base_hold: rodchain::solve::BaseCondition::Clamp,
         base: Attachment {
             body: wall,
             body_from_frame: world_from_base(),

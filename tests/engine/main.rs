@@ -11,6 +11,8 @@ mod columns;
 mod contact;
 /// The rod systems on a bare bevy_ecs `World` and `Schedule`.
 mod ecs_schedule;
+/// A heavy rod hanging between two grippers by ball joints (pinned base and tip).
+mod hanging;
 /// A stiff rod in high tension between two light motor-driven arms: bounded, converged, statics.
 mod held_ends;
 /// Motion against closed forms (issue 17): ring-down, spinner, a falling heavy rod, a joint

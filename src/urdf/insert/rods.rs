@@ -103,6 +103,7 @@ pub(crate) fn insert_rods(
             model: Some(model),
             resolution: r.resolution,
             weight: r.weight,
+            base_hold: crate::solve::BaseCondition::Clamp,
             base: attach(&r.base_link, &r.link_from_base),
             tip,
             coupling: r.coupling,

@@ -1,0 +1,100 @@
+//! A heavy rod hanging between two grippers by ball joints: `RodLinkBuilder::pin` with a
+//! pinned base, against the heavy-elastica shooting of `rodchain-reference`.
+
+use rapier3d::prelude::{PhysicsWorld, Pose, RigidBodyBuilder, Vector};
+use rodchain::rapier::{RodLinkBuilder, Rods};
+use rodchain::rod::{ElementModel, Material, Rod, Section};
+use rodchain_reference::kirchhoff::{Rod as KRod, ShootOptions};
+use rodchain_reference::pinned::hanging_between_pins;
+
+/// cosseratbench's catenary rod (L = 1 m, r = 1 cm, ρ = 1000 kg/m³, E = 1 MPa) on ball
+/// joints at two fixed grippers 0.9 m apart, gravity −z: every step converges, the rod puts
+/// no moment on either gripper, the grippers carry its weight (to f32 gravity), and its
+/// sag and pin forces are the heavy elastica's (reference frame: chord along z, gravity
+/// along −x, mapped to chord x, up z) to the discretisation error at n = 40 (the solver's
+/// 1/n² constant ≈ 1.9, `tests/base/pinned.rs`: 1.2e-3 of L or of wL).
+#[test]
+fn a_heavy_rod_on_two_ball_joints_hangs_as_the_heavy_elastica() {
+    let g = 9.81;
+    let mut w = PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -g as f32),
+        ..PhysicsWorld::default()
+    };
+    let span = 0.9;
+    let a = w.insert_body(RigidBodyBuilder::fixed());
+    let b =
+        w.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(span as f32, 0.0, 0.0)));
+    let rod = Rod::new(
+        1.0,
+        Section::circle(0.01),
+        Material {
+            youngs_modulus: 1e6,
+            shear_modulus: 1e6 / 3.0,
+            density: 1000.0,
+        },
+    );
+    // the rod leaves the base along +x, turned 0.5 rad down: the pin's first guess
+    let along_x = Pose::from_parts(
+        Vector::ZERO,
+        rapier3d::prelude::Rotation::from_scaled_axis(Vector::new(
+            0.0,
+            std::f32::consts::FRAC_PI_2 + 0.5,
+            0.0,
+        )),
+    );
+    let n = 40;
+    let mut rods = Rods::new();
+    let h = rods
+        .insert(
+            &mut w,
+            RodLinkBuilder::pin(rod, a, b)
+                .pinned_base()
+                .base_frame(along_x)
+                .tip_frame(Pose::IDENTITY)
+                .model(ElementModel::ThinExtensible)
+                .segments(n),
+        )
+        .expect("inserts");
+    for step in 0..20 {
+        let report = rods.step(&mut w);
+        assert_eq!(
+            report.failed,
+            0,
+            "step {step}: {:?}",
+            rods.get(h).and_then(|l| l.last_error.clone())
+        );
+    }
+    let link = rods.get(h).expect("link");
+    let s = link.solution().expect("solved");
+    let weight = rod.mass_per_length() * g * rod.length;
+    let base = link.base_reaction().expect("base");
+    let tip = link.tip_reaction().expect("tip");
+    assert!(base.moment.norm() < 1e-8 * weight, "{base:?}");
+    assert!(tip.moment.norm() < 1e-8 * weight, "{tip:?}");
+    assert!(
+        ((base.force + tip.force).z + weight).abs() < 1e-6 * weight,
+        "{base:?} {tip:?}"
+    );
+    let (ei, ea) = (
+        rod.bending_stiffness_y(),
+        rod.material.youngs_modulus * rod.section.area,
+    );
+    let krod = KRod::isotropic(1.0, ei, rod.torsional_stiffness())
+        .and_then(|r| r.with_strains(ea, f64::INFINITY, f64::INFINITY))
+        .expect("rod");
+    let exact = hanging_between_pins(
+        &krod,
+        rod.mass_per_length() * g,
+        span,
+        2,
+        &ShootOptions::default(),
+    )
+    .expect("shooting");
+    let sag = s.shape[n / 2].z - exact.centreline[1].x;
+    assert!(sag.abs() < 1.2e-3, "sag error {sag:e}");
+    // the support's force on the rod, reference (x up, z chord) to world (z up, x chord)
+    let f = exact.base_force;
+    let support = -base.force;
+    let force = ((support.x - f.z).powi(2) + (support.z - f.x).powi(2)).sqrt() / weight;
+    assert!(force < 1.2e-3, "base force {support:?} against {f:?}");
+}
