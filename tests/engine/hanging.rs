@@ -98,3 +98,65 @@ fn a_heavy_rod_on_two_ball_joints_hangs_as_the_heavy_elastica() {
     let force = ((support.x - f.z).powi(2) + (support.z - f.x).powi(2)).sqrt() / weight;
     assert!(force < 1.2e-3, "base force {support:?} against {f:?}");
 }
+
+/// A rod on a shelf bracket, its base pinned by `<rodchain:base type="pin"/>`.
+fn bracket(base: &str) -> String {
+    format!(
+        r#"<?xml version="1.0"?>
+<robot name="bracket" xmlns:rodchain="https://rodchain.dev/urdf/1">
+  <link name="bracket"><inertial><mass value="1"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial></link>
+  <link name="rod"><visual><geometry><cylinder radius="0.001" length="0.3"/></geometry></visual></link>
+  <joint name="mount" type="fixed"><parent link="bracket"/><child link="rod"/><origin xyz="0 0 1" rpy="0 1.5707963267948966 0"/></joint>
+  <rodchain:flexible link="rod" youngs_modulus="200e9" shear_modulus="80e9" density="7850" segments="20">
+    {base}<rodchain:tip type="free"/>
+  </rodchain:flexible>
+</robot>"#
+    )
+}
+
+/// `<rodchain:base type="pin">` reaches the link: the rod, mounted level, hangs from its
+/// pin straight down (its tip L below the pin, exactly for the straight hanging rod) and
+/// puts no moment on the bracket; an unknown type, and a guide's attribute on a pin, are
+/// refused naming the attribute.
+#[test]
+fn a_urdf_pinned_base_lets_the_rod_hang_from_its_bracket() {
+    use rodchain::solve::BaseCondition;
+    use rodchain::urdf::{load_str, UrdfLoadOptions};
+    let load = |text: &str| {
+        let mut world = PhysicsWorld {
+            gravity: Vector::new(0.0, 0.0, -9.81),
+            ..PhysicsWorld::default()
+        };
+        let mut rods = Rods::new();
+        load_str(
+            text,
+            "bracket.urdf",
+            &mut world,
+            &mut rods,
+            &UrdfLoadOptions::default(),
+        )
+        .map(|scene| (world, rods, scene))
+    };
+    let (mut world, mut rods, scene) =
+        load(&bracket(r#"<rodchain:base type="pin"/>"#)).unwrap_or_else(|e| panic!("{e}"));
+    let h = scene.rods["rod"];
+    assert_eq!(rods.get(h).expect("rod").desc.base_hold, BaseCondition::Pin);
+    for _ in 0..5 {
+        assert_eq!(rods.step(&mut world).failed, 0);
+    }
+    let link = rods.get(h).expect("rod");
+    let s = link.solution().expect("solved");
+    let drop = s.shape[0] - s.tip.translation.vector;
+    assert!(
+        (drop.coords - nalgebra::Vector3::new(0.0, 0.0, 0.3)).norm() < 1e-6,
+        "{drop:?}"
+    );
+    assert!(link.base_reaction().expect("base").moment.norm() < 1e-9);
+    for (base, attribute) in [
+        (r#"<rodchain:base type="ball"/>"#, "type"),
+        (r#"<rodchain:base type="pin" axis="1 0 0"/>"#, "axis"),
+    ] {
+        let error = load(&bracket(base)).err().expect("refused").to_string();
+        assert!(error.contains(attribute), "{base}: {error}");
+    }
+}

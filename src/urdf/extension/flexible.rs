@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Vector3};
 use crate::math::Wrench;
 use crate::rapier::{Coupling, RodResolution};
 use crate::rod::{ElementModel, Section, SectionShape};
-use crate::solve::LoadFrame;
+use crate::solve::{BaseCondition, LoadFrame};
 use crate::urdf::error::{UrdfError, XmlSite};
 use crate::urdf::xml::{Element, NAMESPACE};
 
@@ -47,6 +47,8 @@ pub struct FlexibleLink {
     pub section_shape: Option<SectionShape>,
     /// `allowable_stress` (Pa): the rod's utilisation is its largest von Mises stress over it.
     pub allowable_stress: Option<f64>,
+    /// `<rodchain:base type=…>`: what holds the base on its link; default a clamp.
+    pub base: BaseCondition,
     /// `<rodchain:tip>`; `None`: clamped to the link's child link if it has one, else free
     /// and unloaded.
     pub tip: Option<Tip>,
@@ -151,7 +153,11 @@ pub(crate) fn read(e: &Element<'_, '_>) -> Result<FlexibleLink, UrdfError> {
             ],
         )?
         .unwrap_or_default();
-    let children = e.children(&["section", "tip"], Some(NAMESPACE))?;
+    let children = e.children(&["section", "tip", "base"], Some(NAMESPACE))?;
+    let base = Element::find(&children, "base")
+        .map(base)
+        .transpose()?
+        .unwrap_or_default();
     let (section, section_shape) = match Element::find(&children, "section").map(section) {
         Some(read) => {
             let (s, shape) = read?;
@@ -175,6 +181,7 @@ pub(crate) fn read(e: &Element<'_, '_>) -> Result<FlexibleLink, UrdfError> {
         section,
         section_shape,
         allowable_stress: e.positive("allowable_stress")?,
+        base,
         tip,
     })
 }
@@ -304,6 +311,62 @@ fn tip(e: &Element<'_, '_>) -> Result<Tip, UrdfError> {
         carried: e.text("carried").map(str::to_string),
         load,
         load_frame,
+    })
+}
+
+/// `<rodchain:base type="clamp|pin|guide|free">`, a guide's `axis` (base frame), `force`
+/// (N, a dead load along it) and `stiffness` (N/m, a spring to its place at load).
+fn base(e: &Element<'_, '_>) -> Result<BaseCondition, UrdfError> {
+    e.check_attributes(&["type", "axis", "force", "stiffness"])?;
+    let kinds = [("clamp", 0), ("pin", 1), ("guide", 2), ("free", 3)];
+    let kind = e.choice("type", &kinds)?.ok_or_else(|| {
+        e.error(
+            Some("type"),
+            "is required: `clamp`, `pin`, `guide` or `free`",
+        )
+    })?;
+    if kind != 2 {
+        if let Some(n) = ["axis", "force", "stiffness"]
+            .iter()
+            .find(|n| e.text(n).is_some())
+        {
+            return Err(e.error(Some(n), "applies only to a `guide` base"));
+        }
+    }
+    Ok(match kind {
+        0 => BaseCondition::Clamp,
+        1 => BaseCondition::Pin,
+        3 => BaseCondition::Free,
+        _ => {
+            let axis = e.vec3("axis")?.ok_or_else(|| {
+                e.error(
+                    Some("axis"),
+                    "is required for a guide: \"x y z\" in the base frame",
+                )
+            })?;
+            if axis.norm() == 0.0 {
+                return Err(e.error(Some("axis"), "must not be zero"));
+            }
+            let force = match e.text("force") {
+                None => 0.0,
+                Some(t) => t
+                    .trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|f| f.is_finite())
+                    .ok_or_else(|| {
+                        e.error(
+                            Some("force"),
+                            format!("expected a finite number (N), got `{t}`"),
+                        )
+                    })?,
+            };
+            BaseCondition::Guide {
+                axis,
+                force,
+                stiffness: e.non_negative("stiffness")?.unwrap_or(0.0),
+            }
+        }
     })
 }
 

@@ -103,7 +103,7 @@ pub(crate) fn insert_rods(
             model: Some(model),
             resolution: r.resolution,
             weight: r.weight,
-            base_hold: crate::solve::BaseCondition::Clamp,
+            base_hold: r.base_hold,
             base: attach(&r.base_link, &r.link_from_base),
             tip,
             coupling: r.coupling,

@@ -96,6 +96,7 @@ pub(crate) fn rod_plan(
             damping: f.damping,
             base_link: base_link.to_string(),
             link_from_base: cx.tree.link_from_link(base_link, &f.link),
+            base_hold: f.base,
             tip,
             contact_radius: contact_radius_of(link, &rod),
             stress: stress_of(f, &rod, &err)?,

@@ -83,6 +83,8 @@ pub(crate) struct RodPlan {
     pub(crate) base_link: String,
     /// The rod's base frame in the base link (the flexible link's parent joint origin).
     pub(crate) link_from_base: Isometry3<f64>,
+    /// What holds the base (`<rodchain:base>`).
+    pub(crate) base_hold: crate::solve::BaseCondition,
     pub(crate) tip: TipPlan,
     /// The radius of the tube the world's colliders see, when the flexible link has a
     /// `<collision>` (its cylinder's radius, else the section's): the rod then collides.
