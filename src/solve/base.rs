@@ -13,7 +13,7 @@
 //! aᵀf − P + k s = 0 (guide: the carriage's dead load P and spring k along a). Its Jacobian
 //! H = ∂²E*/∂u² is the Schur complement of the clamped rod's Hessian in the Hessian of the
 //! whole system, so by Haynsworth's inertia additivity the equilibrium is stable when the
-//! clamped one is and H is positive definite ([docs/solver.md](../../docs/solver.md) §8).
+//! clamped one is and H is positive definite (`docs/solver.md` §8).
 
 use nalgebra::Vector3;
 

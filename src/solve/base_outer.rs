@@ -1,7 +1,7 @@
 //! The outer iteration on the base's free motion u (module `base`): Newton on ∂E*/∂u = 0
 //! with each evaluation a warm clamped solve, H = ∂²E*/∂u² by central differences of those
 //! solves, and the equilibrium's stability from the clamped rod's and H's inertia
-//! ([docs/solver.md](../../docs/solver.md) §8).
+//! (`docs/solver.md` §8).
 
 use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
 
@@ -343,6 +343,9 @@ pub(crate) fn solve_base(
     }
 }
 
+/// The base found, its solution and the most unstable turn (unit axis, B), if unstable.
+type Finished = (Isometry3<f64>, Solution, Option<Vector3<f64>>);
+
 /// The converged base's final clamped solve (stability, tip stiffness as asked) and the
 /// whole system's verdict, and the most unstable turn (unit axis, B) for the restart.
 fn finish(
@@ -350,7 +353,7 @@ fn finish(
     params: &SolveParams,
     base: Isometry3<f64>,
     s: Solution,
-) -> Result<(Isometry3<f64>, Solution, Option<Vector3<f64>>), SolveError> {
+) -> Result<Finished, SolveError> {
     let last = SolveParams {
         seek_stable_branch: false,
         ..*params

@@ -116,3 +116,34 @@ fn heavy_rod_between_pins_matches_the_heavy_elastica_shooting() {
     let slope = loglog_slope(&errors);
     assert!((-2.3..-1.7).contains(&slope), "slope {slope}: {errors:?}");
 }
+
+/// The same elastica in the spatial thin model: the turn about the chord is a neutral
+/// direction (nothing lies off the chord), so the base keeps the start's plane (the
+/// buckled rod stays in x–z, the answer nearest the given frame) and the verdict is neutral;
+/// the in-plane answer is the planar model's to 1e-9 (same chain, same equations).
+#[test]
+fn spatial_pinned_pinned_elastica_keeps_its_plane_and_is_neutral_about_the_chord() {
+    let alpha = 1.0;
+    let (_, d) = pinned_pinned_elastica(alpha).expect("elastica");
+    let rod = paper_rod(1.0, 0.0);
+    let planar = solve(
+        &pinned_pinned(rod, ElementModel::Planar, 20, d, 0.8 * alpha),
+        &SolveParams::default(),
+        None,
+    )
+    .expect("planar");
+    let s = solve(
+        &pinned_pinned(rod, ElementModel::Thin, 20, d, 0.8 * alpha),
+        &SolveParams::default(),
+        None,
+    )
+    .expect("spatial");
+    let off_plane = s.shape.iter().map(|p| p.y.abs()).fold(0.0, f64::max);
+    assert!(off_plane < 1e-9, "{off_plane:e}");
+    assert!((planar_angle(&s.base) - planar_angle(&planar.base)).abs() < 1e-9);
+    assert!(
+        matches!(s.report.stability, Stability::Neutral { .. }),
+        "{:?}",
+        s.report.stability
+    );
+}
