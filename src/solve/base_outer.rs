@@ -20,10 +20,16 @@ const MAX_OUTER: usize = 60;
 const STEP: f64 = 1e-4;
 /// The longest outer step (rad, or fraction of L) before it is scaled down.
 const MAX_STEP: f64 = 0.5;
-/// |λ| of H below this times max(1, max|λ|) (scaled by EI/L) is zero within the
-/// central differences' error (≈ 1e-6, see [`STEP`]): a neutral direction of the base (the
-/// turn about the line between two pins with nothing off it).
+/// |λ| of H below this (scaled by EI/L), plus 1e-9·max|λ| for the rounding of the stiffest
+/// direction, is zero within the central differences' error (≈ 1e-6, see [`STEP`]): a
+/// neutral direction of the base (the turn about the line between two pins with nothing off
+/// it).
 const NEUTRAL: f64 = 1e-5;
+
+/// The neutral band of H's eigenvalues (see [`NEUTRAL`]).
+fn band(values: &[f64]) -> f64 {
+    NEUTRAL + 1e-9 * values.iter().fold(0.0f64, |a, l| a.max(l.abs()))
+}
 
 /// One free motion of the base, in B's axes.
 #[derive(Clone, Copy, Debug)]
@@ -127,19 +133,29 @@ impl Outer<'_> {
         let mut h = DMatrix::zeros(d, d);
         let mut tip = DMatrix::zeros(6, d);
         let quiet = self.quiet;
+        let at = (self.residual(s, base), s.tip_wrench.as_vector());
         for k in 0..d {
-            let mut col = DVector::zeros(d);
-            let mut wrench = nalgebra::Vector6::zeros();
+            let mut ends = Vec::with_capacity(2);
             for sign in [1.0, -1.0] {
                 let mut u = DVector::zeros(d);
                 u[k] = sign * STEP;
                 let b = self.moved(base, &u);
-                let sk = self.clamped(&b, Some(&s.state), &quiet)?;
-                col += self.residual(&sk, &b) * (sign / (2.0 * STEP));
-                wrench += sk.tip_wrench.as_vector() * (sign / (2.0 * STEP));
+                ends.push(
+                    self.clamped(&b, Some(&s.state), &quiet)
+                        .map(|sk| (self.residual(&sk, &b), sk.tip_wrench.as_vector())),
+                );
             }
-            h.set_column(k, &col);
-            tip.set_column(k, &wrench);
+            // central; one-sided where a side cannot be solved (past the rod's reach)
+            let minus = ends.pop().expect("two sides");
+            let plus = ends.pop().expect("two sides");
+            let (p, m, width) = match (plus, minus) {
+                (Ok(p), Ok(m)) => (p, m, 2.0 * STEP),
+                (Ok(p), Err(_)) => (p, at.clone(), STEP),
+                (Err(_), Ok(m)) => (at.clone(), m, STEP),
+                (Err(e), Err(_)) => return Err(e),
+            };
+            h.set_column(k, &((p.0 - m.0) / width));
+            tip.set_column(k, &((p.1 - m.1) / width));
         }
         Ok((h, tip))
     }
@@ -160,6 +176,13 @@ impl Outer<'_> {
         let mut r = self.residual(&s, &base);
         let energy = conservative(self.problem);
         for _ in 0..MAX_OUTER {
+            if std::env::var("BASE_DEBUG").is_ok() {
+                eprintln!(
+                    "outer r {:?} p {:?}",
+                    r.as_slice(),
+                    base.translation.vector.as_slice()
+                );
+            }
             if r.amax() <= tol {
                 return Ok((base, s));
             }
@@ -191,7 +214,10 @@ impl Outer<'_> {
                 let b = self.moved(&base, &step);
                 if let Ok(sb) = self.clamped(&b, Some(&s.state), &quiet) {
                     let rb = self.residual(&sb, &b);
-                    let descends = energy && (&r + &rb).dot(&step) < 0.0;
+                    // downhill in E* (trapezoidal: exact to third order) and |r| at most
+                    // doubled, so that a stiff direction's overshoot is not taken for descent
+                    let descends =
+                        energy && (&r + &rb).dot(&step) < 0.0 && rb.norm() <= 2.0 * r.norm();
                     if rb.norm() < r.norm() || descends {
                         accepted = Some((b, sb, rb));
                         break;
@@ -227,7 +253,7 @@ impl Outer<'_> {
 /// The stability of the whole system from the clamped rod's verdict and H's eigenvalues
 /// (Haynsworth: In(H_total) = In(H_clamped) + In(H)); H's are scaled back to N·m/rad².
 fn combined(inner: &Stability, h: &[f64], scale: f64) -> Stability {
-    let band = NEUTRAL * h.iter().fold(1.0f64, |a, l| a.max(l.abs()));
+    let band = band(h);
     let negative = h.iter().filter(|l| **l < -band).count();
     let least = h.iter().copied().fold(f64::INFINITY, f64::min) * scale;
     match *inner {
@@ -270,7 +296,7 @@ fn reduction(
     b: &DMatrix<f64>,
     scale: f64,
 ) -> nalgebra::Matrix6<f64> {
-    let band = NEUTRAL * eig.eigenvalues.iter().fold(1.0f64, |a, l| a.max(l.abs()));
+    let band = band(eig.eigenvalues.as_slice());
     let mut k = nalgebra::Matrix6::zeros();
     for (i, lambda) in eig.eigenvalues.iter().enumerate() {
         if lambda.abs() > band {
