@@ -49,6 +49,15 @@ fn a_pinned_base_reports_the_base_frame_found_and_no_base_moment() {
     for m in out["base_wrench"]["moment"].as_array().unwrap() {
         assert!(m.as_f64().unwrap().abs() < 1e-9);
     }
+    // n chosen for a tolerance: the same base found (each resolution's solve finds it)
+    let mut tolerance = case(
+        json!({ "position": [0, 0, 0], "rotation": [[0, 0, 1], [0, 1, 0], [-1, 0, 0]], "hold": "pin" }),
+    );
+    tolerance.as_object_mut().unwrap().remove("segments");
+    tolerance["tolerance"] = json!(1e-4);
+    let out = run(&tolerance).expect("valid");
+    assert_eq!(out["status"], "converged", "{out}");
+    assert!((out["base"]["rotation"][2][2].as_f64().unwrap() + 1.0).abs() < 1e-9);
     // a clamped base reports no `base` (its frame is the input's)
     let clamped = run(&case(json!({ "position": [0, 0, 0] }))).expect("valid");
     assert!(clamped.get("base").is_none());
