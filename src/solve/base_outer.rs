@@ -163,8 +163,8 @@ impl Outer<'_> {
     /// Newton on ∂E*/∂u = 0 from `base`: the step −Σ vᵢ(vᵢᵀr)/max(|λᵢ|, floor) on the
     /// eigenvectors of H's symmetric part (downhill in E* also where H is indefinite or
     /// singular, as at a pendulum held level; no motion along a neutral direction with no
-    /// residual), at most [`MAX_STEP`] long, halved until |r| or E* (its change
-    /// ½(r₀ + r₁)ᵀδ) decreases.
+    /// residual), at most [`MAX_STEP`] long, halved until |r| decreases, or E* does (its
+    /// change ½(r₀ + r₁)ᵀδ) with |r| at most doubled.
     fn iterate(
         &mut self,
         mut base: Isometry3<f64>,
@@ -176,13 +176,6 @@ impl Outer<'_> {
         let mut r = self.residual(&s, &base);
         let energy = conservative(self.problem);
         for _ in 0..MAX_OUTER {
-            if std::env::var("BASE_DEBUG").is_ok() {
-                eprintln!(
-                    "outer r {:?} p {:?}",
-                    r.as_slice(),
-                    base.translation.vector.as_slice()
-                );
-            }
             if r.amax() <= tol {
                 return Ok((base, s));
             }
