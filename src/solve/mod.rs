@@ -11,6 +11,8 @@
 //! | n and extrapolation from a tolerance, e(x) (estimated error) | [`solve_to_tolerance`], [`Resolution::estimated_error`] |
 
 mod arclength;
+pub mod base;
+mod base_outer;
 pub(crate) mod block_tridiagonal;
 mod boundary;
 mod cold;
@@ -41,6 +43,7 @@ mod system;
 pub(crate) mod tangent;
 pub(crate) mod tip_stiffness;
 
+pub use base::BaseCondition;
 pub use contact::{solve_with_obstacles, ContactForce, ContactSolution, ContactState};
 pub use driver::solve;
 pub use error::SolveError;
