@@ -24,6 +24,8 @@ mod paper_mechanism;
 mod rapier_coupling;
 /// A body released from a bent rod: it rings, a free pair keeps its momentum.
 mod release;
+/// The per-scene coupling table's claims: dt = 0.1 s settles on statics; the rigid twin.
+mod scene_table;
 /// The paper's glass-fibre rig and the tripod against shooting and virtual work.
 mod spatial_scenes;
 /// Section forces and stresses: the builder, `RodShape`, URDF attributes, `simulate --sections`.
