@@ -25,7 +25,7 @@
 mod settle;
 
 use rodchain::rapier::Rods;
-use rodchain::urdf::{load_str, UrdfLoadOptions};
+use rodchain::urdf::{load_str, UrdfLoadOptions, UrdfScene};
 use settle::{rigid_twin, settle, shipped_scenes, world_with, MotorError, Settled};
 
 /// Simulated time each run settles for \[s\].
@@ -53,6 +53,21 @@ fn dt_label(dt: f64) -> String {
     } else {
         format!("{dt}")
     }
+}
+
+/// `text` (named `file`) loaded into a world at 1/60 s: its rods and scene.
+fn loaded(file: &str, text: &str) -> (Rods, UrdfScene) {
+    let mut world = world_with(1.0 / 60.0, 4, 1);
+    let mut rods = Rods::new();
+    let scene = load_str(
+        text,
+        file,
+        &mut world,
+        &mut rods,
+        &UrdfLoadOptions::default(),
+    )
+    .unwrap_or_else(|e| fail(format!("{file}: {e}")));
+    (rods, scene)
 }
 
 fn fail(message: String) -> ! {
@@ -91,6 +106,15 @@ fn main() {
         steps = vec![1.0 / 60.0, 1.0 / 240.0, 0.1];
     }
     let scenes = shipped_scenes().unwrap_or_else(|e| fail(e));
+    // untimed runs first (the first scene, with its rods and rigid), so that the table's
+    // first row does not pay for a cold process (page faults, the allocator's first growth)
+    if let Some((file, text)) = scenes.first() {
+        let (rods, scene) = loaded(file, text);
+        let rigid = rigid_twin(text, &rods, &scene).unwrap_or_else(|e| fail(e));
+        for (t, flexible) in [(text.as_str(), true), (rigid.as_str(), false)] {
+            settle(t, file, 1.0 / 60.0, SETTINGS[0], 1.0, flexible).unwrap_or_else(|e| fail(e));
+        }
+    }
     println!("| scene | dt (s) | substeps × sweeps | bounded, failed rod steps | Rods::step used: substeps × sweeps | motors vs statics | hanging: rods' force vs weight | tip vs shooting (m) | µs per step | rigid: bounded | rigid: motors vs statics | rigid: µs per step | flexible / rigid cost |");
     println!("|---|---|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|");
     for (file, text) in scenes
@@ -98,16 +122,7 @@ fn main() {
         .filter(|(f, _)| only.is_empty() || only.contains(f))
     {
         // the rods as loaded, for the rigid twin's inertias
-        let mut world = world_with(1.0 / 60.0, 4, 1);
-        let mut rods = Rods::new();
-        let scene = load_str(
-            text,
-            file,
-            &mut world,
-            &mut rods,
-            &UrdfLoadOptions::default(),
-        )
-        .unwrap_or_else(|e| fail(e.to_string()));
+        let (rods, scene) = loaded(file, text);
         let rigid =
             rigid_twin(text, &rods, &scene).unwrap_or_else(|e| fail(format!("{file}: {e}")));
         for &dt in &steps {

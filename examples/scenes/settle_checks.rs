@@ -9,6 +9,10 @@ use rodchain::rapier::{is_rod_spring, LinkTip, RodLink, Rods};
 use rodchain::urdf::UrdfScene;
 use rodchain_reference::kirchhoff;
 
+#[allow(
+    clippy::duplicate_mod,
+    reason = "tests/engine loads the shooting for its spatial scenes too"
+)]
 #[path = "shooting.rs"]
 mod shooting;
 
