@@ -10,12 +10,16 @@
 //! This module knows nalgebra alone, but for its parry3d view (`parry`, feature `parry`);
 //! the query of a rapier world lives in `rapier::contact`.
 
+mod cuboid;
+mod depth;
 mod environment;
 mod obstacle;
 #[cfg(feature = "parry")]
 pub mod parry;
+mod revolved;
 mod tube;
 
+pub use depth::{allowed_depth, curve_depth, segment_depth, Depth, DEPTH_TOLERANCE};
 pub use environment::Environment;
 pub use obstacle::{Obstacle, Proximity};
 pub use tube::{Aabb, NodeProximity, Tube};

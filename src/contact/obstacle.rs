@@ -12,6 +12,7 @@
 //! | sphere (c, R) | \|x − c\| − R | (I − n nᵀ)/\|x − c\| |
 //! | capsule (a, b, R) | \|x − c(x)\| − R, c the closest axis point | (I − n nᵀ − e eᵀ)/d inside the axis span, (I − n nᵀ)/d beyond an end |
 //! | cuboid (pose, h) | outside: \|y − clamp(y, −h, h)\|; inside: maxᵢ(\|yᵢ\| − hᵢ) | outside: (P_c − n nᵀ)/d, P_c the clamped axes; inside: 0 |
+//! | cylinder, cone (pose, h, R, b) | f(ρ, a) − b, the distance to the profile in the (radius, axis) half-plane | through ρ (`revolved`) |
 //!
 //! (y = the point in the cuboid's frame; d the distance to the closest feature.) At a point
 //! where the closest surface point is not unique (a sphere's centre, a capsule's axis) the
@@ -19,6 +20,9 @@
 //! inside the obstacle, where no converged rod is.
 
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
+
+use super::cuboid::{box_around, cuboid};
+use super::revolved::{self, Profile};
 
 /// One rigid obstacle, in the frame its coordinates are given in (W in a case file).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -53,6 +57,30 @@ pub enum Obstacle {
         pose: Isometry3<f64>,
         /// Half the box's side along each of its axes \[m\].
         half_extents: Vector3<f64>,
+    },
+    /// A solid cylinder about its frame's y axis (rapier's and parry3d's `Cylinder`),
+    /// rounded by `rounding` (`RoundCylinder`; 0 for sharp rims).
+    Cylinder {
+        /// The cylinder's frame: its centre and axes, the axis along its y (frame_from_cylinder).
+        pose: Isometry3<f64>,
+        /// h \[m\]: the end faces are at y = ±h.
+        half_height: f64,
+        /// R \[m\].
+        radius: f64,
+        /// b \[m\]: the surface is the points at b from the sharp cylinder (0: sharp).
+        rounding: f64,
+    },
+    /// A solid cone about its frame's y axis (rapier's and parry3d's `Cone`): apex at
+    /// y = +h, base disc of radius R at y = −h, rounded by `rounding` (`RoundCone`).
+    Cone {
+        /// The cone's frame: the centre of its axis and its axes, the axis along its y.
+        pose: Isometry3<f64>,
+        /// h \[m\]: half the apex-to-base height.
+        half_height: f64,
+        /// R \[m\], the base disc's radius.
+        radius: f64,
+        /// b \[m\]: the surface is the points at b from the sharp cone (0: sharp).
+        rounding: f64,
     },
 }
 
@@ -144,6 +172,18 @@ impl Obstacle {
                 }
             }
             Obstacle::Cuboid { pose, half_extents } => cuboid(pose, half_extents, x),
+            Obstacle::Cylinder {
+                pose,
+                half_height,
+                radius,
+                rounding,
+            } => revolved::proximity(Profile::Cylinder, pose, *half_height, *radius, *rounding, x),
+            Obstacle::Cone {
+                pose,
+                half_height,
+                radius,
+                rounding,
+            } => revolved::proximity(Profile::Cone, pose, *half_height, *radius, *rounding, x),
         }
     }
 
@@ -168,6 +208,40 @@ impl Obstacle {
                 pose: other_from_this * pose,
                 half_extents: *half_extents,
             },
+            Obstacle::Cylinder {
+                pose,
+                half_height,
+                radius,
+                rounding,
+            } => Obstacle::Cylinder {
+                pose: other_from_this * pose,
+                half_height: *half_height,
+                radius: *radius,
+                rounding: *rounding,
+            },
+            Obstacle::Cone {
+                pose,
+                half_height,
+                radius,
+                rounding,
+            } => Obstacle::Cone {
+                pose: other_from_this * pose,
+                half_height: *half_height,
+                radius: *radius,
+                rounding: *rounding,
+            },
+        }
+    }
+
+    /// A short name of the obstacle's kind, for messages ("plane", "sphere", …).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Obstacle::Plane { .. } => "plane",
+            Obstacle::Sphere { .. } => "sphere",
+            Obstacle::Capsule { .. } => "capsule",
+            Obstacle::Cuboid { .. } => "cuboid",
+            Obstacle::Cylinder { .. } => "cylinder",
+            Obstacle::Cone { .. } => "cone",
         }
     }
 
@@ -177,53 +251,23 @@ impl Obstacle {
             Obstacle::Plane { .. } => None,
             Obstacle::Sphere { center, radius } => Some(super::Aabb::around(&[*center], *radius)),
             Obstacle::Capsule { a, b, radius } => Some(super::Aabb::around(&[*a, *b], *radius)),
-            Obstacle::Cuboid { pose, half_extents } => {
-                let r = pose.rotation.to_rotation_matrix();
-                let extent = r.matrix().abs() * half_extents;
-                let c = pose.translation.vector;
-                Some(super::Aabb {
-                    min: c - extent,
-                    max: c + extent,
-                })
+            Obstacle::Cuboid { pose, half_extents } => Some(box_around(pose, half_extents)),
+            Obstacle::Cylinder {
+                pose,
+                half_height,
+                radius,
+                rounding,
             }
+            | Obstacle::Cone {
+                pose,
+                half_height,
+                radius,
+                rounding,
+            } => Some(box_around(
+                pose,
+                &(Vector3::new(*radius, *half_height, *radius).add_scalar(*rounding)),
+            )),
         }
-    }
-}
-
-/// φ, ∇φ, ∇²φ of a box with frame `pose` and half extents h, at x.
-fn cuboid(pose: &Isometry3<f64>, h: &Vector3<f64>, x: &Vector3<f64>) -> Proximity {
-    let r = pose.rotation.to_rotation_matrix().into_inner();
-    let y = r.transpose() * (x - pose.translation.vector);
-    let q = y.abs() - h;
-    let outside = q.iter().any(|v| *v > 0.0);
-    let (distance, normal_local, hessian_local) =
-        if outside {
-            let clamped = Vector3::from_fn(|i, _| y[i].clamp(-h[i], h[i]));
-            let diff = y - clamped;
-            let d = diff.norm();
-            let n = diff / d;
-            // the closest point follows y along the axes where y is within the box (face,
-            // edge, corner regions); P_c projects on the others
-            let pc = Matrix3::from_diagonal(&Vector3::from_fn(|i, _| {
-                if y[i].abs() > h[i] {
-                    1.0
-                } else {
-                    0.0
-                }
-            }));
-            (d, n, (pc - n * n.transpose()) / d)
-        } else {
-            let axis = q.imax();
-            let mut n = Vector3::zeros();
-            n[axis] = if y[axis] >= 0.0 { 1.0 } else { -1.0 };
-            (q[axis], n, Matrix3::zeros())
-        };
-    let normal = r * normal_local;
-    Proximity {
-        distance,
-        normal,
-        closest: x - normal * distance,
-        hessian: r * hessian_local * r.transpose(),
     }
 }
 

@@ -4,9 +4,10 @@
 //! rapier `QueryFilter`: the rod's [`ContactQuery::groups`] against each collider's
 //! collision groups, sensors excluded, and the bodies the rod is attached to excluded (a rod
 //! does not collide with what holds it). Static, kinematic and dynamic colliders all count.
-//! Balls, cuboids, capsules and half-spaces become the obstacle they are
-//! ([`crate::contact::parry::obstacle_of`]); any other convex shape its tangent plane at parry3d's
-//! closest points ([`ShapeContact::tangent_plane`], first order, refreshed every query);
+//! Balls, cuboids, capsules, half-spaces, cylinders and cones (round ones too) become the
+//! obstacle they are ([`crate::contact::parry::obstacle_of`]); any other convex shape its
+//! tangent plane at parry3d's closest points ([`ShapeContact::tangent_plane`], first order,
+//! refreshed every query);
 //! non-convex shapes are listed in [`Nearby::unsupported`] and not touched.
 
 use nalgebra::Vector3;
@@ -49,7 +50,7 @@ pub struct WorldObstacle {
     pub collider: ColliderHandle,
     /// The body it is attached to (none for a collider without a parent).
     pub body: Option<RigidBodyHandle>,
-    /// Its shape in W: exact for the four kinds, a tangent plane otherwise.
+    /// Its shape in W: exact for the kinds of [`obstacle_of`], a tangent plane otherwise.
     pub obstacle: Obstacle,
     /// Whether `obstacle` is the collider's own shape (not a tangent plane).
     pub exact: bool,
@@ -205,10 +206,11 @@ mod tests {
         let of = |h: ColliderHandle| near.obstacles.iter().find(|o| o.collider == h);
         assert!(of(handles[0]).is_some_and(|o| o.exact));
         assert!(of(handles[1]).is_some_and(|o| o.exact));
-        // the cylinder has no distance function: its tangent plane, facing the rod (its
-        // axis is along y, so its flat end at y = 0.05 faces the rod: gap 0.05 − r)
+        // the cylinder is met as it is (its axis is along y, so its flat end at y = 0.05
+        // faces the rod: gap 0.05 − r)
         let plane = of(handles[2]).expect("cylinder");
-        assert!(!plane.exact);
+        assert!(plane.exact);
+        assert!(matches!(plane.obstacle, Obstacle::Cylinder { .. }));
         let gap = plane
             .obstacle
             .proximity(&Vector3::new(0.0, 0.0, 0.3))

@@ -5,3 +5,5 @@
 mod ball;
 /// The contact scene `urdf/contact_finger.urdf`: 10⁴ steps, and which rods collide.
 mod scene;
+/// A heavy rod lowered onto a cylinder collider, settled as on a capsule of its radius.
+mod shapes;

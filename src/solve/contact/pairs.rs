@@ -83,7 +83,7 @@ pub(crate) fn slot(spot: Spot, obstacle: usize, obstacles: usize) -> usize {
 }
 
 /// Element e's three control points with their proximal counts.
-fn controls(kin: &Kinematics, e: usize) -> [(usize, Vector3<f64>); 3] {
+pub(crate) fn controls(kin: &Kinematics, e: usize) -> [(usize, Vector3<f64>); 3] {
     [
         (e, kin.shape[e]),
         (e, kin.joint_frames[e].position),
@@ -92,7 +92,10 @@ fn controls(kin: &Kinematics, e: usize) -> [(usize, Vector3<f64>); 3] {
 }
 
 /// x(u), x_u, x_uu of element e's curve.
-fn curve(c: &[(usize, Vector3<f64>); 3], u: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+pub(crate) fn curve(
+    c: &[(usize, Vector3<f64>); 3],
+    u: f64,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
     let (a, b, d) = (c[0].1, c[1].1, c[2].1);
     let x = a * (1.0 - u).powi(2) + b * (2.0 * u * (1.0 - u)) + d * (u * u);
     let xu = a * (-2.0 * (1.0 - u)) + b * (2.0 - 4.0 * u) + d * (2.0 * u);
@@ -116,22 +119,36 @@ fn curve_minimum(
     c: &[(usize, Vector3<f64>); 3],
     length: f64,
 ) -> Option<(f64, Proximity, f64)> {
-    let value = |u: f64| ob.proximity(&curve(c, u).0);
-    // the best of five samples, then Newton on F(u)
-    let mut u = (1..4)
-        .map(|k| 0.25 * f64::from(k))
-        .min_by(|a, b| value(*a).distance.total_cmp(&value(*b).distance))
-        .unwrap_or(0.5);
-    for _ in 0..30 {
+    let value = |u: f64| ob.proximity(&curve(c, u).0).distance;
+    // the best of the samples u = k/8 brackets the minimum between its neighbours; then
+    // Newton on F_u(u) = n·x_u kept inside the bracket, bisecting on the sign of F_u where
+    // Newton leaves it or F_uu ≤ 0 (Numerical Recipes' rtsafe). A bare Newton iteration
+    // gave up wherever F_uu ≤ 0: on a box's face beside an edge (φ flat along the face, the
+    // rod bending over the edge: F_uu = n·x_uu < 0), so an edge between two nodes was
+    // missed and the nodes on the face carried its force.
+    const SAMPLES: usize = 8;
+    let best = (1..SAMPLES)
+        .min_by(|a, b| value(*a as f64 / 8.0).total_cmp(&value(*b as f64 / 8.0)))
+        .unwrap_or(SAMPLES / 2);
+    let (mut lo, mut hi) = ((best - 1) as f64 / 8.0, (best + 1) as f64 / 8.0);
+    let mut u = best as f64 / 8.0;
+    for _ in 0..60 {
         let (x, xu, xuu) = curve(c, u);
         let q = ob.proximity(&x);
         let fu = q.normal.dot(&xu);
         let fuu = xu.dot(&(q.hessian * xu)) + q.normal.dot(&xuu);
-        if fuu <= 0.0 {
-            return None;
+        if fu > 0.0 {
+            hi = u;
+        } else {
+            lo = u;
         }
-        let next = (u - fu / fuu).clamp(0.0, 1.0);
-        let done = (next - u).abs() <= 1e-14;
+        let newton = u - fu / fuu;
+        let next = if fuu > 0.0 && newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
+        let done = (next - u).abs() <= 1e-14 || hi - lo <= 1e-14;
         u = next;
         if done {
             break;
@@ -143,7 +160,10 @@ fn curve_minimum(
     let (x, xu, xuu) = curve(c, u);
     let q = ob.proximity(&x);
     let fuu = xu.dot(&(q.hessian * xu)) + q.normal.dot(&xuu);
-    (fuu > FLAT * xu.norm_squared() / length).then_some((u, q, fuu))
+    // a stationary point (a bracket without a sign change of F_u ends on its side, not at
+    // a minimum): |F_u| within rounding of the converged u
+    let stationary = q.normal.dot(&xu).abs() <= 1e-8 * xu.norm();
+    (stationary && fuu > FLAT * xu.norm_squared() / length).then_some((u, q, fuu))
 }
 
 /// Whether every point of element e's curve (control points `c`) is clear of `ob` by more
@@ -151,7 +171,7 @@ fn curve_minimum(
 /// of its control points, so within ρ = maxᵢ |cᵢ − x̄| of their centroid x̄, and φ changes by
 /// at most ℓ|δx| (ℓ = 1 for a signed distance, |n| for a plane of a non-unit normal), so
 /// g(x(u)) ≥ φ(x̄) − ℓρ − r for every u.
-fn clear(ob: &Obstacle, c: &[(usize, Vector3<f64>); 3], radius: f64) -> bool {
+pub(crate) fn clear(ob: &Obstacle, c: &[(usize, Vector3<f64>); 3], radius: f64) -> bool {
     let centre = (c[0].1 + c[1].1 + c[2].1) / 3.0;
     let reach = c.iter().map(|p| (p.1 - centre).norm()).fold(0.0, f64::max);
     let lipschitz = match ob {
