@@ -11,6 +11,8 @@ mod cylinder;
 mod floor;
 #[path = "contact/friction.rs"]
 mod friction;
+#[path = "contact/inside.rs"]
+mod inside;
 #[path = "contact/shapes.rs"]
 mod shapes;
 #[path = "contact/support.rs"]

@@ -15,12 +15,12 @@ use nalgebra::{Isometry3, Translation3};
 use super::error::CaseError;
 use super::fields::{positive, rotation, vector};
 use super::input::{Case, ObstacleInput, SectionInput};
-use crate::contact::{Environment, Obstacle};
+use crate::contact::{allowed_depth, Environment, Obstacle};
 
 /// The environment of `case`, whose base frame is `world_from_base`: empty without
 /// `obstacles`. Rejects `friction` without obstacles, a negative or non-finite μ or radius,
 /// degenerate shapes, a general section without `contact_radius`, and a base inside an
-/// obstacle (the clamped end could never leave it).
+/// obstacle by more than [`allowed_depth`] (the clamped end could never leave it).
 pub fn environment(
     case: &Case,
     world_from_base: &Isometry3<f64>,
@@ -67,9 +67,12 @@ pub fn environment(
         .map(|(i, o)| obstacle(&format!("obstacles[{i}]"), o))
         .collect::<Result<Vec<_>, _>>()?;
     let base = world_from_base.translation.vector;
+    // a base on a surface (the tube touching it, a few ulps deep) is accepted: up to 1 % of
+    // the radius (`allowed_depth`), as the solver judges a converged rod
+    let allowed = allowed_depth(radius, case.rod.length);
     for (i, o) in obstacles.iter().enumerate() {
         let gap = o.proximity(&base).distance - radius;
-        if gap < 0.0 {
+        if -gap > allowed {
             return Err(CaseError::invalid(
                 format!("obstacles[{i}]"),
                 format!(

@@ -15,13 +15,16 @@
 //! load; otherwise (or when that fails) load continuation from the straight rod, the step
 //! in λ halved on failure and doubled on success. Friction's anchors (the chain slip is
 //! measured from) are the start's configuration: the warm state's, or each continuation
-//! step's predecessor, and every converged state is re-anchored at itself. A held tip is tied to its target by the
+//! step's predecessor, and every converged state is re-anchored at itself. A base or a
+//! cold start (the straight rod) inside an obstacle is refused, and a converged state with
+//! the rod inside one is reported failed (`inside`). A held tip is tied to its target by the
 //! continuation spring below λ = 1 as in the plain solve. Guides are not supported with
 //! obstacles. Stability is not assessed with obstacles (the reduced Hessian of a
 //! complementarity problem is not what `solve::stability` counts): the report says so.
 
 mod eval;
 mod friction;
+mod inside;
 mod newton;
 mod pairs;
 mod step;
@@ -127,19 +130,31 @@ pub fn solve_with_obstacles(
     let m = env.obstacles.len();
     let coordinates = system.chain(system.rod.length).num_coordinates();
     let warm = warm.filter(|w| w.fits(system.segments, m, coordinates));
+    inside::refuse_start(&system, &env, false)?;
     let mut reached = None;
     let mut steps = 1;
     if let Some(w) = warm {
-        reached = newton(&system, &env, 1.0, w.clone(), params, &mut budget).ok();
+        reached = newton(&system, &env, 1.0, w.clone(), params, &mut budget)
+            .ok()
+            .filter(|r| inside::left_inside(&r.eval.ev.kin, &env, system.rod.length).is_none());
     }
     let reached = match reached {
         Some(r) => r,
         None => {
+            inside::refuse_start(&system, &env, true)?;
             let (r, s) = follow(&system, &env, params, &mut budget)?;
             steps = s;
             r
         }
     };
+    if let Some(reason) = inside::left_inside(&reached.eval.ev.kin, &env, system.rod.length) {
+        return Err(SolveError::Diverged {
+            iterations: budget.used,
+            residual: reached.eval.norm,
+            load_fraction: 1.0,
+            reason: format!("with obstacles: {reason}"),
+        });
+    }
     finish(problem, &system, reached, steps, &budget)
 }
 
