@@ -9,8 +9,8 @@
 //! the rod's rule `Min`, `docs/contact.md`). A table row every 0.5 s (the knuckle's angle and motor torque, the
 //! finger's contacts and the table's upward force on it, the tip, the solve's iterations),
 //! then a summary with the failed rod steps (exit code 1 if any). `--plot` draws the finger,
-//! its hub and the table's top at four times of the first press, each contact force as a
-//! line from its point (1 cm per N).
+//! its hub and the table's top at four times of the first press, each contact force (the
+//! table's on the finger) as an arrow from its point (1 cm per N, `draw::contact_arrows`).
 
 #[path = "scenes/draw.rs"]
 mod draw;
@@ -93,13 +93,9 @@ fn main() {
                         .labelled(format!("t = {:.2} s", snapshots[i])),
                 );
             }
-            for c in &finger.contacts {
-                let p = Point3::from(c.contact.position);
-                drawn.push(draw::Line::new(
-                    vec![p, p + 0.01 * c.contact.force],
-                    color,
-                    1,
-                ));
+            // the table's force on the finger, 1 cm per newton
+            if let Some(shape) = finger.shape() {
+                drawn.extend(draw::contact_arrows(&shape, 0.01, color));
             }
         }
         if step % 30 != 0 || step > 600 && step + 30 <= steps {

@@ -115,3 +115,60 @@ pub fn figure(
     root.present()?;
     Ok(())
 }
+
+/// An arrow from `from` along `vector` (world, both \[m\]): its shaft and a head of two
+/// strokes a fifth of its length, ±25° off the shaft in the plane of the shaft and the
+/// world axis least along it.
+pub fn arrow(
+    from: Point3<f64>,
+    vector: nalgebra::Vector3<f64>,
+    color: RGBColor,
+    width: u32,
+) -> Vec<Line> {
+    let length = vector.norm();
+    if !(length > 0.0 && length.is_finite()) {
+        return Vec::new();
+    }
+    let along = vector / length;
+    let axis = along.iamin();
+    let mut e = nalgebra::Vector3::zeros();
+    e[axis] = 1.0;
+    let side = (e - along * along.dot(&e)).normalize();
+    let tip = from + vector;
+    let (c, s) = (25f64.to_radians().cos(), 25f64.to_radians().sin());
+    let head = 0.2 * length;
+    let stroke = |sign: f64| {
+        Line::new(
+            vec![tip, tip - (along * c + side * (sign * s)) * head],
+            color,
+            width,
+        )
+    };
+    vec![
+        Line::new(vec![from, tip], color, width),
+        stroke(1.0),
+        stroke(-1.0),
+    ]
+}
+
+/// The contact forces of a rod's shape as arrows at the touching points, the force on the
+/// rod drawn `metres_per_newton` long per newton (a scene's contacts, kept apart from the
+/// rod's own drawing).
+pub fn contact_arrows(
+    shape: &rodchain::rapier::RodShape,
+    metres_per_newton: f64,
+    color: RGBColor,
+) -> Vec<Line> {
+    shape
+        .contacts
+        .iter()
+        .flat_map(|c| {
+            arrow(
+                Point3::from(c.contact.position),
+                c.contact.force * metres_per_newton,
+                color,
+                2,
+            )
+        })
+        .collect()
+}

@@ -1,8 +1,8 @@
-//! A rod link's deformed shape with its material frames, for drawing a scene.
+//! A rod link's deformed shape with its material frames and contacts, for drawing a scene.
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
 
-use super::link::RodLink;
+use super::link::{RodLink, WorldContact};
 use crate::rod::chain::Frame;
 use crate::solve::SectionWrench;
 
@@ -22,6 +22,11 @@ pub struct RodShape {
     /// The largest von Mises stress of each of `sections` \[Pa\] (empty without a section
     /// shape, [`RodLinkDesc::stress`](super::RodLinkDesc::stress)), for colouring.
     pub von_mises: Vec<f64>,
+    /// The contacts with the world's colliders at the same solution: where the rod touches
+    /// (`contact.position`, on the collider's surface), the normal out of the collider and
+    /// the force on the rod (its reaction −f goes to the collider's body), for drawing them
+    /// as arrows. Empty for a rod that touches nothing or does not collide.
+    pub contacts: Vec<WorldContact>,
 }
 
 impl RodLink {
@@ -71,6 +76,7 @@ impl RodLink {
             frames,
             sections,
             von_mises,
+            contacts: self.contacts.clone(),
         })
     }
 }

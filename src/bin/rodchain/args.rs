@@ -126,6 +126,10 @@ pub(crate) struct SimulateArgs {
     /// the run (also printed without this flag for a rod with an `allowable_stress`).
     #[arg(long)]
     pub(crate) sections: bool,
+    /// Add each rod's contacts with the world's colliders to its records: the collider (its
+    /// URDF link), arc length, point, normal and force on the rod (JSON records only).
+    #[arg(long)]
+    pub(crate) contacts: bool,
     /// The record format.
     #[arg(long, value_enum, default_value_t = Format::Jsonl)]
     pub(crate) format: Format,

@@ -70,6 +70,17 @@ fn run(obstacle: ColliderBuilder) -> Run {
     }
     let link = rods.get(handle).expect("the rod");
     let tip = link.solution().expect("solved").tip.translation.vector;
+    // the shape carries the contacts for drawing: each touching point on the obstacle's
+    // side, `radius` from its axis (the line x = 0.35, z = −(r + radius + 1 mm) along y;
+    // f32 poses: 1e-7 m)
+    let shape = link.shape().expect("a shape");
+    assert_eq!(shape.contacts, link.contacts);
+    assert!(!shape.contacts.is_empty());
+    for c in &shape.contacts {
+        let p = c.contact.position;
+        let off_axis = (p.x - 0.35).hypot(p.z + r + radius + 1e-3);
+        assert!((off_axis - radius).abs() < 1e-6, "{c:?}");
+    }
     Run { forces, tip }
 }
 

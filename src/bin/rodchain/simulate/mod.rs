@@ -26,6 +26,11 @@
 //!   shape) and, with a section shape, `stress` (`max_von_mises` \[Pa\], `arc_length`,
 //!   `point`, `normal`, `shear`, and `allowable_stress`, `utilisation` with an allowable
 //!   stress);
+//! - with `--contacts`, `contacts`: each contact of the rod with a collider, `link` (the
+//!   URDF link whose collider it is, or null), `collider` (its index in the world's collider
+//!   set), `arc_length` (m), `point` (where the rod touches, on the collider's surface),
+//!   `normal` (out of the collider) and `force` (N, on the rod: normal plus friction; the
+//!   collider's body gets its opposite);
 //!
 //! and for each motorised joint (sorted by name) its `position` (rad or m) and the `torque`
 //! (N·m, revolute) or `force` (N, prismatic) its motor applied to the child link about
@@ -188,6 +193,11 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
             "--shape adds nested arrays to the records: use it with --format jsonl",
         ));
     }
+    if args.contacts && args.format == Format::Csv {
+        return Err(Failure::Usage(
+            "--contacts adds nested arrays to the records: use it with --format jsonl",
+        ));
+    }
     if args.sections && args.format == Format::Csv {
         return Err(Failure::Usage(
             "--sections adds nested arrays to the records: use it with --format jsonl",
@@ -289,6 +299,7 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
             world: &world,
             shape: args.shape,
             sections: args.sections,
+            contacts: args.contacts,
         };
         let r = record(step, step as f64 * args.dt, &report, &sources);
         let line = match args.format {

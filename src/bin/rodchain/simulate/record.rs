@@ -3,7 +3,10 @@
 use nalgebra::Vector3;
 use rapier3d::prelude::PhysicsWorld;
 use rodchain::case::section_output::{self, SectionOutput, StressOutput};
-use rodchain::rapier::{RodLink, Rods, StepReport};
+use std::collections::HashMap;
+
+use rapier3d::prelude::RigidBodyHandle;
+use rodchain::rapier::{RodLink, Rods, StepReport, WorldContact};
 use rodchain::urdf::UrdfScene;
 use serde::Serialize;
 
@@ -33,6 +36,37 @@ pub(crate) struct RodRecord<'a> {
     /// With `--sections` and a section shape: the largest von Mises stress.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(crate) stress: Option<StressOutput>,
+    /// With `--contacts`: the rod's contacts with the world's colliders.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub(crate) contacts: Option<Vec<ContactRecord<'a>>>,
+}
+
+/// One contact of a rod with a collider (W): `link` the URDF link whose collider it is
+/// (null for one without a body, or not of the URDF), `collider` its index in the world's
+/// collider set, `arc_length` s \[m\], `point` where the rod touches (on the collider's
+/// surface) \[m\], `normal` out of the collider, `force` the force on the rod \[N\]
+/// (normal plus friction; the collider's body gets −`force` at `point`).
+#[derive(Serialize)]
+pub(crate) struct ContactRecord<'a> {
+    pub(crate) link: Option<&'a str>,
+    pub(crate) collider: u32,
+    pub(crate) arc_length: f64,
+    pub(crate) point: [f64; 3],
+    pub(crate) normal: [f64; 3],
+    pub(crate) force: [f64; 3],
+}
+
+impl<'a> ContactRecord<'a> {
+    fn of(c: &WorldContact, names: &HashMap<RigidBodyHandle, &'a str>) -> Self {
+        Self {
+            link: c.body.and_then(|b| names.get(&b).copied()),
+            collider: c.collider.into_raw_parts().0,
+            arc_length: c.contact.arc_length,
+            point: array(&c.contact.position),
+            normal: array(&c.contact.normal),
+            force: array(&c.contact.force),
+        }
+    }
 }
 
 /// A rod's shape: the centreline points and the material frames at the element
@@ -94,9 +128,10 @@ fn array(v: &Vector3<f64>) -> [f64; 3] {
 fn rod_record<'a>(
     name: &'a str,
     link: &RodLink,
-    with_shape: bool,
-    with_sections: bool,
+    sources: &Sources<'a>,
+    names: &HashMap<RigidBodyHandle, &'a str>,
 ) -> RodRecord<'a> {
+    let (with_shape, with_sections) = (sources.shape, sources.sections);
     let mut record = RodRecord {
         name,
         status: "converged",
@@ -115,6 +150,7 @@ fn rod_record<'a>(
         shape: None,
         sections: None,
         stress: None,
+        contacts: None,
     };
     match (link.solution(), &link.last_error) {
         (_, Some(error)) => {
@@ -147,6 +183,14 @@ fn rod_record<'a>(
                 record.sections = Some(section_output::sections(&sections, model));
                 record.stress = section_output::stress(&sections, model);
             }
+            if sources.contacts {
+                record.contacts = Some(
+                    link.contacts
+                        .iter()
+                        .map(|c| ContactRecord::of(c, names))
+                        .collect(),
+                );
+            }
         }
     }
     record
@@ -163,6 +207,8 @@ pub(crate) struct Sources<'a> {
     pub(crate) shape: bool,
     /// Whether the records carry the rods' sections and stresses.
     pub(crate) sections: bool,
+    /// Whether the records carry the rods' contacts.
+    pub(crate) contacts: bool,
 }
 
 /// The record of step `step` (1-based) ending at `time`.
@@ -172,6 +218,12 @@ pub(crate) fn record<'a>(
     report: &StepReport,
     sources: &Sources<'a>,
 ) -> Record<'a> {
+    let names: HashMap<RigidBodyHandle, &'a str> = sources
+        .scene
+        .links
+        .iter()
+        .map(|(n, b)| (*b, n.as_str()))
+        .collect();
     Record {
         step,
         time,
@@ -184,7 +236,7 @@ pub(crate) fn record<'a>(
                 sources
                     .rods
                     .by_name(n)
-                    .map(|link| rod_record(n, link, sources.shape, sources.sections))
+                    .map(|link| rod_record(n, link, sources, &names))
             })
             .collect(),
         joints: sources
