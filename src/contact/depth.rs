@@ -2,10 +2,10 @@
 //! one element's curve, and the depth a solve tolerates \[contact.md §1a\].
 //!
 //! The tube of radius r is inside obstacle o at x by d(x) = r − φ_o(x) when that is
-//! positive. Along a straight segment every obstacle here is convex (plane, sphere,
-//! capsule, cuboid, cylinder, cone), so φ is convex along the line (a convex set's signed
-//! distance is convex) and its minimum is found by golden-section search; along a curve,
-//! the best of 9 samples is refined the same way between its neighbours.
+//! positive. Along a straight segment a convex obstacle (every kind but a non-convex
+//! mesh) has φ convex along the line (a convex set's signed distance is convex), and its
+//! minimum is found by golden-section search; along a curve, or a segment against a
+//! non-convex mesh, the best of 9 samples is refined the same way between its neighbours.
 
 use nalgebra::Vector3;
 
@@ -75,11 +75,17 @@ pub fn segment_depth(
         .iter()
         .enumerate()
         .map(|(o, ob)| {
-            let (t, phi) = golden(|t| ob.proximity(&(a + (b - a) * t)).distance, 0.0, 1.0);
+            let (at, depth) = if ob.is_convex() {
+                let (t, phi) = golden(|t| ob.proximity(&(a + (b - a) * t)).distance, 0.0, 1.0);
+                (t, radius - phi)
+            } else {
+                // a non-convex mesh: sampled as a curve
+                curve_depth(ob, |t| a + (b - a) * t, radius)
+            };
             Depth {
                 obstacle: o,
-                depth: radius - phi,
-                at: t,
+                depth,
+                at,
             }
         })
         .max_by(|x, y| x.depth.total_cmp(&y.depth))
@@ -132,7 +138,7 @@ mod tests {
         // nearest distance to the edge is 0.1 (the line x + z = 1 + 0.1·√2)
         let c = 1.0 + 0.1 * 2f64.sqrt();
         let clear = segment_depth(
-            &[cube],
+            std::slice::from_ref(&cube),
             &Vector3::new(c, 0.0, 0.0),
             &Vector3::new(0.0, 0.0, c),
             0.05,

@@ -16,10 +16,12 @@ mod environment;
 mod obstacle;
 #[cfg(feature = "parry")]
 pub mod parry;
+mod polyhedron;
 mod revolved;
 mod tube;
 
 pub use depth::{allowed_depth, curve_depth, segment_depth, Depth, DEPTH_TOLERANCE};
 pub use environment::Environment;
 pub use obstacle::{Obstacle, Proximity};
+pub use polyhedron::Polyhedron;
 pub use tube::{Aabb, NodeProximity, Tube};

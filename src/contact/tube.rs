@@ -206,7 +206,7 @@ mod tests {
             center: Vector3::new(0.02, 0.0, 0.25),
             radius: 0.015,
         };
-        assert!(tube.near(&[ball], 0.0).is_empty());
+        assert!(tube.near(std::slice::from_ref(&ball), 0.0).is_empty());
         assert!((tube.element_clearance(0, &ball, 8) + 0.005).abs() < 1e-12);
     }
 }

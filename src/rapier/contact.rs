@@ -4,11 +4,12 @@
 //! rapier `QueryFilter`: the rod's [`ContactQuery::groups`] against each collider's
 //! collision groups, sensors excluded, and the bodies the rod is attached to excluded (a rod
 //! does not collide with what holds it). Static, kinematic and dynamic colliders all count.
-//! Balls, cuboids, capsules, half-spaces, cylinders and cones (round ones too) become the
-//! obstacle they are ([`crate::contact::parry::obstacle_of`]); any other convex shape its
-//! tangent plane at parry3d's closest points ([`ShapeContact::tangent_plane`], first order,
-//! refreshed every query);
-//! non-convex shapes are listed in [`Nearby::unsupported`] and not touched.
+//! Balls, cuboids, capsules, half-spaces, cylinders, cones, convex polyhedra (round ones
+//! too, but the round cuboid) and trimeshes known closed and oriented become the obstacle
+//! they are ([`crate::contact::parry::obstacle_of`]); any other convex shape its tangent
+//! plane at parry3d's closest points ([`ShapeContact::tangent_plane`], first order,
+//! refreshed every query); other non-convex shapes are listed in [`Nearby::unsupported`]
+//! and not touched.
 
 use nalgebra::Vector3;
 use rapier3d::prelude::{
@@ -44,7 +45,7 @@ impl Default for ContactQuery {
 }
 
 /// One collider near the rod, as an obstacle.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct WorldObstacle {
     /// The collider.
     pub collider: ColliderHandle,
@@ -218,7 +219,7 @@ mod tests {
             - 0.01;
         assert!((gap - 0.04).abs() < 1e-5, "cylinder gap {gap}");
         // the ball's obstacle is the ball, in W
-        let ball = of(handles[0]).expect("ball").obstacle;
+        let ball = &of(handles[0]).expect("ball").obstacle;
         let g = ball.proximity(&Vector3::new(0.0, 0.0, 0.5)).distance;
         assert!((g - 0.02).abs() < 1e-6, "ball gap {g}");
         // with all groups, the other-group ball is found too

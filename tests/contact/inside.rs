@@ -102,7 +102,7 @@ fn a_rod_driven_through_a_corner_is_never_converged_inside() {
     };
     match solve(
         &cantilever(Vector3::new(2.0 * ei, 0.0, 0.0), 30),
-        vec![cube],
+        vec![cube.clone()],
     ) {
         Ok(s) => assert_outside(&s, &[cube]),
         Err(e) => assert!(e.to_string().contains("inside obstacle 0 (cuboid)"), "{e}"),

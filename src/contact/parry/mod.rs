@@ -10,17 +10,19 @@
 //! |---|---|
 //! | `Capsule` per element, radius r | [`capsules`] of a [`Tube`] |
 //! | `Aabb` of the tube | [`bounding_box`] |
-//! | `Ball`, `Cuboid`, `Capsule`, `HalfSpace`, `Cylinder`, `Cone` (and round cylinders and cones) | exactly an [`Obstacle`] ([`obstacle_of`]) |
+//! | `Ball`, `Cuboid`, `Capsule`, `HalfSpace`, `Cylinder`, `Cone`, `ConvexPolyhedron` (round ones too), an oriented `TriMesh` | exactly an [`Obstacle`] ([`obstacle_of`]) |
 //! | any other shape | the tangent plane at the closest points of a [`ShapeContact`] |
 
 pub mod convert;
 
 use nalgebra::{Isometry3, Point3, Translation3, Vector3};
 use parry3d::bounding_volume::{Aabb as ParryAabb, BoundingVolume};
-use parry3d::math::Pose;
+use std::sync::Arc;
+
+use parry3d::math::{Pose, Vector};
 use parry3d::shape::{Ball, Capsule, Cuboid, HalfSpace, Shape, SharedShape, TypedShape};
 
-use super::{Obstacle, Tube};
+use super::{Obstacle, Polyhedron, Tube};
 use convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
 
 /// Where one element's capsule comes closest to a shape.
@@ -85,7 +87,8 @@ pub fn bounding_box(tube: &Tube) -> ParryAabb {
 
 /// The obstacle a parry3d shape at `frame_from_shape` is, when it is one of the kinds the
 /// equilibrium has a distance function for (ball, cuboid, capsule, half-space, cylinder,
-/// cone, round cylinder, round cone); `None` for any other shape.
+/// cone, convex polyhedron, their round variants but the cuboid's, and a trimesh parry3d
+/// knows closed and oriented); `None` for any other shape.
 pub fn obstacle_of(shape: &dyn Shape, frame_from_shape: &Isometry3<f64>) -> Option<Obstacle> {
     let local = match shape.as_typed_shape() {
         TypedShape::Ball(b) => Obstacle::Sphere {
@@ -119,9 +122,36 @@ pub fn obstacle_of(shape: &dyn Shape, frame_from_shape: &Isometry3<f64>) -> Opti
             c.inner_shape.radius,
             c.border_radius,
         ),
+        TypedShape::ConvexPolyhedron(c) => mesh(c.to_trimesh(), true, 0.0)?,
+        TypedShape::RoundConvexPolyhedron(c) => {
+            mesh(c.inner_shape.to_trimesh(), true, f64::from(c.border_radius))?
+        }
+        // a trimesh is a solid only when parry3d knows it closed and oriented (its
+        // pseudo-normals are then defined)
+        TypedShape::TriMesh(t) if t.pseudo_normals_if_oriented().is_some() => {
+            mesh((t.vertices().to_vec(), t.indices().to_vec()), false, 0.0)?
+        }
         _ => return None,
     };
     Some(local.transformed(frame_from_shape))
+}
+
+/// A triangle mesh from parry3d's f32 vertices and triangles.
+fn mesh(
+    (vertices, triangles): (Vec<Vector>, Vec<[u32; 3]>),
+    convex: bool,
+    rounding: f64,
+) -> Option<Obstacle> {
+    let vertices = vertices.into_iter().map(vector_to_na).collect();
+    let triangles = triangles
+        .into_iter()
+        .map(|t| t.map(|i| i as usize))
+        .collect();
+    Some(Obstacle::Polyhedron {
+        pose: Isometry3::identity(),
+        mesh: Arc::new(Polyhedron::new(vertices, triangles, convex)?),
+        rounding,
+    })
 }
 
 /// A cylinder (or a cone) about its own y axis, from parry3d's f32 dimensions.
@@ -201,6 +231,20 @@ pub fn shape_of(obstacle: &Obstacle) -> (Isometry3<f64>, SharedShape) {
                 SharedShape::cone(*half_height as f32, *radius as f32)
             },
         ),
+        Obstacle::Polyhedron {
+            pose,
+            mesh,
+            rounding,
+        } => {
+            let points: Vec<Vector> = mesh.vertices().iter().map(na_to_vector).collect();
+            let hull = if *rounding > 0.0 {
+                SharedShape::round_convex_hull(&points, *rounding as f32)
+            } else {
+                SharedShape::convex_hull(&points)
+            };
+            // (a non-convex mesh is drawn as its hull: parry3d's view is for culling)
+            (*pose, hull.unwrap_or_else(|| SharedShape::ball(0.0)))
+        }
     }
 }
 
@@ -248,158 +292,4 @@ pub fn isometry_of(pose: &Pose) -> Isometry3<f64> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use nalgebra::UnitQuaternion;
-    use parry3d::math::Vector;
-    use parry3d::shape::Cylinder;
-
-    fn bent_tube() -> Tube {
-        let points = (0..=20)
-            .map(|i| {
-                let s = i as f64 / 20.0;
-                Vector3::new(10.0 + 0.2 * s * s, 5.0, 3.0 + s)
-            })
-            .collect();
-        Tube::new(points, 0.01)
-    }
-
-    fn obstacles() -> Vec<Obstacle> {
-        vec![
-            Obstacle::Plane {
-                point: Vector3::new(10.1, 0.0, 0.0),
-                normal: -Vector3::x(),
-            },
-            Obstacle::Sphere {
-                center: Vector3::new(10.2, 5.0, 3.6),
-                radius: 0.1,
-            },
-            Obstacle::Capsule {
-                a: Vector3::new(10.1, 4.0, 3.3),
-                b: Vector3::new(10.1, 6.0, 3.4),
-                radius: 0.05,
-            },
-            Obstacle::Cuboid {
-                pose: Isometry3::from_parts(
-                    Translation3::new(10.3, 5.0, 3.9),
-                    UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.4, 0.2)),
-                ),
-                half_extents: Vector3::new(0.1, 0.2, 0.05),
-            },
-            Obstacle::Cylinder {
-                pose: Isometry3::from_parts(
-                    Translation3::new(10.3, 5.0, 3.5),
-                    UnitQuaternion::from_scaled_axis(Vector3::new(0.2, 0.0, 0.1)),
-                ),
-                half_height: 0.3,
-                radius: 0.2,
-                rounding: 0.0,
-            },
-            Obstacle::Cone {
-                pose: Isometry3::from_parts(
-                    Translation3::new(10.15, 5.0, 3.2),
-                    UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 1.4)),
-                ),
-                half_height: 0.1,
-                radius: 0.08,
-                rounding: 0.01,
-            },
-        ]
-    }
-
-    #[test]
-    fn parry_contacts_match_the_distance_functions_at_the_nodes() {
-        // parry3d measures capsule to shape, the distance functions node to shape: they
-        // agree where a node is the capsule's closest point, and the capsule is never
-        // farther than its nodes. f32 about the tube's base point is ~1e-7 m, but parry3d's
-        // capsule–capsule and capsule–box queries iterate (GJK in f32) and were measured
-        // 2.4e-5 m off, and their normal 7e-3 off: the tolerances are 5e-5 m and 1e-2
-        // (which is why the equilibrium uses the distance functions where it has them).
-        // Against a cylinder or cone (GJK on a curved support map) parry3d was measured
-        // 9e-5 m above the node's distance (checked by sampling the rim densely), its normal
-        // 1.1e-2 off: 2e-4 m and 2e-2 there.
-        // parry3d's capsule–cone query was measured 4e-3 m off near the apex here (its
-        // closest point on the rod is not the capsule's nearest to the apex): the cone is
-        // left out; its distance function is checked by closed forms in `revolved`.
-        let tube = bent_tube();
-        for ob in obstacles() {
-            if let Obstacle::Cone { .. } = ob {
-                continue;
-            }
-            let (tol, normal_tol) = match ob {
-                Obstacle::Cylinder { .. } => (2e-4, 2e-2),
-                _ => (5e-5, 1e-2),
-            };
-            let (pose, shape) = shape_of(&ob);
-            let found = contacts(&tube, shape.as_ref(), &pose, 0.05);
-            assert!(!found.is_empty(), "{ob:?}: nothing within 5 cm");
-            for c in &found {
-                let (a, b) = tube.capsule(c.element);
-                let nodes = [a, b].map(|x| ob.proximity(&x).distance - tube.radius);
-                assert!(
-                    c.distance <= nodes[0].min(nodes[1]) + tol,
-                    "{ob:?}: {c:?} {nodes:?}"
-                );
-                // the closest point on the rod's axis, seen by the distance function
-                let axis_point = c.point_on_rod + c.normal * tube.radius;
-                let p = ob.proximity(&axis_point);
-                assert!(
-                    (p.distance - tube.radius - c.distance).abs() < tol,
-                    "{ob:?}: {c:?}"
-                );
-                assert!(
-                    (p.normal - c.normal).norm() < normal_tol,
-                    "{ob:?}: {c:?} {}",
-                    (p.normal - c.normal).norm()
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn the_exact_kinds_round_trip_and_other_shapes_do_not_map() {
-        for ob in obstacles() {
-            let (pose, shape) = shape_of(&ob);
-            let back = obstacle_of(shape.as_ref(), &pose).expect("one of the four kinds");
-            for x in [Vector3::new(10.0, 5.0, 3.5), Vector3::new(10.3, 4.9, 3.1)] {
-                let (d0, d1) = (ob.proximity(&x).distance, back.proximity(&x).distance);
-                assert!((d0 - d1).abs() < 1e-6, "{ob:?}: {d0} vs {d1}");
-            }
-        }
-        assert!(obstacle_of(&Cuboid::new(Vector::splat(0.1)), &Isometry3::identity()).is_some());
-        let hull = SharedShape::convex_hull(&[Vector::ZERO, Vector::X, Vector::Y, Vector::Z])
-            .expect("a tetrahedron");
-        assert!(obstacle_of(hull.as_ref(), &Isometry3::identity()).is_none());
-    }
-
-    #[test]
-    fn a_shape_without_a_distance_function_gives_its_tangent_plane() {
-        let tube = bent_tube();
-        let cylinder = Cylinder::new(0.5, 0.05); // axis along its y
-        let pose = Isometry3::from_parts(
-            Translation3::new(10.12, 5.0, 3.5),
-            UnitQuaternion::identity(),
-        );
-        let found = contacts(&tube, &cylinder, &pose, 0.02);
-        assert!(!found.is_empty());
-        let nearest = found
-            .iter()
-            .min_by(|a, b| a.distance.total_cmp(&b.distance))
-            .copied()
-            .expect("one contact");
-        let plane = nearest.tangent_plane();
-        let axis_point = nearest.point_on_rod + nearest.normal * tube.radius;
-        let d = plane.proximity(&axis_point).distance - tube.radius;
-        assert!((d - nearest.distance).abs() < 1e-6);
-    }
-
-    #[test]
-    fn the_bounding_box_holds_every_capsule() {
-        let tube = bent_tube();
-        let bb = bounding_box(&tube);
-        let o = na_to_pose(&origin(&tube));
-        for cap in capsules(&tube) {
-            assert!(bb.contains(&cap.compute_aabb(&o)));
-        }
-    }
-}
+mod tests;

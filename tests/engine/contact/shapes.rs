@@ -1,7 +1,8 @@
 //! In rapier, colliders as they are (issue 19, item 5): a heavy rod lowered onto a fixed
 //! cylinder settles, and is held as by a capsule of the same radius (whose side is the
 //! cylinder's: the same surface where the rod lies on it). The cylinder was met as its
-//! tangent plane before, refreshed every step, and the force chattered.
+//! tangent plane before, refreshed every step, and (issue 19) a rod lowered onto one
+//! never settled.
 
 use rapier3d::prelude::*;
 use rodchain::rapier::{RodLinkBuilder, Rods};
@@ -30,8 +31,9 @@ struct Run {
 
 /// The rod along W's +x from a kinematic base lowered by 1 cm over 100 steps, a fixed
 /// `obstacle` (axis along W's y) under x = 0.35 m whose top is 1 mm under the straight
-/// rod's underside at the end of the lowering.
-fn run(obstacle: ColliderBuilder) -> Run {
+/// rod's underside at the end of the lowering; `facets` \[m\] how far a faceted obstacle's
+/// surface is inside the circle of its radius.
+fn run(obstacle: ColliderBuilder, facets: f64) -> Run {
     let mut world = PhysicsWorld {
         gravity: Vector::new(0.0, 0.0, -9.81),
         ..PhysicsWorld::default()
@@ -79,7 +81,7 @@ fn run(obstacle: ColliderBuilder) -> Run {
     for c in &shape.contacts {
         let p = c.contact.position;
         let off_axis = (p.x - 0.35).hypot(p.z + r + radius + 1e-3);
-        assert!((off_axis - radius).abs() < 1e-6, "{c:?}");
+        assert!((off_axis - radius).abs() < 1e-6 + facets, "{c:?}");
     }
     Run { forces, tip }
 }
@@ -87,8 +89,8 @@ fn run(obstacle: ColliderBuilder) -> Run {
 #[test]
 fn a_heavy_rod_lowered_onto_a_cylinder_settles_as_on_a_capsule_of_its_radius() {
     let (half, radius) = (0.1, 0.02);
-    let cylinder = run(ColliderBuilder::cylinder(half, radius));
-    let capsule = run(ColliderBuilder::capsule_y(half, radius));
+    let cylinder = run(ColliderBuilder::cylinder(half, radius), 0.0);
+    let capsule = run(ColliderBuilder::capsule_y(half, radius), 0.0);
     let w = rod().material.density * rod().section.area * rod().length * 9.81;
     for (name, r) in [("cylinder", &cylinder), ("capsule", &capsule)] {
         // settled: the force steady over the last 100 steps (the base has stopped for 200),
@@ -101,12 +103,45 @@ fn a_heavy_rod_lowered_onto_a_cylinder_settles_as_on_a_capsule_of_its_radius() {
             "{name}: force {mean:?} spread {spread}"
         );
     }
-    // the same surface under the rod: the same equilibrium up to the f32 poses (ulp 3e-8 m
-    // at 0.35 m) and the solve's tolerance
-    let (fc, fk) = (cylinder.forces[STEPS - 1], capsule.forces[STEPS - 1]);
-    assert!((fc - fk).norm() < 1e-4 * fk.norm(), "{fc:?} vs {fk:?}");
+    // a 64-sided prism (a convex hull) is the cylinder to within its facets' sagitta,
+    // R(1 − cos(π/64)) = 2.4e-5 m (its top here is an edge, at the full radius, and the rod
+    // touches beside it on a facet): measured tip 7.9e-7 L and force 2.0e-4 off the
+    // cylinder's
+    let prism: Vec<Vector> = (0..64)
+        .flat_map(|k| {
+            let t = std::f32::consts::TAU * k as f32 / 64.0;
+            [-half, half].map(|y| Vector::new(radius * t.cos(), y, radius * t.sin()))
+        })
+        .collect();
+    let hull = run(
+        ColliderBuilder::convex_hull(&prism).expect("a prism"),
+        f64::from(radius) * (1.0 - (std::f64::consts::PI / 64.0).cos()),
+    );
+    let last = &hull.forces[STEPS - 100..];
+    let spread = last
+        .iter()
+        .map(|f| (f - hull.forces[STEPS - 1]).norm())
+        .fold(0.0, f64::max);
     assert!(
-        (cylinder.tip - capsule.tip).norm() < 1e-5 * rod().length,
+        spread < 1e-3 * hull.forces[STEPS - 1].norm(),
+        "hull settles: {spread}"
+    );
+    assert!(
+        (hull.tip - cylinder.tip).norm() < 1e-5 * rod().length,
+        "tip {:?} vs {:?}",
+        hull.tip,
+        cylinder.tip
+    );
+    assert!(
+        (hull.forces[STEPS - 1] - cylinder.forces[STEPS - 1]).norm()
+            < 1e-3 * cylinder.forces[STEPS - 1].norm()
+    );
+    // the same surface under the rod: the same equilibrium up to rounding (measured: the
+    // force 7e-15 apart, the tips equal; each steady to 2e-15 over the last 100 steps)
+    let (fc, fk) = (cylinder.forces[STEPS - 1], capsule.forces[STEPS - 1]);
+    assert!((fc - fk).norm() < 1e-9 * fk.norm(), "{fc:?} vs {fk:?}");
+    assert!(
+        (cylinder.tip - capsule.tip).norm() < 1e-9 * rod().length,
         "tip {:?} vs {:?}",
         cylinder.tip,
         capsule.tip
