@@ -34,15 +34,16 @@ pub struct Depth {
     pub at: f64,
 }
 
-/// min over t ∈ \[lo, hi\] of f by golden section (exact to ~1e-15 of the interval for a
-/// unimodal f), the ends included: (t, f(t)).
+/// min over t ∈ \[lo, hi\] of f by golden section (to 0.618⁴⁸ ≈ 1e-10 of the interval for
+/// a unimodal f: the depth to 1e-10 of the stretch's length times its slope, far inside the
+/// tolerance it is judged by), the ends included: (t, f(t)).
 fn golden(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
     const INV_PHI: f64 = 0.618_033_988_749_894_9;
     let (mut a, mut b) = (lo, hi);
     let mut c = b - INV_PHI * (b - a);
     let mut d = a + INV_PHI * (b - a);
     let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..72 {
+    for _ in 0..48 {
         if fc < fd {
             b = d;
             d = c;

@@ -311,3 +311,31 @@ fn a_case_with_friction_is_solved_within_the_cone_and_balances() {
     assert!(f.norm() < 1e-9 * scale, "forces {f}");
     assert!(m.norm() < 1e-8 * scale, "moments {m}");
 }
+
+#[test]
+fn a_base_exactly_on_a_surface_is_accepted() {
+    // the tube at the base touches the wall x = r, 6e-18 m deep by rounding (within the
+    // 1 % of r accepted, `contact::allowed_depth`)
+    let case = case_with(json!({
+        "obstacles": [{ "plane": { "point": [0.01 - 6e-18, 0, 0], "normal": [-1, 0, 0] } }]
+    }));
+    assert!(check(&case).is_ok(), "{:?}", check(&case).err());
+}
+
+#[test]
+fn a_straight_rod_through_a_box_is_refused_with_exit_2_naming_the_obstacle() {
+    // the solve starts from the straight rod, here through the box about mid-span
+    let case = case_with(json!({
+        "obstacles": [
+            { "plane": { "point": [-1, 0, 0], "normal": [1, 0, 0] } },
+            { "cuboid": { "center": [0.0, 0, 0.5], "half_extents": [0.05, 0.05, 0.05] } }
+        ]
+    }));
+    let run = super::solve_json(&case);
+    assert_eq!(run.code, 2, "{} {}", run.stdout, run.stderr);
+    let text = format!("{}{}", run.stdout, run.stderr);
+    assert!(
+        text.contains("obstacle 1 (cuboid)") && text.contains("straight rod"),
+        "{text}"
+    );
+}

@@ -143,18 +143,18 @@ pub fn solve_with_obstacles(
         None => {
             inside::refuse_start(&system, &env, true)?;
             let (r, s) = follow(&system, &env, params, &mut budget)?;
+            if let Some(reason) = inside::left_inside(&r.eval.ev.kin, &env, system.rod.length) {
+                return Err(SolveError::Diverged {
+                    iterations: budget.used,
+                    residual: r.eval.norm,
+                    load_fraction: 1.0,
+                    reason: format!("with obstacles: {reason}"),
+                });
+            }
             steps = s;
             r
         }
     };
-    if let Some(reason) = inside::left_inside(&reached.eval.ev.kin, &env, system.rod.length) {
-        return Err(SolveError::Diverged {
-            iterations: budget.used,
-            residual: reached.eval.norm,
-            load_fraction: 1.0,
-            reason: format!("with obstacles: {reason}"),
-        });
-    }
     finish(problem, &system, reached, steps, &budget)
 }
 
