@@ -156,6 +156,8 @@ mod tests {
             0.0,
         )
         .expect("one obstacle");
-        assert!((cut.depth - 0.05).abs() < 1e-12, "{cut:?}");
+        // (a kink, not a smooth minimum: the error is the bracket's 0.618⁴⁸ ≈ 1e-10 times
+        // |dφ/dt| ≤ the segment's length, 1.27)
+        assert!((cut.depth - 0.05).abs() < 1e-10, "{cut:?}");
     }
 }
