@@ -20,7 +20,8 @@ use super::report::Stability;
 use super::report::State;
 use super::stability::{assess, lowest_direction, seek_stable_branch, AMPLITUDES};
 use super::stretch::{stretch, stretched_chord};
-use super::system::{advance, Kind, System, Target};
+use super::system::{advance, Kind, System};
+use super::turns::{self, turning_stages};
 
 /// The compliance scales c of the spring stages of a held tip (1: the spring as stiff as
 /// the rod; 1e-2: the tip within about 1 % of its target's reach).
@@ -182,8 +183,14 @@ fn penalised(
     params: &SolveParams,
     budget: &mut Budget,
 ) -> Option<(Converged, usize)> {
-    let mut x = system.cold_start();
     let in_plane = system.is_in_plane();
+    // a spatial chain's target with its turns: turned about φ with the linking kept
+    // (`solve::turns`); where no way keeps it, the stages below (the output's `twist`
+    // then says what was found)
+    if let Some(found) = turns::turn(system, in_plane, params, budget) {
+        return Some(found);
+    }
+    let mut x = system.cold_start();
     let turning = turning_stages(system);
     // turned targets: every stage with the stiff spring, so that the tip follows within a
     // few per cent of each quarter turn (a soft one lets the rod's own torque unwind it
@@ -267,39 +274,6 @@ fn penalised(
         }
         Err(_) => None,
     }
-}
-
-/// A spatial chain's target given with its turns φ is reached through intermediate
-/// targets turned by kφ/K (K = ⌈|φ|/(π/2)⌉, each within a quarter turn of the last, so
-/// that the spring's log(R_tᵀR) stays on its branch), the tip point moved along the
-/// straight line from the straight rod's tip. (The spring of a chain kept in its plane
-/// counts the turns itself.)
-fn turning_stages(system: &System) -> Vec<System> {
-    let Kind::Pose(target) = system.kind else {
-        return Vec::new();
-    };
-    let Some(phi) = target.rotation_vector else {
-        return Vec::new();
-    };
-    if system.model.is_planar() || system.is_in_plane() {
-        return Vec::new();
-    }
-    let k = (phi.norm() / std::f64::consts::FRAC_PI_2).ceil() as usize;
-    let straight = nalgebra::Vector3::new(0.0, 0.0, system.rod.length);
-    (1..k)
-        .map(|i| {
-            let l = i as f64 / k as f64;
-            let turned = phi * l;
-            System {
-                kind: Kind::Pose(Target {
-                    rotation: crate::math::so3::exp(&turned).into_inner(),
-                    position: straight + (target.position - straight) * l,
-                    rotation_vector: Some(turned),
-                }),
-                ..system.clone()
-            }
-        })
-        .collect()
 }
 
 /// Continuation in λ from the straight rod with the tangent predictor.

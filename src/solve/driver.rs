@@ -12,6 +12,7 @@ use super::report::{Report, Solution, Stability};
 use super::setup::system_of;
 use super::stability::{assess, seek_stable_branch, AMPLITUDES, FLIP_AMPLITUDES};
 use super::system::{Kind, System};
+use super::turns::settle_turned;
 
 /// The most Newton iterations the stable-branch search may spend, so that an unstable
 /// equilibrium is reported (with why) after a bounded effort.
@@ -121,8 +122,15 @@ fn finish(
     {
         if params.seek_stable_branch {
             searched = true;
-            let restart =
-                |s: &System, start, p: &SolveParams, b: &mut Budget| settle(s, start, p, b);
+            // a target given with its turns keeps the linking of the state found: a restart
+            // that passed the rod through itself (4π off) is refused (`solve::twist`)
+            let linking = system.twisting(&converged.state).linking;
+            let restart = |s: &System, start, p: &SolveParams, b: &mut Budget| {
+                if s.counts_turns() {
+                    return settle_turned(s, start, linking, p, b);
+                }
+                settle(s, start, p, b)
+            };
             let amplitudes: &[f64] = if assessment.out_of_plane {
                 &FLIP_AMPLITUDES
             } else {

@@ -38,8 +38,10 @@ mod stability;
 mod stretch;
 pub(crate) mod structured;
 mod system;
+mod turns;
 pub(crate) mod tangent;
 pub(crate) mod tip_stiffness;
+pub mod twist;
 
 pub use contact::{solve_with_obstacles, ContactForce, ContactSolution, ContactState};
 pub use driver::solve;
@@ -56,6 +58,7 @@ pub use richardson::{extrapolate, solve_richardson, Extrapolated};
 pub use sections::{peak_stress, SectionWrench};
 pub use solver::Solver;
 pub use structured::SingularMatrix;
+pub use twist::Twisting;
 
 /// **Not API**: the solver's internals and its dense oracle, reachable only for the tests
 /// and benchmarks that check them against independent references (the dense Newton matrix
