@@ -81,6 +81,11 @@ pub struct CaseOutput {
     /// Stability of the equilibrium.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stability: Option<StabilityOutput>,
+    /// How far the state found is twisted \[rad\]: `twist` (Σ of the elements' torsion
+    /// angles), `writhe` (2π × the centreline's writhe, closed by rays along the end
+    /// tangents) and their sum `linking` ([`crate::solve::Twisting`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub twist: Option<TwistOutput>,
     /// The internal wrench at every cross-section, base to tip (s = 0, each element's joint,
     /// s = l), from the solve at `segments` (not extrapolated).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -102,6 +107,25 @@ pub struct CaseOutput {
     /// absent when there is nothing.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
+}
+
+/// The twist, writhe and linking of a state \[rad\] ([`crate::solve::Twisting`]).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct TwistOutput {
+    /// Σ of the elements' torsion angles.
+    pub twist: f64,
+    /// 2π × the writhe of the centreline closed by rays along its end tangents.
+    pub writhe: f64,
+    /// `twist` + `writhe`.
+    pub linking: f64,
+}
+
+fn twist(t: &crate::solve::Twisting) -> TwistOutput {
+    TwistOutput {
+        twist: t.twist,
+        writhe: t.writhe,
+        linking: t.linking,
+    }
 }
 
 /// The estimated errors of one result ([`crate::solve::Estimates`]).
@@ -295,6 +319,7 @@ impl CaseOutput {
             end: solution.end.as_ref().map(pose),
             shape: Some(solution.shape.iter().map(|p| p.coords.into()).collect()),
             stability: Some(stability(&report.stability)),
+            twist: Some(twist(&solution.twisting())),
             sections: Some(section_output::sections(&sections, stress)),
             stress: section_output::stress(&sections, stress),
             turning_points: report.turning_points.clone(),

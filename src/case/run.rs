@@ -138,6 +138,40 @@ pub fn warnings(problem: &Problem, solved: &Solved) -> Vec<String> {
     if matches!(problem.tip, TipCondition::Load { .. }) {
         return Vec::new();
     }
+    turns_warning(problem, &solved.solution)
+        .into_iter()
+        .chain(layer_warning(problem, solved))
+        .collect()
+}
+
+/// A target given with its turns (`tip.pose.rotation_vector` φ) whose equilibrium's linking
+/// (twist + writhe, [`crate::solve::Twisting`]) differs by π or more from φ·e_z (φ's
+/// component along the base axis, the linking of clamps turned about their common axis):
+/// the rod passed through itself (self-contact is not modelled) or the turns were lost.
+pub fn turns_warning(problem: &Problem, solution: &Solution) -> Option<String> {
+    let TipCondition::TurnedPose {
+        rotation_vector, ..
+    } = problem.tip
+    else {
+        return None;
+    };
+    if problem.model.is_planar() {
+        return None;
+    }
+    let asked = rotation_vector.dot(&(problem.world_from_base.rotation * nalgebra::Vector3::z()));
+    let found = solution.twisting();
+    ((found.linking - asked).abs() >= std::f64::consts::PI).then(|| {
+        format!(
+            "the equilibrium's linking (twist {:.4} + writhe {:.4} = {:.4} rad) differs from the turns asked about the base axis ({asked:.4} rad, tip.pose.rotation_vector) by {:.2} rad: turns were lost (the rod passed through itself, which is not modelled, or the way from the straight rod did not keep them)",
+            found.twist,
+            found.writhe,
+            found.linking,
+            found.linking - asked
+        )
+    })
+}
+
+fn layer_warning(problem: &Problem, solved: &Solved) -> Option<String> {
     let s = &solved.solution;
     let along = |pose: &nalgebra::Isometry3<f64>| pose.rotation * nalgebra::Vector3::z();
     let tip_tension = s.tip_wrench.force.dot(&along(&s.tip));
@@ -154,16 +188,16 @@ pub fn warnings(problem: &Problem, solved: &Solved) -> Vec<String> {
         .map_or(s.chain.segments, |e| e.segments.0);
     let element = s.chain.length / segments as f64;
     if tension.is_nan() || tension <= 0.0 {
-        return Vec::new();
+        return None;
     }
     let layer = (ei / tension).sqrt();
     if layer >= LAYER_ELEMENTS * element {
-        return Vec::new();
+        return None;
     }
-    vec![format!(
+    Some(format!(
         "the held rod's tension {tension:.4e} N makes its boundary layer sqrt(EI/T) = {layer:.3e} m shorter than {LAYER_ELEMENTS} elements of {element:.3e} m (n = {segments}): the end moments and the tension are decided in that layer and may be far less accurate than the position; give `segments` of at least {} or `tolerance_on`: \"force\"",
         (LAYER_ELEMENTS * s.chain.length / layer).ceil()
-    )]
+    ))
 }
 
 fn solve_with(
