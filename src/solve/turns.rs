@@ -19,14 +19,18 @@ use super::descent::minimize_spring;
 use super::newton::{newton, Budget, Converged};
 use super::params::SolveParams;
 use super::report::State;
-use super::stability::assess;
+use super::stability::{assess, seek_stable_branch};
 use super::system::{Kind, System, Target};
 
 /// The stiff spring's compliance scale (`cold::SPRING_SCALES[1]`).
 const STIFF: f64 = 2e-2;
 
+/// The restarts' amplitudes off an unstable straight stage \[rad\]: past the critical
+/// twist, with the end distance held, the buckled state is near the straight one.
+const NEAR: [f64; 3] = [0.05, 0.2, 0.6];
+
 /// How many times a step's iterations a descent stage may take.
-const PATIENT: usize = 4;
+const PATIENT: usize = 2;
 
 /// The stage of `system` (a turned pose) at fraction `l` of its rotation vector φ: the tip
 /// turned by lφ, its point moved along the straight line from the straight rod's tip.
@@ -123,6 +127,12 @@ pub(crate) fn turn(
         return None;
     }
     // 2. continuation in φ with the exact constraint from the last state kept
+    let judged = SolveParams {
+        assess_stability: true,
+        ..*params
+    };
+    // the stable-branch search is tried once, at the first unstable stage
+    let mut sought = false;
     let full = 1.0 / k as f64;
     let mut h = full;
     let mut at = reached;
@@ -132,6 +142,15 @@ pub(crate) fn turn(
         let s = stage(system, &target, &phi, next);
         match newton(&s, 1.0, x.clone(), params, budget) {
             Ok(c) if continuous(linking, s.twisting(&c.state).linking, phi.z * (next - at)) => {
+                // past the critical twist the straight branch is unstable: the buckled one
+                // is near it, and the rest of the way follows that
+                let c = if sought {
+                    c
+                } else {
+                    let (c, tried) = onto_stable(&s, c, &judged, budget);
+                    sought = tried;
+                    c
+                };
                 linking = s.twisting(&c.state).linking;
                 x.clone_from(&c.state);
                 at = next;
@@ -211,4 +230,31 @@ pub(crate) fn settle_turned(
     let found = held(system, STIFF, Some(&shift), false, start, &patient, budget).ok()?;
     let c = newton(system, 1.0, found.state, &patient, budget).ok()?;
     system.keeps_linking(linking, &c.state).then_some(c)
+}
+
+/// `c` itself when it is stable (or neutral); otherwise the stable equilibrium of least
+/// energy the exact iteration reaches from `c` turned along its most unstable direction
+/// (`stability::seek_stable_branch`) with `c`'s linking, if there is one.
+fn onto_stable(
+    system: &System,
+    c: Converged,
+    judged: &SolveParams,
+    budget: &mut Budget,
+) -> (Converged, bool) {
+    let assessment = assess(system, &c.state, judged);
+    let Some(direction) = assessment.direction.filter(|_| {
+        matches!(assessment.stability, super::report::Stability::Unstable { .. })
+    }) else {
+        return (c, false);
+    };
+    let linking = system.twisting(&c.state).linking;
+    let restart = |s: &System, start: State, p: &SolveParams, b: &mut Budget| {
+        newton(s, 1.0, start, p, b)
+            .ok()
+            .filter(|found| s.keeps_linking(linking, &found.state))
+    };
+    match seek_stable_branch(system, &c, &direction, &NEAR, judged, budget, restart) {
+        Some((found, _)) => (found, true),
+        None => (c, true),
+    }
 }
