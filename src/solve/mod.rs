@@ -38,9 +38,9 @@ mod stability;
 mod stretch;
 pub(crate) mod structured;
 mod system;
-mod turns;
 pub(crate) mod tangent;
 pub(crate) mod tip_stiffness;
+mod turns;
 pub mod twist;
 
 pub use contact::{solve_with_obstacles, ContactForce, ContactSolution, ContactState};

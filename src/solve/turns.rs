@@ -137,7 +137,11 @@ pub(crate) fn turn(
     let mut h = full;
     let mut at = reached;
     // the last state kept is a spring's (off its stage's target): settle it there first
-    let mut next = if reached > 0.0 { reached } else { (reached + h).min(1.0) };
+    let mut next = if reached > 0.0 {
+        reached
+    } else {
+        (reached + h).min(1.0)
+    };
     loop {
         let s = stage(system, &target, &phi, next);
         match newton(&s, 1.0, x.clone(), params, budget) {
@@ -221,7 +225,9 @@ pub(crate) fn settle_turned(
             ..*params
         };
         if system.keeps_linking(linking, &c.state)
-            && assess(system, &c.state, &judged).stability.is_stable_or_neutral()
+            && assess(system, &c.state, &judged)
+                .stability
+                .is_stable_or_neutral()
         {
             return Some(c);
         }
@@ -243,7 +249,10 @@ fn onto_stable(
 ) -> (Converged, bool) {
     let assessment = assess(system, &c.state, judged);
     let Some(direction) = assessment.direction.filter(|_| {
-        matches!(assessment.stability, super::report::Stability::Unstable { .. })
+        matches!(
+            assessment.stability,
+            super::report::Stability::Unstable { .. }
+        )
     }) else {
         return (c, false);
     };

@@ -57,7 +57,8 @@ const RAY: f64 = 1e4;
 pub(crate) fn twisting(kin: &Kinematics, length: f64) -> Twisting {
     let twist: f64 = kin.rotation_vectors.iter().map(|phi| phi.z).sum();
     let tip_tangent: Vector3<f64> = kin.tip.rotation.column(2).into();
-    let writhe = 2.0 * std::f64::consts::PI * writhe(&kin.shape, &Vector3::z(), &tip_tangent, length);
+    let writhe =
+        2.0 * std::f64::consts::PI * writhe(&kin.shape, &Vector3::z(), &tip_tangent, length);
     Twisting {
         twist,
         writhe,
@@ -134,7 +135,9 @@ impl System {
             return true;
         }
         let found = self.twisting(x).linking;
-        !found.is_finite() || !reference.is_finite() || (found - reference).abs() < std::f64::consts::PI
+        !found.is_finite()
+            || !reference.is_finite()
+            || (found - reference).abs() < std::f64::consts::PI
     }
 
     /// Whether the tip is a pose given with its turns on a spatial chain (where the
