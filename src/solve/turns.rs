@@ -29,6 +29,9 @@ const STIFF: f64 = 2e-2;
 /// twist, with the end distance held, the buckled state is near the straight one.
 const NEAR: [f64; 3] = [0.05, 0.2, 0.6];
 
+/// The most iterations that search may take.
+const SEARCH: usize = 150;
+
 /// How many times a step's iterations a descent stage may take.
 const PATIENT: usize = 2;
 
@@ -94,6 +97,11 @@ pub(crate) fn turn(
     budget: &mut Budget,
 ) -> Option<(Converged, usize)> {
     let (target, phi) = turned(system)?;
+    // within half a turn the nearest representative is the one meant, and the stages of
+    // `cold` keep it
+    if phi.norm() < std::f64::consts::PI {
+        return None;
+    }
     let k = stages(&phi);
     // near the critical twist the rod is soft in a bending mode: descent takes longer
     let patient = SolveParams {
@@ -107,7 +115,9 @@ pub(crate) fn turn(
     for i in 1..=k {
         let l = i as f64 / k as f64;
         let s = stage(system, &target, &phi, l);
-        let Ok(found) = held(&s, STIFF, None, in_plane, x.clone(), &patient, budget) else {
+        let Ok(found) =
+            minimize_spring(&s, STIFF, None, None, in_plane, x.clone(), &patient, budget)
+        else {
             break;
         };
         let after = s.twisting(&found.state).linking;
@@ -262,7 +272,12 @@ fn onto_stable(
             .ok()
             .filter(|found| s.keeps_linking(linking, &found.state))
     };
-    match seek_stable_branch(system, &c, &direction, &NEAR, judged, budget, restart) {
+    // its own share of what is left, so that the way to the target can still be finished
+    let left = budget.limit.saturating_sub(budget.used);
+    let mut search = Budget::new(SEARCH.min(left / 2));
+    let found = seek_stable_branch(system, &c, &direction, &NEAR, judged, &mut search, restart);
+    budget.used += search.used;
+    match found {
         Some((found, _)) => (found, true),
         None => (c, true),
     }

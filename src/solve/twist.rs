@@ -140,10 +140,12 @@ impl System {
             || (found - reference).abs() < std::f64::consts::PI
     }
 
-    /// Whether the tip is a pose given with its turns on a spatial chain (where the
-    /// solver keeps the linking).
+    /// Whether the tip is a pose given with its turns, half a turn or more, on a spatial
+    /// chain (where the solver keeps the linking; within half a turn SO(3)'s nearest
+    /// representative is the rotation meant).
     pub(crate) fn counts_turns(&self) -> bool {
-        matches!(self.kind, super::system::Kind::Pose(t) if t.rotation_vector.is_some())
+        matches!(self.kind, super::system::Kind::Pose(t)
+            if t.rotation_vector.is_some_and(|phi| phi.norm() >= std::f64::consts::PI))
             && !self.model.is_planar()
     }
 }
