@@ -19,9 +19,9 @@
 //! - **Linking** Lk = Tw + 2π·Wr (Călugăreanu–White [W69]): unchanged by every smooth
 //!   deformation with the clamps held, and changed by ±4π (two turns) when the centreline
 //!   passes through itself (a crossing changes Wr by ±2). Self-contact is not modelled, so
-//!   the solver can take such a crossing; a target given with its turns
-//!   ([`TipCondition::TurnedPose`](super::TipCondition::TurnedPose)) refuses states whose
-//!   linking differs by π or more from the way that reached them (`solve::cold`,
+//!   the solver can take such a crossing; a target given with its turns, half a turn or
+//!   more ([`TipCondition::TurnedPose`](super::TipCondition::TurnedPose)), refuses states
+//!   whose linking differs by π or more from the way that reached them (`solve::cold`,
 //!   `solve::driver`). For clamps turned about their common axis by φ_z the linking of
 //!   every state reached without a crossing is φ_z: a straight rod carries it all as
 //!   twist, a buckled one moves part of it into writhe.
