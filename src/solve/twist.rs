@@ -7,8 +7,8 @@
 //!   clamps turned by φ_z it is φ_z exactly, turns and all; a planar chain has none.
 //! - **Writhe** 2π·Wr \[rad\]: Gauss's double integral over the centreline closed by two
 //!   rays, back from the base along −d₃(0) and on from the tip along d₃(L) (the closure of
-//!   an open rod between clamps, Fuller [F71]), each pair of the polygon's segments adding
-//!   its exact solid angle (Klenin and Langowski [KL00], eq. 13):
+//!   an open rod between clamps, Fuller \[F71\]), each pair of the polygon's segments adding
+//!   its exact solid angle (Klenin and Langowski \[KL00\], eq. 13):
 //!
 //!   Ω = sign((r₃₄ × r₁₂)·r₁₃)·Σₖ asin(nₖ·nₖ₊₁), n₁ ∝ r₁₃ × r₁₄, n₂ ∝ r₁₄ × r₂₄,
 //!   n₃ ∝ r₂₄ × r₂₃, n₄ ∝ r₂₃ × r₁₃ (rᵢⱼ = pⱼ − pᵢ, segments p₁p₂ and p₃p₄),
@@ -16,7 +16,7 @@
 //!
 //!   The rays are segments 10⁴·L long (what the far parts add is O(10⁻⁴) of the rod's
 //!   lateral excursion over L, in turns). A planar or straight centreline has none.
-//! - **Linking** Lk = Tw + 2π·Wr (Călugăreanu–White [W69]): unchanged by every smooth
+//! - **Linking** Lk = Tw + 2π·Wr (Călugăreanu–White \[W69\]): unchanged by every smooth
 //!   deformation with the clamps held, and changed by ±4π (two turns) when the centreline
 //!   passes through itself (a crossing changes Wr by ±2). Self-contact is not modelled, so
 //!   the solver can take such a crossing; a target given with its turns, half a turn or
@@ -93,7 +93,7 @@ pub(crate) fn writhe(
     sum / (2.0 * std::f64::consts::PI)
 }
 
-/// Ω of the segments p₁p₂ and p₃p₄ ([KL00] eq. 13).
+/// Ω of the segments p₁p₂ and p₃p₄ (\[KL00\] eq. 13).
 fn solid_angle(p1: &Vector3<f64>, p2: &Vector3<f64>, p3: &Vector3<f64>, p4: &Vector3<f64>) -> f64 {
     let (r13, r14, r23, r24) = (p3 - p1, p4 - p1, p3 - p2, p4 - p2);
     let scale = (r13.norm() * r24.norm()).max(r14.norm() * r23.norm());
