@@ -287,3 +287,25 @@ fn a_lost_turn_is_warned_about() {
     let near = clamps(phi + 3.0, 0.0, 0.0, 20);
     assert_eq!(turns_warning(&near, &s), None);
 }
+
+#[test]
+fn the_case_output_prints_the_twist_found() {
+    use rodchain::case::{parse, solve_case, validate, CaseOutput};
+    // the issue's case: 15 rad with 1e-5 rad of tilt, past the critical twist (13.48 rad)
+    let text = r#"{
+        "rod": { "length": 1.0, "section": { "circle": { "radius": 0.01 } },
+                 "youngs_modulus": 1.0e7, "shear_modulus": 3.3333333333333333e6 },
+        "segments": 50, "model": "thin-extensible",
+        "tip": { "pose": { "position": [0, 0, 1.0], "rotation_vector": [1e-5, 0, 15.0] } }
+    }"#;
+    let case = validate(&parse(text, "twisted").unwrap()).unwrap();
+    let output = CaseOutput::of(&solve_case(&case, &SolveParams::default()));
+    assert_eq!(output.status, "converged", "{:?}", output.message);
+    let twist = output.twist.expect("a twist field");
+    // the buckled state keeps the linking (Lk = φ, its discrete error ~1e-4 rad), part of it
+    // in writhe, and nothing is warned about
+    assert!((twist.linking - 15.0).abs() < 1e-2, "{twist:?}");
+    assert!((twist.twist + twist.writhe - twist.linking).abs() < 1e-12);
+    assert!(twist.writhe > 1e-4, "{twist:?}");
+    assert!(output.warnings.is_empty(), "{:?}", output.warnings);
+}
