@@ -309,3 +309,23 @@ fn the_case_output_prints_the_twist_found() {
     assert!(twist.writhe > 1e-4, "{twist:?}");
     assert!(output.warnings.is_empty(), "{:?}", output.warnings);
 }
+
+#[test]
+fn a_warm_start_turned_by_more_than_half_a_turn_keeps_the_turns_between() {
+    let gj = rod().torsional_stiffness();
+    let from = solve(&clamps(5.0, 0.0, 1e-5, 50), &SolveParams::default(), None).unwrap();
+    // 7 rad further (more than π: the shortest rotation would be 7 − 2π = 0.72 rad), and back
+    for phi in [12.0, 1.0] {
+        let s = solve(
+            &clamps(phi, 0.0, 1e-5, 50),
+            &SolveParams::default(),
+            Some(&from.state),
+        )
+        .unwrap_or_else(|e| panic!("{phi}: {e}"));
+        assert!(!s.report.warm_start_lost, "{phi}: the warm start was lost");
+        let found = s.twisting();
+        assert!((found.twist - phi).abs() < 1e-6 * phi, "{phi}: {found:?}");
+        let m = s.tip_wrench.moment.z;
+        assert!((m - gj * phi).abs() < 1e-6 * gj * phi, "{phi}: M_z {m}");
+    }
+}

@@ -37,8 +37,18 @@ fn target(g: &Isometry3<f64>) -> Target {
     }
 }
 
-/// T₀ exp(λ log(T₀⁻¹T₁)).
+/// T₀ exp(λ log(T₀⁻¹T₁)); between two targets given with their turns, φ(λ) = φ₀ + λ(φ₁ − φ₀)
+/// and the tip point along the straight line instead, so that the turns between them count
+/// (the geodesic takes the shortest rotation, and forgets whole turns).
 fn geodesic(a: &Target, b: &Target, lambda: f64) -> Target {
+    if let (Some(pa), Some(pb)) = (a.rotation_vector, b.rotation_vector) {
+        let phi = pa + (pb - pa) * lambda;
+        return Target {
+            rotation: crate::math::so3::exp(&phi).into_inner(),
+            position: lerp(&a.position, &b.position, lambda),
+            rotation_vector: Some(phi),
+        };
+    }
     let (ga, gb) = (isometry(a), isometry(b));
     let xi = se3::log(&(ga.inverse() * gb)).as_vector() * lambda;
     target(&(ga * se3::exp(&Twist::from_vector(&xi))))
@@ -49,6 +59,18 @@ fn lerp(a: &Vector3<f64>, b: &Vector3<f64>, lambda: f64) -> Vector3<f64> {
 }
 
 impl Boundary {
+    /// |φ₁ − φ₀| \[rad\] between two held targets given with their turns; zero otherwise.
+    pub(crate) fn turn_to(&self, to: &Boundary) -> f64 {
+        let phi = |k: &Kind| match k {
+            Kind::Pose(t) => t.rotation_vector,
+            _ => None,
+        };
+        match (phi(&self.kind), phi(&to.kind)) {
+            (Some(a), Some(b)) => (b - a).norm(),
+            _ => 0.0,
+        }
+    }
+
     /// The boundary λ of the way from `self` (λ = 0) to `to` (λ = 1); `None` when the two
     /// hold the tip differently (then there is no path between them).
     pub(crate) fn towards(&self, to: &Boundary, lambda: f64) -> Option<Boundary> {

@@ -39,6 +39,7 @@ fn difference(a: &State, b: &State) -> State {
 fn follow<'a>(
     start: State,
     first_step: f64,
+    largest: f64,
     at: impl Fn(f64) -> (std::borrow::Cow<'a, System>, f64),
     params: &SolveParams,
     budget: &mut Budget,
@@ -69,7 +70,7 @@ fn follow<'a>(
             Ok(c) => {
                 steps += 1;
                 if c.iterations <= 6 {
-                    step *= 2.0;
+                    step = (2.0 * step).min(largest);
                 }
                 previous = Some((lambda, x));
                 lambda = target;
@@ -117,14 +118,48 @@ pub(crate) fn from_warm(
                 reached: 0.0,
             });
     };
-    follow(
+    // turns between the two targets: steps of at most a quarter turn, so that the exact
+    // constraint's nearest representative is the rotation the path means, and the linking
+    // carried along (`solve::twist`)
+    let turn = solved.turn_to(&wanted);
+    let quarter = std::f64::consts::FRAC_PI_2;
+    let largest = if turn > quarter { quarter / turn } else { 1.0 };
+    // (measured only when there are turns: a settled warm step allocates nothing)
+    let expected =
+        (turn > 0.0).then(|| system.twisting(warm).linking + turn_along_axis(&solved, &wanted));
+    let found = follow(
         warm.clone(),
-        1.0,
+        largest,
+        largest,
         |lambda| match solved.towards(&wanted, lambda) {
             Some(b) if lambda < 1.0 => (std::borrow::Cow::Owned(system.with_boundary(&b)), 1.0),
             _ => (std::borrow::Cow::Borrowed(system), 1.0),
         },
         params,
         budget,
-    )
+    )?;
+    if expected.is_some_and(|lk| !system.keeps_linking(lk, &found.0.state)) {
+        return Err(Stopped {
+            failure: Failure {
+                residual: found.0.residual,
+                reason: "the way from the warm start passed the rod through itself (its linking changed by whole turns)".into(),
+                budget: false,
+            },
+            reached: 0.0,
+        });
+    }
+    Ok(found)
+}
+
+/// (φ₁ − φ₀)·e_z between two targets given with their turns (B's z: the base axis).
+fn turn_along_axis(a: &super::boundary::Boundary, b: &super::boundary::Boundary) -> f64 {
+    match (a.kind, b.kind) {
+        (super::system::Kind::Pose(ta), super::system::Kind::Pose(tb)) => {
+            match (ta.rotation_vector, tb.rotation_vector) {
+                (Some(pa), Some(pb)) => pb.z - pa.z,
+                _ => 0.0,
+            }
+        }
+        _ => 0.0,
+    }
 }
