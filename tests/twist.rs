@@ -185,10 +185,9 @@ fn past_the_critical_twist_the_rod_buckles_with_its_turns() {
 }
 
 /// Far past the critical twist with a tilt the way from the straight rod may not reach the
-/// buckled state within the iteration budget (measured: φ = 25 rad, tilt 1e-5, n = 50 runs
-/// out of its 400 iterations on the buckled branch at 18–22 rad). It then says so (an
-/// error, or `unstable` with the straight state): what it never does is return a state with
-/// fewer turns.
+/// buckled state within the iteration budget (measured: φ = 25 rad, tilt 1e-5, n = 50 spends
+/// its 400 iterations and ends `unstable` with the straight state). It then says so (an
+/// error, or `unstable`): what it never does is return a state with fewer turns.
 #[test]
 fn far_past_the_critical_twist_a_tilted_target_is_never_silently_reduced() {
     let phi = 25.0;

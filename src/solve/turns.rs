@@ -32,9 +32,6 @@ const NEAR: [f64; 3] = [0.05, 0.2, 0.6];
 /// The most iterations that search may take.
 const SEARCH: usize = 150;
 
-/// How many times a step's iterations a descent stage may take.
-const PATIENT: usize = 2;
-
 /// The stage of `system` (a turned pose) at fraction `l` of its rotation vector φ: the tip
 /// turned by lφ, its point moved along the straight line from the straight rod's tip.
 fn stage(system: &System, target: &Target, phi: &nalgebra::Vector3<f64>, l: f64) -> System {
@@ -103,11 +100,6 @@ pub(crate) fn turn(
         return None;
     }
     let k = stages(&phi);
-    // near the critical twist the rod is soft in a bending mode: descent takes longer
-    let patient = SolveParams {
-        max_iterations: PATIENT * params.max_iterations,
-        ..*params
-    };
     let mut x = system.cold_start();
     let (mut linking, mut reached) = (0.0, 0.0_f64);
     let mut steps = 0;
@@ -115,8 +107,7 @@ pub(crate) fn turn(
     for i in 1..=k {
         let l = i as f64 / k as f64;
         let s = stage(system, &target, &phi, l);
-        let Ok(found) =
-            minimize_spring(&s, STIFF, None, None, in_plane, x.clone(), &patient, budget)
+        let Ok(found) = minimize_spring(&s, STIFF, None, None, in_plane, x.clone(), params, budget)
         else {
             break;
         };
@@ -223,13 +214,9 @@ pub(crate) fn settle_turned(
     params: &SolveParams,
     budget: &mut Budget,
 ) -> Option<Converged> {
-    let patient = SolveParams {
-        max_iterations: PATIENT * params.max_iterations,
-        ..*params
-    };
     // the buckled state of clamps that hold the end distance lies near the straight one:
     // the exact iteration from the perturbed start may land on it directly
-    if let Ok(c) = newton(system, 1.0, start.clone(), &patient, budget) {
+    if let Ok(c) = newton(system, 1.0, start.clone(), params, budget) {
         let judged = SolveParams {
             assess_stability: true,
             ..*params
@@ -243,8 +230,8 @@ pub(crate) fn settle_turned(
         }
     }
     let shift = start.reaction;
-    let found = held(system, STIFF, Some(&shift), false, start, &patient, budget).ok()?;
-    let c = newton(system, 1.0, found.state, &patient, budget).ok()?;
+    let found = held(system, STIFF, Some(&shift), false, start, params, budget).ok()?;
+    let c = newton(system, 1.0, found.state, params, budget).ok()?;
     system.keeps_linking(linking, &c.state).then_some(c)
 }
 
