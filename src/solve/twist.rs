@@ -158,3 +158,66 @@ impl Solution {
         twisting(&self.chain.forward(&self.state.q), self.state.length)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Gauss's integral over two segments, (1/4π)∫∫ (t₁ × t₂)·(r₁ − r₂)/|r₁ − r₂|³ ds dt,
+    /// by the midpoint rule on m × m points (error O(1/m²)).
+    fn gauss(p1: &Vector3<f64>, p2: &Vector3<f64>, p3: &Vector3<f64>, p4: &Vector3<f64>) -> f64 {
+        let m = 800;
+        let (d1, d2) = (p2 - p1, p4 - p3);
+        let cross = d1.cross(&d2);
+        let mut sum = 0.0;
+        for i in 0..m {
+            let r1 = p1 + d1 * ((i as f64 + 0.5) / m as f64);
+            for j in 0..m {
+                let r2 = p3 + d2 * ((j as f64 + 0.5) / m as f64);
+                let r = r1 - r2;
+                sum += cross.dot(&r) / r.norm().powi(3);
+            }
+        }
+        sum / (m * m) as f64 / (4.0 * std::f64::consts::PI)
+    }
+
+    #[test]
+    fn the_solid_angle_of_two_segments_is_gausss_integral() {
+        let pairs = [
+            (
+                Vector3::new(0.0, 0.0, 0.0),
+                Vector3::new(1.0, 0.0, 0.0),
+                Vector3::new(0.3, -0.5, 0.4),
+                Vector3::new(0.6, 0.7, 0.5),
+            ),
+            (
+                Vector3::new(0.1, 0.2, -0.3),
+                Vector3::new(-0.4, 0.9, 0.2),
+                Vector3::new(1.0, 1.0, 1.0),
+                Vector3::new(0.2, -0.3, 1.5),
+            ),
+        ];
+        for (p1, p2, p3, p4) in pairs {
+            let exact = solid_angle(&p1, &p2, &p3, &p4) / (4.0 * std::f64::consts::PI);
+            let quadrature = gauss(&p1, &p2, &p3, &p4);
+            // the segments are 0.4–1 apart against lengths ≤ 1.3: the midpoint rule's
+            // error at m = 800 is below 1e-6 of the integrand's scale
+            assert!((exact - quadrature).abs() < 1e-6, "{exact} vs {quadrature}");
+            assert!(exact.abs() > 1e-3, "a pair that adds something: {exact}");
+        }
+    }
+
+    #[test]
+    fn a_planar_or_straight_centreline_has_no_writhe() {
+        let straight: Vec<_> = (0..5).map(|i| Vector3::new(0.0, 0.0, i as f64)).collect();
+        assert_eq!(writhe(&straight, &Vector3::z(), &Vector3::z(), 4.0), 0.0);
+        let planar: Vec<_> = (0..9)
+            .map(|i| {
+                let a = i as f64 * 0.5;
+                Vector3::new(a.sin(), 0.0, 1.0 - a.cos())
+            })
+            .collect();
+        let tip = (planar[8] - planar[7]).normalize();
+        assert!(writhe(&planar, &Vector3::z(), &tip, 4.0).abs() < 1e-12);
+    }
+}
