@@ -123,13 +123,18 @@ pub(crate) fn from_warm(
     // carried along (`solve::twist`)
     let turn = solved.turn_to(&wanted);
     let quarter = std::f64::consts::FRAC_PI_2;
-    let largest = if turn > quarter { quarter / turn } else { 1.0 };
+    // (no cap otherwise: the steps double freely, as they always have)
+    let largest = if turn > quarter {
+        quarter / turn
+    } else {
+        f64::INFINITY
+    };
     // (measured only when there are turns: a settled warm step allocates nothing)
     let expected =
         (turn > 0.0).then(|| system.twisting(warm).linking + turn_along_axis(&solved, &wanted));
     let found = follow(
         warm.clone(),
-        largest,
+        largest.min(1.0),
         largest,
         |lambda| match solved.towards(&wanted, lambda) {
             Some(b) if lambda < 1.0 => (std::borrow::Cow::Owned(system.with_boundary(&b)), 1.0),
