@@ -160,8 +160,8 @@ fn past_the_critical_twist_the_rod_buckles_with_its_turns() {
             .unwrap_or_else(|e| panic!("φ = {phi}, tilt {tilt}: {e}"));
         let found = s.twisting();
         println!(
-            "φ = {phi:5.2} rad, tilt {tilt:e}: twist {:.5}, writhe {:.5}, linking {:.6}, off the axis {:.2e} m, {:?}",
-            found.twist, found.writhe, found.linking, excursion(&s), s.report.stability
+            "φ = {phi:5.2} rad, tilt {tilt:e}: twist {:.5}, writhe {:.5}, linking {:.6}, off the axis {:.2e} m, {} iterations, {:?}",
+            found.twist, found.writhe, found.linking, excursion(&s), s.report.iterations, s.report.stability
         );
         // buckled: off the axis by millimetres (the end distance held: the rod must stretch
         // to bend), part of the twist moved into writhe, the linking kept (its discrete
@@ -201,8 +201,8 @@ fn far_past_the_critical_twist_a_tilted_target_is_never_silently_reduced() {
     };
     let found = solution.twisting();
     println!(
-        "φ = {phi}, tilt 1e-5: {found:?}, {:?}",
-        solution.report.stability
+        "φ = {phi}, tilt 1e-5: {found:?}, {} iterations, {:?}",
+        solution.report.iterations, solution.report.stability
     );
     assert!((found.linking - phi).abs() < 1e-2, "{found:?}");
 }
