@@ -42,6 +42,8 @@ pub(crate) mod structured;
 mod system;
 pub(crate) mod tangent;
 pub(crate) mod tip_stiffness;
+mod turns;
+pub mod twist;
 
 pub use base::BaseCondition;
 pub use contact::{solve_with_obstacles, ContactForce, ContactSolution, ContactState};
@@ -59,6 +61,7 @@ pub use richardson::{extrapolate, solve_richardson, Extrapolated};
 pub use sections::{peak_stress, SectionWrench};
 pub use solver::Solver;
 pub use structured::SingularMatrix;
+pub use twist::Twisting;
 
 /// **Not API**: the solver's internals and its dense oracle, reachable only for the tests
 /// and benchmarks that check them against independent references (the dense Newton matrix
