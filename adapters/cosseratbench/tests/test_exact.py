@@ -36,8 +36,11 @@ def test_elastica_tends_to_linear_theory():
 
 def test_heavy_elastica_tends_to_the_elastic_catenary():
     """With EI → 0 the heavy elastica becomes the suite's elastic catenary (its own
-    closed form, sinh/cosh, shares nothing with the collocation here): at
-    EI/(H L²) ≈ 2e-5 the boundary layers √(EI/H) ≈ 4e-3 L move the shape by less."""
+    closed form, sinh/cosh, shares nothing with the collocation here). Bending acts in
+    boundary layers λ = √(EI/H) at the pins, where the moment-free pin unbends the
+    catenary's curvature κ₀ ≲ 1/L; the shape moves by about κ₀λ² ≤ EI/(H L). At 1 %
+    of the suite's EI that is 2e-5 L, and the shapes must agree within it (measured:
+    7e-6 L; at the full EI they differ by 3.9e-4 L, twenty times more)."""
     catenary = pytest.importorskip("cosseratbench.experiments.catenary")
     scenario = catenary.build(1e6, 0.8)
     rod = scenario.rods[0]
@@ -47,5 +50,4 @@ def test_heavy_elastica_tends_to_the_elastic_catenary():
     curve, horizontal = heavy_elastica(
         0.8, rod.length, weight, bending, rod.material.youngs_modulus * rod.area, reference
     )
-    layer = np.sqrt(bending / horizontal)
-    assert np.abs(curve - reference).max() < layer
+    assert np.abs(curve - reference).max() < bending / (horizontal * rod.length)
