@@ -76,9 +76,7 @@ def section_stiffness(rod: Rod) -> tuple[float, float, float]:
     )
 
 
-def map_rod(
-    scenario: Scenario, rod: Rod, n_elements: int, model: str, pinned_base: bool
-) -> Mapped:
+def map_rod(scenario: Scenario, rod: Rod, n_elements: int, model: str, pinned_base: bool) -> Mapped:
     """The case for ``rod`` at ``n_elements`` elements. ``pinned_base`` says whether
     rodchain accepts ``base.hold = "pin"``; without it a pinned base is written as a
     clamp along the first element, for the caller's search (``solver``).

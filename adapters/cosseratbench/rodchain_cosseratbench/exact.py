@@ -106,7 +106,7 @@ def heavy_elastica(
     horizontal = vertical[-1] / np.tan(theta[-1]) if abs(np.tan(theta[-1])) > 1e-9 else weight
 
     def rhs(_s, y, p):
-        x, z, th, m, v = y
+        x, _z, th, m, v = y
         (h,) = p
         stretch = 1.0 + (h * np.cos(th) + v * np.sin(th)) / stretching
         return np.vstack(
@@ -123,9 +123,7 @@ def heavy_elastica(
         return np.array([a[0], a[1], a[3], b[0] - span, b[1], b[3]])
 
     start = np.vstack([guess[:, 0], guess[:, 2], theta, np.zeros_like(s), vertical])
-    solution = solve_bvp(
-        rhs, boundary, s, start, p=[horizontal], tol=tolerance, max_nodes=200_000
-    )
+    solution = solve_bvp(rhs, boundary, s, start, p=[horizontal], tol=tolerance, max_nodes=200_000)
     if not solution.success:
         raise RuntimeError(f"heavy elastica: {solution.message}")
     y = solution.sol(s)

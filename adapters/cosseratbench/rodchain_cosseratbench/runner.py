@@ -65,7 +65,7 @@ def run_row(experiment: Experiment, solver, solver_name: str, kind: str, n: int 
     for values in every:
         try:
             experiment.scenario_for(**values)
-        except Exception as error:  # the suite's own build fails: not a solver's result
+        except Exception as error:  # noqa: BLE001 (the suite's own build failed: no solver ran)
             row.notes.append(f"{_variant(values)} not built by the suite ({error})")
             continue
         if hasattr(solver, "last_reports"):
@@ -97,11 +97,7 @@ def _rodchain_notes(row: Row, experiment: Experiment, result: Result, reports: l
         row.notes.append(
             f"tension {result.values.get('tension'):g}: {len(kept)} of {len(reports)} rods "
             "kept their twist"
-            + (
-                "; verdicts of those: " + ", ".join(str(r["verdict"]) for r in kept)
-                if kept
-                else ""
-            )
+            + ("; verdicts of those: " + ", ".join(str(r["verdict"]) for r in kept) if kept else "")
         )
 
 
@@ -201,11 +197,15 @@ def main(argv: list[str] | None = None) -> int:
     run_parser = commands.add_parser("run", help="run experiments and print the tables")
     run_parser.add_argument("experiment", nargs="*", help="experiments (default: all)")
     run_parser.add_argument(
-        "--solver", action="append", help="a solver to run, NAME or NAME:EXPERIMENT,... to run it on those alone "
-        "(default: rodchain); repeatable"
+        "--solver",
+        action="append",
+        help="a solver to run, NAME or NAME:EXPERIMENT,... to run it on those alone "
+        "(default: rodchain); repeatable",
     )
     run_parser.add_argument(
-        "--variants", choices=("grid", "suite", "default"), default="grid",
+        "--variants",
+        choices=("grid", "suite", "default"),
+        default="grid",
         help="grid: every combination of parameter values (default); suite: one change at a "
         "time; default: the ordinary case",
     )
@@ -227,7 +227,9 @@ def main(argv: list[str] | None = None) -> int:
             solver = registry.load_solver(solver_name)
         for name in [n for n in names if not only or n in only.split(",")]:
             started = time.perf_counter()
-            rows.append(run_row(experiments[name], solver, solver_name, args.variants, args.n_elements))
+            rows.append(
+                run_row(experiments[name], solver, solver_name, args.variants, args.n_elements)
+            )
             took = time.perf_counter() - started
             print(f"ran {name} with {solver_name} in {took:.1f} s", file=sys.stderr, flush=True)
     print(table(rows, experiments))

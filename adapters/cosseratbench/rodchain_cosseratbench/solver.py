@@ -74,7 +74,12 @@ class RodchainSolver:
     # plane is declared so that a scenario with one reaches ``run``, which says why it
     # is not mapped (a rod held by friction alone), rather than "no contact".
     capabilities = frozenset(
-        {Capability.STRETCH, Capability.SHEAR, Capability.CYLINDER_CONTACT, Capability.PLANE_CONTACT}
+        {
+            Capability.STRETCH,
+            Capability.SHEAR,
+            Capability.CYLINDER_CONTACT,
+            Capability.PLANE_CONTACT,
+        }
     )
 
     def __init__(
@@ -158,12 +163,14 @@ class RodchainSolver:
         case, r0 = mapped.case, mapped.base_rotation
         normal = r0[:, 1]
         gravity = np.asarray(case.get("gravity", [0, 0, 0]), float)
-        chord = np.asarray(case["tip"].get("pin", {}).get("position", [0, 0, 0]), float) - np.asarray(
-            case["base"]["position"], float
-        )
-        if "pin" not in case["tip"] or abs(gravity @ normal) > 1e-9 * max(
-            np.linalg.norm(gravity), 1.0
-        ) or abs(chord @ normal) > 1e-9 * case["rod"]["length"]:
+        chord = np.asarray(
+            case["tip"].get("pin", {}).get("position", [0, 0, 0]), float
+        ) - np.asarray(case["base"]["position"], float)
+        if (
+            "pin" not in case["tip"]
+            or abs(gravity @ normal) > 1e-9 * max(np.linalg.norm(gravity), 1.0)
+            or abs(chord @ normal) > 1e-9 * case["rod"]["length"]
+        ):
             raise NotImplementedError(
                 "a pinned base outside a planar pinned–pinned problem needs base.hold = pin, "
                 "which this rodchain binary does not accept"
@@ -188,7 +195,9 @@ class RodchainSolver:
         brackets = [
             (_SCAN[i], _SCAN[i + 1])
             for i in range(len(_SCAN) - 1)
-            if np.isfinite(values[i]) and np.isfinite(values[i + 1]) and values[i] * values[i + 1] <= 0
+            if np.isfinite(values[i])
+            and np.isfinite(values[i + 1])
+            and values[i] * values[i + 1] <= 0
         ]
         if not brackets:
             failed = sum(not np.isfinite(v) for v in values)
@@ -206,7 +215,12 @@ class RodchainSolver:
         report = _report(code, result)
         report["pinned_base"] = "clamp angle searched for zero base moment"
         report["pin_search_solves"] = solves["count"]
-        stiffness = case["rod"]["youngs_modulus"] * np.pi * case["rod"]["section"]["circle"]["radius"] ** 4 / 4
+        stiffness = (
+            case["rod"]["youngs_modulus"]
+            * np.pi
+            * case["rod"]["section"]["circle"]["radius"] ** 4
+            / 4
+        )
         report["base_moment_over_EI_per_L"] = abs(
             float(np.asarray(result["base_wrench"]["moment"], float) @ normal)
         ) / (stiffness / case["rod"]["length"])

@@ -18,18 +18,22 @@ def _exact(scenario):
 
     rod = scenario.rods[0]
     force = -rod.loads[0].force[2]
-    return elastica_tip_deflection(force, rod.length, rod.material.youngs_modulus * rod.second_moment_of_area)
+    return elastica_tip_deflection(
+        force, rod.length, rod.material.youngs_modulus * rod.second_moment_of_area
+    )
 
 
 def test_case_from_the_scenario(rodchain):
     """The case says what the scenario says: the base at the clamp with B_z along the
     rod, the suite's dead tip force, its material and radius."""
-    scenario, mapped = _case(20)
+    _, mapped = _case(20)
     case = mapped.case
     assert case["base"]["position"] == [0.0, 0.0, 0.0]
     assert np.allclose(np.asarray(case["base"]["rotation"])[:, 2], [1, 0, 0])
     assert case["tip"] == {"load": {"force": [0.0, 0.0, -7.5e-3], "frame": "world"}}
-    assert case["rod"]["youngs_modulus"] == 1e6 and case["rod"]["section"]["circle"]["radius"] == 0.02
+    assert (
+        case["rod"]["youngs_modulus"] == 1e6 and case["rod"]["section"]["circle"]["radius"] == 0.02
+    )
 
 
 def test_tip_converges_to_the_elastica_at_second_order(rodchain):
@@ -63,8 +67,12 @@ def test_the_suite_scores_it(rodchain):
     assert result.metrics["settling_residual"] == 0.0
     scenario, _ = _case(20)
     tip = -result.trajectory.positions[0][-1, -1, 2]
-    linear = 7.5e-3 / (3 * scenario.rods[0].material.youngs_modulus * scenario.rods[0].second_moment_of_area)
-    assert result.metrics["tip_deflection_error"] == pytest.approx(abs(tip - linear) / linear, rel=1e-12)
+    linear = 7.5e-3 / (
+        3 * scenario.rods[0].material.youngs_modulus * scenario.rods[0].second_moment_of_area
+    )
+    assert result.metrics["tip_deflection_error"] == pytest.approx(
+        abs(tip - linear) / linear, rel=1e-12
+    )
     assert 4e-4 < result.metrics["tip_deflection_error"] < 2e-3
     directors = result.trajectory.directors[0][-1]
     tangents = np.diff(result.trajectory.positions[0][-1], axis=0)

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 scipy = pytest.importorskip("scipy")
-from scipy.integrate import solve_ivp  # noqa: E402
-from scipy.optimize import brentq  # noqa: E402
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
-from rodchain_cosseratbench.exact import elastica_tip_deflection, heavy_elastica  # noqa: E402
+from rodchain_cosseratbench.exact import elastica_tip_deflection, heavy_elastica
 
 
 @pytest.mark.parametrize("load", [0.06, 1.0, 3.0])  # F L²/EI: the suite's, and large
