@@ -72,14 +72,18 @@ def run_row(experiment: Experiment, solver, solver_name: str, kind: str, n: int 
             solver.last_reports = []
         result = run(experiment, solver, values=values, n_elements=n)
         row.results.append(result)
+        if result.outcome == COMPLETED:
+            _exact_errors(row, experiment, result)
         if solver_name == "rodchain":
             _rodchain_notes(row, experiment, result, list(getattr(solver, "last_reports", [])))
     return row
 
 
-def _rodchain_notes(row: Row, experiment: Experiment, result: Result, reports: list) -> None:
+def _exact_errors(row: Row, experiment: Experiment, result: Result) -> None:
+    """The suite's own metrics of a completed run, measured against the exact answer
+    where the suite's reference is a simplification (``exact``)."""
     scenario = experiment.scenario_for(**result.values)
-    if result.outcome == COMPLETED and experiment.name == "cantilever":
+    if experiment.name == "cantilever":
         rod = scenario.rods[0]
         force = float(-sum(p.force[2] for p in rod.loads))
         stiffness = rod.material.youngs_modulus * rod.second_moment_of_area
@@ -88,8 +92,11 @@ def _rodchain_notes(row: Row, experiment: Experiment, result: Result, reports: l
         row.exact_errors.append(
             {"values": result.values, "tip_deflection_error": abs(tip - reference) / reference}
         )
-    if result.outcome == COMPLETED and experiment.name == "catenary":
+    if experiment.name == "catenary":
         row.exact_errors.append(_catenary_exact(scenario, result))
+
+
+def _rodchain_notes(row: Row, experiment: Experiment, result: Result, reports: list) -> None:
     if reports and any("pinned_base" in r for r in reports):
         row.notes.append(f"pinned base: {reports[0]['pinned_base']}")
     if experiment.name == "twist" and reports:
@@ -172,21 +179,20 @@ def _note(row: Row) -> str:
 
 def exact_table(rows: list[Row]) -> str:
     lines = [
-        "| experiment | variant | the suite's metric, its reference | the same metric, exact answer |",
-        "|---|---|---|---|",
+        (
+            "| experiment | variant | solver | metric | against the suite's reference "
+            "| against the exact answer |"
+        ),
+        "|---|---|---|---|---|---|",
     ]
     for row in rows:
-        if row.solver != "rodchain":
-            continue
-        for errors, result in zip(
-            row.exact_errors, [r for r in row.results if r.outcome == COMPLETED]
-        ):
-            variant = _variant(errors["values"])
+        done = [r for r in row.results if r.outcome == COMPLETED]
+        for errors, result in zip(row.exact_errors, done):
             for metric in ("tip_deflection_error", "shape_error", "sag_error"):
                 if metric in errors:
                     lines.append(
-                        f"| {row.experiment} | {variant} | {metric} {result.metrics[metric]:.2e} | "
-                        f"{metric} {errors[metric]:.2e} |"
+                        f"| {row.experiment} | {_variant(errors['values'])} | {row.solver} | "
+                        f"{metric} | {result.metrics[metric]:.2e} | {errors[metric]:.2e} |"
                     )
     return "\n".join(lines)
 
