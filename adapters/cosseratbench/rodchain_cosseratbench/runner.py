@@ -98,7 +98,9 @@ def _exact_errors(row: Row, experiment: Experiment, result: Result) -> None:
 
 def _rodchain_notes(row: Row, experiment: Experiment, result: Result, reports: list) -> None:
     if reports and any("pinned_base" in r for r in reports):
-        row.notes.append(f"pinned base: {reports[0]['pinned_base']}")
+        used = reports[0]["pinned_base"]
+        where = f" at {_variant(result.values)}" if ", so " in used else ""
+        row.notes.append(f"pinned base: {used}{where}")
     if experiment.name == "twist" and reports:
         kept = [r for r in reports if "twist_asked" in r and abs(r["twist"] - r["twist_asked"]) < 1]
         row.notes.append(

@@ -15,6 +15,7 @@ method on M(a), a the clamp's turn about the plane's normal), for planar problem
 
 from __future__ import annotations
 
+from dataclasses import replace
 from functools import cache
 from pathlib import Path
 
@@ -148,6 +149,19 @@ class RodchainSolver:
         if mapped.base_pinned and "hold" not in mapped.case["base"]:
             return self._pin_by_search(mapped)
         code, result = cli.solve(self.binary, mapped.case)
+        if mapped.base_pinned and code not in (CONVERGED, UNSTABLE):
+            # The pin failed: the clamp-angle search answers the same problem. Said so.
+            failed = result.get("status", "failed")
+            base = {k: v for k, v in mapped.case["base"].items() if k != "hold"}
+            try:
+                result, rotation, report = self._pin_by_search(
+                    replace(mapped, case=dict(mapped.case, base=base))
+                )
+            except NotImplementedError:
+                _check(code, result)
+                raise
+            report["pinned_base"] = f"base.hold=pin {failed}, so {report['pinned_base']}"
+            return result, rotation, report
         _check(code, result)
         rotation = mapped.base_rotation
         if "base" in result and "rotation" in result["base"]:
