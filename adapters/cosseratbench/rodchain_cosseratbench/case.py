@@ -146,13 +146,13 @@ def _tip(rod: Rod, tip_end: End, points: np.ndarray, tip_load: np.ndarray) -> di
         position += np.asarray(motion.displacement[-1], float)
         rotation = np.asarray(motion.rotation[-1], float)
         if motion.slides_along is not None:
-            position += _slide(rod, tip_end, points, motion.axis)
+            position = _slide(rod, tip_end, points, motion.axis) + motion.displacement[-1]
     return {"pose": {"position": position.tolist(), "rotation_vector": rotation.tolist()}}
 
 
 def _slide(rod: Rod, tip_end: End, points: np.ndarray, axis: np.ndarray) -> np.ndarray:
-    """Where a sliding clamp's dead load along the rod puts the straight rod's end,
-    relative to its start: (T/EA)·L along the axis (module docstring)."""
+    """Where a sliding clamp's dead load T along the rod puts the straight rod's end:
+    L(1 + T/EA) from the base along the chord (module docstring)."""
     chord = points[-1] - points[0]
     if np.linalg.norm(np.cross(unit(chord), axis)) > 1e-6:
         raise NotImplementedError(
@@ -160,4 +160,4 @@ def _slide(rod: Rod, tip_end: End, points: np.ndarray, axis: np.ndarray) -> np.n
         )
     tension = float(_load_at(rod, tip_end) @ (axis * np.sign(chord @ axis)))
     stretch, _, _ = section_stiffness(rod)
-    return tension / stretch * rod.length * unit(chord)
+    return points[0] + rod.length * (1.0 + tension / stretch) * unit(chord)
