@@ -150,7 +150,7 @@ def _cell(values: list[float]) -> str:
 
 def table(rows: list[Row], experiments: dict[str, Experiment]) -> str:
     lines = [
-        "| experiment | solver | variants | completed | metric: median (max) | time [s] | note |",
+        "| experiment | solver | variants | completed | metric: median (max) | time (s) | note |",
         "|---|---|---|---|---|---|---|",
     ]
     for row in rows:
