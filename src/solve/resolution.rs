@@ -81,6 +81,9 @@ pub enum Extrapolation {
 
 /// The coarse n of the error measurement (then 2n, 4n and 8n).
 pub const COARSE_SEGMENTS: usize = 8;
+/// The finer chains solved cold, in order, when the coarse one diverges from the straight
+/// rod; the first that converges is carried down to `COARSE_SEGMENTS` as its warm start.
+const RETRY_SEGMENTS: [usize; 2] = [32, 128];
 /// The largest n chosen.
 pub const MAX_SEGMENTS: usize = 4000;
 /// Chosen n are multiples of this, so that every result shares its chain's points.
@@ -159,15 +162,29 @@ pub fn solve_to_tolerance_on(
     let d = |q: Quantity, a: &Sample, b: &Sample| q.distance(measure, a, b, length);
     let allowed = extrapolation == Extrapolation::Allowed;
     // 1. measure: plain results at 8, 16, 32 (and 64), and the pairs between them
-    let first = solve(
-        &Problem {
-            segments: COARSE_SEGMENTS,
-            ..*problem
-        },
-        params,
-        None,
-    )?;
-    iterations.set(first.report.iterations);
+    let cold = |segments: usize| {
+        let solution = solve(
+            &Problem {
+                segments,
+                ..*problem
+            },
+            params,
+            None,
+        )?;
+        iterations.set(iterations.get() + solution.report.iterations);
+        Ok::<_, SolveError>(solution)
+    };
+    let first = match cold(COARSE_SEGMENTS) {
+        // A coarse chain may not find, from the straight rod, what a finer one reaches (a held
+        // tip near full reach: tension decided in layers narrower than an element): solve a
+        // finer chain cold and carry its state down to the coarse n.
+        Err(error @ SolveError::Diverged { .. }) => RETRY_SEGMENTS
+            .iter()
+            .find_map(|&n| cold(n).ok())
+            .and_then(|fine| at(COARSE_SEGMENTS, params, &fine).ok())
+            .ok_or(error)?,
+        first => first?,
+    };
     let mut levels = vec![first];
     while levels.len() < if allowed { 4 } else { 3 } {
         let last = &levels[levels.len() - 1];

@@ -61,8 +61,8 @@ fn reference(problem: &Problem, s: &Solution) -> Solution {
 /// `tolerance` 1e-4 on the position: the position estimate is met (3e-5 to 6e-5), while
 /// the tension is off by 0.2 % to 2.9 % (the boundary layer is 1.5 elements wide at
 /// n = 32 at 0.997·L); the tip force's estimate, from the same results, is within a
-/// factor 3 of that true error (measured 0.64 to 1.5) for the clamp at 0.995, 0.997 and
-/// 0.999·L and the pin at 0.995·L, and far above the position's.
+/// factor 3 of that true error (measured 0.64 to 1.5) for the clamp and the pin at 0.995,
+/// 0.997 and 0.999·L, and far above the position's.
 ///
 /// Prints the table of `docs/hard-cases.md` ("Error estimates near full reach"), with the
 /// plain n = 50 solve's tension error beside it.
@@ -71,7 +71,14 @@ fn near_full_reach_the_tension_estimate_is_within_3x_of_its_true_error() {
     let params = SolveParams::default();
     println!("| held tip | chord / L | T (N) | √(EI/T) / δ at n = 50 | tension error, n = 50 | n chosen | estimated_error (position) | tension error | its estimate | estimate / error |");
     println!("|---|---:|---:|---:|---:|---|---:|---:|---:|---:|");
-    for (chord, clamp) in [(0.995, true), (0.997, true), (0.999, true), (0.995, false)] {
+    for (chord, clamp) in [
+        (0.995, true),
+        (0.997, true),
+        (0.999, true),
+        (0.995, false),
+        (0.997, false),
+        (0.999, false),
+    ] {
         let problem = near_full_reach(chord, clamp);
         let (s, r) = solve_to_tolerance_on(
             &problem,
