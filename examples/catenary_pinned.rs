@@ -1,5 +1,7 @@
-//! A heavy rod hanging between two pins: cosseratbench's catenary variants (L = 1 m,
-//! r = 1 cm, ρ = 1000 kg/m³; E = 1e5, 1e6, 1e7 Pa; spans 0.8, 0.9, 0.95 L), solved with a
+//! A heavy rod hanging between two pins, nine catenary variants after cosseratbench's (L = 1 m,
+//! r = 1 cm, ρ = 1000 kg/m³; the suite's moduli E = 1e5, 1e6, 1e7 Pa; spans 0.8, 0.9, 0.95 L;
+//! the suite's own rod, r = 5 mm on spans 0.6–0.95 L, runs through the adapter: README, "The
+//! cosseratbench suite"), solved with a
 //! pinned base and a pinned tip and measured against the heavy-elastica shooting of
 //! `rodchain-reference` (the same rod, extensible with EA = E·A).
 //!

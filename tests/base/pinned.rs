@@ -61,7 +61,7 @@ fn pinned_pinned_elastica_end_rotation_and_force_converge_as_one_over_n_squared(
     }
 }
 
-/// The rod of cosseratbench's catenary (L = 1 m, r = 1 cm, ρ = 1000 kg/m³, E = 1 MPa:
+/// A catenary rod after cosseratbench's (L = 1 m, r = 1 cm, ρ = 1000 kg/m³, E = 1 MPa:
 /// wL³/EI ≈ 390) hanging between pins 0.9 m apart, against the heavy-elastica shooting
 /// (the same axial stiffness EA): base angle, the pins' forces and the sag. The errors
 /// fall as 1/n² (measured constant below); the pins carry the weight wL by statics at
