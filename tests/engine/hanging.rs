@@ -1,13 +1,78 @@
 //! A heavy rod hanging between two grippers by ball joints: `RodLinkBuilder::pin` with a
 //! pinned base, against the heavy-elastica shooting of `rodchain-reference`.
 
-use rapier3d::prelude::{PhysicsWorld, Pose, RigidBodyBuilder, Vector};
-use rodchain::rapier::{RodLinkBuilder, Rods};
+use rapier3d::prelude::{PhysicsWorld, Pose, RigidBodyBuilder, RigidBodyHandle, Vector};
+use rodchain::rapier::{RodHandle, RodLinkBuilder, Rods};
 use rodchain::rod::{ElementModel, Material, Rod, Section};
 use rodchain_reference::kirchhoff::{Rod as KRod, ShootOptions};
 use rodchain_reference::pinned::hanging_between_pins;
 
-/// cosseratbench's catenary rod (L = 1 m, r = 1 cm, ρ = 1000 kg/m³, E = 1 MPa) on ball
+/// The catenary rod of these tests: L = 1 m, r = 1 cm, ρ = 1000 kg/m³, E = 1 MPa.
+fn catenary_rod() -> Rod {
+    Rod::new(
+        1.0,
+        Section::circle(0.01),
+        Material {
+            youngs_modulus: 1e6,
+            shear_modulus: 1e6 / 3.0,
+            density: 1000.0,
+        },
+    )
+}
+
+/// The rod on ball joints from body `a` (its base, leaving along +x turned 0.5 rad down: the
+/// pin's first guess) to body `b`, at n elements.
+fn hang(
+    w: &mut PhysicsWorld,
+    a: RigidBodyHandle,
+    b: RigidBodyHandle,
+    n: usize,
+) -> (Rods, RodHandle) {
+    let along_x = Pose::from_parts(
+        Vector::ZERO,
+        rapier3d::prelude::Rotation::from_scaled_axis(Vector::new(
+            0.0,
+            std::f32::consts::FRAC_PI_2 + 0.5,
+            0.0,
+        )),
+    );
+    let mut rods = Rods::new();
+    let h = rods
+        .insert(
+            w,
+            RodLinkBuilder::pin(catenary_rod(), a, b)
+                .pinned_base()
+                .base_frame(along_x)
+                .tip_frame(Pose::IDENTITY)
+                .model(ElementModel::ThinExtensible)
+                .segments(n),
+        )
+        .expect("inserts");
+    (rods, h)
+}
+
+/// The heavy elastica between pins `span` apart (chord along z, gravity along −x in the
+/// reference's frame), for the catenary rod under g.
+fn heavy_elastica(span: f64, g: f64) -> rodchain_reference::pinned::HangingRod {
+    let rod = catenary_rod();
+    let (ei, ea) = (
+        rod.bending_stiffness_y(),
+        rod.material.youngs_modulus * rod.section.area,
+    );
+    let krod = KRod::isotropic(1.0, ei, rod.torsional_stiffness())
+        .and_then(|r| r.with_strains(ea, f64::INFINITY, f64::INFINITY))
+        .expect("rod");
+    hanging_between_pins(
+        &krod,
+        rod.mass_per_length() * g,
+        span,
+        2,
+        &ShootOptions::default(),
+    )
+    .expect("shooting")
+}
+
+/// The catenary rod (L = 1 m, r = 1 cm, ρ = 1000 kg/m³, E = 1 MPa) on ball
 /// joints at two fixed grippers 0.9 m apart, gravity −z: every step converges, the rod puts
 /// no moment on either gripper, the grippers carry its weight (to f32 gravity), and its
 /// sag and pin forces are the heavy elastica's (reference frame: chord along z, gravity
@@ -24,37 +89,8 @@ fn a_heavy_rod_on_two_ball_joints_hangs_as_the_heavy_elastica() {
     let a = w.insert_body(RigidBodyBuilder::fixed());
     let b =
         w.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(span as f32, 0.0, 0.0)));
-    let rod = Rod::new(
-        1.0,
-        Section::circle(0.01),
-        Material {
-            youngs_modulus: 1e6,
-            shear_modulus: 1e6 / 3.0,
-            density: 1000.0,
-        },
-    );
-    // the rod leaves the base along +x, turned 0.5 rad down: the pin's first guess
-    let along_x = Pose::from_parts(
-        Vector::ZERO,
-        rapier3d::prelude::Rotation::from_scaled_axis(Vector::new(
-            0.0,
-            std::f32::consts::FRAC_PI_2 + 0.5,
-            0.0,
-        )),
-    );
-    let n = 40;
-    let mut rods = Rods::new();
-    let h = rods
-        .insert(
-            &mut w,
-            RodLinkBuilder::pin(rod, a, b)
-                .pinned_base()
-                .base_frame(along_x)
-                .tip_frame(Pose::IDENTITY)
-                .model(ElementModel::ThinExtensible)
-                .segments(n),
-        )
-        .expect("inserts");
+    let (rod, n) = (catenary_rod(), 40);
+    let (mut rods, h) = hang(&mut w, a, b, n);
     for step in 0..20 {
         let report = rods.step(&mut w);
         assert_eq!(
@@ -75,21 +111,7 @@ fn a_heavy_rod_on_two_ball_joints_hangs_as_the_heavy_elastica() {
         ((base.force + tip.force).z + weight).abs() < 1e-6 * weight,
         "{base:?} {tip:?}"
     );
-    let (ei, ea) = (
-        rod.bending_stiffness_y(),
-        rod.material.youngs_modulus * rod.section.area,
-    );
-    let krod = KRod::isotropic(1.0, ei, rod.torsional_stiffness())
-        .and_then(|r| r.with_strains(ea, f64::INFINITY, f64::INFINITY))
-        .expect("rod");
-    let exact = hanging_between_pins(
-        &krod,
-        rod.mass_per_length() * g,
-        span,
-        2,
-        &ShootOptions::default(),
-    )
-    .expect("shooting");
+    let exact = heavy_elastica(span, g);
     let sag = s.shape[n / 2].z - exact.centreline[1].x;
     assert!(sag.abs() < 1.2e-3, "sag error {sag:e}");
     // the support's force on the rod, reference (x up, z chord) to world (z up, x chord)
@@ -159,4 +181,74 @@ fn a_urdf_pinned_base_lets_the_rod_hang_from_its_bracket() {
         let error = load(&bracket(base)).err().expect("refused").to_string();
         assert!(error.contains(attribute), "{base}: {error}");
     }
+}
+
+/// The same rod between two kinematic grippers that move for `steps` steps at 60 Hz (the
+/// right one swings its span between 0.8 and 0.95 m and lifts by up to 5 cm, period 2 s,
+/// then both come back to rest 0.9 m apart): every step converges, and once back at rest
+/// for 2 s the rod hangs as the heavy elastica again (the tolerances of the fixed test).
+fn moving_grippers(steps: usize) {
+    let g = 9.81;
+    let dt = 1.0 / 60.0;
+    let mut w = PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -g as f32),
+        ..PhysicsWorld::default()
+    };
+    w.integration_parameters.dt = dt as f32;
+    let span = 0.9;
+    let a = w.insert_body(RigidBodyBuilder::kinematic_position_based());
+    let b = w.insert_body(
+        RigidBodyBuilder::kinematic_position_based().translation(Vector::new(
+            span as f32,
+            0.0,
+            0.0,
+        )),
+    );
+    let (rod, n) = (catenary_rod(), 40);
+    let (mut rods, h) = hang(&mut w, a, b, n);
+    let rest = 120;
+    for step in 0..steps + rest {
+        let t = (step + 1) as f64 * dt;
+        let (x, z) = if step < steps {
+            let phase = std::f64::consts::TAU * t / 2.0;
+            let fade = (std::f64::consts::PI * step as f64 / steps as f64).sin();
+            (
+                span + 0.075 * fade * phase.sin() - 0.025 * fade,
+                0.05 * fade * phase.cos().abs(),
+            )
+        } else {
+            (span, 0.0)
+        };
+        if let Some(body) = w.bodies.get_mut(b) {
+            body.set_next_kinematic_translation(Vector::new(x as f32, 0.0, z as f32));
+        }
+        let report = rods.step(&mut w);
+        assert_eq!(
+            report.failed,
+            0,
+            "step {step}: {:?}",
+            rods.get(h).and_then(|l| l.last_error.clone())
+        );
+    }
+    let link = rods.get(h).expect("link");
+    let s = link.solution().expect("solved");
+    let weight = rod.mass_per_length() * g * rod.length;
+    let base = link.base_reaction().expect("base");
+    assert!(base.moment.norm() < 1e-8 * weight, "{base:?}");
+    let exact = heavy_elastica(span, g);
+    let sag = s.shape[n / 2].z - exact.centreline[1].x;
+    assert!(sag.abs() < 1.2e-3, "sag error {sag:e}");
+}
+
+/// [`moving_grippers`] for 10 s of motion.
+#[test]
+fn a_heavy_rod_between_moving_grippers_on_ball_joints_stays_converged() {
+    moving_grippers(600);
+}
+
+/// [`moving_grippers`] for 10⁴ steps (about 2.8 min of motion).
+#[test]
+#[ignore = "10⁴ steps: about 20 s"]
+fn a_heavy_rod_between_moving_grippers_runs_ten_thousand_steps_without_a_failed_step() {
+    moving_grippers(10_000);
 }
