@@ -15,10 +15,11 @@
 //! whole system, so by Haynsworth's inertia additivity the equilibrium is stable when the
 //! clamped one is and H is positive definite (`docs/solver.md` §8).
 
-use nalgebra::Vector3;
+use nalgebra::{DMatrix, Vector3};
 
 use super::error::SolveError;
 use super::problem::{LoadFrame, Problem, TipCondition};
+use super::report::Stability;
 
 /// The condition at the rod's base, in the base frame B of
 /// [`Problem::world_from_base`](super::Problem::world_from_base).
@@ -122,4 +123,73 @@ pub(crate) fn conservative(problem: &Problem) -> bool {
             ..
         }
     )
+}
+
+/// |λ| of H below this (scaled by EI/L), plus 1e-9·max|λ| for the rounding of the stiffest
+/// direction, is zero within the central differences' error (≈ 1e-6, see `base_outer::STEP`): a
+/// neutral direction of the base (the turn about the line between two pins with nothing off
+/// it).
+pub(super) const NEUTRAL: f64 = 1e-5;
+
+/// The neutral band of H's eigenvalues (see [`NEUTRAL`]).
+fn band(values: &[f64]) -> f64 {
+    NEUTRAL + 1e-9 * values.iter().fold(0.0f64, |a, l| a.max(l.abs()))
+}
+
+/// The stability of the whole system from the clamped rod's verdict and H's eigenvalues
+/// (Haynsworth: In(H_total) = In(H_clamped) + In(H)); H's are scaled back to N·m/rad².
+pub(super) fn combined(inner: &Stability, h: &[f64], scale: f64) -> Stability {
+    let band = band(h);
+    let negative = h.iter().filter(|l| **l < -band).count();
+    let least = h.iter().copied().fold(f64::INFINITY, f64::min) * scale;
+    match *inner {
+        Stability::Unstable {
+            min_eigenvalue,
+            negative: n,
+        } => Stability::Unstable {
+            min_eigenvalue: min_eigenvalue.min(least),
+            negative: n + negative,
+        },
+        Stability::NotAssessed(why) => Stability::NotAssessed(why),
+        Stability::Stable { min_eigenvalue } | Stability::Neutral { min_eigenvalue } => {
+            if negative > 0 {
+                Stability::Unstable {
+                    min_eigenvalue: least,
+                    negative,
+                }
+            } else if h.iter().any(|l| l.abs() <= band)
+                || matches!(inner, Stability::Neutral { .. })
+            {
+                Stability::Neutral {
+                    min_eigenvalue: min_eigenvalue.min(least),
+                }
+            } else {
+                Stability::Stable {
+                    min_eigenvalue: min_eigenvalue.min(least),
+                }
+            }
+        }
+    }
+}
+
+/// What the base's freedom takes off the clamped rod's tip stiffness K_c: with W = ∂E/∂x
+/// (x the tip's motion) and r·EI/L = ∂E/∂u, the base follows a tip motion δx by
+/// H δu = −Bᵀδx/(EI/L) (B = ∂W/∂u; the mixed derivatives are symmetric, x and u moving
+/// different ends), so K = K_c − B H⁺ Bᵀ/(EI/L), H⁺ the pseudo-inverse over H's non-neutral
+/// directions (a neutral turn carries no load).
+pub(super) fn reduction(
+    eig: &nalgebra::SymmetricEigen<f64, nalgebra::Dyn>,
+    b: &DMatrix<f64>,
+    scale: f64,
+) -> nalgebra::Matrix6<f64> {
+    let band = band(eig.eigenvalues.as_slice());
+    let mut k = nalgebra::Matrix6::zeros();
+    for (i, lambda) in eig.eigenvalues.iter().enumerate() {
+        if lambda.abs() > band {
+            let bv =
+                nalgebra::Vector6::from_iterator((b * eig.eigenvectors.column(i)).iter().copied());
+            k += bv * bv.transpose() / (lambda * scale);
+        }
+    }
+    k
 }

@@ -5,7 +5,7 @@
 
 use nalgebra::{DMatrix, DVector, Isometry3, Vector3};
 
-use super::base::{check, conservative, BaseCondition};
+use super::base::{check, combined, conservative, reduction, BaseCondition};
 use super::driver::solve;
 use super::error::SolveError;
 use super::params::SolveParams;
@@ -14,22 +14,14 @@ use super::report::{Solution, Stability, State};
 
 /// The outer iterations allowed before the base condition is reported as not met.
 const MAX_OUTER: usize = 60;
+/// The weight ramp's stages (a diverged outer iteration's retry).
+const RAMP: usize = 4;
 /// The central-difference step of H: rad for a turn, a fraction of L for a move. With the
 /// base wrench accurate to ε_r (scaled, ~1e-10 from the inner tolerance) the column's error
 /// is ε_r/h + O(h²)·|∂³E*| ≈ 1e-6 + 1e-8 (scaled by EI/L).
 const STEP: f64 = 1e-4;
 /// The longest outer step (rad, or fraction of L) before it is scaled down.
 const MAX_STEP: f64 = 0.5;
-/// |λ| of H below this (scaled by EI/L), plus 1e-9·max|λ| for the rounding of the stiffest
-/// direction, is zero within the central differences' error (≈ 1e-6, see [`STEP`]): a
-/// neutral direction of the base (the turn about the line between two pins with nothing off
-/// it).
-const NEUTRAL: f64 = 1e-5;
-
-/// The neutral band of H's eigenvalues (see [`NEUTRAL`]).
-fn band(values: &[f64]) -> f64 {
-    NEUTRAL + 1e-9 * values.iter().fold(0.0f64, |a, l| a.max(l.abs()))
-}
 
 /// One free motion of the base, in B's axes.
 #[derive(Clone, Copy, Debug)]
@@ -42,6 +34,7 @@ enum Dof {
     Slide,
 }
 
+#[derive(Clone)]
 struct Outer<'a> {
     problem: &'a Problem,
     /// The clamped problems' parameters while iterating: no stability, no search.
@@ -243,64 +236,6 @@ impl Outer<'_> {
     }
 }
 
-/// The stability of the whole system from the clamped rod's verdict and H's eigenvalues
-/// (Haynsworth: In(H_total) = In(H_clamped) + In(H)); H's are scaled back to N·m/rad².
-fn combined(inner: &Stability, h: &[f64], scale: f64) -> Stability {
-    let band = band(h);
-    let negative = h.iter().filter(|l| **l < -band).count();
-    let least = h.iter().copied().fold(f64::INFINITY, f64::min) * scale;
-    match *inner {
-        Stability::Unstable {
-            min_eigenvalue,
-            negative: n,
-        } => Stability::Unstable {
-            min_eigenvalue: min_eigenvalue.min(least),
-            negative: n + negative,
-        },
-        Stability::NotAssessed(why) => Stability::NotAssessed(why),
-        Stability::Stable { min_eigenvalue } | Stability::Neutral { min_eigenvalue } => {
-            if negative > 0 {
-                Stability::Unstable {
-                    min_eigenvalue: least,
-                    negative,
-                }
-            } else if h.iter().any(|l| l.abs() <= band)
-                || matches!(inner, Stability::Neutral { .. })
-            {
-                Stability::Neutral {
-                    min_eigenvalue: min_eigenvalue.min(least),
-                }
-            } else {
-                Stability::Stable {
-                    min_eigenvalue: min_eigenvalue.min(least),
-                }
-            }
-        }
-    }
-}
-
-/// What the base's freedom takes off the clamped rod's tip stiffness K_c: with W = ∂E/∂x
-/// (x the tip's motion) and r·EI/L = ∂E/∂u, the base follows a tip motion δx by
-/// H δu = −Bᵀδx/(EI/L) (B = ∂W/∂u; the mixed derivatives are symmetric, x and u moving
-/// different ends), so K = K_c − B H⁺ Bᵀ/(EI/L), H⁺ the pseudo-inverse over H's non-neutral
-/// directions (a neutral turn carries no load).
-fn reduction(
-    eig: &nalgebra::SymmetricEigen<f64, nalgebra::Dyn>,
-    b: &DMatrix<f64>,
-    scale: f64,
-) -> nalgebra::Matrix6<f64> {
-    let band = band(eig.eigenvalues.as_slice());
-    let mut k = nalgebra::Matrix6::zeros();
-    for (i, lambda) in eig.eigenvalues.iter().enumerate() {
-        if lambda.abs() > band {
-            let bv =
-                nalgebra::Vector6::from_iterator((b * eig.eigenvectors.column(i)).iter().copied());
-            k += bv * bv.transpose() / (lambda * scale);
-        }
-    }
-    k
-}
-
 /// Solves a problem whose base is not clamped (see module `base`).
 pub(crate) fn solve_base(
     problem: &Problem,
@@ -334,7 +269,12 @@ pub(crate) fn solve_base(
         iterations: 0,
     };
     let tol = 100.0 * params.tolerance;
-    let (base, s) = outer.iterate(problem.world_from_base, warm, tol)?;
+    let (base, s) = match outer.iterate(problem.world_from_base, warm, tol) {
+        Err(error @ SolveError::Diverged { .. }) if problem.gravity.norm() > 0.0 => {
+            weight_ramp(&mut outer, warm, tol).ok_or(error)?
+        }
+        found => found?,
+    };
     let (mut base, mut solution, turn) = finish(&mut outer, params, base, s)?;
     // an unstable base: restart turned by π about its most unstable turn, once (a pendulum
     // standing up hangs down; an arch between two pins sags)
@@ -360,6 +300,38 @@ pub(crate) fn solve_base(
         }
         _ => Ok(solution),
     }
+}
+
+/// The weight in [`RAMP`] equal stages, each outer iteration from the last stage's base and
+/// state: a nearly cable-like rod (wL³/EI ≈ 10⁴ between pins) that finds no way from the
+/// straight rod at its full weight finds one from a fraction of it. `None` if a stage fails.
+fn weight_ramp(
+    outer: &mut Outer,
+    warm: Option<&State>,
+    tol: f64,
+) -> Option<(Isometry3<f64>, Solution)> {
+    let problem = *outer.problem;
+    let (mut base, mut state) = (problem.world_from_base, warm.cloned());
+    for k in 1..=RAMP {
+        let staged = Problem {
+            gravity: problem.gravity * (k as f64 / RAMP as f64),
+            world_from_base: base,
+            ..problem
+        };
+        let mut stage = Outer {
+            problem: &staged,
+            iterations: 0,
+            ..outer.clone()
+        };
+        let found = stage.iterate(base, state.as_ref(), tol);
+        outer.iterations += stage.iterations;
+        let (b, s) = found.ok()?;
+        if k == RAMP {
+            return Some((b, s));
+        }
+        (base, state) = (b, Some(s.state));
+    }
+    None
 }
 
 /// The base found, its solution and the most unstable turn (unit axis, B), if unstable.

@@ -117,6 +117,49 @@ fn heavy_rod_between_pins_matches_the_heavy_elastica_shooting() {
     assert!((-2.3..-1.7).contains(&slope), "slope {slope}: {errors:?}");
 }
 
+/// The suite's own catenary rod at its softest (r = 5 mm, E = 1e5 Pa: wL³/EI ≈ 1.6e4, nearly a
+/// cable) between pins 0.6 m apart: from the straight rod at its full weight the base's outer
+/// iteration finds no way, and the weight ramp (a quarter of it, then a half, …) does. Against
+/// the heavy-elastica shooting at n = 50: the base angle and the pins' forces (measured
+/// below), the weight carried by statics.
+#[test]
+fn a_nearly_cable_like_rod_between_pins_is_found_by_the_weight_ramp() {
+    let rod = Rod {
+        length: 1.0,
+        section: Section::circle(0.005),
+        material: Material {
+            youngs_modulus: 1e5,
+            shear_modulus: 1e5 / 3.0,
+            density: 1000.0,
+        },
+    };
+    let (ei, ea) = (
+        rod.bending_stiffness_y(),
+        rod.material.youngs_modulus * rod.section.area,
+    );
+    let w = rod.mass_per_length() * 9.81;
+    let span = 0.6;
+    let krod = KRod::isotropic(1.0, ei, rod.torsional_stiffness())
+        .and_then(|r| r.with_strains(ea, f64::INFINITY, f64::INFINITY))
+        .expect("rod");
+    let exact =
+        hanging_between_pins(&krod, w, span, 2, &ShootOptions::default()).expect("shooting");
+    let n = 50;
+    let mut problem = pinned_pinned(rod, ElementModel::PlanarExtensible, n, span, -0.5);
+    problem.gravity = Vector3::new(-9.81, 0.0, 0.0);
+    let s = solve(&problem, &SolveParams::default(), None).expect("solves");
+    let e = [
+        (planar_angle(&s.base) - exact.base_angle).abs(),
+        (s.base_wrench.force - exact.base_force).norm() / (w * rod.length),
+        (s.tip_wrench.force - exact.tip_force).norm() / (w * rod.length),
+    ];
+    // measured: 1.7e-3 rad, 4.9e-4 and 4.9e-4 (the base angle's error·n² ≈ 4: the bending
+    // layers at the pins are a few elements wide)
+    assert!(e[0] < 3e-3 && e[1] < 1e-3 && e[2] < 1e-3, "{e:?}");
+    let vertical = s.base_wrench.force.x + s.tip_wrench.force.x;
+    assert!((vertical - w * rod.length).abs() < 1e-9 * w, "{vertical}");
+}
+
 /// The same elastica in the spatial thin model: the turn about the chord is a neutral
 /// direction (nothing lies off the chord), so the base keeps the start's plane (the
 /// buckled rod stays in x–z, the answer nearest the given frame) and the verdict is neutral;
