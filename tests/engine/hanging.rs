@@ -2,10 +2,11 @@
 //! pinned base, against the heavy-elastica shooting of `rodchain-reference`.
 
 use rapier3d::prelude::{PhysicsWorld, Pose, RigidBodyBuilder, RigidBodyHandle, Vector};
+use rodchain::math::Wrench;
 use rodchain::rapier::{RodHandle, RodLinkBuilder, Rods};
 use rodchain::rod::{ElementModel, Material, Rod, Section};
 use rodchain_reference::kirchhoff::{Rod as KRod, ShootOptions};
-use rodchain_reference::pinned::hanging_between_pins;
+use rodchain_reference::pinned::{hanging_between_pins, HangingRod};
 
 /// The catenary rod of these tests: L = 1 m, r = 1 cm, ρ = 1000 kg/m³, E = 1 MPa.
 fn catenary_rod() -> Rod {
@@ -53,7 +54,7 @@ fn hang(
 
 /// The heavy elastica between pins `span` apart (chord along z, gravity along −x in the
 /// reference's frame), for the catenary rod under g.
-fn heavy_elastica(span: f64, g: f64) -> rodchain_reference::pinned::HangingRod {
+fn heavy_elastica(span: f64, g: f64) -> HangingRod {
     let rod = catenary_rod();
     let (ei, ea) = (
         rod.bending_stiffness_y(),
@@ -70,6 +71,39 @@ fn heavy_elastica(span: f64, g: f64) -> rodchain_reference::pinned::HangingRod {
         &ShootOptions::default(),
     )
     .expect("shooting")
+}
+
+/// One `Rods::step`, which must not fail (the link's error in the message).
+fn step_converged(rods: &mut Rods, w: &mut PhysicsWorld, h: RodHandle, step: usize) {
+    let report = rods.step(w);
+    assert_eq!(
+        report.failed,
+        0,
+        "step {step}: {:?}",
+        rods.get(h).and_then(|l| l.last_error.clone())
+    );
+}
+
+/// The settled link between pins `span` apart at n elements: no moment at its base pin, and
+/// the heavy elastica's sag to the discretisation error at n = 40 (1.2e-3 of L). The base
+/// reaction, the rod's weight and the reference, for the caller's further checks.
+fn hangs_as_the_heavy_elastica(
+    rods: &Rods,
+    h: RodHandle,
+    span: f64,
+    g: f64,
+    n: usize,
+) -> (Wrench, f64, HangingRod) {
+    let rod = catenary_rod();
+    let link = rods.get(h).expect("link");
+    let s = link.solution().expect("solved");
+    let weight = rod.mass_per_length() * g * rod.length;
+    let base = link.base_reaction().expect("base");
+    assert!(base.moment.norm() < 1e-8 * weight, "{base:?}");
+    let exact = heavy_elastica(span, g);
+    let sag = s.shape[n / 2].z - exact.centreline[1].x;
+    assert!(sag.abs() < 1.2e-3, "sag error {sag:e}");
+    (base, weight, exact)
 }
 
 /// The catenary rod (L = 1 m, r = 1 cm, ρ = 1000 kg/m³, E = 1 MPa) on ball
@@ -89,31 +123,18 @@ fn a_heavy_rod_on_two_ball_joints_hangs_as_the_heavy_elastica() {
     let a = w.insert_body(RigidBodyBuilder::fixed());
     let b =
         w.insert_body(RigidBodyBuilder::fixed().translation(Vector::new(span as f32, 0.0, 0.0)));
-    let (rod, n) = (catenary_rod(), 40);
+    let n = 40;
     let (mut rods, h) = hang(&mut w, a, b, n);
     for step in 0..20 {
-        let report = rods.step(&mut w);
-        assert_eq!(
-            report.failed,
-            0,
-            "step {step}: {:?}",
-            rods.get(h).and_then(|l| l.last_error.clone())
-        );
+        step_converged(&mut rods, &mut w, h, step);
     }
-    let link = rods.get(h).expect("link");
-    let s = link.solution().expect("solved");
-    let weight = rod.mass_per_length() * g * rod.length;
-    let base = link.base_reaction().expect("base");
-    let tip = link.tip_reaction().expect("tip");
-    assert!(base.moment.norm() < 1e-8 * weight, "{base:?}");
+    let (base, weight, exact) = hangs_as_the_heavy_elastica(&rods, h, span, g, n);
+    let tip = rods.get(h).and_then(|l| l.tip_reaction()).expect("tip");
     assert!(tip.moment.norm() < 1e-8 * weight, "{tip:?}");
     assert!(
         ((base.force + tip.force).z + weight).abs() < 1e-6 * weight,
         "{base:?} {tip:?}"
     );
-    let exact = heavy_elastica(span, g);
-    let sag = s.shape[n / 2].z - exact.centreline[1].x;
-    assert!(sag.abs() < 1.2e-3, "sag error {sag:e}");
     // the support's force on the rod, reference (x up, z chord) to world (z up, x chord)
     let f = exact.base_force;
     let support = -base.force;
@@ -204,7 +225,7 @@ fn moving_grippers(steps: usize) {
             0.0,
         )),
     );
-    let (rod, n) = (catenary_rod(), 40);
+    let n = 40;
     let (mut rods, h) = hang(&mut w, a, b, n);
     let rest = 120;
     for step in 0..steps + rest {
@@ -222,22 +243,9 @@ fn moving_grippers(steps: usize) {
         if let Some(body) = w.bodies.get_mut(b) {
             body.set_next_kinematic_translation(Vector::new(x as f32, 0.0, z as f32));
         }
-        let report = rods.step(&mut w);
-        assert_eq!(
-            report.failed,
-            0,
-            "step {step}: {:?}",
-            rods.get(h).and_then(|l| l.last_error.clone())
-        );
+        step_converged(&mut rods, &mut w, h, step);
     }
-    let link = rods.get(h).expect("link");
-    let s = link.solution().expect("solved");
-    let weight = rod.mass_per_length() * g * rod.length;
-    let base = link.base_reaction().expect("base");
-    assert!(base.moment.norm() < 1e-8 * weight, "{base:?}");
-    let exact = heavy_elastica(span, g);
-    let sag = s.shape[n / 2].z - exact.centreline[1].x;
-    assert!(sag.abs() < 1.2e-3, "sag error {sag:e}");
+    hangs_as_the_heavy_elastica(&rods, h, span, g, n);
 }
 
 /// [`moving_grippers`] for 10 s of motion.
