@@ -5,7 +5,7 @@ use nalgebra::{Isometry3, Vector3};
 use rodchain::rod::{ElementModel, Material, Rod, Section};
 use rodchain::solve::{solve, BaseCondition, Problem, SolveParams, Stability, TipCondition};
 use rodchain_reference::kirchhoff::{Rod as KRod, ShootOptions};
-use rodchain_reference::pinned::{hanging_between_pins, pinned_pinned_elastica};
+use rodchain_reference::pinned::{hanging_between_pins, pinned_pinned_elastica, HangingRod};
 
 use crate::common::{loglog_slope, paper_rod, planar_angle};
 
@@ -61,19 +61,16 @@ fn pinned_pinned_elastica_end_rotation_and_force_converge_as_one_over_n_squared(
     }
 }
 
-/// A catenary rod after cosseratbench's (L = 1 m, r = 1 cm, ρ = 1000 kg/m³, E = 1 MPa:
-/// wL³/EI ≈ 390) hanging between pins 0.9 m apart, against the heavy-elastica shooting
-/// (the same axial stiffness EA): base angle, the pins' forces and the sag. The errors
-/// fall as 1/n² (measured constant below); the pins carry the weight wL by statics at
-/// any n.
-#[test]
-fn heavy_rod_between_pins_matches_the_heavy_elastica_shooting() {
+/// A heavy rod (L = 1 m, ρ = 1000 kg/m³, radius r, Young's modulus E, G = E/3), its weight per
+/// length w under g = 9.81, and the heavy-elastica shooting of it between pins `span` apart
+/// (the same axial stiffness EA).
+fn hanging_rod(radius: f64, youngs_modulus: f64, span: f64) -> (Rod, f64, HangingRod) {
     let rod = Rod {
         length: 1.0,
-        section: Section::circle(0.01),
+        section: Section::circle(radius),
         material: Material {
-            youngs_modulus: 1e6,
-            shear_modulus: 1e6 / 3.0,
+            youngs_modulus,
+            shear_modulus: youngs_modulus / 3.0,
             density: 1000.0,
         },
     };
@@ -82,12 +79,23 @@ fn heavy_rod_between_pins_matches_the_heavy_elastica_shooting() {
         rod.material.youngs_modulus * rod.section.area,
     );
     let w = rod.mass_per_length() * 9.81;
-    let span = 0.9;
     let krod = KRod::isotropic(1.0, ei, rod.torsional_stiffness())
         .and_then(|r| r.with_strains(ea, f64::INFINITY, f64::INFINITY))
         .expect("rod");
     let exact =
         hanging_between_pins(&krod, w, span, 2, &ShootOptions::default()).expect("shooting");
+    (rod, w, exact)
+}
+
+/// A catenary rod after cosseratbench's (L = 1 m, r = 1 cm, ρ = 1000 kg/m³, E = 1 MPa:
+/// wL³/EI ≈ 390) hanging between pins 0.9 m apart, against the heavy-elastica shooting
+/// (the same axial stiffness EA): base angle, the pins' forces and the sag. The errors
+/// fall as 1/n² (measured constant below); the pins carry the weight wL by statics at
+/// any n.
+#[test]
+fn heavy_rod_between_pins_matches_the_heavy_elastica_shooting() {
+    let span = 0.9;
+    let (rod, w, exact) = hanging_rod(0.01, 1e6, span);
     let sag = exact.centreline[1].x;
     let mut errors = Vec::new();
     for n in [25, 50, 100] {
@@ -124,26 +132,8 @@ fn heavy_rod_between_pins_matches_the_heavy_elastica_shooting() {
 /// below), the weight carried by statics.
 #[test]
 fn a_nearly_cable_like_rod_between_pins_is_found_by_the_weight_ramp() {
-    let rod = Rod {
-        length: 1.0,
-        section: Section::circle(0.005),
-        material: Material {
-            youngs_modulus: 1e5,
-            shear_modulus: 1e5 / 3.0,
-            density: 1000.0,
-        },
-    };
-    let (ei, ea) = (
-        rod.bending_stiffness_y(),
-        rod.material.youngs_modulus * rod.section.area,
-    );
-    let w = rod.mass_per_length() * 9.81;
     let span = 0.6;
-    let krod = KRod::isotropic(1.0, ei, rod.torsional_stiffness())
-        .and_then(|r| r.with_strains(ea, f64::INFINITY, f64::INFINITY))
-        .expect("rod");
-    let exact =
-        hanging_between_pins(&krod, w, span, 2, &ShootOptions::default()).expect("shooting");
+    let (rod, w, exact) = hanging_rod(0.005, 1e5, span);
     let n = 50;
     let mut problem = pinned_pinned(rod, ElementModel::PlanarExtensible, n, span, -0.5);
     problem.gravity = Vector3::new(-9.81, 0.0, 0.0);
