@@ -16,6 +16,13 @@ use rodchain_reference::kirchhoff;
 #[path = "shooting.rs"]
 mod shooting;
 
+#[allow(
+    clippy::duplicate_mod,
+    reason = "the examples load the shipped scenes' helpers too"
+)]
+#[path = "shipped.rs"]
+mod shipped;
+
 use shooting::{newton, ShotRod, FINE_STEPS};
 
 /// Motors against statics: the largest |motor − `static_joint_effort`| over the largest
@@ -38,16 +45,7 @@ pub fn motor_error(
     scene: &UrdfScene,
     step_dt: f64,
 ) -> Option<MotorError> {
-    let pairs: Vec<(f64, f64)> = scene
-        .motor_names()
-        .into_iter()
-        .filter_map(|j| {
-            Some((
-                scene.joint_motor_effort(world, j, step_dt)?,
-                scene.static_joint_effort(world, rods, j)?,
-            ))
-        })
-        .collect();
+    let pairs = shipped::motor_pairs(world, rods, scene, step_dt);
     if pairs.is_empty() {
         return None;
     }

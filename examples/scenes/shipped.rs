@@ -48,7 +48,20 @@ pub fn motor_error_after(
     scene: &UrdfScene,
     step_dt: f64,
 ) -> f64 {
-    let pairs: Vec<(f64, f64)> = scene
+    let pairs = motor_pairs(world, rods, scene, step_dt);
+    let scale = pairs.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
+    pairs.iter().map(|(m, s)| (m - s).abs()).fold(0.0, f64::max) / scale
+}
+
+/// Each motor's effort in the last world step (of `step_dt`) beside its effort by statics,
+/// for the motors whose static effort statics determines.
+pub fn motor_pairs(
+    world: &PhysicsWorld,
+    rods: &Rods,
+    scene: &UrdfScene,
+    step_dt: f64,
+) -> Vec<(f64, f64)> {
+    scene
         .motor_names()
         .into_iter()
         .filter_map(|j| {
@@ -57,7 +70,5 @@ pub fn motor_error_after(
                 scene.static_joint_effort(world, rods, j)?,
             ))
         })
-        .collect();
-    let scale = pairs.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
-    pairs.iter().map(|(m, s)| (m - s).abs()).fold(0.0, f64::max) / scale
+        .collect()
 }
