@@ -1,7 +1,8 @@
 //! Two free bodies falling on a heavy rod, and an elbow pushed into its limit beside a rod
 //! (part of `motion`).
 
-use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, Vector};
+use nalgebra::{Point3, Vector3};
+use rapier3d::prelude::{ColliderBuilder, JointAxis, PhysicsWorld, RigidBodyBuilder, Vector};
 use rodchain::rapier::convert::{rotation_to_na, vector_to_na};
 use rodchain::rapier::{RodLinkBuilder, Rods};
 use rodchain::rod::{Material, Rod, Section};
@@ -160,21 +161,52 @@ pub struct JointLimit {
     pub weight: f64,
     /// Rod solves that failed.
     pub failed: usize,
+    /// Over the last 100 steps: half the range of the force's component across the rod's
+    /// tip tangent (the load-bearing part; the axial part carries the f32 noise of the
+    /// poses, EA/L·ulp: `docs/coupling.md`, Limits) \[N\].
+    pub transverse_swing: f64,
+    /// Over the last 100 steps: half the range of the force's magnitude \[N\].
+    pub last_swing: f64,
+    /// |mean force over the last 100 steps − the payload's weight, upwards| / weight: the
+    /// rod carries the payload at rest (statics: nothing else touches it).
+    pub weight_error: f64,
+    /// The part of that mean's difference from the weight across the rod's mean tip
+    /// tangent, over the weight (the load-bearing components against statics).
+    pub weight_error_across: f64,
+    /// The part along the tangent \[N\] (the f32 bias of the poses: `docs/coupling.md`,
+    /// Limits).
+    pub axial_bias: f64,
+    /// The axial noise bound EA/L·ulp(x) of the rod's ends' largest coordinate x \[N\].
+    pub axial_noise: f64,
 }
 
 /// `urdf/flexible_arm.urdf` with the elbow's target at 3.0 rad, beyond its 2.5 rad limit (as
-/// `rodchain simulate urdf/flexible_arm.urdf --target elbow=3.0`), for `seconds`.
+/// `rodchain simulate urdf/flexible_arm.urdf --target elbow=3.0`), for `seconds`; the target
+/// held at the limit as `set_joint_target` holds it, or (`held_at_limit` false) set beyond it
+/// on rapier's joint.
 pub fn joint_limit(
     dt: f64,
     substeps: usize,
     sweeps: usize,
     seconds: f64,
+    held_at_limit: bool,
 ) -> Result<JointLimit, String> {
     let (mut w, mut rods, scene) = load_scene("flexible_arm.urdf", dt, substeps, sweeps)?;
     let target = 3.0;
     scene
         .set_joint_target(&mut w, "elbow", target)
         .map_err(|e| e.to_string())?;
+    if !held_at_limit {
+        // the target beyond the limit, set on rapier's joint past `set_joint_target`
+        let joint = w
+            .impulse_joints
+            .get_mut(scene.motors["elbow"], true)
+            .ok_or("no elbow joint")?;
+        let m = joint.data.motors[JointAxis::AngX as usize];
+        joint
+            .data
+            .set_motor_position(JointAxis::AngX, target as f32, m.stiffness, m.damping);
+    }
     let payload = scene.links["payload"];
     // its own weight: rapier's mass includes half the forearm, lumped (the rod carries its weight)
     let weight = rods.own_mass(&w, payload).map_or(f64::NAN, |m| m.0) * G;
@@ -182,15 +214,30 @@ pub fn joint_limit(
     let window = (1.0 / dt).round() as usize;
     let mut failed = 0;
     let (mut angles, mut forces) = (Vec::new(), Vec::new());
+    let (mut vectors, mut across, mut tangents) = (Vec::new(), Vec::new(), Vec::new());
+    let mut largest_coordinate = 0.0_f64;
     for step in 1..=steps {
         failed += rods.step(&mut w).failed;
+        let link = rods.by_name("forearm");
+        let f = link
+            .and_then(|l| l.tip_reaction())
+            .map_or(Vector3::repeat(f64::NAN), |r| r.force);
         if step + window > steps {
             angles.push(scene.joint_position(&w, "elbow").unwrap_or(f64::NAN));
-            forces.push(
-                rods.by_name("forearm")
-                    .and_then(|l| l.tip_reaction())
-                    .map_or(f64::NAN, |r| r.force.norm()),
-            );
+            forces.push(f.norm());
+        }
+        if step + 100 > steps {
+            let s = link.and_then(|l| l.solution());
+            let tangent = s.map_or(Vector3::repeat(f64::NAN), |s| s.tip.rotation * Vector3::z());
+            for p in s
+                .iter()
+                .flat_map(|s| [s.shape[0], Point3::from(s.tip.translation.vector)])
+            {
+                largest_coordinate = largest_coordinate.max(p.coords.amax());
+            }
+            vectors.push(f);
+            tangents.push(tangent);
+            across.push((f - tangent * tangent.dot(&f)).norm());
         }
     }
     let stats = |v: &[f64]| {
@@ -204,6 +251,20 @@ pub fn joint_limit(
     };
     let (elbow, elbow_swing) = stats(&angles);
     let (force, force_swing) = stats(&forces);
+    let (_, transverse_swing) = stats(&across);
+    let magnitudes: Vec<f64> = vectors.iter().map(|f| f.norm()).collect();
+    let (_, last_swing) = stats(&magnitudes);
+    let mean = vectors.iter().sum::<Vector3<f64>>() / vectors.len() as f64;
+    let weight_error = (mean - Vector3::z() * weight).norm() / weight;
+    let t = (tangents.iter().sum::<Vector3<f64>>() / tangents.len() as f64).normalize();
+    let d = mean - Vector3::z() * weight;
+    let axial_bias = t.dot(&d).abs();
+    let weight_error_across = (d - t * t.dot(&d)).norm() / weight;
+    let axial_noise = rods.by_name("forearm").map_or(f64::NAN, |l| {
+        let r = &l.desc.rod;
+        r.material.youngs_modulus * r.section.area / r.length
+    }) * f64::from(f32::EPSILON)
+        * largest_coordinate;
     Ok(JointLimit {
         dt,
         target,
@@ -214,5 +275,11 @@ pub fn joint_limit(
         force_swing,
         weight,
         failed,
+        transverse_swing,
+        last_swing,
+        weight_error,
+        weight_error_across,
+        axial_bias,
+        axial_noise,
     })
 }

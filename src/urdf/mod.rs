@@ -52,4 +52,4 @@ pub use error::{UrdfError, XmlSite};
 pub use extension::{Extension, NAMESPACE};
 pub use insert::{insert, UrdfLoadOptions};
 pub use load::{load, load_str};
-pub use scene::{JointDof, UrdfScene};
+pub use scene::{within_limits, JointDof, UrdfScene};

@@ -5,7 +5,9 @@
 use std::collections::HashMap;
 
 use nalgebra::Vector3;
-use rapier3d::prelude::{ImpulseJointHandle, PhysicsWorld, RigidBodyHandle};
+use rapier3d::prelude::{
+    GenericJoint, ImpulseJointHandle, JointAxis, PhysicsWorld, RigidBodyHandle,
+};
 
 use super::error::{list_all, UrdfError};
 use super::extension::MotorKind;
@@ -57,7 +59,8 @@ impl UrdfScene {
 
     /// Sets the target of a joint's motor: a position (rad or m) for a position motor, a
     /// velocity (rad/s or m/s) for a velocity motor; stiffness and damping are kept. Wakes
-    /// the joint's bodies.
+    /// the joint's bodies. A position target beyond the joint's `<limit>` is held at the
+    /// limit ([`within_limits`]; [`UrdfScene::joint_target`] reads the target set).
     pub fn set_joint_target(
         &self,
         world: &mut PhysicsWorld,
@@ -92,6 +95,7 @@ impl UrdfScene {
         let motor = joint.data.motors[axis as usize];
         match kind {
             MotorKind::Position => {
+                let target = within_limits(&joint.data, axis, target);
                 joint
                     .data
                     .set_motor_position(axis, target as f32, motor.stiffness, motor.damping);
@@ -191,5 +195,25 @@ impl UrdfScene {
     /// Whether a joint is prismatic (its coordinate is a length, its motor effort a force).
     pub fn is_prismatic(&self, name: &str) -> bool {
         matches!(self.joint_dofs.get(name), Some(JointDof::Prismatic))
+    }
+}
+
+/// A position motor's target held within its joint's limits along `axis` (unchanged where
+/// the joint has none), as a position controller saturates its commands to the joint's range
+/// (ros_control's `joint_limits_interface`, `PositionJointSaturationHandle`).
+///
+/// Why: rapier enables a limit's row only in a substep that starts at or past the limit (no
+/// speculative margin), so a stiff motor whose target lies beyond it throws the link past the
+/// limit in every substep that starts inside, and the limit's corrective bias throws it back:
+/// the joint chatters about its limit for ever. `urdf/flexible_arm.urdf` with the elbow's
+/// target at 3.0 rad (limit 2.5): the elbow hub bounced at up to 8 rad/s and the forearm's
+/// force on the 4.9 N payload swung by ±1.6 N; the same arm with a rigid forearm, kept
+/// awake, swung its payload at 0.1 m/s (it is calm only once rapier puts it to sleep).
+/// Held at the limit, the motor carries the load at its statics, a few mrad inside it
+/// (`docs/coupling.md`, "Joint limits, sleep and large steps").
+pub fn within_limits(joint: &GenericJoint, axis: JointAxis, target: f64) -> f64 {
+    match joint.limits(axis) {
+        Some(l) if l.min <= l.max => target.clamp(f64::from(l.min), f64::from(l.max)),
+        _ => target,
     }
 }

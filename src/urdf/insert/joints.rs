@@ -9,7 +9,7 @@ use crate::urdf::extension::MotorKind;
 use crate::urdf::frames::axis_basis;
 use crate::urdf::joint_type::{loop_joint_type, mobility, JointDof, Mobility};
 use crate::urdf::plan::Plan;
-use crate::urdf::scene::UrdfScene;
+use crate::urdf::scene::{within_limits, UrdfScene};
 
 /// Inserts every `<rodchain:loop_joint>` as an impulse joint from the parent link (body 1)
 /// to the child link (body 2).
@@ -63,7 +63,7 @@ pub(crate) fn apply_motors(world: &mut PhysicsWorld, plan: &Plan, scene: &mut Ur
             match m.kind {
                 MotorKind::Position => joint.data.set_motor_position(
                     axis,
-                    m.target as f32,
+                    within_limits(&joint.data, axis, m.target) as f32,
                     m.stiffness as f32,
                     m.damping as f32,
                 ),
