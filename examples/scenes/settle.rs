@@ -182,14 +182,13 @@ pub fn settle(
 ) -> Result<Settled, String> {
     let mut world = world_with(dt, substeps, sweeps);
     let mut rods = Rods::new();
-    let scene = load_str(
-        text,
-        file,
-        &mut world,
-        &mut rods,
-        &UrdfLoadOptions::default(),
-    )
-    .map_err(|e| e.to_string())?;
+    // the coupling at any dt, measured: the load-time refusal of a dt too large for a
+    // rod-held body (`UrdfLoadOptions::check_time_step`) is off here
+    let options = UrdfLoadOptions {
+        check_time_step: false,
+        ..UrdfLoadOptions::default()
+    };
+    let scene = load_str(text, file, &mut world, &mut rods, &options).map_err(|e| e.to_string())?;
     // rapier puts a rigid scene's bodies to sleep at rest, which skips their steps and
     // zeroes their motors' impulses: awake, both twins are stepped and read alike
     for (_, body) in world.bodies.iter_mut() {

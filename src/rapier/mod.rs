@@ -16,12 +16,14 @@
 //! | `rods` | [`Rods`]: insert, get, remove |
 //! | `update` | one step: read poses, solve, apply, springs, substeps |
 //! | `split`, `spring`, `explicit`, `substeps` | the coupling |
+//! | `awake` | the bodies a motor drives kept awake through a step |
 //! | `mass` | the rod's mass lumped into its end bodies; [`QuasiStatic`], whether the quasi-static rod holds |
 //! | `shape` | [`RodShape`], the deformed rod with its material frames |
 //! | `contact` | the colliders near a rod, as obstacles ([`contact::nearby`]) |
 //! | `collide` | a colliding rod's step: its obstacles, warm contact state, reactions on the touched bodies |
 //! | `convert` | rapier's f32 types and nalgebra's f64 (re-exported from `contact::parry`) |
 
+mod awake;
 mod builder;
 mod collide;
 pub mod contact;

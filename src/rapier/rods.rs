@@ -44,6 +44,12 @@ pub struct StepReport {
     /// `num_internal_pgs_iterations`, raised by [`Rods::step`] for rods whose ends joints
     /// hold: see [`Rods::held_sweeps`]; 0 for [`Rods::update`]).
     pub sweeps: usize,
+    /// Bodies [`Rods::step`] woke and kept from sleeping in the step because a joint's motor
+    /// drives them (a target that moved since the last step, or a velocity target): rapier
+    /// would otherwise put a body at rest to sleep before its motor acts whenever dt is at
+    /// least its `time_until_sleep` (`docs/coupling.md`, "Joint limits, sleep and large
+    /// steps"). 0 for [`Rods::update`].
+    pub kept_awake: usize,
 }
 
 /// The rod links of one rapier world, as rapier's sets hold bodies: insert, get by
@@ -123,6 +129,8 @@ pub struct Rods {
     pub held_sweeps: usize,
     /// The bodies that only rods hold: their step's state and buffers (`integrate`).
     pub(crate) integration: super::integrate::Work,
+    /// The motorised joints' targets as the last step saw them (`awake`).
+    pub(crate) motor_targets: HashMap<rapier3d::prelude::ImpulseJointHandle, super::awake::Targets>,
 }
 
 impl Default for Rods {
@@ -147,6 +155,7 @@ impl Default for Rods {
             max_substeps: 16,
             held_sweeps: 32,
             integration: super::integrate::Work::default(),
+            motor_targets: HashMap::new(),
         }
     }
 }

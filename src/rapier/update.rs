@@ -6,6 +6,7 @@ use std::time::Instant;
 use nalgebra::Point3;
 use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
 
+use super::awake;
 use super::collide;
 use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
 use super::error::StepError;
@@ -180,7 +181,9 @@ impl Rods {
     /// dt/m, each an update and a world step (the report's `substeps`); with more
     /// Gauss–Seidel sweeps where a rod's stiff springs join bodies that joints hold (see
     /// [`Rods::held_sweeps`], the report's `sweeps`). The world's dt and sweeps are
-    /// restored afterwards. User forces on the bodies the rods touch are replaced at every
+    /// restored afterwards. The bodies of a joint whose motor drives them (its target moved
+    /// since the last step, or a velocity target) are kept awake for the step (the report's
+    /// `kept_awake`). User forces on the bodies the rods touch are replaced at every
     /// update: to add some, call [`Rods::update`], add them, and step the world yourself
     /// (then without substeps).
     pub fn step(&mut self, world: &mut PhysicsWorld) -> StepReport {
@@ -199,6 +202,9 @@ impl Rods {
             substep_dt: f64::from(substep),
             ..StepReport::default()
         };
+        // bodies a motor drives stay awake through this step's world steps (`awake`)
+        let kept = awake::keep_driven_awake(world, &mut self.motor_targets);
+        report.kept_awake = kept.len();
         let (sweeps, solver_substeps) = (
             world.integration_parameters.num_internal_pgs_iterations,
             world.integration_parameters.num_solver_iterations.max(1) as f64,
@@ -220,6 +226,7 @@ impl Rods {
             report.quasi_static_ratio = report.quasi_static_ratio.max(r.quasi_static_ratio);
         }
         world.integration_parameters.dt = dt;
+        awake::restore(world, &kept);
         report
     }
 }

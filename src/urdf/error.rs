@@ -83,6 +83,23 @@ pub enum UrdfError {
         /// The rod layer's reason.
         source: LinkError,
     },
+    /// The world's time step is larger than the coupling settles a body that rods alone
+    /// hold at: its slowest mode on its rods, ω = √(Σ 3EI/L³ / m), needs ω·dt ≤ 1.5
+    /// (`docs/coupling.md`, "Joint limits, sleep and large steps"). The robot has been
+    /// inserted (as after [`UrdfError::Rod`]); load it into a world with `dt ≤ largest`.
+    #[error("{file}: the time step dt = {dt} s is too large for link `{link}`, which rods alone hold: its slowest mode on them, ω = √(Σ 3EI/L³ / m) = {omega:.1} rad/s, needs ω·dt ≤ 1.5 to settle on its statics; the largest dt that would work is {largest:.4} s")]
+    TimeStep {
+        /// Where the text came from.
+        file: String,
+        /// The rod-held body's link.
+        link: String,
+        /// The world's dt \[s\].
+        dt: f64,
+        /// ω \[rad/s\].
+        omega: f64,
+        /// The largest dt that would work, 1.5/ω \[s\].
+        largest: f64,
+    },
     /// A joint of a loaded scene cannot do what was asked (it does not exist, or has no
     /// motor).
     #[error("joint `{joint}`: {message}")]

@@ -16,6 +16,7 @@ mod options;
 mod rigid;
 mod rods;
 mod steps;
+mod time_step;
 
 pub use options::UrdfLoadOptions;
 pub use steps::insert;

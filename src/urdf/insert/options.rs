@@ -23,6 +23,11 @@ pub struct UrdfLoadOptions {
     /// [`load`](crate::urdf::load), the current directory for
     /// [`load_str`](crate::urdf::load_str).
     pub mesh_dir: Option<PathBuf>,
+    /// Whether a world whose dt is too large for a body that rods alone hold is refused
+    /// ([`UrdfError::TimeStep`](crate::urdf::UrdfError::TimeStep): its slowest mode on the
+    /// rods must have ω·dt ≤ 1.5; `docs/coupling.md`, "Joint limits, sleep and large
+    /// steps"). Default: true; false loads it anyway (to measure what such a step does).
+    pub check_time_step: bool,
 }
 
 impl Default for UrdfLoadOptions {
@@ -33,6 +38,7 @@ impl Default for UrdfLoadOptions {
             collision_shapes: true,
             squeeze_empty_fixed_links: true,
             mesh_dir: None,
+            check_time_step: true,
         }
     }
 }

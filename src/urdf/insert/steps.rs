@@ -7,6 +7,7 @@ use super::joints::{apply_motors, insert_loop_joints};
 use super::options::UrdfLoadOptions;
 use super::rigid::rigid_robot;
 use super::rods::insert_rods;
+use super::time_step::unresolved;
 use crate::rapier::Rods;
 use crate::urdf::description::UrdfDescription;
 use crate::urdf::error::UrdfError;
@@ -17,11 +18,13 @@ use crate::urdf::scene::UrdfScene;
 /// link's child at the parent's pose × the removed joints' origins) and given its type
 /// (root fixed if asked, children of flexible links dynamic, carried links kinematic); 3.
 /// loop joints, satisfied at load; 4. motors; 5. rods (their base frames at the flexible
-/// links' parent joints). Rods use the world's gravity when they carry their weight, and
+/// links' parent joints); 6. the time step checked against the slowest mode of every body
+/// that rods alone hold ([`UrdfError::TimeStep`], unless `check_time_step` is off). Rods use the world's gravity when they carry their weight, and
 /// `model="auto"` is resolved here (see `docs/urdf-extension.md`).
 ///
 /// Every check that can fail is made before the world is touched, except a rod's initial
-/// solve when `tolerance` chooses n ([`UrdfError::Rod`]): then the bodies and joints stay.
+/// solve when `tolerance` chooses n ([`UrdfError::Rod`]) and the time step
+/// ([`UrdfError::TimeStep`]): then the bodies and joints stay.
 pub fn insert(
     desc: UrdfDescription,
     world: &mut PhysicsWorld,
@@ -56,6 +59,22 @@ pub fn insert(
         options.collision_shapes,
         &mut scene,
     )
-    .map_err(|(rod, source)| UrdfError::Rod { file, rod, source })?;
+    .map_err(|(rod, source)| UrdfError::Rod {
+        file: file.clone(),
+        rod,
+        source,
+    })?;
+    // 6. a time step the rod-held bodies' slowest mode needs
+    if options.check_time_step {
+        if let Some(u) = unresolved(world, rods, &scene) {
+            return Err(UrdfError::TimeStep {
+                file,
+                link: u.link,
+                dt: f64::from(world.integration_parameters.dt),
+                omega: u.omega,
+                largest: u.largest,
+            });
+        }
+    }
     Ok(scene)
 }

@@ -1,0 +1,106 @@
+//! The largest time step at which the coupling settles a loaded scene on its statics, checked
+//! at load (step 6 of [`insert`](crate::urdf::insert())). Part of the `insert` layer.
+//!
+//! A body that rods alone hold (dynamic, no joint of the mechanism on it: the arm's payload,
+//! the spinner's, the ring-down's, the tripod's platform) is carried by the coupling's
+//! linearisation over a step: the rods' wrenches at the step's start and their stiffness
+//! (springs or `rapier::integrate`). Its slowest motion on the rods is its translation
+//! against their bending, of angular frequency
+//!
+//! ω = √(k/m), k = Σ_rods 3·E·I_min/L³,
+//!
+//! (3EI/L³ the tip stiffness of a cantilever whose tip may turn: the softest way a rod holds
+//! a body; m the body's mass with the rods' lumps). Settled at 32 substeps × 8 sweeps, the
+//! shipped scenes' rod-held bodies keep the statics of dt = 1/60 (their tip error or weight
+//! balance within 2.5 times it) while ω·dt ≤ 1.5, at least 4.2 steps per period of that
+//! mode, and lose them past it (`cargo run --release --example large_steps`; the shipped
+//! arm's tip error against a Reissner shooting grows from 2.8e-5 m at 1/60 to 5.9e-5 at
+//! 1/30, ω·dt = 1.4, and 2.5e-4 at 0.1; the spinner's from 1.6e-6 to 1.5e-6 and 1.0e-4). So a
+//! scene with a body whose ω·dt exceeds [`RESOLVED_MODE`] is refused at load, naming the
+//! largest dt = 1.5/ω that would do. Scenes without such a body (rods whose ends joints or
+//! fixed bodies hold, free tips) are not limited by this rule: the cantilever arm and the
+//! contact finger settle at dt = 0.1 s on the statics of 1/60.
+
+use std::collections::HashMap;
+
+use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
+
+use crate::rapier::{is_rod_spring, LinkTip, Rods};
+use crate::urdf::scene::UrdfScene;
+
+/// The largest ω·dt of a rod-held body's slowest mode on its rods at which the shipped
+/// scenes keep the statics of dt = 1/60 (module docs).
+pub(crate) const RESOLVED_MODE: f64 = 1.5;
+
+/// A body whose slowest mode on its rods a time step does not resolve.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Unresolved {
+    /// The body's link.
+    pub link: String,
+    /// ω \[rad/s\].
+    pub omega: f64,
+    /// The largest dt that resolves it, [`RESOLVED_MODE`]/ω \[s\].
+    pub largest: f64,
+}
+
+/// Whether joints other than the rods' springs hold a body.
+fn held_by_joints(world: &PhysicsWorld, h: RigidBodyHandle) -> bool {
+    world
+        .impulse_joints
+        .attached_joints(h)
+        .any(|(_, _, _, j)| !is_rod_spring(j))
+        || world.multibody_joints.rigid_body_link(h).is_some()
+}
+
+/// The rod-held body of this scene whose mode the world's dt resolves least, when dt does
+/// not resolve it (ω·dt > [`RESOLVED_MODE`]).
+pub(crate) fn unresolved(
+    world: &PhysicsWorld,
+    rods: &Rods,
+    scene: &UrdfScene,
+) -> Option<Unresolved> {
+    let dt = f64::from(world.integration_parameters.dt);
+    let mut stiffness: HashMap<RigidBodyHandle, f64> = HashMap::new();
+    for handle in scene.rods.values() {
+        let Some(link) = rods.get(*handle) else {
+            continue;
+        };
+        let r = &link.desc.rod;
+        let k =
+            3.0 * r.material.youngs_modulus * r.section.ixx.min(r.section.iyy) / r.length.powi(3);
+        let tip = match &link.desc.tip {
+            LinkTip::Free { .. } => None,
+            LinkTip::Clamp(a) | LinkTip::Pin(a) | LinkTip::Guide { guide: a, .. } => Some(a.body),
+        };
+        for body in [Some(link.desc.base.body), tip].into_iter().flatten() {
+            *stiffness.entry(body).or_insert(0.0) += k;
+        }
+    }
+    let mut worst: Option<Unresolved> = None;
+    for (body, k) in stiffness {
+        let Some(b) = world.bodies.get(body) else {
+            continue;
+        };
+        if !b.is_dynamic() || held_by_joints(world, body) {
+            continue;
+        }
+        let m = f64::from(b.mass());
+        let omega = (k / m).sqrt();
+        if !(omega.is_finite() && omega * dt > RESOLVED_MODE) {
+            continue;
+        }
+        let link = scene
+            .links
+            .iter()
+            .find(|(_, h)| **h == body)
+            .map_or_else(|| format!("{body:?}"), |(name, _)| name.clone());
+        if worst.as_ref().is_none_or(|w| omega > w.omega) {
+            worst = Some(Unresolved {
+                link,
+                omega,
+                largest: RESOLVED_MODE / omega,
+            });
+        }
+    }
+    worst
+}

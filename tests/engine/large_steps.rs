@@ -1,0 +1,136 @@
+//! Large time steps and a sleeping world (issue 17, item 7): a motor whose target moves keeps
+//! its bodies awake whatever dt; dt up to 0.1 s either settles on the statics of dt = 1/60
+//! or is refused at load, naming the largest dt that would work.
+#![cfg(feature = "urdf")]
+
+use std::path::Path;
+
+use rapier3d::prelude::{PhysicsWorld, RigidBodyActivation, Vector};
+use rodchain::rapier::Rods;
+use rodchain::urdf::{load, UrdfLoadOptions, UrdfScene};
+
+/// `urdf/NAME` in a world as `rodchain simulate` makes it (gravity −z, 32 × 8).
+fn shipped(name: &str, dt: f64) -> Result<(PhysicsWorld, Rods, UrdfScene), String> {
+    let mut world = PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -9.81),
+        ..PhysicsWorld::default()
+    };
+    world.integration_parameters.dt = dt as f32;
+    world.integration_parameters.num_solver_iterations = 32;
+    world.integration_parameters.num_internal_pgs_iterations = 8;
+    let mut rods = Rods::new();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("urdf")
+        .join(name);
+    let scene = load(&path, &mut world, &mut rods, &UrdfLoadOptions::default())
+        .map_err(|e| e.to_string())?;
+    Ok((world, rods, scene))
+}
+
+/// At dt = 0.5 s, at least rapier's `time_until_sleep` (0.5 s), a body at rest passes
+/// rapier's sleep check in one step, before its motor acts: `urdf/cantilever_arm.urdf`'s
+/// arm, its shoulder ramped from 0 to 0.5 rad over 5 s, slept from the second step at
+/// 0.0587 rad while every rod step converged on the frozen pose. Kept awake
+/// (`StepReport::kept_awake`), the arm follows the ramp: each step it turns by the target's
+/// 0.05 rad to 2e-3 (its motor, k = 200 N·m/rad, carries a load that changes by cos 0.05
+/// between steps: 1e-4 rad of offset), and after the ramp it rests near where the motor's
+/// law k·(q − target) carries the static torque of the arm, its rod and the rod's load
+/// (`static_joint_effort`); then rapier may put it to sleep.
+#[test]
+fn a_motor_whose_target_moves_keeps_its_bodies_awake_at_large_steps() {
+    let dt = 0.5;
+    let (mut w, mut rods, scene) = shipped("cantilever_arm.urdf", dt).expect("loads");
+    let (k, ramp) = (200.0, 0.5);
+    let mut last = scene.joint_position(&w, "shoulder").expect("a shoulder");
+    for step in 1..=16 {
+        let target = ramp * (step as f64 * dt / 5.0).min(1.0);
+        scene
+            .set_joint_target(&mut w, "shoulder", target)
+            .expect("a motor");
+        let r = rods.step(&mut w);
+        assert_eq!(r.failed, 0, "step {step}: {r:?}");
+        let q = scene.joint_position(&w, "shoulder").expect("a shoulder");
+        if (2..=10).contains(&step) {
+            assert!(r.kept_awake >= 1, "step {step}: {r:?}");
+            assert!(
+                ((q - last) - 0.05).abs() < 2e-3,
+                "step {step}: the arm turned by {} for a target step of 0.05",
+                q - last
+            );
+        }
+        last = q;
+    }
+    // at rest past the ramp: the motor's offset k·(q − target) carries the static torque
+    // (0.876 N·m: 4.4e-3 rad) and, at this dt, 3.2e-3 rad more (1.52 N·m awake or asleep,
+    // the same run kept from sleeping: a large-step error beyond this check's 0.1 s; at
+    // dt = 0.1 the arm rests at 0.5045, statics 0.5044)
+    let q = scene.joint_position(&w, "shoulder").expect("a shoulder");
+    let statics = scene
+        .static_joint_effort(&w, &rods, "shoulder")
+        .expect("statics");
+    let rest = ramp + statics.abs() / k;
+    assert!(
+        q >= rest - 1e-3 && q - rest < 4e-3,
+        "the arm rests at {q} rad; statics puts it at {rest}"
+    );
+}
+
+/// The shipped arm's payload hangs on its forearm alone: k = 3EI/L³ = 950.9 N/m on
+/// m = 0.5153 kg (its 0.5 kg and half the tube, lumped) gives ω = 42.96 rad/s, and ω·dt ≤ 1.5
+/// allows dt ≤ 0.0349 s. Loaded at dt = 0.1 it is refused, the message naming the payload
+/// and that dt; at 1/30 it loads. (At 32 × 8 its tip is 2.5e-4 m from the shooting at 0.1,
+/// nine times its 2.8e-5 at 1/60; 5.9e-5 at 1/30: `examples/large_steps.rs`.)
+#[test]
+fn a_time_step_too_large_for_a_rod_held_payload_is_refused_at_load() {
+    let e = shipped("flexible_arm.urdf", 0.1)
+        .err()
+        .expect("refused at dt = 0.1");
+    assert!(e.contains("`payload`"), "{e}");
+    assert!(
+        e.contains("the largest dt that would work is 0.0349 s"),
+        "{e}"
+    );
+    assert!(shipped("flexible_arm.urdf", 1.0 / 30.0).is_ok());
+}
+
+/// The cantilever arm's rod has a free tip: no body rests on rods alone, and dt = 0.1 loads.
+/// Settled there for 5 s at a target of 0.5 rad (kept awake, as the per-scene table runs,
+/// since rapier zeroes a sleeping motor's impulse), its motor's torque meets the static
+/// torque of the arm, its rod and the rod's load (`static_joint_effort`) to 1e-5 of it (the
+/// table reads 1.3e-7 at 0.1 as at 1/60, at the initial target). Its angle does not meet
+/// the motor's law exactly: q − target = 4.54e-3 rad where τ_static/k = 4.39e-3, rapier's
+/// ForceBased motor resting off its law by a part that grows as dt² (3.2e-3 rad at
+/// dt = 0.5), asserted here to 3e-4 rad.
+#[test]
+fn a_scene_without_rod_held_bodies_loads_and_settles_at_a_tenth_of_a_second() {
+    let (mut w, mut rods, scene) = shipped("cantilever_arm.urdf", 0.1).expect("loads at 0.1");
+    for (_, body) in w.bodies.iter_mut() {
+        *body.activation_mut() = RigidBodyActivation::cannot_sleep();
+    }
+    let target = 0.5;
+    scene
+        .set_joint_target(&mut w, "shoulder", target)
+        .expect("a motor");
+    let mut substep_dt = 0.1;
+    for _ in 0..50 {
+        let r = rods.step(&mut w);
+        assert_eq!(r.failed, 0);
+        substep_dt = r.substep_dt;
+    }
+    let statics = scene
+        .static_joint_effort(&w, &rods, "shoulder")
+        .expect("statics");
+    let torque = scene
+        .joint_motor_effort(&w, "shoulder", substep_dt)
+        .expect("a motor");
+    assert!(
+        (torque - statics).abs() < 1e-5 * statics.abs(),
+        "motor {torque} N·m, statics {statics} N·m"
+    );
+    let q = scene.joint_position(&w, "shoulder").expect("a shoulder");
+    let rest = target + statics.abs() / 200.0;
+    assert!(
+        (q - rest).abs() < 3e-4,
+        "q = {q}, the motor law's rest {rest}"
+    );
+}
