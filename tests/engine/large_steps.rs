@@ -76,20 +76,21 @@ fn a_motor_whose_target_moves_keeps_its_bodies_awake_at_large_steps() {
 }
 
 /// The shipped arm's payload hangs on its forearm alone: k = 3EI/L³ = 950.9 N/m on
-/// m = 0.5153 kg (its 0.5 kg and half the tube, lumped) gives ω = 42.96 rad/s, and ω·dt ≤ 1.5
-/// allows dt ≤ 0.0349 s. Loaded at dt = 0.1 it is refused, the message naming the payload
-/// and that dt; at 1/30 it loads. (At 32 × 8 its tip is 2.5e-4 m from the shooting at 0.1,
-/// nine times its 2.8e-5 at 1/60; 5.9e-5 at 1/30: `examples/large_steps.rs`.)
+/// m = 0.5153 kg (its 0.5 kg and half the tube, lumped) gives ω = 42.96 rad/s, and ω·dt ≤ 2
+/// allows dt ≤ 0.0466 s. Loaded at dt = 0.05 or 0.1 it is refused, the message naming the
+/// payload and that dt; at 1/30 it loads. (At 32 × 8 its tip is 8.5e-5 m from the shooting
+/// at 0.05 and 2.5e-4 m at 0.1, 3 and 9 times its 2.8e-5 at 1/60; 5.9e-5 at 1/30:
+/// `examples/large_steps.rs`.)
 #[test]
 fn a_time_step_too_large_for_a_rod_held_payload_is_refused_at_load() {
-    let e = shipped("flexible_arm.urdf", 0.1)
-        .err()
-        .expect("refused at dt = 0.1");
-    assert!(e.contains("`payload`"), "{e}");
-    assert!(
-        e.contains("the largest dt that would work is 0.0349 s"),
-        "{e}"
-    );
+    for dt in [0.05, 0.1] {
+        let e = shipped("flexible_arm.urdf", dt).err().expect("refused");
+        assert!(e.contains("link `payload`"), "{e}");
+        assert!(
+            e.contains("the largest dt that would work is 0.0466 s"),
+            "{e}"
+        );
+    }
     assert!(shipped("flexible_arm.urdf", 1.0 / 30.0).is_ok());
 }
 

@@ -10,16 +10,21 @@
 //! ω = √(k/m), k = Σ_rods 3·E·I_min/L³,
 //!
 //! (3EI/L³ the tip stiffness of a cantilever whose tip may turn: the softest way a rod holds
-//! a body; m the body's mass with the rods' lumps). Settled at 32 substeps × 8 sweeps, the
-//! shipped scenes' rod-held bodies keep the statics of dt = 1/60 (their tip error or weight
-//! balance within 2.5 times it) while ω·dt ≤ 1.5, at least 4.2 steps per period of that
-//! mode, and lose them past it (`cargo run --release --example large_steps`; the shipped
-//! arm's tip error against a Reissner shooting grows from 2.8e-5 m at 1/60 to 5.9e-5 at
-//! 1/30, ω·dt = 1.4, and 2.5e-4 at 0.1; the spinner's from 1.6e-6 to 1.5e-6 and 1.0e-4). So a
-//! scene with a body whose ω·dt exceeds [`RESOLVED_MODE`] is refused at load, naming the
-//! largest dt = 1.5/ω that would do. Scenes without such a body (rods whose ends joints or
-//! fixed bodies hold, free tips) are not limited by this rule: the cantilever arm and the
-//! contact finger settle at dt = 0.1 s on the statics of 1/60.
+//! a body; m the body's mass with the rods' lumps). Settled at 32 substeps × 8 sweeps
+//! (`cargo run --release --example large_steps`), the shipped arm's payload and the
+//! spinner's keep the statics of dt = 1/60 (their errors within 2.1 and 1.1 times it) at
+//! ω·dt = 1.43 and 1.72 (dt = 1/30), and lose them at 2.15 and 2.57 (dt = 0.05: 3.0 and 2.5
+//! times, 9 and 65 times at 0.1): a step must resolve that mode, ω·dt ≤ 2 (π steps per
+//! period). A scene with a body whose ω·dt exceeds [`RESOLVED_MODE`] is refused at load,
+//! naming the largest dt = 2/ω that would do. Scenes without such a body (rods whose ends
+//! joints or fixed bodies hold, free tips) are not limited by this rule: the cantilever arm,
+//! the contact finger and the wrist settle at dt = 0.1 s on the statics of 1/60.
+//!
+//! What it misses: the tripod's platform, on three slender rods, is accepted at 0.1 s
+//! (ω·dt ≤ 2 there), but its weight balance is 4.4 times that of 1/60 at 0.05 and 12.8 times at 0.1
+//! (why is not found; a bound on the rods' axial stiffness, the platform's stiff
+//! directions, would refuse it at 1/60, where it settles); the glass-fibre rig's motors
+//! read 2.5 and 5 times their 1/60 error at 0.075 and 0.1 (rods between jointed bodies).
 
 use std::collections::HashMap;
 
@@ -29,8 +34,8 @@ use crate::rapier::{is_rod_spring, LinkTip, Rods};
 use crate::urdf::scene::UrdfScene;
 
 /// The largest ω·dt of a rod-held body's slowest mode on its rods at which the shipped
-/// scenes keep the statics of dt = 1/60 (module docs).
-pub(crate) const RESOLVED_MODE: f64 = 1.5;
+/// scenes keep the statics of dt = 1/60 (module docs): π steps per period.
+pub(crate) const RESOLVED_MODE: f64 = 2.0;
 
 /// A body whose slowest mode on its rods a time step does not resolve.
 #[derive(Clone, Debug, PartialEq)]
