@@ -26,6 +26,8 @@ mod helices;
 mod large_loads;
 #[path = "hard_cases/neutral.rs"]
 mod neutral;
+#[path = "hard_cases/roll.rs"]
+mod roll;
 #[path = "hard_cases/shortening.rs"]
 mod shortening;
 #[path = "hard_cases/snap.rs"]

@@ -9,8 +9,9 @@ use super::newton::{Budget, Converged};
 use super::params::SolveParams;
 use super::problem::Problem;
 use super::report::{Report, Solution, Stability};
+use super::roll::canonical;
 use super::setup::system_of;
-use super::stability::{assess, seek_stable_branch, AMPLITUDES, FLIP_AMPLITUDES};
+use super::stability::{assess, seek_stable_branch, Assessment, AMPLITUDES, FLIP_AMPLITUDES};
 use super::system::{Kind, System};
 use super::turns::settle_turned;
 
@@ -77,11 +78,30 @@ pub fn solve(
         result
     });
     let warm_start_lost = matches!(warm_result, Some(Err(_)));
-    let (converged, steps, turning_points) = match warm_result {
-        Some(Ok((found, steps))) => (found, steps, Vec::new()),
-        _ => from_straight(&system, params, &mut budget).map_err(|s| diverged(s, &budget))?,
+    let (converged, steps, turning_points, judged) = match warm_result {
+        Some(Ok((found, steps))) => (found, steps, Vec::new(), None),
+        _ => match canonical(&system) {
+            // a round rod from the straight rod at its canonical roll, the state found and
+            // judged there turned back (`solve::roll`)
+            Some(rolled) => {
+                let (found, steps, turning) = from_straight(&rolled.system, params, &mut budget)
+                    .map_err(|s| diverged(s, &budget))?;
+                let (mut found, judged) = judge(&rolled.system, params, found, &mut budget);
+                found.state = rolled.back(&found.state);
+                (found, steps, turning, Some(judged))
+            }
+            None => {
+                let (found, steps, turning) = from_straight(&system, params, &mut budget)
+                    .map_err(|s| diverged(s, &budget))?;
+                (found, steps, turning, None)
+            }
+        },
     };
-    let mut solution = finish(problem, &system, params, converged, steps, &mut budget);
+    let (converged, judged) = match judged {
+        Some(judged) => (converged, judged),
+        None => judge(&system, params, converged, &mut budget),
+    };
+    let mut solution = finish(problem, &system, params, converged, judged, steps, &budget);
     if let Ok(s) = &mut solution {
         s.report.turning_points = turning_points;
     }
@@ -95,29 +115,14 @@ pub fn solve(
     solution
 }
 
-/// Checks the converged state, assesses stability (seeking a stable branch if asked) and
-/// expresses the results in W.
-fn finish(
-    problem: &Problem,
+/// Assesses the stability of the converged state and, when it is unstable, seeks a stable
+/// branch if asked: the state kept, its assessment, and whether the search ran.
+fn judge(
     system: &System,
     params: &SolveParams,
     mut converged: Converged,
-    steps: usize,
     budget: &mut Budget,
-) -> Result<Solution, SolveError> {
-    if let Kind::Guide {
-        target: t,
-        total_length,
-    } = system.kind
-    {
-        let l = converged.state.length;
-        if l > total_length * (1.0 + 1e-12) || l <= 0.0 {
-            return Err(SolveError::unreachable(
-                if l > 0.0 { l } else { t.position.norm() },
-                total_length,
-            ));
-        }
-    }
+) -> (Converged, (Assessment, bool)) {
     let mut assessment = assess(system, &converged.state, params);
     let mut searched = false;
     if let (Stability::Unstable { .. }, Some(direction)) =
@@ -156,6 +161,32 @@ fn finish(
                 converged = c;
                 assessment = a;
             }
+        }
+    }
+    (converged, (assessment, searched))
+}
+
+/// Checks the converged state (a guide's length), and expresses it and its assessment in W.
+fn finish(
+    problem: &Problem,
+    system: &System,
+    params: &SolveParams,
+    mut converged: Converged,
+    (assessment, searched): (Assessment, bool),
+    steps: usize,
+    budget: &Budget,
+) -> Result<Solution, SolveError> {
+    if let Kind::Guide {
+        target: t,
+        total_length,
+    } = system.kind
+    {
+        let l = converged.state.length;
+        if l > total_length * (1.0 + 1e-12) || l <= 0.0 {
+            return Err(SolveError::unreachable(
+                if l > 0.0 { l } else { t.position.norm() },
+                total_length,
+            ));
         }
     }
     converged.state.boundary = Some(system.boundary());

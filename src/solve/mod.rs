@@ -33,6 +33,7 @@ mod prolong;
 pub mod report;
 pub mod resolution;
 pub mod richardson;
+mod roll;
 pub mod sections;
 mod setup;
 mod solver;

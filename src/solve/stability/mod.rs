@@ -11,7 +11,7 @@
 mod branch;
 mod reduced;
 
-pub(crate) use branch::{seek_stable_branch, AMPLITUDES, FLIP_AMPLITUDES};
+pub(crate) use branch::{seek_stable_branch, turned, AMPLITUDES, FLIP_AMPLITUDES};
 
 use nalgebra::{DVector, Vector3};
 
