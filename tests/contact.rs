@@ -15,6 +15,8 @@ mod friction;
 mod inside;
 #[path = "contact/shapes.rs"]
 mod shapes;
+#[path = "contact/stick.rs"]
+mod stick;
 #[path = "contact/support.rs"]
 mod support;
 #[path = "contact/wall.rs"]

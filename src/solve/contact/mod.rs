@@ -30,6 +30,7 @@ mod pairs;
 mod step;
 #[cfg(test)]
 mod tests;
+mod touch;
 
 pub use eval::ContactState;
 
@@ -158,31 +159,88 @@ pub fn solve_with_obstacles(
     finish(problem, &system, reached, steps, &budget)
 }
 
-/// Load continuation from the straight rod to λ = 1.
+/// Load continuation from the straight rod to λ = 1. With friction, a step that makes a
+/// new contact is cut back to where it first touches (`touch`), so that the contact is
+/// anchored there.
 fn follow(
     system: &System,
     env: &Environment,
     params: &SolveParams,
     budget: &mut Budget,
 ) -> Result<(Reached, usize), SolveError> {
-    let mut x = ContactState::straight(system, env.obstacles.len());
+    let (m, elements) = (env.obstacles.len(), system.segments);
+    let touching = touch::touching_gap(system.rod.length);
+    let mut x = ContactState::straight(system, m);
+    // the start's evaluation, read for its contacts and gaps (only with friction)
+    let mut x_eval = env
+        .has_friction()
+        .then(|| eval::evaluate(system, env, &x, 0.0));
     let (mut lambda, mut step, mut steps) = (0.0_f64, 1.0_f64, 0);
     let mut last_failure: Option<super::newton::Failure>;
+    // a first touch bracketed: the load fraction known to make it, its cells, the gap
+    // there at the start and at the start before, the tries left
+    let mut bracket: Option<(f64, Vec<usize>, Option<f64>, Option<(f64, f64)>, usize)> = None;
     loop {
-        let target = (lambda + step).min(1.0);
+        let target = match &bracket {
+            Some((hi, _, gap, before, _)) => touch::next_target((lambda, *gap), *before, *hi),
+            None => (lambda + step).min(1.0),
+        };
         match newton(system, env, target, x.clone(), params, budget) {
             Ok(r) => {
+                let new = x_eval.as_ref().map_or_else(Vec::new, |ce| {
+                    touch::new_contacts(
+                        &touch::touched_cells(ce, m, elements, touching),
+                        &r.state,
+                        m,
+                    )
+                });
+                let tries = bracket.as_ref().map_or(TOUCH_TRIES, |b| b.4);
+                if !new.is_empty() && tries > 0 && target - lambda > 1e-9 {
+                    // cut back: the first touch lies in (λ, target)
+                    let gap = x_eval.as_ref().and_then(|ce| touch::gap_near(ce, &new, m));
+                    let before = match &bracket {
+                        Some((_, cells, _, before, _)) if *cells == new => *before,
+                        _ => None,
+                    };
+                    bracket = Some((target, new, gap, before, tries - 1));
+                    continue;
+                }
                 steps += 1;
+                let previous = lambda;
                 lambda = target;
                 if lambda >= 1.0 {
                     return Ok((r, steps));
                 }
                 x = r.state;
-                step = (2.0 * step).min(1.0);
+                if x_eval.is_some() {
+                    x_eval = Some(r.eval);
+                }
+                if let Some((hi, cells, gap, _, tries)) = bracket.take() {
+                    // a contact-free state nearer the touch: there when within the touching
+                    // gap (the next step makes the contact from here), else bracket on
+                    let now = x_eval
+                        .as_ref()
+                        .and_then(|ce| touch::gap_near(ce, &cells, m));
+                    if now.is_some_and(|g| g > touching) || (now.is_none() && hi - lambda > 1e-6) {
+                        let before = gap.map(|g| (previous, g));
+                        bracket = Some((hi, cells, now, before, tries));
+                    }
+                } else {
+                    step = (2.0 * step).min(1.0);
+                }
             }
             Err(f) => {
                 let out_of_budget = f.budget;
                 last_failure = Some(f);
+                if let Some(b) = &mut bracket {
+                    // the step to the touch failed: the bracket's end comes nearer
+                    b.0 = target;
+                    b.3 = None;
+                    if out_of_budget || b.0 - lambda < 1e-9 {
+                        break;
+                    }
+                    continue;
+                }
                 step *= 0.5;
                 if out_of_budget || step < 1e-4 {
                     break;
@@ -201,6 +259,10 @@ fn follow(
         reason: format!("with obstacles: {}", f.0),
     })
 }
+
+/// The continuation steps a first touch's bracket may take before the step is taken as it
+/// is (each a Newton solve from a nearby state, a few iterations).
+const TOUCH_TRIES: usize = 24;
 
 /// The converged state in W, its contacts, and the base wrench that balances them.
 fn finish(
