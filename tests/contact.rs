@@ -13,6 +13,8 @@ mod floor;
 mod friction;
 #[path = "contact/inside.rs"]
 mod inside;
+#[path = "contact/post.rs"]
+mod post;
 #[path = "contact/shapes.rs"]
 mod shapes;
 #[path = "contact/stick.rs"]

@@ -8,7 +8,7 @@ use crate::contact::Environment;
 use crate::rod::ElementModel;
 use crate::solve::{
     solve, solve_to_tolerance_on, solve_with_obstacles, ContactForce, Extrapolation, Problem,
-    Resolution, Solution, SolveError, SolveParams, TipCondition, ToleranceOn,
+    Resolution, Solution, SolveError, SolveParams, Stability, TipCondition, ToleranceOn,
 };
 
 /// A converged case.
@@ -213,7 +213,16 @@ fn solve_with(
 ) -> Result<Solved, SolveError> {
     match discretisation {
         Discretisation::Segments(_) if !environment.is_empty() => {
-            solve_with_obstacles(problem, environment, params, None).map(|c| Solved {
+            // an unstable equilibrium among the obstacles (no stable one found) is reported
+            // as the plain solve reports one: `unstable`, exit 5
+            let c = solve_with_obstacles(problem, environment, params, None)?;
+            if let Stability::Unstable { min_eigenvalue, .. } = c.solution.report.stability {
+                return Err(SolveError::Unstable {
+                    min_eigenvalue,
+                    solution: Box::new(c.solution),
+                });
+            }
+            Ok(Solved {
                 solution: c.solution,
                 resolution: None,
                 contacts: Some(c.contacts),

@@ -19,14 +19,16 @@
 //! cold start (the straight rod) inside an obstacle is refused, and a converged state with
 //! the rod inside one is reported failed (`inside`). A held tip is tied to its target by the
 //! continuation spring below λ = 1 as in the plain solve. Guides are not supported with
-//! obstacles. Stability is not assessed with obstacles (the reduced Hessian of a
-//! complementarity problem is not what `solve::stability` counts): the report says so.
+//! obstacles. Stability is judged on the Hessian of the Lagrangian reduced to the contacts
+//! that carry a force and the held tip, and an unstable equilibrium starts the search for
+//! the stable branch among the obstacles (`stable`).
 
 mod eval;
 mod friction;
 mod inside;
 mod newton;
 mod pairs;
+mod stable;
 mod step;
 #[cfg(test)]
 mod tests;
@@ -156,7 +158,33 @@ pub fn solve_with_obstacles(
             r
         }
     };
-    finish(problem, &system, reached, steps, &budget)
+    // the stability of the equilibrium with its contacts, and the stable branch after an
+    // unstable one (`stable`)
+    let mut reached = reached;
+    let mut verdict = stable::assess(&system, &reached.eval, params);
+    let mut searched = false;
+    if let (Stability::Unstable { .. }, Some(direction), true) = (
+        &verdict.stability,
+        &verdict.direction,
+        params.seek_stable_branch,
+    ) {
+        searched = true;
+        if let Some((r, v)) =
+            stable::seek_stable(problem, &system, &env, params, &reached, direction)
+        {
+            reached = r;
+            verdict = v;
+        }
+    }
+    finish(
+        problem,
+        &system,
+        reached,
+        steps,
+        &budget,
+        verdict.stability,
+        searched,
+    )
 }
 
 /// Load continuation from the straight rod to λ = 1. With friction, a step that makes a
@@ -271,16 +299,16 @@ fn finish(
     reached: Reached,
     steps: usize,
     budget: &Budget,
+    stability: Stability,
+    stable_branch_search: bool,
 ) -> Result<ContactSolution, SolveError> {
     let report = Report {
         iterations: budget.used,
         continuation_steps: steps,
         residual: reached.eval.norm,
         residual_history: reached.history.clone(),
-        stability: Stability::NotAssessed(
-            "with obstacles: the contact problem's stability is not assessed",
-        ),
-        stable_branch_search: false,
+        stability,
+        stable_branch_search,
         warm_start_lost: false,
         turning_points: Vec::new(),
     };

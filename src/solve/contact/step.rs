@@ -37,7 +37,7 @@ use super::pairs::pair_rows;
 
 /// The tip's constraint rows B (a × N), their residual e and continuation spring C, and
 /// where each row's reaction goes in the 6-vector `State::reaction`.
-fn tip_rows(
+pub(super) fn tip_rows(
     system: &System,
     ce: &ContactEval,
     lambda: f64,

@@ -9,9 +9,11 @@
 //! (bending about x and torsion), which a planar model cannot see; both are counted.
 
 mod branch;
+mod constrained;
 mod reduced;
 
 pub(crate) use branch::{seek_stable_branch, AMPLITUDES, FLIP_AMPLITUDES};
+pub(crate) use constrained::{constrained_verdict, Constrained};
 
 use nalgebra::{DVector, Vector3};
 
