@@ -21,6 +21,8 @@ mod shapes;
 mod stick;
 #[path = "contact/support.rs"]
 mod support;
+#[path = "contact/tunnel.rs"]
+mod tunnel;
 #[path = "contact/wall.rs"]
 mod wall;
 #[path = "contact/wrap.rs"]

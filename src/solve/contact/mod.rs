@@ -28,6 +28,7 @@ mod friction;
 mod inside;
 mod newton;
 mod pairs;
+mod path;
 mod stable;
 mod step;
 #[cfg(test)]

@@ -5,15 +5,17 @@
 //! [`super::step`], capped like the plain Newton step (no rotation coordinate moves more than
 //! `SolveParams::max_joint_step`), then halved until ½‖r‖² decreases (Armijo, at most 16
 //! halvings). A pair whose node crosses into an obstacle during a trial raises its
-//! complementarity row, so the line search also keeps trial steps from jumping through
-//! obstacles; pairs that come and go between iterations change the active set, not the
-//! unknowns.
+//! complementarity row, and a trial that carries a control point of the centreline through
+//! an obstacle (`path::crossing`, a swept test between the two configurations) is not taken,
+//! so that no step passes through an obstacle; pairs that come and go between iterations
+//! change the active set, not the unknowns.
 
 use super::super::newton::{Budget, Failure};
 use super::super::params::SolveParams;
 use super::super::report::State;
 use super::super::system::{advance, System};
 use super::eval::{anchor_points, evaluate, ContactEval, ContactState};
+use super::path::crossing;
 use super::step::step;
 use crate::contact::Environment;
 
@@ -128,7 +130,10 @@ pub(crate) fn newton(
         for _ in 0..16 {
             let trial = advance_contact(&x, &dx, alpha);
             let te = evaluate(system, env, &trial, lambda);
-            if te.norm.is_finite() && te.merit() <= (1.0 - 1e-4 * alpha) * merit {
+            if te.norm.is_finite()
+                && te.merit() <= (1.0 - 1e-4 * alpha) * merit
+                && crossing(&ce.ev.kin, &te.ev.kin, env, system.rod.length, true).is_none()
+            {
                 accepted = Some((trial, te));
                 break;
             }
@@ -174,6 +179,13 @@ pub(crate) fn newton(
                         "a full step left the finite numbers".into(),
                         false,
                     ));
+                }
+                if let Some(c) = crossing(&ce.ev.kin, &te.ev.kin, env, system.rod.length, true) {
+                    let reason = format!(
+                        "every step the line search tried carried the rod through obstacle {} ({:.2e} m deep)",
+                        c.obstacle, c.depth
+                    );
+                    return Err(fail(&ce, reason, false));
                 }
                 watchdog = Some((best, left - 1));
                 (full, te)

@@ -17,8 +17,12 @@
 //! iteration restarted from (a) the obstacle-free problem's own answer (the plain solver,
 //! which seeks the stable branch by energy descent), pushed out of the obstacles by the
 //! contact rows, and (b) the unstable equilibrium moved along its most unstable direction,
-//! both ways at growing amplitudes; among the answers left outside every obstacle, the
-//! stable one of least energy. With friction the restarts would choose friction's path
+//! both ways at growing amplitudes (a start that the straight move from the straight rod,
+//! or from the unstable equilibrium, carries through an obstacle's core is not tried: it
+//! would end on the obstacle's wrong side; the turned-normal rule of `path` is not used
+//! there, as these moves are not small steps and a point may pass by an obstacle's edge on
+//! the real path); among the answers left outside every obstacle, the stable
+//! one of least energy. With friction the restarts would choose friction's path
 //! themselves: the verdict is reported and no search is made.
 
 use nalgebra::{DMatrix, DVector};
@@ -34,6 +38,7 @@ use super::eval::{ContactEval, ContactState};
 use super::inside::left_inside;
 use super::newton::{newton, Reached};
 use super::pairs::pair_rows;
+use super::path::crossing;
 use super::step::tip_rows;
 use crate::contact::Environment;
 
@@ -139,7 +144,13 @@ pub(crate) fn seek_stable(
             start.state.q = free.state.q.clone();
             start.state.length = free.state.length;
             start.state.reaction = reached.state.state.reaction;
-            starts.push(start);
+            // not a state across an obstacle from the straight rod (the free answer may lie
+            // through one: it would be an equilibrium on the obstacle's wrong side)
+            let straight = system.eval(&system.cold_start(), 1.0).kin;
+            let free_kin = system.eval(&start.state, 1.0).kin;
+            if crossing(&straight, &free_kin, env, system.rod.length, false).is_none() {
+                starts.push(start);
+            }
         }
     }
     let scale = direction.amax().max(f64::MIN_POSITIVE);
@@ -148,7 +159,10 @@ pub(crate) fn seek_stable(
             let mut start = reached.state.clone();
             start.state.q += direction * (sign * amplitude / scale);
             start.anchors.clear();
-            starts.push(start);
+            let moved = system.eval(&start.state, 1.0).kin;
+            if crossing(&reached.eval.ev.kin, &moved, env, system.rod.length, false).is_none() {
+                starts.push(start);
+            }
         }
     }
     let mut best: Option<(f64, Reached, Constrained)> = None;
