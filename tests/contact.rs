@@ -21,6 +21,8 @@ mod shapes;
 mod stick;
 #[path = "contact/support.rs"]
 mod support;
+#[path = "contact/table.rs"]
+mod table;
 #[path = "contact/tunnel.rs"]
 mod tunnel;
 #[path = "contact/wall.rs"]

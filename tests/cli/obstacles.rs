@@ -269,8 +269,10 @@ fn solve_reports_contacts_and_the_statics_balance_with_them() {
 #[test]
 fn a_case_with_friction_is_solved_within_the_cone_and_balances() {
     // the tip pressed on the wall with μ = 0.3, cold: the continuation path from the
-    // straight rod, the tip anchored where it touched and held there by friction as the load
-    // grows (it would slide down the wall without)
+    // straight rod, the tip anchored where it first touched (at λ*P) and held there by
+    // friction as the load grows. Pinned there, the rod's total tip force stays λ*P, so the
+    // wall's force is −(1 − λ*)P, along the normal: sticking needs no tangential force on
+    // this path (an anchor at the straight rod counted the approach as slip and leaned it)
     let mut case: Value = serde_json::from_str(
         &std::fs::read_to_string(format!(
             "{}/tests/data/contact-tip-on-wall.json",
@@ -293,9 +295,11 @@ fn a_case_with_friction_is_solved_within_the_cone_and_balances() {
         normal > 0.0 && tangential <= 0.3 * normal * (1.0 + 1e-9),
         "{c:?}"
     );
+    // the compliance lets the tip creep by ελ (1e-6 of the force's own deflection): the
+    // tangential part left is of that order (measured 2.2e-4 of the normal force)
     assert!(
-        tangential > 1e-3 * normal,
-        "friction must act on this path: {c:?}"
+        tangential < 1e-3 * normal,
+        "no tangential force on the proportional path: {c:?}"
     );
     // statics with the contact force at its centreline point
     let s = &solved.solution;

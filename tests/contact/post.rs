@@ -68,7 +68,15 @@ fn negative_count(s: &Stability) -> usize {
 
 #[test]
 fn a_rod_pulled_back_around_a_post_is_found_wrapped_and_stable() {
-    let n = 50;
+    check(50);
+}
+
+/// The rows of docs/contact.md's table.
+pub(crate) fn rows() {
+    check(100);
+}
+
+fn check(n: usize) {
     // the equilibrium the continuation lands on, judged but not left
     let judged = solved(
         n,
@@ -97,7 +105,7 @@ fn a_rod_pulled_back_around_a_post_is_found_wrapped_and_stable() {
         },
         Some(&judged.solution.state),
     );
-    match plain {
+    let plain_negative = match plain {
         Err(SolveError::Unstable { solution, .. }) => {
             assert!((solution.tip.translation.vector - away).norm() < 1e-9);
             let (in_3d, in_plane) = (
@@ -109,9 +117,10 @@ fn a_rod_pulled_back_around_a_post_is_found_wrapped_and_stable() {
                 "{:?} vs {verdict:?}",
                 solution.report.stability
             );
+            in_3d
         }
         other => panic!("the plain solve at that state: {other:?}"),
-    }
+    };
     // the solve as it is: the stable branch sought among the obstacles
     let found = solved(n, &SolveParams::default());
     let report = &found.solution.report;
@@ -141,7 +150,12 @@ fn a_rod_pulled_back_around_a_post_is_found_wrapped_and_stable() {
         -clearance(&found)
     );
     let (e_wrap, e_away) = (energy(&found, n), energy(&judged, n));
-    println!("post, n = {n}: wrapped E = {e_wrap:.4} J, stable; bent away E = {e_away:.4} J, {verdict:?}");
+    println!(
+        "| clamped on a post (R = 0.3 m), pulled back-down at 30°, 10 EI/L² | continuation's answer, then the search | {n} | the plain solver's O(N) verdict of the bent-away state; the energies | bent away: unstable ({} negative in its plane, {plain_negative} in 3-D); wrapped ({} contacts from s = {:.2} m): stable | E = {e_away:.2} J bent away, {e_wrap:.2} J wrapped |",
+        negative_count(&verdict),
+        found.contacts.len(),
+        found.contacts[0].arc_length,
+    );
     assert!(
         e_wrap < e_away,
         "the wrap's energy {e_wrap} is not below {e_away}"

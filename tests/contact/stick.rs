@@ -72,10 +72,11 @@ fn check(p_alpha: f64, pz_alpha: f64, mu: f64, n: usize) -> bool {
     let tip = got.solution.tip.translation.vector;
     let (wx, wz) = exact.wall_force();
     let scale = p.hypot(pz);
-    // the printed row of docs/contact.md's table (`-- --ignored --nocapture`)
+    // the row of docs/contact.md's table (tests/contact/table.rs)
     println!(
-        "μ = {mu}, P = ({p_alpha}, {pz_alpha}) EI/L², n = {n}: {} (|T|/N ≤ {worst:.3} on the pinned path); wall force off by {:.1e}·|P|, tip z off by {:.1e}·L",
-        if matches!(exact, Friction::Stick { .. }) { "stick" } else { "slip" },
+        "| tip pushed into a wall, cold, μ = {mu} | P = ({p_alpha}, {pz_alpha}) EI/L² | {n} | pinned elastica at the first touch ({}) | {} | wall force {:.1e}·‖P‖, tip z {:.1e}·L |",
+        if matches!(exact, Friction::Stick { .. }) { "sticks: ‖T‖/N = " } else { "slips: ‖T‖/N > μ: " }.to_string() + &format!("{worst:.2}"),
+        if matches!(exact, Friction::Stick { .. }) { "stick" } else { "slip, at the cone's edge" },
         (f.x - wx).hypot(f.z - wz) / scale,
         (tip.z - match exact { Friction::Stick { .. } => z_star, Friction::Slip { tip_z, .. } => tip_z }).abs(),
     );
@@ -134,25 +135,9 @@ fn a_tip_pushed_into_a_wall_outside_the_cone_slips_to_its_edge() {
     assert!(!check(5.0, 1.0, 0.1, 50));
 }
 
-/// The rows of docs/contact.md's table (`cargo test --test contact stick_rows -- --ignored
-/// --nocapture`): μ = 0.1 … 1 at n = 100.
-#[test]
-#[ignore]
-fn stick_rows() {
-    for (pz, mu) in [(1.0, 0.1), (1.0, 0.3), (1.0, 0.5), (-1.0, 1.0), (2.0, 1.0)] {
+/// The rows of docs/contact.md's table: μ = 0.1 … 1 at n = 100.
+pub(crate) fn rows() {
+    for (pz, mu) in [(1.0, 0.1), (1.0, 0.3), (-1.0, 1.0), (2.0, 1.0)] {
         check(5.0, pz, mu, 100);
-    }
-}
-
-/// A probe of the reference (`-- --ignored --nocapture`): |T|/N along the pinned path.
-#[test]
-#[ignore]
-fn stick_probe() {
-    let ei = rod().bending_stiffness_y();
-    for pz in [-2.0, -1.0, 0.5, 1.0, 2.0] {
-        for mu in [0.1, 0.3, 0.5, 1.0] {
-            let (v, worst) = pinned_path(ei, 5.0 * ei, pz * ei, mu);
-            println!("pz {pz} mu {mu}: worst {worst:.3} {v:?}");
-        }
     }
 }

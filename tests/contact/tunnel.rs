@@ -94,7 +94,7 @@ fn check(alpha: f64, n: usize) -> (f64, f64) {
         (tip - exact.tip.0).norm(),
     );
     println!(
-        "under and over two cylinders, α = {alpha}, n = {n}: on the right side of both; contact force off by {:.1e}·P, tip by {:.1e}·L",
+        "| threaded under one cylinder and over another, pushed onto the first | α = {alpha} | {n} | point-contact shooting | on its side of both | force {:.1e}·P, tip {:.1e}·L |",
         e.0, e.1
     );
     e
@@ -114,10 +114,8 @@ fn a_rod_pressed_on_a_cylinder_is_not_carried_through_it() {
     }
 }
 
-/// The rows of docs/contact.md's table (`-- --ignored --nocapture`).
-#[test]
-#[ignore]
-fn tunnel_rows() {
+/// The rows of docs/contact.md's table.
+pub(crate) fn rows() {
     for alpha in [2.0, 5.0, 10.0] {
         check(alpha, 100);
     }
