@@ -206,12 +206,10 @@ fn follow(
         .then(|| eval::evaluate(system, env, &x, 0.0));
     let (mut lambda, mut step, mut steps) = (0.0_f64, 1.0_f64, 0);
     let mut last_failure: Option<super::newton::Failure>;
-    // a first touch bracketed: the load fraction known to make it, its cells, the gap
-    // there at the start and at the start before, the tries left
-    let mut bracket: Option<(f64, Vec<usize>, Option<f64>, Option<(f64, f64)>, usize)> = None;
+    let mut bracket: Option<touch::Bracket> = None;
     loop {
         let target = match &bracket {
-            Some((hi, _, gap, before, _)) => touch::next_target((lambda, *gap), *before, *hi),
+            Some(b) => touch::next_target((lambda, b.gap), b.before, b.hi),
             None => (lambda + step).min(1.0),
         };
         match newton(system, env, target, x.clone(), params, budget) {
@@ -223,15 +221,21 @@ fn follow(
                         m,
                     )
                 });
-                let tries = bracket.as_ref().map_or(TOUCH_TRIES, |b| b.4);
+                let tries = bracket.as_ref().map_or(TOUCH_TRIES, |b| b.tries);
                 if !new.is_empty() && tries > 0 && target - lambda > 1e-9 {
                     // cut back: the first touch lies in (λ, target)
                     let gap = x_eval.as_ref().and_then(|ce| touch::gap_near(ce, &new, m));
                     let before = match &bracket {
-                        Some((_, cells, _, before, _)) if *cells == new => *before,
+                        Some(b) if b.cells == new => b.before,
                         _ => None,
                     };
-                    bracket = Some((target, new, gap, before, tries - 1));
+                    bracket = Some(touch::Bracket {
+                        hi: target,
+                        cells: new,
+                        gap,
+                        before,
+                        tries: tries - 1,
+                    });
                     continue;
                 }
                 steps += 1;
@@ -244,15 +248,19 @@ fn follow(
                 if x_eval.is_some() {
                     x_eval = Some(r.eval);
                 }
-                if let Some((hi, cells, gap, _, tries)) = bracket.take() {
+                if let Some(b) = bracket.take() {
                     // a contact-free state nearer the touch: there when within the touching
                     // gap (the next step makes the contact from here), else bracket on
                     let now = x_eval
                         .as_ref()
-                        .and_then(|ce| touch::gap_near(ce, &cells, m));
-                    if now.is_some_and(|g| g > touching) || (now.is_none() && hi - lambda > 1e-6) {
-                        let before = gap.map(|g| (previous, g));
-                        bracket = Some((hi, cells, now, before, tries));
+                        .and_then(|ce| touch::gap_near(ce, &b.cells, m));
+                    if now.is_some_and(|g| g > touching) || (now.is_none() && b.hi - lambda > 1e-6)
+                    {
+                        bracket = Some(touch::Bracket {
+                            before: b.gap.map(|g| (previous, g)),
+                            gap: now,
+                            ..b
+                        });
                     }
                 } else {
                     step = (2.0 * step).min(1.0);
@@ -263,9 +271,9 @@ fn follow(
                 last_failure = Some(f);
                 if let Some(b) = &mut bracket {
                     // the step to the touch failed: the bracket's end comes nearer
-                    b.0 = target;
-                    b.3 = None;
-                    if out_of_budget || b.0 - lambda < 1e-9 {
+                    b.hi = target;
+                    b.before = None;
+                    if out_of_budget || b.hi - lambda < 1e-9 {
                         break;
                     }
                     continue;

@@ -42,9 +42,10 @@ use super::path::crossing;
 use super::step::tip_rows;
 use crate::contact::Environment;
 
-/// ∇²L at a contact equilibrium and the constraint rows A (see the module's table); `None`
-/// with the reason when the problem is not conservative there.
-fn lagrangian_hessian(
+/// ∇²L at a contact equilibrium and the constraint rows A (see the module's table), or the
+/// reason the problem is not conservative there. (∇²L is the Jacobian of τ̃ at fixed
+/// forces: checked against its central differences in `contact::tests`.)
+pub(super) fn lagrangian_hessian(
     system: &System,
     ce: &ContactEval,
 ) -> Result<(DMatrix<f64>, DMatrix<f64>), &'static str> {

@@ -93,6 +93,14 @@ fn the_contact_newton_matrix_matches_central_differences_of_the_residual() {
                 k += w.transpose() * w * (*lam / fss);
             }
         }
+        // the stability judgement's ∇²L (`stable`) is this matrix
+        let (lagrangian, rows) =
+            super::stable::lagrangian_hessian(&sys, &ce).expect("frictionless");
+        assert!((&lagrangian - &k).amax() <= 1e-12 * k.amax());
+        assert!(
+            rows.nrows() > 0,
+            "the contacts with a force are constraint rows"
+        );
         assert!(
             sliding > 0,
             "no contact slides along its curve: the w term is untested"

@@ -22,6 +22,20 @@ pub(crate) fn touching_gap(length: f64) -> f64 {
     1e-8 * length
 }
 
+/// A first touch bracketed in the load fraction.
+pub(crate) struct Bracket {
+    /// The load fraction known to make the contact (from the current start).
+    pub(crate) hi: f64,
+    /// The (element, obstacle) cells where it is made ([`new_contacts`]).
+    pub(crate) cells: Vec<usize>,
+    /// The gap there at the current start ([`gap_near`]).
+    pub(crate) gap: Option<f64>,
+    /// (λ, gap) at the start before, for regula falsi.
+    pub(crate) before: Option<(f64, f64)>,
+    /// The tries left.
+    pub(crate) tries: usize,
+}
+
 /// The (element, obstacle) cells of a state: `true` where a candidate carries a normal
 /// force, or comes within `touching` of its obstacle, in that element or a neighbour.
 pub(crate) fn touched_cells(
