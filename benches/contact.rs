@@ -77,7 +77,12 @@ fn warm(n: usize, m: usize) -> (Problem, Environment, ContactState, usize, usize
 }
 
 fn bench(c: &mut Criterion) -> Vec<(String, usize, usize, usize, usize)> {
-    let params = SolveParams::default();
+    // the iteration is timed: without the stability judgement, which is dense with
+    // obstacles (docs/contact.md §2b) and would be most of a warm solve's time
+    let params = SolveParams {
+        assess_stability: false,
+        ..SolveParams::default()
+    };
     let mut done = Vec::new();
     for (group_name, values, fixed_is_m) in [
         ("contact_vs_n", SIZES.as_slice(), true),

@@ -15,7 +15,9 @@
 //! load; otherwise (or when that fails) load continuation from the straight rod, the step
 //! in λ halved on failure and doubled on success. Friction's anchors (the chain slip is
 //! measured from) are the start's configuration: the warm state's, or each continuation
-//! step's predecessor, and every converged state is re-anchored at itself. A base or a
+//! step's predecessor, and every converged state is re-anchored at itself; a cold step that
+//! makes a new contact is cut back to its first touch (`touch`), so that the contact is
+//! anchored where it touched. No iterate carries the rod through an obstacle (`path`). A base or a
 //! cold start (the straight rod) inside an obstacle is refused, and a converged state with
 //! the rod inside one is reported failed (`inside`). A held tip is tied to its target by the
 //! continuation spring below λ = 1 as in the plain solve. Guides are not supported with

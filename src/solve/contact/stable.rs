@@ -99,6 +99,9 @@ pub(crate) fn assess(system: &System, ce: &ContactEval, params: &SolveParams) ->
     {
         return not("the load is not conservative (a follower load, or a couple on a spatial rod)");
     }
+    if system.chain(system.rod.length).num_coordinates() > DENSE_LIMIT {
+        return not("with obstacles: the dense stability judgement is limited to 600 joint coordinates (n = 600 planar, 200 spatial)");
+    }
     let (h, a) = match lagrangian_hessian(system, ce) {
         Ok(found) => found,
         Err(reason) => return not(reason),
@@ -111,6 +114,9 @@ pub(crate) fn assess(system: &System, ce: &ContactEval, params: &SolveParams) ->
         16.0 * d * f64::EPSILON * scale + 10.0 * (h.nrows() as f64).sqrt() * ce.norm * scale;
     constrained_verdict(&h, &a, threshold)
 }
+
+/// The most joint coordinates judged (two N × N symmetric eigen-decompositions, O(N³)).
+const DENSE_LIMIT: usize = 600;
 
 /// The amplitudes of the restarts along the unstable direction \[rad, largest joint\].
 const AMPLITUDES: [f64; 3] = [0.05, 0.2, 0.6];
