@@ -10,7 +10,7 @@
 
 use nalgebra::Vector3;
 use rodchain::contact::{Environment, Obstacle};
-use rodchain::solve::{solve_with_obstacles, SolveParams};
+use rodchain::solve::{solve_with_obstacles, SolveParams, Stability};
 use rodchain_reference::brent;
 use rodchain_reference::contact::wall::{self, Friction};
 use rodchain_reference::elastica::cantilever_tip_force;
@@ -98,6 +98,14 @@ fn check(p_alpha: f64, pz_alpha: f64, mu: f64, n: usize) -> bool {
     );
     match exact {
         Friction::Stick { .. } => {
+            // pinned by friction (its three rows held, docs/contact.md §2b): the clamped–pinned
+            // elastica under a force mostly across it, far below the clamped–pinned Euler
+            // load 20.19 EI/L² along its chord, is stable
+            assert!(
+                matches!(got.solution.report.stability, Stability::Stable { .. }),
+                "{:?}",
+                got.solution.report.stability
+            );
             assert!(
                 worst <= mu,
                 "the pinned path leaves the cone ({worst} > {mu}): not a stick case"
@@ -110,6 +118,12 @@ fn check(p_alpha: f64, pz_alpha: f64, mu: f64, n: usize) -> bool {
             true
         }
         Friction::Slip { tip_z, .. } => {
+            // slipping friction is not conservative: no verdict
+            assert!(
+                matches!(got.solution.report.stability, Stability::NotAssessed(_)),
+                "{:?}",
+                got.solution.report.stability
+            );
             assert!(
                 (tip.z - tip_z).abs() < 1e-4,
                 "slipped to z = {} vs {tip_z}",
