@@ -13,10 +13,18 @@ mod floor;
 mod friction;
 #[path = "contact/inside.rs"]
 mod inside;
+#[path = "contact/post.rs"]
+mod post;
 #[path = "contact/shapes.rs"]
 mod shapes;
+#[path = "contact/stick.rs"]
+mod stick;
 #[path = "contact/support.rs"]
 mod support;
+#[path = "contact/table.rs"]
+mod table;
+#[path = "contact/tunnel.rs"]
+mod tunnel;
 #[path = "contact/wall.rs"]
 mod wall;
 #[path = "contact/wrap.rs"]

@@ -15,21 +15,27 @@
 //! load; otherwise (or when that fails) load continuation from the straight rod, the step
 //! in λ halved on failure and doubled on success. Friction's anchors (the chain slip is
 //! measured from) are the start's configuration: the warm state's, or each continuation
-//! step's predecessor, and every converged state is re-anchored at itself. A base or a
+//! step's predecessor, and every converged state is re-anchored at itself; a cold step that
+//! makes a new contact is cut back to its first touch (`touch`), so that the contact is
+//! anchored where it touched. No iterate carries the rod through an obstacle (`path`). A base or a
 //! cold start (the straight rod) inside an obstacle is refused, and a converged state with
 //! the rod inside one is reported failed (`inside`). A held tip is tied to its target by the
 //! continuation spring below λ = 1 as in the plain solve. Guides are not supported with
-//! obstacles. Stability is not assessed with obstacles (the reduced Hessian of a
-//! complementarity problem is not what `solve::stability` counts): the report says so.
+//! obstacles. Stability is judged on the Hessian of the Lagrangian reduced to the contacts
+//! that carry a force and the held tip, and an unstable equilibrium starts the search for
+//! the stable branch among the obstacles (`stable`).
 
 mod eval;
 mod friction;
 mod inside;
 mod newton;
 mod pairs;
+mod path;
+mod stable;
 mod step;
 #[cfg(test)]
 mod tests;
+mod touch;
 
 pub use eval::ContactState;
 
@@ -155,34 +161,125 @@ pub fn solve_with_obstacles(
             r
         }
     };
-    finish(problem, &system, reached, steps, &budget)
+    // the stability of the equilibrium with its contacts, and the stable branch after an
+    // unstable one (`stable`)
+    let mut reached = reached;
+    let mut verdict = stable::assess(&system, &reached.eval, params);
+    let mut searched = false;
+    if let (Stability::Unstable { .. }, Some(direction), true) = (
+        &verdict.stability,
+        &verdict.direction,
+        params.seek_stable_branch,
+    ) {
+        searched = true;
+        if let Some((r, v)) =
+            stable::seek_stable(problem, &system, &env, params, &reached, direction)
+        {
+            reached = r;
+            verdict = v;
+        }
+    }
+    finish(
+        problem,
+        &system,
+        reached,
+        steps,
+        &budget,
+        verdict.stability,
+        searched,
+    )
 }
 
-/// Load continuation from the straight rod to λ = 1.
+/// Load continuation from the straight rod to λ = 1. With friction, a step that makes a
+/// new contact is cut back to where it first touches (`touch`), so that the contact is
+/// anchored there.
 fn follow(
     system: &System,
     env: &Environment,
     params: &SolveParams,
     budget: &mut Budget,
 ) -> Result<(Reached, usize), SolveError> {
-    let mut x = ContactState::straight(system, env.obstacles.len());
+    let (m, elements) = (env.obstacles.len(), system.segments);
+    let touching = touch::touching_gap(system.rod.length);
+    let mut x = ContactState::straight(system, m);
+    // the start's evaluation, read for its contacts and gaps (only with friction)
+    let mut x_eval = env
+        .has_friction()
+        .then(|| eval::evaluate(system, env, &x, 0.0));
     let (mut lambda, mut step, mut steps) = (0.0_f64, 1.0_f64, 0);
     let mut last_failure: Option<super::newton::Failure>;
+    let mut bracket: Option<touch::Bracket> = None;
     loop {
-        let target = (lambda + step).min(1.0);
+        let target = match &bracket {
+            Some(b) => touch::next_target((lambda, b.gap), b.before, b.hi),
+            None => (lambda + step).min(1.0),
+        };
         match newton(system, env, target, x.clone(), params, budget) {
             Ok(r) => {
+                let new = x_eval.as_ref().map_or_else(Vec::new, |ce| {
+                    touch::new_contacts(
+                        &touch::touched_cells(ce, m, elements, touching),
+                        &r.state,
+                        m,
+                    )
+                });
+                let tries = bracket.as_ref().map_or(TOUCH_TRIES, |b| b.tries);
+                if !new.is_empty() && tries > 0 && target - lambda > 1e-9 {
+                    // cut back: the first touch lies in (λ, target)
+                    let gap = x_eval.as_ref().and_then(|ce| touch::gap_near(ce, &new, m));
+                    let before = match &bracket {
+                        Some(b) if b.cells == new => b.before,
+                        _ => None,
+                    };
+                    bracket = Some(touch::Bracket {
+                        hi: target,
+                        cells: new,
+                        gap,
+                        before,
+                        tries: tries - 1,
+                    });
+                    continue;
+                }
                 steps += 1;
+                let previous = lambda;
                 lambda = target;
                 if lambda >= 1.0 {
                     return Ok((r, steps));
                 }
                 x = r.state;
-                step = (2.0 * step).min(1.0);
+                if x_eval.is_some() {
+                    x_eval = Some(r.eval);
+                }
+                if let Some(b) = bracket.take() {
+                    // a contact-free state nearer the touch: there when within the touching
+                    // gap (the next step makes the contact from here), else bracket on
+                    let now = x_eval
+                        .as_ref()
+                        .and_then(|ce| touch::gap_near(ce, &b.cells, m));
+                    if now.is_some_and(|g| g > touching) || (now.is_none() && b.hi - lambda > 1e-6)
+                    {
+                        bracket = Some(touch::Bracket {
+                            before: b.gap.map(|g| (previous, g)),
+                            gap: now,
+                            ..b
+                        });
+                    }
+                } else {
+                    step = (2.0 * step).min(1.0);
+                }
             }
             Err(f) => {
                 let out_of_budget = f.budget;
                 last_failure = Some(f);
+                if let Some(b) = &mut bracket {
+                    // the step to the touch failed: the bracket's end comes nearer
+                    b.hi = target;
+                    b.before = None;
+                    if out_of_budget || b.hi - lambda < 1e-9 {
+                        break;
+                    }
+                    continue;
+                }
                 step *= 0.5;
                 if out_of_budget || step < 1e-4 {
                     break;
@@ -202,6 +299,10 @@ fn follow(
     })
 }
 
+/// The continuation steps a first touch's bracket may take before the step is taken as it
+/// is (each a Newton solve from a nearby state, a few iterations).
+const TOUCH_TRIES: usize = 24;
+
 /// The converged state in W, its contacts, and the base wrench that balances them.
 fn finish(
     problem: &Problem,
@@ -209,16 +310,16 @@ fn finish(
     reached: Reached,
     steps: usize,
     budget: &Budget,
+    stability: Stability,
+    stable_branch_search: bool,
 ) -> Result<ContactSolution, SolveError> {
     let report = Report {
         iterations: budget.used,
         continuation_steps: steps,
         residual: reached.eval.norm,
         residual_history: reached.history.clone(),
-        stability: Stability::NotAssessed(
-            "with obstacles: the contact problem's stability is not assessed",
-        ),
-        stable_branch_search: false,
+        stability,
+        stable_branch_search,
         warm_start_lost: false,
         turning_points: Vec::new(),
     };
