@@ -22,6 +22,9 @@
 //! obstacles. Stability is not assessed with obstacles (the reduced Hessian of a
 //! complementarity problem is not what `solve::stability` counts): the report says so.
 
+mod banded;
+#[cfg(test)]
+mod banded_tests;
 mod eval;
 mod friction;
 mod inside;
@@ -31,6 +34,8 @@ mod step;
 #[cfg(test)]
 mod tests;
 
+#[doc(hidden)]
+pub use banded::{set_contact_linear_solver, ContactLinearSolver};
 pub use eval::ContactState;
 
 use eval::pair_force;

@@ -30,28 +30,30 @@ use nalgebra::{DMatrix, DVector, Matrix3x6, Vector2, Vector3, Vector6};
 use super::super::loads::point_velocity_map;
 use super::super::report::State;
 use super::super::structured::SingularMatrix;
+use super::super::system::kkt::{point_torques, solve_point_step, PointRows, TipRows};
 use super::super::system::{active_components, Kind, System};
 use super::super::tangent::Tangent;
+use super::banded;
 use super::eval::{compliance, force_scale, pair_force, ContactEval, ContactState};
 use super::pairs::pair_rows;
 
-/// The tip's constraint rows B (a × N), their residual e and continuation spring C, and
-/// where each row's reaction goes in the 6-vector `State::reaction`.
+/// The tip's constraint rows as L (a × 6, on the tip twist: B = L J), their residual e and
+/// continuation spring C, and where each row's reaction goes in the 6-vector
+/// `State::reaction`.
 fn tip_rows(
     system: &System,
     ce: &ContactEval,
     lambda: f64,
 ) -> (DMatrix<f64>, DVector<f64>, DVector<f64>, Vec<usize>) {
     let ev = &ce.ev;
-    let n = ev.tau.len();
     let spring = system.spring(lambda);
     match system.kind {
         Kind::Pose(_) => {
             let active = active_components(system.model);
-            let b = DMatrix::from_fn(active.len(), n, |i, j| ev.kin.columns[j][active[i]]);
+            let l = DMatrix::from_fn(active.len(), 6, |i, j| f64::from(active[i] == j));
             let e = DVector::from_fn(active.len(), |i, _| ev.constraint[active[i]]);
             let c = DVector::from_fn(active.len(), |i, _| spring[active[i]]);
-            (b, e, c, active.to_vec())
+            (l, e, c, active.to_vec())
         }
         Kind::Pin(_) => {
             let lam: Matrix3x6<f64> = point_velocity_map(&ev.kin.tip.position);
@@ -60,13 +62,13 @@ fn tip_rows(
             } else {
                 &[0, 1, 2]
             };
-            let b = DMatrix::from_fn(active.len(), n, |i, j| (lam * ev.kin.columns[j])[active[i]]);
+            let l = DMatrix::from_fn(active.len(), 6, |i, j| lam[(active[i], j)]);
             let e = DVector::from_fn(active.len(), |i, _| ev.constraint[active[i]]);
             let c = DVector::from_fn(active.len(), |i, _| spring[3 + active[i]]);
-            (b, e, c, active.iter().map(|a| 3 + a).collect())
+            (l, e, c, active.iter().map(|a| 3 + a).collect())
         }
         Kind::Load | Kind::Guide { .. } => (
-            DMatrix::zeros(0, n),
+            DMatrix::zeros(0, 6),
             DVector::zeros(0),
             DVector::zeros(0),
             Vec::new(),
@@ -130,6 +132,115 @@ pub(crate) fn step(
     }
 }
 
+/// One carried pair's part of the step: its D block (rows × rows), N (rows × m_c, the
+/// directions of its force unknowns: none for an inactive pair) and its m_c contact rows
+/// A_z z + A_λ δλ = c.
+struct PairPieces {
+    d: DMatrix<f64>,
+    n: DMatrix<f64>,
+    row_z: DMatrix<f64>,
+    row_l: DMatrix<f64>,
+    rhs: DVector<f64>,
+}
+
+/// Pair `k`'s pieces with `rows` rows of V; `slipping` as in [`step_with`].
+fn pair_pieces(
+    system: &System,
+    x: &ContactState,
+    ce: &ContactEval,
+    k: usize,
+    rows: usize,
+    active: bool,
+    slipping: Option<Vector2<f64>>,
+) -> PairPieces {
+    let eps = compliance(system);
+    let p = &ce.pairs[k];
+    let lam = x.normal_forces[p.slot];
+    let mut d = DMatrix::zeros(rows, rows);
+    // D = λH on J_x's rows; −λ/F_ss on w's row (∇²g = J_xᵀHJ_x − wwᵀ/F_ss)
+    // with friction, the tangential force keeps ⟂ n as n turns by H δx:
+    // δf_t = −n (H λ_t)ᵀ δx
+    let f_t = pair_force(x, p) - p.proximity.normal * lam;
+    d.view_mut((0, 0), (3, 3)).copy_from(
+        &(p.proximity.hessian * lam - p.proximity.normal * (p.proximity.hessian * f_t).transpose()),
+    );
+    if let Some(fss) = p.sliding {
+        d[(3, 3)] = -lam / fss;
+        // the tangential force's point sliding: ∂(J_xᵀ f_t)/∂θ ∋ −J_uᵀ f_t wᵀ/F_uu
+        if rows == 7 {
+            d.view_mut((4, 3), (3, 1)).copy_from(&(f_t * (-1.0 / fss)));
+        }
+    }
+    let friction = ce.friction_at(k);
+    let m = match (active, friction.is_some()) {
+        (false, _) => 0,
+        (true, false) => 1,
+        (true, true) => 3,
+    };
+    let mut pieces = PairPieces {
+        d,
+        n: DMatrix::zeros(rows, m),
+        row_z: DMatrix::zeros(m, rows),
+        row_l: DMatrix::zeros(m, m),
+        rhs: DVector::zeros(m),
+    };
+    if !active {
+        return pieces;
+    }
+    // N: n for δλ_n, then T for δλ_t where the pair has friction
+    let normal = p.proximity.normal;
+    pieces.n.view_mut((0, 0), (3, 1)).copy_from(&normal);
+    // nᵀ z + ε δλ = −(g + ελ); with friction, its two rows
+    // A_s Tᵀ z + A_t δλ_t + a_n δλ_n = −F_t (Tᵀ z = δs: the slip's linearisation)
+    pieces
+        .row_z
+        .view_mut((0, 0), (1, 3))
+        .copy_from(&normal.transpose());
+    pieces.row_l[(0, 0)] = eps;
+    pieces.rhs[0] = -(p.gap + eps * lam);
+    let Some(f) = friction else {
+        return pieces;
+    };
+    pieces.n.view_mut((0, 1), (3, 2)).copy_from(&f.basis);
+    if let Some(dir) = slipping {
+        // δλ_t − μ d δλ_n = μλ_n d − λ_t
+        let lt: Vector2<f64> = f.basis.transpose() * x.friction(p.slot);
+        pieces
+            .row_l
+            .view_mut((1, 1), (2, 2))
+            .copy_from(&nalgebra::Matrix2::identity());
+        pieces
+            .row_l
+            .view_mut((1, 0), (2, 1))
+            .copy_from(&(-dir * f.mu));
+        pieces
+            .rhs
+            .rows_mut(1, 2)
+            .copy_from(&(dir * (f.mu * lam) - lt));
+    } else {
+        let a_z = f.law.a_s * f.basis.transpose();
+        pieces.row_z.view_mut((1, 0), (2, 3)).copy_from(&a_z);
+        // a sliding contact: δs ∋ Tᵀ(x_u − a_u) δu*, δu* = −w δθ/F_uu (z's w row)
+        if let Some(fss) = p.sliding {
+            let c = a_z * f.slide * (-1.0 / fss);
+            pieces.row_z.view_mut((1, 3), (2, 1)).copy_from(&c);
+        }
+        pieces.row_l.view_mut((1, 1), (2, 2)).copy_from(&f.law.a_t);
+        pieces.row_l.view_mut((1, 0), (2, 1)).copy_from(&f.law.a_n);
+        pieces.rhs.rows_mut(1, 2).copy_from(&(-f.law.residual));
+    }
+    pieces
+}
+
+/// The rows of V of a pair (3, 4 with its w row when it slides, 7 with J_u for friction).
+fn pair_row_count(ce: &ContactEval, k: usize) -> usize {
+    match (ce.pairs[k].sliding.is_some(), ce.friction_at(k).is_some()) {
+        (false, _) => 3,
+        (true, false) => 4,
+        (true, true) => 7,
+    }
+}
+
 /// The step with a given active set; a pair with a `slipping` direction d takes the rows of
 /// slip along d, λ_t + δλ_t = μ(λ_n + δλ_n) d, in place of its law's.
 pub(super) fn step_with(
@@ -141,14 +252,97 @@ pub(super) fn step_with(
     slipping: &[Option<Vector2<f64>>],
 ) -> Result<(ContactState, usize), SingularMatrix> {
     let ev = &ce.ev;
-    let n = ev.tau.len();
-    let eps = compliance(system);
-    let dofs = system.model.dofs();
-    let force = |k: usize| x.normal_forces[ce.pairs[k].slot];
-    let gap = |k: usize| ce.pairs[k].gap + eps * force(k);
     let carried: Vec<usize> = (0..ce.pairs.len())
         .filter(|&k| active[k] || pair_force(x, &ce.pairs[k]) != Vector3::zeros())
         .collect();
+    let pieces: Vec<PairPieces> = carried
+        .iter()
+        .map(|&k| {
+            let rows = pair_row_count(ce, k);
+            pair_pieces(system, x, ce, k, rows, active[k], slipping[k])
+        })
+        .collect();
+    let (l, e, c, slots) = tip_rows(system, ce, lambda);
+    let tangent = Tangent::new(&ev.stiffness, &ev.kin, &ev.load_state);
+    let solved = if banded::banded(carried.len()) {
+        banded_solve(system, x, ce, &tangent, &carried, &pieces, (&l, &e, &c))?
+    } else {
+        None
+    };
+    let (dq, dl, df) = match solved {
+        Some(found) => found,
+        None => bordered_solve(
+            x,
+            ce,
+            system.model.dofs(),
+            &tangent,
+            &carried,
+            &pieces,
+            (&l, &e, &c),
+        )?,
+    };
+    let mut reaction = Vector6::zeros();
+    for (i, &slot) in slots.iter().enumerate() {
+        reaction[slot] = df[i];
+    }
+    // every force not solved for goes to zero (inactive pairs, and slots whose candidate
+    // is gone or implied)
+    let mut normal_forces: Vec<f64> = x.normal_forces.iter().map(|l| -l).collect();
+    // (none stored where none is solved for or held: a frictionless problem)
+    let mut friction_forces: Vec<Vector3<f64>> =
+        if x.friction_forces.is_empty() && ce.friction.is_empty() {
+            Vec::new()
+        } else {
+            (0..x.normal_forces.len()).map(|j| -x.friction(j)).collect()
+        };
+    let mut col = 0;
+    let mut count = 0;
+    for (i, &k) in carried.iter().enumerate() {
+        if pieces[i].n.ncols() == 0 {
+            continue;
+        }
+        count += 1;
+        let slot = ce.pairs[k].slot;
+        normal_forces[slot] = dl[col];
+        if let Some(f) = ce.friction_at(k) {
+            // the new λ_t = T(Tᵀλ_t + δλ_t), tangent at this normal
+            let now = x.friction(slot);
+            let lt = f.basis.transpose() * now + Vector2::new(dl[col + 1], dl[col + 2]);
+            friction_forces[slot] = f.basis * lt - now;
+        }
+        col += pieces[i].n.ncols();
+    }
+    Ok((
+        ContactState {
+            state: State {
+                q: dq,
+                reaction,
+                length: 0.0,
+                boundary: None,
+            },
+            normal_forces,
+            friction_forces,
+            anchors: Vec::new(),
+        },
+        count,
+    ))
+}
+
+/// The tip's rows (L, e, C).
+type TipBorder<'a> = (&'a DMatrix<f64>, &'a DVector<f64>, &'a DVector<f64>);
+
+/// (δθ, δλ of the active pairs in order, δF) by the bordered O(N) sweep.
+fn bordered_solve(
+    x: &ContactState,
+    ce: &ContactEval,
+    dofs: usize,
+    tangent: &Tangent,
+    carried: &[usize],
+    pieces: &[PairPieces],
+    (l, e, c): TipBorder,
+) -> Result<(DVector<f64>, DVector<f64>, DVector<f64>), SingularMatrix> {
+    let ev = &ce.ev;
+    let n = ev.tau.len();
     // each carried pair's rows of V (J_x, and w when it slides) and where they start
     let blocks: Vec<DMatrix<f64>> = carried
         .iter()
@@ -163,65 +357,41 @@ pub(super) fn step_with(
         })
         .collect();
     let rows: usize = blocks.iter().map(|b| b.nrows()).sum();
-    let (b, e, c, slots) = tip_rows(system, ce, lambda);
+    let b = DMatrix::from_fn(l.nrows(), n, |i, j| {
+        l.row(i).dot(&ev.kin.columns[j].transpose())
+    });
     let a = b.nrows();
     let mut v = DMatrix::zeros(rows, n);
     let mut d = DMatrix::zeros(rows, rows);
     let mut r = -&ev.tau;
+    let m: usize = pieces.iter().map(|p| p.n.ncols()).sum();
+    let mut nm = DMatrix::zeros(rows, m);
+    let mut firsts = Vec::with_capacity(carried.len());
+    let mut col = 0;
     for (i, &k) in carried.iter().enumerate() {
-        let p = &ce.pairs[k];
-        let lam = force(k);
         let block = &blocks[i];
-        if !active[k] {
-            r -= block.rows(0, 3).transpose() * pair_force(x, p);
+        let (pc, rc) = (&pieces[i], block.nrows());
+        if pc.n.ncols() == 0 {
+            r -= block.rows(0, 3).transpose() * pair_force(x, &ce.pairs[k]);
         }
-        v.rows_mut(starts[i], block.nrows()).copy_from(block);
-        // D = λH on J_x's rows; −λ/F_ss on w's row (∇²g = J_xᵀHJ_x − wwᵀ/F_ss)
-        // with friction, the tangential force keeps ⟂ n as n turns by H δx:
-        // δf_t = −n (H λ_t)ᵀ δx
-        let f_t = pair_force(x, p) - p.proximity.normal * lam;
-        d.view_mut((starts[i], starts[i]), (3, 3)).copy_from(
-            &(p.proximity.hessian * lam
-                - p.proximity.normal * (p.proximity.hessian * f_t).transpose()),
-        );
-        if let Some(fss) = p.sliding {
-            d[(starts[i] + 3, starts[i] + 3)] = -lam / fss;
-            // the tangential force's point sliding: ∂(J_xᵀ f_t)/∂θ ∋ −J_uᵀ f_t wᵀ/F_uu
-            if block.nrows() == 7 {
-                d.view_mut((starts[i] + 4, starts[i] + 3), (3, 1))
-                    .copy_from(&(f_t * (-1.0 / fss)));
-            }
-        }
+        v.rows_mut(starts[i], rc).copy_from(block);
+        d.view_mut((starts[i], starts[i]), (rc, rc))
+            .copy_from(&pc.d);
+        nm.view_mut((starts[i], col), (rc, pc.n.ncols()))
+            .copy_from(&pc.n);
+        firsts.push(col);
+        col += pc.n.ncols();
     }
     let mut rhs = DMatrix::zeros(n, 1 + rows + a);
     rhs.set_column(0, &r);
     rhs.columns_mut(1, rows).copy_from(&v.transpose());
     rhs.columns_mut(1 + rows, a).copy_from(&b.transpose());
-    let y = Tangent::new(&ev.stiffness, &ev.kin, &ev.load_state).solve(&rhs)?;
+    let y = tangent.solve(&rhs)?;
     let (y_r, y_v, y_b) = (
         y.column(0).into_owned(),
         y.columns(1, rows).into_owned(),
         y.columns(1 + rows, a).into_owned(),
     );
-    // (pair index in `carried`, pair, first force column) of the active pairs, and N
-    // (rows × columns): n for δλ_n, then T for δλ_t where the pair has friction
-    let mut act: Vec<(usize, usize, usize)> = Vec::new();
-    let mut m = 0;
-    for (i, &k) in carried.iter().enumerate() {
-        if active[k] {
-            act.push((i, k, m));
-            m += if ce.friction_at(k).is_some() { 3 } else { 1 };
-        }
-    }
-    let mut nm = DMatrix::zeros(rows, m);
-    for &(i, k, col) in &act {
-        nm.view_mut((starts[i], col), (3, 1))
-            .copy_from(&ce.pairs[k].proximity.normal);
-        if let Some(f) = ce.friction_at(k) {
-            nm.view_mut((starts[i], col + 1), (3, 2))
-                .copy_from(&f.basis);
-        }
-    }
     let (s_vv, s_vb, s_vr) = (&v * &y_v, &v * &y_b, &v * &y_r);
     let (s_bv, s_bb, s_br) = (&b * &y_v, &b * &y_b, &b * &y_r);
     let size = rows + m + a;
@@ -238,41 +408,16 @@ pub(super) fn step_with(
     mat.view_mut((f0, z0), (a, rows)).copy_from(&(&s_bv * &d));
     mat.view_mut((f0, l0), (a, m)).copy_from(&(&s_bv * &nm));
     mat.view_mut((f0, f0), (a, a))
-        .copy_from(&(&s_bb + DMatrix::from_diagonal(&c)));
-    rhs_small.rows_mut(f0, a).copy_from(&(-&e - &s_br));
-    // nᵀ z + ε δλ = −(g + ελ) on each active pair; with friction, on its two rows
-    // A_s Tᵀ z + A_t δλ_t + a_n δλ_n = −F_t (Tᵀ z = δs: the slip's linearisation)
-    for &(i, k, col) in &act {
-        let normal = ce.pairs[k].proximity.normal;
-        for j in 0..3 {
-            mat[(l0 + col, starts[i] + j)] = normal[j];
-        }
-        mat[(l0 + col, l0 + col)] = eps;
-        rhs_small[l0 + col] = -gap(k);
-        if let (Some(f), Some(d)) = (ce.friction_at(k), slipping[k]) {
-            // δλ_t − μ d δλ_n = μλ_n d − λ_t
-            let row = l0 + col + 1;
-            let lt: Vector2<f64> = f.basis.transpose() * x.friction(ce.pairs[k].slot);
-            mat.view_mut((row, row), (2, 2))
-                .copy_from(&nalgebra::Matrix2::identity());
-            mat.view_mut((row, l0 + col), (2, 1))
-                .copy_from(&(-d * f.mu));
-            rhs_small
-                .rows_mut(row, 2)
-                .copy_from(&(d * (f.mu * force(k)) - lt));
-        } else if let Some(f) = ce.friction_at(k) {
-            let a_z = f.law.a_s * f.basis.transpose();
-            let row = l0 + col + 1;
-            mat.view_mut((row, starts[i]), (2, 3)).copy_from(&a_z);
-            // a sliding contact: δs ∋ Tᵀ(x_u − a_u) δu*, δu* = −w δθ/F_uu (z's w row)
-            if let Some(fss) = ce.pairs[k].sliding {
-                let c = a_z * f.slide * (-1.0 / fss);
-                mat.view_mut((row, starts[i] + 3), (2, 1)).copy_from(&c);
-            }
-            mat.view_mut((row, row), (2, 2)).copy_from(&f.law.a_t);
-            mat.view_mut((row, l0 + col), (2, 1)).copy_from(&f.law.a_n);
-            rhs_small.rows_mut(row, 2).copy_from(&(-f.law.residual));
-        }
+        .copy_from(&(&s_bb + DMatrix::from_diagonal(c)));
+    rhs_small.rows_mut(f0, a).copy_from(&(-e - &s_br));
+    // the pairs' own contact rows A_z z + A_λ δλ = c
+    for (i, pc) in pieces.iter().enumerate() {
+        let (mi, rc) = (pc.n.ncols(), pc.d.nrows());
+        mat.view_mut((l0 + firsts[i], starts[i]), (mi, rc))
+            .copy_from(&pc.row_z);
+        mat.view_mut((l0 + firsts[i], l0 + firsts[i]), (mi, mi))
+            .copy_from(&pc.row_l);
+        rhs_small.rows_mut(l0 + firsts[i], mi).copy_from(&pc.rhs);
     }
     let sol = if size == 0 {
         DVector::zeros(0)
@@ -283,42 +428,70 @@ pub(super) fn step_with(
     };
     let (z, dl, df) = (sol.rows(z0, rows), sol.rows(l0, m), sol.rows(f0, a));
     let dq = &y_r + &y_v * (&d * z + &nm * dl) + &y_b * df;
-    let mut reaction = Vector6::zeros();
-    for (i, &slot) in slots.iter().enumerate() {
-        reaction[slot] = df[i];
-    }
-    // every force not solved for goes to zero (inactive pairs, and slots whose candidate
-    // is gone or implied)
-    let mut normal_forces: Vec<f64> = x.normal_forces.iter().map(|l| -l).collect();
-    // (none stored where none is solved for or held: a frictionless problem)
-    let mut friction_forces: Vec<Vector3<f64>> =
-        if x.friction_forces.is_empty() && ce.friction.is_empty() {
-            Vec::new()
-        } else {
-            (0..x.normal_forces.len()).map(|j| -x.friction(j)).collect()
+    Ok((dq, dl.into_owned(), df.into_owned()))
+}
+
+/// The same step by the block-tridiagonal system over the elements (`system::kkt`), in
+/// O(N) whatever the number of pairs; `None` where a pair's rows are not local.
+fn banded_solve(
+    system: &System,
+    x: &ContactState,
+    ce: &ContactEval,
+    tangent: &Tangent,
+    carried: &[usize],
+    pieces: &[PairPieces],
+    (l, e, c): TipBorder,
+) -> Result<Option<(DVector<f64>, DVector<f64>, DVector<f64>)>, SingularMatrix> {
+    let ev = &ce.ev;
+    let dofs = system.model.dofs();
+    let mut points = Vec::with_capacity(carried.len());
+    let mut inactive = Vec::new();
+    for (i, &k) in carried.iter().enumerate() {
+        let Some((q, twist, local)) =
+            banded::local_rows(&ev.kin, &ce.pairs[k], dofs, ce.friction_at(k).is_some())
+        else {
+            return Ok(None);
         };
-    for &(_, k, col) in &act {
-        let slot = ce.pairs[k].slot;
-        normal_forces[slot] = dl[col];
-        if let Some(f) = ce.friction_at(k) {
-            // the new λ_t = T(Tᵀλ_t + δλ_t), tangent at this normal
-            let now = x.friction(slot);
-            let lt = f.basis.transpose() * now + Vector2::new(dl[col + 1], dl[col + 2]);
-            friction_forces[slot] = f.basis * lt - now;
+        let pc = &pieces[i];
+        if pc.n.ncols() == 0 {
+            inactive.push((i, pair_force(x, &ce.pairs[k])));
         }
+        points.push(PointRows {
+            element: q,
+            twist,
+            local,
+            curvature: pc.d.clone(),
+            forces: pc.n.clone(),
+            row_z: pc.row_z.clone(),
+            row_force: pc.row_l.clone(),
+            rhs: pc.rhs.clone(),
+        });
     }
-    Ok((
-        ContactState {
-            state: State {
-                q: dq,
-                reaction,
-                length: 0.0,
-                boundary: None,
-            },
-            normal_forces,
-            friction_forces,
-            anchors: Vec::new(),
-        },
-        act.len(),
-    ))
+    let loads: Vec<_> = inactive
+        .iter()
+        .map(|&(i, f)| (points[i].element, &points[i].twist, &points[i].local, f))
+        .collect();
+    let r = -&ev.tau - point_torques(&ev.kin, dofs, &loads);
+    let tip = TipRows {
+        map: l.clone(),
+        spring: c.clone(),
+        residual: e.clone(),
+    };
+    let step = solve_point_step(
+        tangent,
+        &ev.kin,
+        dofs,
+        system.model.is_planar(),
+        &r,
+        &points,
+        &tip,
+    )?;
+    let m: usize = pieces.iter().map(|p| p.n.ncols()).sum();
+    let mut dl = DVector::zeros(m);
+    let mut col = 0;
+    for f in &step.forces {
+        dl.rows_mut(col, f.len()).copy_from(f);
+        col += f.len();
+    }
+    Ok(Some((step.dq, dl, step.reaction)))
 }

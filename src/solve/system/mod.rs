@@ -12,11 +12,13 @@
 //! Each step eliminates δθ with Y = K⁻¹\[Jᵀ … τ\] (one O(N) solve with a few right-hand sides)
 //! and solves a 3×3, 6×6 or 7×7 system for the reaction and length.
 
+mod block_lu;
 mod body;
 mod definition;
 mod equivalent;
 mod eval;
 mod kfactor;
+pub(crate) mod kkt;
 mod predictor;
 mod step;
 

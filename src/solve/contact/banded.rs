@@ -1,0 +1,114 @@
+//! The contact step's rows in the local form of `system::kkt`: each pair's rows V_c as
+//! M_c s_q + V_c,q δθ_q (the twist of element q's proximal end and element q's own joints),
+//! and which linear algebra a step takes.
+//!
+//! A pair's rows (`pairs::pair_rows`) are Σᵢ aᵢᵀ Λ(xᵢ) ξ′_j over its material points xᵢ and
+//! the joints j proximal to each (aᵢ = wᵢ for J_x, w_{u,i} for J_u, and the w row
+//! (H x_u)ᵀ J_x + nᵀ J_u): the points of one pair lie in elements q and q + 1 of the
+//! proximal count, so every joint before element q moves them all rigidly and
+//! M_c = Σᵢ aᵢᵀ Λ(xᵢ).
+
+use std::cell::Cell;
+
+use nalgebra::{DMatrix, Matrix3x6, Vector3};
+
+use super::super::loads::point_velocity_map;
+use super::pairs::Pair;
+use crate::rod::chain::Kinematics;
+
+/// Which linear algebra the contact step takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ContactLinearSolver {
+    /// The banded step where it is cheaper (many pairs carrying a force), the bordered
+    /// O(N) sweep otherwise.
+    Auto,
+    /// Always the bordered sweep (K⁻¹ on 1 + 3|S| + a right-hand sides and a dense system
+    /// of the pairs): O(N·|S| + |S|³).
+    Bordered,
+    /// Always the block-tridiagonal system over the elements: O(N), whatever |S|.
+    Banded,
+}
+
+thread_local! {
+    static CHOICE: Cell<ContactLinearSolver> = const { Cell::new(ContactLinearSolver::Auto) };
+}
+
+/// Sets this thread's choice for the contact step (benches and tests compare the two; a
+/// solve otherwise takes [`ContactLinearSolver::Auto`]).
+pub fn set_contact_linear_solver(choice: ContactLinearSolver) {
+    CHOICE.with(|c| c.set(choice));
+}
+
+/// Pairs carried from which the banded step is taken under `Auto`: the bordered step costs
+/// ~(1 + 3|S|) sweeps of O(N) and an O((4|S|)³) dense solve, the banded one ~3 block LU
+/// products of (10–19 + 4|S|/n per element)³ per element; measured by
+/// `cargo bench --bench contact_floor` (docs/solver.md §5.6).
+const BANDED_FROM: usize = 6;
+
+/// Whether a step with `carried` pairs takes the banded system.
+pub(super) fn banded(carried: usize) -> bool {
+    match CHOICE.with(Cell::get) {
+        ContactLinearSolver::Auto => carried >= BANDED_FROM,
+        ContactLinearSolver::Bordered => false,
+        ContactLinearSolver::Banded => true,
+    }
+}
+
+/// The pair's (q, M_c, V_c,q): rows as `pairs::pair_rows` (3, 4 or 7), M_c rows × 6 and
+/// V_c,q rows × dofs; `None` where its points span more than two elements' proximal counts
+/// (not a pair of this code: the caller then takes the bordered step).
+pub(super) fn local_rows(
+    kin: &Kinematics,
+    pair: &Pair,
+    dofs: usize,
+    slide_rows: bool,
+) -> Option<(usize, DMatrix<f64>, DMatrix<f64>)> {
+    let rows = match (pair.sliding.is_some(), slide_rows) {
+        (false, _) => 3,
+        (true, false) => 4,
+        (true, true) => 7,
+    };
+    let points = || pair.points.iter().flatten();
+    let most = points().map(|w| w.proximal).max()?;
+    let least = points().map(|w| w.proximal).min()?;
+    if most > least + 1 {
+        return None;
+    }
+    let q = most.saturating_sub(1);
+    let first = q * dofs;
+    let (mut m_x, mut m_u) = (Matrix3x6::<f64>::zeros(), Matrix3x6::<f64>::zeros());
+    let (mut l_x, mut l_u) = (DMatrix::zeros(3, dofs), DMatrix::zeros(3, dofs));
+    let mut xu = Vector3::zeros();
+    for wp in points() {
+        let lam: Matrix3x6<f64> = point_velocity_map(&wp.point);
+        xu += wp.point * wp.weight_u;
+        m_x += lam * wp.weight;
+        m_u += lam * wp.weight_u;
+        for c in first..(wp.proximal * dofs).min(first + dofs) {
+            let v = lam * kin.columns[c];
+            let mut col = l_x.column_mut(c - first);
+            col += v * wp.weight;
+            let mut col_u = l_u.column_mut(c - first);
+            col_u += v * wp.weight_u;
+        }
+    }
+    let mut twist = DMatrix::zeros(rows, 6);
+    let mut local = DMatrix::zeros(rows, dofs);
+    twist.rows_mut(0, 3).copy_from(&m_x);
+    local.rows_mut(0, 3).copy_from(&l_x);
+    if rows >= 4 {
+        let hxu = pair.proximity.hessian * xu;
+        let n = pair.proximity.normal;
+        twist
+            .row_mut(3)
+            .copy_from(&(hxu.transpose() * m_x + n.transpose() * m_u));
+        local
+            .row_mut(3)
+            .copy_from(&(hxu.transpose() * &l_x + n.transpose() * &l_u));
+    }
+    if rows == 7 {
+        twist.rows_mut(4, 3).copy_from(&m_u);
+        local.rows_mut(4, 3).copy_from(&l_u);
+    }
+    Some((q, twist, local))
+}
