@@ -1,0 +1,148 @@
+//! A heavy rod settling on a floor (contacts ≈ n/2): the contact solve's cost against n,
+//! with the step's linear system solved by the banded system over the elements
+//! (`system::kkt`, O(N) whatever the contacts) and by the bordered sweep
+//! (O(N·|S| + |S|³), `docs/contact.md` §3).
+//!
+//! The rod (planar, aluminium, r = 5 mm, L = 1 m, q = 50 N/m) is clamped level at the
+//! origin along +z with its weight along +x, over a floor whose distance h below the
+//! clamp is what the small-deflection heavy beam lifting off a floor needs for a lifted
+//! length a = L/2: h = qa⁴/(72EI) (`tests/contact_floor.rs`). Each measurement is one
+//! `solve_with_obstacles` warm-started from the equilibrium at 80 % of the weight (the
+//! touch-down ~6 % of L farther out, so the active set changes on the way).
+//! `cargo bench --bench contact_floor` measures, then prints the table from this run's
+//! medians and t(800)/t(50).
+
+#[path = "support/medians.rs"]
+mod medians;
+
+use std::time::Duration;
+
+use criterion::{black_box, BenchmarkId, Criterion};
+use nalgebra::Vector3;
+use rodchain::contact::{Environment, Obstacle};
+use rodchain::math::Wrench;
+use rodchain::rod::{ElementModel, Material, Rod, Section};
+use rodchain::solve::oracle::{set_contact_linear_solver, ContactLinearSolver};
+use rodchain::solve::{
+    solve_with_obstacles, ContactState, LoadFrame, Problem, SolveParams, TipCondition,
+};
+
+const SIZES: [usize; 5] = [50, 100, 200, 400, 800];
+/// The bordered path is timed up to this n (at 800 one solve takes seconds).
+const BORDERED_UP_TO: usize = 400;
+const RADIUS: f64 = 0.005;
+/// q \[N/m\] and the lifted length a \[m\] of the linear theory.
+const WEIGHT: f64 = 50.0;
+const LIFTED: f64 = 0.5;
+
+fn setup(n: usize, weight_fraction: f64) -> (Problem, Environment) {
+    let rod = Rod {
+        length: 1.0,
+        section: Section::circle(RADIUS),
+        material: Material {
+            youngs_modulus: 70e9,
+            shear_modulus: 26e9,
+            density: 2700.0,
+        },
+    };
+    let tip = TipCondition::Load {
+        wrench: Wrench::new(Vector3::zeros(), Vector3::zeros()),
+        frame: LoadFrame::World,
+    };
+    let mut problem = Problem::new(rod, ElementModel::Planar, n, tip);
+    let g = WEIGHT / (rod.material.density * rod.section.area);
+    problem.gravity = Vector3::new(g * weight_fraction, 0.0, 0.0);
+    let ei = rod.material.youngs_modulus * rod.section.iyy;
+    let h = WEIGHT * LIFTED.powi(4) / (72.0 * ei);
+    let floor = Obstacle::Plane {
+        point: Vector3::new(h + RADIUS, 0.0, 0.0),
+        normal: Vector3::new(-1.0, 0.0, 0.0),
+    };
+    (problem, Environment::frictionless(vec![floor], RADIUS))
+}
+
+/// The warm start, and the iterations and contacts of the full solve from it.
+fn warm(n: usize) -> (Problem, Environment, ContactState, usize, usize) {
+    let params = SolveParams::default();
+    set_contact_linear_solver(ContactLinearSolver::Auto);
+    let (lighter, env) = setup(n, 0.8);
+    let start = solve_with_obstacles(&lighter, &env, &params, None)
+        .expect("the lighter rod rests on the floor")
+        .state;
+    let (problem, env) = setup(n, 1.0);
+    let full = solve_with_obstacles(&problem, &env, &params, Some(&start))
+        .expect("the rod rests on the floor");
+    (
+        problem,
+        env,
+        start,
+        full.solution.report.iterations.max(1),
+        full.contacts.len(),
+    )
+}
+
+type Done = Vec<(usize, usize, usize)>;
+
+fn bench(c: &mut Criterion) -> Done {
+    let params = SolveParams::default();
+    let mut done = Vec::new();
+    let mut group = c.benchmark_group("contact_floor");
+    group.sample_size(10);
+    group.measurement_time(Duration::from_secs(2));
+    for n in SIZES {
+        let (problem, env, start, iterations, contacts) = warm(n);
+        for (name, choice) in [
+            ("banded", ContactLinearSolver::Banded),
+            ("bordered", ContactLinearSolver::Bordered),
+        ] {
+            if choice == ContactLinearSolver::Bordered && n > BORDERED_UP_TO {
+                continue;
+            }
+            set_contact_linear_solver(choice);
+            group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
+                b.iter(|| solve_with_obstacles(black_box(&problem), &env, &params, Some(&start)))
+            });
+        }
+        set_contact_linear_solver(ContactLinearSolver::Auto);
+        done.push((n, iterations, contacts));
+    }
+    group.finish();
+    done
+}
+
+fn print_table(medians: &std::collections::BTreeMap<String, f64>, done: &Done) {
+    println!();
+    println!("| n | contacts | iterations | banded solve | bordered solve | bordered / banded |");
+    println!("|---:|---:|---:|---:|---:|---:|");
+    let time = |name: &str, n: usize| medians.get(&format!("contact_floor/{name}/{n}")).copied();
+    for &(n, iterations, contacts) in done {
+        let (Some(banded), bordered) = (time("banded", n), time("bordered", n)) else {
+            continue;
+        };
+        let (old, ratio) = match bordered {
+            Some(t) => (medians::format_seconds(t), format!("{:.1}", t / banded)),
+            None => ("not run".to_string(), "—".to_string()),
+        };
+        println!(
+            "| {n} | {contacts} | {iterations} | {} | {old} | {ratio} |",
+            medians::format_seconds(banded)
+        );
+    }
+    let (n0, n1) = (SIZES[0], SIZES[SIZES.len() - 1]);
+    if let (Some(a), Some(b)) = (time("banded", n0), time("banded", n1)) {
+        println!();
+        println!(
+            "banded: t(n = {n1})/t(n = {n0}) = {:.1} for a {}× longer chain",
+            b / a,
+            n1 / n0
+        );
+    }
+}
+
+fn main() {
+    let run = medians::Run::start();
+    let mut c = run.criterion();
+    let done = bench(&mut c);
+    c.final_summary();
+    print_table(&run.medians(), &done);
+}
