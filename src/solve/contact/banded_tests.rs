@@ -145,7 +145,7 @@ fn the_banded_step_is_the_bordered_step() {
     for model in models {
         for tip in tips() {
             for friction in [0.0, 0.3] {
-                let sys = system(model, tip.clone());
+                let sys = system(model, tip);
                 let env = environment(friction);
                 let x = state(&sys, 3, friction > 0.0);
                 let ce = evaluate(&sys, &env, &x, 1.0);

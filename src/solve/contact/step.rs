@@ -331,6 +331,9 @@ pub(super) fn step_with(
 /// The tip's rows (L, e, C).
 type TipBorder<'a> = (&'a DMatrix<f64>, &'a DVector<f64>, &'a DVector<f64>);
 
+/// (δθ, δλ of the active pairs in order, δF).
+type Solved = (DVector<f64>, DVector<f64>, DVector<f64>);
+
 /// (δθ, δλ of the active pairs in order, δF) by the bordered O(N) sweep.
 fn bordered_solve(
     x: &ContactState,
@@ -340,7 +343,7 @@ fn bordered_solve(
     carried: &[usize],
     pieces: &[PairPieces],
     (l, e, c): TipBorder,
-) -> Result<(DVector<f64>, DVector<f64>, DVector<f64>), SingularMatrix> {
+) -> Result<Solved, SingularMatrix> {
     let ev = &ce.ev;
     let n = ev.tau.len();
     // each carried pair's rows of V (J_x, and w when it slides) and where they start
@@ -441,7 +444,7 @@ fn banded_solve(
     carried: &[usize],
     pieces: &[PairPieces],
     (l, e, c): TipBorder,
-) -> Result<Option<(DVector<f64>, DVector<f64>, DVector<f64>)>, SingularMatrix> {
+) -> Result<Option<Solved>, SingularMatrix> {
     let ev = &ce.ev;
     let dofs = system.model.dofs();
     let mut points = Vec::with_capacity(carried.len());

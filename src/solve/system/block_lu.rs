@@ -1,5 +1,4 @@
-//! Block-tridiagonal LU with blocks of any size, each pivot block factored with full
-//! pivoting (the linear algebra of [`super::kkt`]).
+//! Block-tridiagonal LU with blocks of any size (the linear algebra of [`super::kkt`]).
 //!
 //! For the block rows A_b x_b + B_b x_{b+1} + C_{b−1} x_{b−1} = f_b (A_b on the diagonal,
 //! B_b above it, C_b below it: row block b + 1, column block b) the elimination from the
@@ -14,24 +13,36 @@
 //! (Golub and Van Loan, *Matrix Computations*, 4th ed., §4.5.1, block tridiagonal systems):
 //! O(Σ_b m_b³) for blocks of size m_b, with no fill outside the three block diagonals. The
 //! pivot U_b is the Schur complement of the leading blocks 0 … b − 1, so it is invertible
-//! wherever the leading principal block systems are; full pivoting inside each block keeps
-//! a pivot block whose scale is uneven (a contact row's compliance ε beside unit rows)
-//! accurate.
+//! wherever the leading principal block systems are; each pivot block is factored with
+//! partial pivoting.
 
-use nalgebra::{DMatrix, DVector, Dyn, FullPivLU};
+use nalgebra::{DMatrix, DVector, Dyn, LU};
 
-/// A factored block-tridiagonal matrix.
+/// A factored block-tridiagonal matrix. The couplings are kept in the form their rows
+/// allow: B_b = E_p B̃_b and C_b = E_q C̃_b with E the unit columns of their non-zero rows,
+/// so that G_b = (U_b⁻¹ E_p) B̃_b takes p solves instead of one per column of B_b and the
+/// update C_b G_b = E_q (C̃_b U_b⁻¹ E_p) B̃_b touches only q rows of A_{b+1} (in the system
+/// of `kkt` p is the suffix recurrences' rows and q the prefix's: 6–15 of a block of 10–40).
 pub(crate) struct BlockLu {
-    pivots: Vec<FullPivLU<f64, Dyn, Dyn>>,
-    /// G_b = U_b⁻¹ B_b.
+    pivots: Vec<LU<f64, Dyn, Dyn>>,
+    /// U_b⁻¹ E_p.
     gains: Vec<DMatrix<f64>>,
-    /// C_b (row block b + 1, column block b).
-    lower: Vec<DMatrix<f64>>,
+    /// B̃_b.
+    upper: Vec<DMatrix<f64>>,
+    /// q's rows and C̃_b.
+    lower: Vec<(Vec<usize>, DMatrix<f64>)>,
 }
 
 /// The pivot block that could not be inverted.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct SingularPivot(pub usize);
+
+/// The indices of the rows of `m` with a non-zero entry.
+fn rows_used(m: &DMatrix<f64>) -> Vec<usize> {
+    (0..m.nrows())
+        .filter(|&i| m.row(i).iter().any(|v| *v != 0.0))
+        .collect()
+}
 
 impl BlockLu {
     /// Factors the matrix with diagonal blocks `diagonal`, upper blocks `upper` (block row
@@ -39,35 +50,49 @@ impl BlockLu {
     pub(crate) fn factor(
         diagonal: Vec<DMatrix<f64>>,
         upper: &[DMatrix<f64>],
-        lower: Vec<DMatrix<f64>>,
+        lower: &[DMatrix<f64>],
     ) -> Result<Self, SingularPivot> {
         let count = diagonal.len();
-        let mut pivots = Vec::with_capacity(count);
-        let mut gains = Vec::with_capacity(count.saturating_sub(1));
-        let mut carry: Option<DMatrix<f64>> = None;
+        let mut out = Self {
+            pivots: Vec::with_capacity(count),
+            gains: Vec::with_capacity(count),
+            upper: Vec::with_capacity(count),
+            lower: Vec::with_capacity(count),
+        };
+        let mut carry: Option<(Vec<usize>, DMatrix<f64>)> = None;
         for (b, mut a) in diagonal.into_iter().enumerate() {
-            if let Some(cg) = carry.take() {
-                a -= cg;
+            if let Some((rows, update)) = carry.take() {
+                for (i, &r) in rows.iter().enumerate() {
+                    let mut row = a.row_mut(r);
+                    row -= update.row(i);
+                }
             }
-            let lu = a.full_piv_lu();
+            let size = a.nrows();
+            let lu = a.lu();
             if !lu.is_invertible() {
                 return Err(SingularPivot(b));
             }
             if b + 1 < count {
-                let g = lu.solve(&upper[b]).ok_or(SingularPivot(b))?;
-                if g.iter().any(|v| !v.is_finite()) {
+                let p = rows_used(&upper[b]);
+                let bt = upper[b].select_rows(p.iter());
+                let mut unit = DMatrix::zeros(size, p.len());
+                for (j, &r) in p.iter().enumerate() {
+                    unit[(r, j)] = 1.0;
+                }
+                let w = lu.solve(&unit).ok_or(SingularPivot(b))?;
+                if w.iter().any(|v| !v.is_finite()) {
                     return Err(SingularPivot(b));
                 }
-                carry = Some(&lower[b] * &g);
-                gains.push(g);
+                let q = rows_used(&lower[b]);
+                let ct = lower[b].select_rows(q.iter());
+                carry = Some((q.clone(), (&ct * &w) * &bt));
+                out.gains.push(w);
+                out.upper.push(bt);
+                out.lower.push((q, ct));
             }
-            pivots.push(lu);
+            out.pivots.push(lu);
         }
-        Ok(Self {
-            pivots,
-            gains,
-            lower,
-        })
+        Ok(out)
     }
 
     /// x with the factored matrix times x = f (one vector per block).
@@ -78,13 +103,16 @@ impl BlockLu {
         let count = self.pivots.len();
         for b in 0..count {
             if b > 0 {
-                let c = &self.lower[b - 1] * &f[b - 1];
-                f[b] -= c;
+                let (rows, ct) = &self.lower[b - 1];
+                let c = ct * &f[b - 1];
+                for (i, &r) in rows.iter().enumerate() {
+                    f[b][r] -= c[i];
+                }
             }
             f[b] = self.pivots[b].solve(&f[b]).ok_or(SingularPivot(b))?;
         }
         for b in (0..count.saturating_sub(1)).rev() {
-            let next = &self.gains[b] * &f[b + 1];
+            let next = &self.gains[b] * (&self.upper[b] * &f[b + 1]);
             f[b] -= next;
         }
         if f.iter().any(|x| x.iter().any(|v| !v.is_finite())) {
@@ -142,7 +170,7 @@ mod tests {
         }
         let rhs = DVector::from_fn(total, |_, _| next());
         let expected = dense.lu().solve(&rhs).unwrap();
-        let lu = BlockLu::factor(diagonal, &upper, lower).unwrap();
+        let lu = BlockLu::factor(diagonal, &upper, &lower).unwrap();
         let parts = sizes
             .iter()
             .zip(&starts)

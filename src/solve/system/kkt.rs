@@ -1,6 +1,6 @@
 //! The joint-coordinate Newton step with point rows (contacts) and a held tip's rows as one
 //! block-tridiagonal system over the elements, augmented with the node twists and the
-//! internal wrenches \[design §11; docs/solver.md §5.6\].
+//! internal wrenches \[design §11; docs/solver.md §5.3.1\].
 //!
 //! The step of a problem with rows on material points solves
 //!
@@ -261,7 +261,7 @@ pub(crate) fn solve_point_step(
     last.view_mut((k, k), (a, a))
         .copy_from(&DMatrix::from_diagonal(&tip.spring));
     rhs[elements].rows_mut(k, a).copy_from(&(-&tip.residual));
-    let lu = BlockLu::factor(diag, &upper, lower).map_err(|p| SingularMatrix::Block(p.0))?;
+    let lu = BlockLu::factor(diag, &upper, &lower).map_err(|p| SingularMatrix::Block(p.0))?;
     let x = lu.solve(rhs).map_err(|p| SingularMatrix::Block(p.0))?;
     let mut dq = DVector::zeros(tangent.size);
     for (e, xe) in x.iter().take(elements).enumerate() {
@@ -281,13 +281,17 @@ pub(crate) fn solve_point_step(
     })
 }
 
+/// A force f at a point: (q, M_c, V_c,q, f).
+pub(crate) type PointForce<'a> = (
+    usize,
+    &'a DMatrix<f64>,
+    &'a DMatrix<f64>,
+    nalgebra::Vector3<f64>,
+);
+
 /// Σ_c V_cᵀ f_c (the joint torques of forces f_c at points given by their element, twist
 /// map M_c and own columns V_c,q, rows 0–2 of each), in O(N + points) by the suffix wrench.
-pub(crate) fn point_torques(
-    kin: &Kinematics,
-    dofs: usize,
-    forces: &[(usize, &DMatrix<f64>, &DMatrix<f64>, nalgebra::Vector3<f64>)],
-) -> DVector<f64> {
+pub(crate) fn point_torques(kin: &Kinematics, dofs: usize, forces: &[PointForce]) -> DVector<f64> {
     let n = kin.columns.len();
     let elements = n / dofs;
     let mut at = vec![nalgebra::Vector6::zeros(); elements + 1];
