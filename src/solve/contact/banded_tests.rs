@@ -195,3 +195,59 @@ fn the_banded_step_is_the_bordered_step() {
     }
     assert!(compared >= 20, "only {compared} steps had active pairs");
 }
+
+#[test]
+fn the_banded_matrix_matches_central_differences_of_the_residual() {
+    // Every pair carrying its force and none active: the banded step solves
+    // (∂τ̃/∂θ) δθ = −τ̃ − Σ_c V_cᵀ f_c (the forces dropping, δλ = −λ), ∂τ̃/∂θ at fixed
+    // forces. With central differences of τ̃ (h = 1e-6: truncation h²|τ'''| ~ 1e-10 and
+    // rounding ε|τ|/h ~ 1e-9 of the largest entry, as in the contact tests), the banded
+    // step's δθ must satisfy the differenced system to those 1e-9 of the largest entry
+    // times the step, and so a relative 1e-5 of the right-hand side (a wrong term of the
+    // banded matrix leaves a residual of the order of r itself).
+    for model in [
+        ElementModel::Planar,
+        ElementModel::ThinExtensible,
+        ElementModel::Full,
+    ] {
+        let sys = system(model, tips().remove(0));
+        let env = environment(0.0);
+        let x = evaluate(&sys, &env, &state(&sys, 3, false), 1.0).state;
+        let ce = evaluate(&sys, &env, &x, 1.0);
+        let dofs = sys.model.dofs();
+        let n = ce.ev.tau.len();
+        let active = vec![false; ce.pairs.len()];
+        let slipping = vec![None; ce.pairs.len()];
+        set_contact_linear_solver(ContactLinearSolver::Banded);
+        let step = step_with(&sys, &x, &ce, 1.0, &active, &slipping);
+        set_contact_linear_solver(ContactLinearSolver::Auto);
+        let dq = step.expect("banded step").0.state.q;
+        let mut r = -&ce.ev.tau;
+        let mut carried = 0;
+        for pair in &ce.pairs {
+            let f = super::eval::pair_force(&x, pair);
+            if f != Vector3::zeros() {
+                r -= pair_rows(&ce.ev.kin, pair, dofs, false)
+                    .rows(0, 3)
+                    .transpose()
+                    * f;
+                carried += 1;
+            }
+        }
+        assert!(carried >= 5, "{model}: only {carried} pairs carry a force");
+        let h = 1e-6;
+        let mut fd = nalgebra::DMatrix::zeros(n, n);
+        for c in 0..n {
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp.state.q[c] += h;
+            xm.state.q[c] -= h;
+            let tp = evaluate(&sys, &env, &xp, 1.0).ev.tau;
+            let tm = evaluate(&sys, &env, &xm, 1.0).ev.tau;
+            fd.set_column(c, &((tp - tm) / (2.0 * h)));
+        }
+        let residual = (&fd * &dq - &r).amax();
+        let bound = 1e-5 * r.amax();
+        println!("{model}: |∂τ̃/∂θ δθ − r| = {residual:.1e} (bound {bound:.1e})");
+        assert!(residual <= bound, "{model}: {residual:.1e} > {bound:.1e}");
+    }
+}
