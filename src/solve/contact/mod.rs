@@ -25,6 +25,9 @@
 //! that carry a force and the held tip, and an unstable equilibrium starts the search for
 //! the stable branch among the obstacles (`stable`).
 
+mod banded;
+#[cfg(test)]
+mod banded_tests;
 mod eval;
 mod friction;
 mod inside;
@@ -37,6 +40,8 @@ mod step;
 mod tests;
 mod touch;
 
+#[doc(hidden)]
+pub use banded::{set_contact_linear_solver, ContactLinearSolver};
 pub use eval::ContactState;
 
 use eval::pair_force;

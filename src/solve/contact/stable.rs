@@ -53,7 +53,9 @@ pub(super) fn lagrangian_hessian(
     let mut h = Tangent::new(&ev.stiffness, &ev.kin, &ev.load_state).to_dense();
     let n = h.nrows();
     let dofs = system.model.dofs();
-    let (b, _, _, _) = tip_rows(system, ce, 1.0);
+    // the tip rows on the tip twist, L; on the joints, B = L J
+    let (l, _, _, _) = tip_rows(system, ce, 1.0);
+    let b = l * DMatrix::from_fn(6, n, |r, c| ev.kin.columns[c][r]);
     let mut rows: Vec<DVector<f64>> = (0..b.nrows()).map(|i| b.row(i).transpose()).collect();
     for (k, p) in ce.pairs.iter().enumerate() {
         let lam = ce.state.normal_forces[p.slot];
