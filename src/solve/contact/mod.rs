@@ -224,7 +224,10 @@ fn follow(
                     )
                 });
                 let tries = bracket.as_ref().map_or(TOUCH_TRIES, |b| b.tries);
-                if !new.is_empty() && tries > 0 && target - lambda > 1e-9 {
+                // finding first touches may spend half the budget: past that, a step is
+                // taken as it comes (its new contacts anchored at its start)
+                let affordable = 2 * budget.used < budget.limit;
+                if !new.is_empty() && tries > 0 && affordable && target - lambda > 1e-9 {
                     // cut back: the first touch lies in (λ, target)
                     let gap = x_eval.as_ref().and_then(|ce| touch::gap_near(ce, &new, m));
                     let before = match &bracket {
@@ -256,11 +259,16 @@ fn follow(
                     let now = x_eval
                         .as_ref()
                         .and_then(|ce| touch::gap_near(ce, &b.cells, m));
-                    if now.is_some_and(|g| g > touching) || (now.is_none() && b.hi - lambda > 1e-6)
+                    let far = now.is_some_and(|g| g > touching)
+                        || (now.is_none() && b.hi - lambda > 1e-6);
+                    // every try counts, taken or not: a gap that does not close as λ → hi
+                    // (the touch made elsewhere than where it is watched) ends the bracket
+                    if far && b.tries > 0 && 2 * budget.used < budget.limit && b.hi - lambda > 1e-9
                     {
                         bracket = Some(touch::Bracket {
                             before: b.gap.map(|g| (previous, g)),
                             gap: now,
+                            tries: b.tries - 1,
                             ..b
                         });
                     }
@@ -278,7 +286,11 @@ fn follow(
                     if out_of_budget || b.hi - lambda < 1e-9 {
                         break;
                     }
-                    continue;
+                    if b.tries > 0 {
+                        b.tries -= 1;
+                        continue;
+                    }
+                    bracket = None;
                 }
                 step *= 0.5;
                 if out_of_budget || step < 1e-4 {
