@@ -84,10 +84,10 @@ pub enum UrdfError {
         source: LinkError,
     },
     /// The world's time step is larger than the coupling settles a body that rods alone
-    /// hold at: its slowest mode on its rods, ω = √(Σ 3EI/L³ / m), needs ω·dt ≤ 2
-    /// (`docs/coupling.md`, "Joint limits, sleep and large steps"). The robot has been
+    /// hold at: its slowest mode on its rods, ω = √(Σ 3EI/L³ / m), needs ω·dt ≤ 2, or
+    /// dt ≤ 1/60 s (`docs/coupling.md`, "Joint limits, sleep and large steps"). The robot has been
     /// inserted (as after [`UrdfError::Rod`]); load it into a world with `dt ≤ largest`.
-    #[error("{file}: the time step dt = {dt:.4} s is too large for link `{link}`, which rods alone hold: its slowest mode on them, ω = √(Σ 3EI/L³ / m) = {omega:.1} rad/s, needs ω·dt ≤ 2 to settle on its statics; the largest dt that would work is {largest:.4} s")]
+    #[error("{file}: the time step dt = {dt:.4} s is too large for link `{link}`, which rods alone hold: its slowest mode on them, ω = √(Σ 3EI/L³ / m) = {omega:.1} rad/s, needs ω·dt ≤ 2 (or dt ≤ 1/60 s) to settle on its statics; the largest dt that would work is {largest:.4} s")]
     TimeStep {
         /// Where the text came from.
         file: String,
@@ -97,7 +97,7 @@ pub enum UrdfError {
         dt: f64,
         /// ω \[rad/s\].
         omega: f64,
-        /// The largest dt that would work, 2/ω \[s\].
+        /// The largest dt that would work, max(2/ω, 1/60 s) \[s\].
         largest: f64,
     },
     /// A joint of a loaded scene cannot do what was asked (it does not exist, or has no

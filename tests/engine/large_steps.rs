@@ -7,7 +7,7 @@ use std::path::Path;
 
 use rapier3d::prelude::{PhysicsWorld, RigidBodyActivation, Vector};
 use rodchain::rapier::Rods;
-use rodchain::urdf::{load, UrdfLoadOptions, UrdfScene};
+use rodchain::urdf::{load, load_str, UrdfLoadOptions, UrdfScene};
 
 /// `urdf/NAME` in a world as `rodchain simulate` makes it (gravity −z, 32 × 8).
 fn shipped(name: &str, dt: f64) -> Result<(PhysicsWorld, Rods, UrdfScene), String> {
@@ -92,6 +92,41 @@ fn a_time_step_too_large_for_a_rod_held_payload_is_refused_at_load() {
         );
     }
     assert!(shipped("flexible_arm.urdf", 1.0 / 30.0).is_ok());
+}
+
+/// A light payload's mode is faster than 1/60 resolves by ω·dt ≤ 2 (the arm's payload at
+/// 5 g: ω = √(950.9 / 0.0203) = 216 rad/s, ω·dt = 3.6), and it settles there (the envelope's
+/// 5 g rows): 1/60 is never refused; 1/30 is, naming 1/60.
+#[test]
+fn the_reference_step_is_never_refused() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/flexible_arm.urdf");
+    let text = std::fs::read_to_string(path).expect("the shipped arm");
+    let light = text.replace(
+        r#"<mass value="0.5"/>
+      <inertia ixx="1.8e-4""#,
+        r#"<mass value="0.005"/>
+      <inertia ixx="1.8e-6""#,
+    );
+    assert_ne!(light, text, "the payload's mass was not replaced");
+    let load_at = |dt: f64| {
+        let mut world = PhysicsWorld::default();
+        world.integration_parameters.dt = dt as f32;
+        load_str(
+            &light,
+            "light",
+            &mut world,
+            &mut Rods::new(),
+            &UrdfLoadOptions::default(),
+        )
+        .map(|_| ())
+        .map_err(|e| e.to_string())
+    };
+    assert!(load_at(1.0 / 60.0).is_ok());
+    let e = load_at(1.0 / 30.0).expect_err("refused at 1/30");
+    assert!(
+        e.contains("the largest dt that would work is 0.0167 s"),
+        "{e}"
+    );
 }
 
 /// The cantilever arm's rod has a free tip: no body rests on rods alone, and dt = 0.1 loads.

@@ -25,7 +25,7 @@ pub struct UrdfLoadOptions {
     pub mesh_dir: Option<PathBuf>,
     /// Whether a world whose dt is too large for a body that rods alone hold is refused
     /// ([`UrdfError::TimeStep`](crate::urdf::UrdfError::TimeStep): its slowest mode on the
-    /// rods must have ω·dt ≤ 2; `docs/coupling.md`, "Joint limits, sleep and large
+    /// rods must have ω·dt ≤ 2, or dt ≤ 1/60 s; `docs/coupling.md`, "Joint limits, sleep and large
     /// steps"). Default: true; false loads it anyway (to measure what such a step does).
     pub check_time_step: bool,
 }

@@ -16,7 +16,8 @@
 //! ω·dt = 1.43 and 1.72 (dt = 1/30), and lose them at 2.15 and 2.57 (dt = 0.05: 3.0 and 2.5
 //! times, 9 and 65 times at 0.1): a step must resolve that mode, ω·dt ≤ 2 (π steps per
 //! period). A scene with a body whose ω·dt exceeds [`RESOLVED_MODE`] is refused at load,
-//! naming the largest dt = 2/ω that would do. Scenes without such a body (rods whose ends
+//! naming the largest dt = 2/ω that would do, unless dt ≤ 1/60 s, the step the statics are
+//! measured at ([`REFERENCE_STEP`]: a light payload, its ω·dt above 2 there, settles). Scenes without such a body (rods whose ends
 //! joints or fixed bodies hold, free tips) are not limited by this rule: the cantilever arm,
 //! the contact finger and the wrist settle at dt = 0.1 s on the statics of 1/60.
 //!
@@ -37,6 +38,11 @@ use crate::urdf::scene::UrdfScene;
 /// scenes keep the statics of dt = 1/60 (module docs): π steps per period.
 pub(crate) const RESOLVED_MODE: f64 = 2.0;
 
+/// The time step the statics of every scene are measured at, 1/60 s: never refused (a light
+/// payload's ω·dt exceeds 2 there, and it settles: the arm's 5 g payload in
+/// `examples/coupling_envelope.rs`).
+pub(crate) const REFERENCE_STEP: f64 = 1.0 / 60.0;
+
 /// A body whose slowest mode on its rods a time step does not resolve.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Unresolved {
@@ -44,7 +50,7 @@ pub(crate) struct Unresolved {
     pub link: String,
     /// ω \[rad/s\].
     pub omega: f64,
-    /// The largest dt that resolves it, [`RESOLVED_MODE`]/ω \[s\].
+    /// The largest dt that would work, max([`RESOLVED_MODE`]/ω, [`REFERENCE_STEP`]) \[s\].
     pub largest: f64,
 }
 
@@ -58,7 +64,7 @@ fn held_by_joints(world: &PhysicsWorld, h: RigidBodyHandle) -> bool {
 }
 
 /// The rod-held body of this scene whose mode the world's dt resolves least, when dt does
-/// not resolve it (ω·dt > [`RESOLVED_MODE`]).
+/// not resolve it (ω·dt > [`RESOLVED_MODE`]) and is larger than [`REFERENCE_STEP`].
 pub(crate) fn unresolved(
     world: &PhysicsWorld,
     rods: &Rods,
@@ -91,7 +97,9 @@ pub(crate) fn unresolved(
         }
         let m = f64::from(b.mass());
         let omega = (k / m).sqrt();
-        if !(omega.is_finite() && omega * dt > RESOLVED_MODE) {
+        let largest = (RESOLVED_MODE / omega).max(REFERENCE_STEP);
+        // dt is the world's f32: 1/60 reads 1.0000001/60
+        if !(omega.is_finite() && dt > largest * (1.0 + 1e-6)) {
             continue;
         }
         let link = scene
@@ -103,7 +111,7 @@ pub(crate) fn unresolved(
             worst = Some(Unresolved {
                 link,
                 omega,
-                largest: RESOLVED_MODE / omega,
+                largest,
             });
         }
     }
