@@ -1,13 +1,18 @@
-//! Large time steps and a sleeping world (issue 17, item 7): a motor whose target moves keeps
-//! its bodies awake whatever dt; dt up to 0.1 s either settles on the statics of dt = 1/60
-//! or is refused at load, naming the largest dt that would work.
+//! Joint limits, a sleeping world and large time steps (issue 17, item 7): an elbow driven
+//! beyond its limit beside a rod settles; a motor whose target moves keeps its bodies awake
+//! whatever dt; dt up to 0.1 s either settles on the statics of dt = 1/60 or is refused at
+//! load, naming the largest dt that would work.
 #![cfg(feature = "urdf")]
+
+#[path = "../../examples/scenes/motion.rs"]
+mod scenes;
 
 use std::path::Path;
 
 use rapier3d::prelude::{PhysicsWorld, RigidBodyActivation, Vector};
 use rodchain::rapier::Rods;
 use rodchain::urdf::{load, load_str, UrdfLoadOptions, UrdfScene};
+use scenes::joint_limit;
 
 /// `urdf/NAME` in a world as `rodchain simulate` makes it (gravity −z, 32 × 8).
 fn shipped(name: &str, dt: f64) -> Result<(PhysicsWorld, Rods, UrdfScene), String> {
@@ -168,5 +173,39 @@ fn a_scene_without_rod_held_bodies_loads_and_settles_at_a_tenth_of_a_second() {
     assert!(
         (q - rest).abs() < 3e-4,
         "q = {q}, the motor law's rest {rest}"
+    );
+}
+
+/// Issue 17: an elbow driven beyond its limit beside a rod settles. Its target (3.0 rad,
+/// limit 2.5) is held at the limit (`rodchain::urdf::within_limits`): rapier enables a
+/// limit's row only in a substep that starts past it, so a motor preloaded beyond it
+/// chattered (±1.6 N on the 4.9 N payload, the elbow hub bouncing; the rigid arm as well
+/// while awake). Over the last 100 steps of 10 s: the force's load-bearing part (across the
+/// rod's tip tangent) is steady to 1e-3 of the payload's weight (measured 3.9e-4, 1.8e-4)
+/// and its mean across the tangent is the weight's to 1e-3 (statics: the rod alone holds the
+/// payload; measured 1.5e-4, 6.7e-5). The axial part carries the f32 noise of the poses,
+/// EA/L·ulp(0.3 m) = 0.18 N (3.6 % of the weight; `docs/coupling.md`, Limits): its mean
+/// bias is within 2 of those (measured 0.79, 0.29). The elbow sits within 1e-2 rad of its
+/// limit (the motor's k = 400 N·m/rad carries the forearm's 1.8 N·m there: 4.5e-3 rad) and
+/// still to 1e-5 rad. Set beyond the limit on rapier's joint directly, the same run swings
+/// by 0.3 of the weight: the assertions are not met without the hold.
+#[test]
+fn an_elbow_held_at_its_limit_beside_a_rod_settles() {
+    for dt in [1.0 / 60.0, 1.0 / 240.0] {
+        let j = joint_limit(dt, 32, 8, 10.0, true).expect("the scene loads");
+        assert_eq!(j.failed, 0, "dt = {dt}: {j:?}");
+        assert!(j.transverse_swing < 1e-3 * j.weight, "dt = {dt}: {j:?}");
+        assert!(j.weight_error_across < 1e-3, "dt = {dt}: {j:?}");
+        assert!(j.axial_bias < 2.0 * j.axial_noise, "dt = {dt}: {j:?}");
+        assert!(
+            j.elbow < j.limit && j.limit - j.elbow < 1e-2,
+            "dt = {dt}: {j:?}"
+        );
+        assert!(j.elbow_swing < 1e-5, "dt = {dt}: {j:?}");
+    }
+    let chatter = joint_limit(1.0 / 60.0, 32, 8, 10.0, false).expect("the scene loads");
+    assert!(
+        chatter.transverse_swing > 0.1 * chatter.weight,
+        "{chatter:?}"
     );
 }

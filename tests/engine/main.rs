@@ -15,10 +15,10 @@ mod ecs_schedule;
 mod hanging;
 /// A stiff rod in high tension between two light motor-driven arms: bounded, converged, statics.
 mod held_ends;
-/// Large time steps: a sleeping world's motors; dt up to 0.1 s settled or refused at load.
+/// Joint limits beside a rod, a sleeping world's motors, dt up to 0.1 s settled or refused.
 mod large_steps;
-/// Motion against closed forms (issue 17): ring-down, spinner, a falling heavy rod, a joint
-/// limit; the rod's lumped mass and its first natural frequency.
+/// Motion against closed forms (issue 17): ring-down, spinner, a falling heavy rod; the
+/// rod's lumped mass and its first natural frequency.
 mod motion;
 /// Rods between moving bodies: an arm's flexible forearm, a hub's payloads, a wrist.
 mod moving_bodies;

@@ -1,8 +1,8 @@
 //! Motion judged the way a dynamics person would (issue 17, "What it must show"), on the
 //! scenes of `examples/scenes/motion.rs`, each against a closed form that knows nothing of
 //! the coupling: a payload ringing on a massless cantilever, a payload spun on a rod, two
-//! free bodies falling on a heavy rod, an elbow held at its limit beside a rod; and the rod's
-//! own mass: its lumping into the end bodies and its first natural frequency.
+//! free bodies falling on a heavy rod (an elbow held at its limit beside a rod: `large_steps`);
+//! and the rod's own mass: its lumping into the end bodies and its first natural frequency.
 //!
 //! The tests the coupling of today does not meet are ignored with the reason "needs the new
 //! coupling (issue 17)": `cargo test --release --test engine motion -- --ignored` runs them.
@@ -18,7 +18,7 @@ use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, Vector}
 use rodchain::rapier::convert::vector_to_na;
 use rodchain::rapier::{RodLinkBuilder, Rods};
 use rodchain::rod::{Material, Rod, Section};
-use scenes::{fall, joint_limit, ring_down, spinner, Ring, RingReference, G};
+use scenes::{fall, ring_down, spinner, Ring, RingReference, G};
 
 /// The ring-down's measurement itself, on a known signal sampled as the scene is at 60 Hz:
 /// x = e^(−ζω₀t) cos(ω_d t), f = ω_d/2π = 4.19 Hz, ζ = 0 and 0.01, 3 s. Linear
@@ -126,40 +126,6 @@ fn a_spun_payload_feels_its_centripetal_force_and_weight() {
         assert!(s.tangential_error().abs() <= 0.02, "{s:?}");
         assert!(s.torque_error().abs() <= 0.02, "{s:?}");
     }
-}
-
-/// Issue 17: an elbow driven beyond its limit beside a rod settles. Its target (3.0 rad,
-/// limit 2.5) is held at the limit (`rodchain::urdf::within_limits`): rapier enables a
-/// limit's row only in a substep that starts past it, so a motor preloaded beyond it
-/// chattered (±1.6 N on the 4.9 N payload, the elbow hub bouncing; the rigid arm as well
-/// while awake). Over the last 100 steps of 10 s: the force's load-bearing part (across the
-/// rod's tip tangent) is steady to 1e-3 of the payload's weight (measured 3.9e-4, 1.8e-4)
-/// and its mean across the tangent is the weight's to 1e-3 (statics: the rod alone holds the
-/// payload; measured 1.5e-4, 6.7e-5). The axial part carries the f32 noise of the poses,
-/// EA/L·ulp(0.3 m) = 0.18 N (3.6 % of the weight; `docs/coupling.md`, Limits): its mean
-/// bias is within 2 of those (measured 0.79, 0.29). The elbow sits within 1e-2 rad of its
-/// limit (the motor's k = 400 N·m/rad carries the forearm's 1.8 N·m there: 4.5e-3 rad) and
-/// still to 1e-5 rad. Set beyond the limit on rapier's joint directly, the same run swings
-/// by 0.3 of the weight: the assertions are not met without the hold.
-#[test]
-fn an_elbow_held_at_its_limit_beside_a_rod_settles() {
-    for dt in [1.0 / 60.0, 1.0 / 240.0] {
-        let j = joint_limit(dt, 32, 8, 10.0, true).expect("the scene loads");
-        assert_eq!(j.failed, 0, "dt = {dt}: {j:?}");
-        assert!(j.transverse_swing < 1e-3 * j.weight, "dt = {dt}: {j:?}");
-        assert!(j.weight_error_across < 1e-3, "dt = {dt}: {j:?}");
-        assert!(j.axial_bias < 2.0 * j.axial_noise, "dt = {dt}: {j:?}");
-        assert!(
-            j.elbow < j.limit && j.limit - j.elbow < 1e-2,
-            "dt = {dt}: {j:?}"
-        );
-        assert!(j.elbow_swing < 1e-5, "dt = {dt}: {j:?}");
-    }
-    let chatter = joint_limit(1.0 / 60.0, 32, 8, 10.0, false).expect("the scene loads");
-    assert!(
-        chatter.transverse_swing > 0.1 * chatter.weight,
-        "{chatter:?}"
-    );
 }
 
 /// Issue 17: two free bodies joined by a heavy rod (its mass 0.79 of theirs), dropped
