@@ -4,15 +4,12 @@
 //! load, naming the largest dt that would work.
 #![cfg(feature = "urdf")]
 
-#[path = "../../examples/scenes/motion.rs"]
-mod scenes;
-
 use std::path::Path;
 
+use crate::motion::scenes::joint_limit;
 use rapier3d::prelude::{PhysicsWorld, RigidBodyActivation, Vector};
 use rodchain::rapier::Rods;
 use rodchain::urdf::{load, load_str, UrdfLoadOptions, UrdfScene};
-use scenes::joint_limit;
 
 /// `urdf/NAME` in a world as `rodchain simulate` makes it (gravity −z, 32 × 8).
 fn shipped(name: &str, dt: f64) -> Result<(PhysicsWorld, Rods, UrdfScene), String> {

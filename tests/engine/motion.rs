@@ -9,7 +9,7 @@
 #![cfg(feature = "urdf")]
 
 #[path = "../../examples/scenes/motion.rs"]
-mod scenes;
+pub(crate) mod scenes;
 
 use std::f64::consts::{PI, TAU};
 
