@@ -9,7 +9,7 @@
 //! that follows finds it still and puts it back to sleep before its motor acts. Measured
 //! on `urdf/cantilever_arm.urdf` at dt = 0.5 s, its shoulder ramped from 0 to 0.5 rad over
 //! 5 s: the arm slept from the second step at 0.0587 rad whatever its target, and every
-//! rod step "converged" on the frozen poses (`tests/engine/moving_bodies.rs`).
+//! rod step "converged" on the frozen poses (`tests/engine/large_steps.rs`, `examples/large_steps.rs`).
 //!
 //! So before the world steps of a [`Rods::step`], every dynamic body of an impulse joint
 //! whose motor is driving it (a target that changed in this step or the one before, or a
