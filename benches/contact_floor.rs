@@ -9,6 +9,8 @@
 //! length a = L/2: h = qa⁴/(72EI) (`tests/contact_floor.rs`). Each measurement is one
 //! `solve_with_obstacles` warm-started from the equilibrium at 80 % of the weight (the
 //! touch-down ~6 % of L farther out, so the active set changes on the way).
+//! Each step measurement is one Newton step of that solve's first iteration (the evaluation
+//! at the warm start and the step's linear solves, its active-set passes included).
 //! `cargo bench --bench contact_floor` measures, then prints the table from this run's
 //! medians and t(800)/t(50).
 
@@ -22,7 +24,9 @@ use nalgebra::Vector3;
 use rodchain::contact::{Environment, Obstacle};
 use rodchain::math::Wrench;
 use rodchain::rod::{ElementModel, Material, Rod, Section};
-use rodchain::solve::oracle::{set_contact_linear_solver, ContactLinearSolver};
+use rodchain::solve::oracle::{
+    contact_newton_step, set_contact_linear_solver, ContactLinearSolver,
+};
 use rodchain::solve::{
     solve_with_obstacles, ContactState, LoadFrame, Problem, SolveParams, TipCondition,
 };
@@ -103,6 +107,19 @@ fn bench(c: &mut Criterion) -> Done {
                 b.iter(|| solve_with_obstacles(black_box(&problem), &env, &params, Some(&start)))
             });
         }
+        // one Newton step (its active-set passes included) at the warm start
+        for (name, choice) in [
+            ("banded_step", ContactLinearSolver::Banded),
+            ("bordered_step", ContactLinearSolver::Bordered),
+        ] {
+            if choice == ContactLinearSolver::Bordered && n > BORDERED_UP_TO {
+                continue;
+            }
+            set_contact_linear_solver(choice);
+            group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
+                b.iter(|| contact_newton_step(black_box(&problem), &env, &params, &start))
+            });
+        }
         set_contact_linear_solver(ContactLinearSolver::Auto);
         done.push((n, iterations, contacts));
     }
@@ -112,8 +129,10 @@ fn bench(c: &mut Criterion) -> Done {
 
 fn print_table(medians: &std::collections::BTreeMap<String, f64>, done: &Done) {
     println!();
-    println!("| n | contacts | iterations | banded solve | bordered solve | bordered / banded |");
-    println!("|---:|---:|---:|---:|---:|---:|");
+    println!(
+        "| n | contacts | iterations | banded solve | bordered solve | bordered / banded | banded step | bordered step |"
+    );
+    println!("|---:|---:|---:|---:|---:|---:|---:|---:|");
     let time = |name: &str, n: usize| medians.get(&format!("contact_floor/{name}/{n}")).copied();
     for &(n, iterations, contacts) in done {
         let (Some(banded), bordered) = (time("banded", n), time("bordered", n)) else {
@@ -123,19 +142,25 @@ fn print_table(medians: &std::collections::BTreeMap<String, f64>, done: &Done) {
             Some(t) => (medians::format_seconds(t), format!("{:.1}", t / banded)),
             None => ("not run".to_string(), "—".to_string()),
         };
+        let step =
+            |name: &str| time(name, n).map_or("not run".to_string(), medians::format_seconds);
         println!(
-            "| {n} | {contacts} | {iterations} | {} | {old} | {ratio} |",
-            medians::format_seconds(banded)
+            "| {n} | {contacts} | {iterations} | {} | {old} | {ratio} | {} | {} |",
+            medians::format_seconds(banded),
+            step("banded_step"),
+            step("bordered_step")
         );
     }
     let (n0, n1) = (SIZES[0], SIZES[SIZES.len() - 1]);
-    if let (Some(a), Some(b)) = (time("banded", n0), time("banded", n1)) {
-        println!();
-        println!(
-            "banded: t(n = {n1})/t(n = {n0}) = {:.1} for a {}× longer chain",
-            b / a,
-            n1 / n0
-        );
+    println!();
+    for (name, what) in [("banded", "solve"), ("banded_step", "step")] {
+        if let (Some(a), Some(b)) = (time(name, n0), time(name, n1)) {
+            println!(
+                "banded {what}: t(n = {n1})/t(n = {n0}) = {:.1} for a {}× longer chain",
+                b / a,
+                n1 / n0
+            );
+        }
     }
 }
 

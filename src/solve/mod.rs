@@ -69,7 +69,7 @@ pub use twist::Twisting;
 /// or go at any time.
 #[doc(hidden)]
 pub mod oracle {
-    pub use super::contact::{set_contact_linear_solver, ContactLinearSolver};
+    pub use super::contact::{contact_newton_step, set_contact_linear_solver, ContactLinearSolver};
     pub use super::dense::{dense_solve, dense_tangent};
     pub use super::energy::{body_derivatives, potential, retract};
     pub use super::loads::{point_velocity_map, LoadState, Loads};

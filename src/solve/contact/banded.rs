@@ -12,8 +12,15 @@ use std::cell::Cell;
 
 use nalgebra::{DMatrix, Matrix3x6, Vector3};
 
+use super::super::error::SolveError;
 use super::super::loads::point_velocity_map;
+use super::super::params::SolveParams;
+use super::super::problem::Problem;
+use super::super::setup::system_of;
+use super::eval::{evaluate, ContactState};
 use super::pairs::Pair;
+use super::step::step;
+use crate::contact::Environment;
 use crate::rod::chain::Kinematics;
 
 /// Which linear algebra the contact step takes.
@@ -113,4 +120,20 @@ pub(super) fn local_rows(
         local.rows_mut(4, 3).copy_from(&l_u);
     }
     Some((q, twist, local))
+}
+
+/// The linear solves of one iteration of `solve_with_obstacles` (its Newton step, with the
+/// active-set passes of `contact::step`) at `x` under `problem` and `environment`: the
+/// active pairs, or `None` where the step is singular. For benches timing the two linear
+/// algebras on one step.
+pub fn contact_newton_step(
+    problem: &Problem,
+    environment: &Environment,
+    params: &SolveParams,
+    x: &ContactState,
+) -> Result<Option<usize>, SolveError> {
+    let system = system_of(problem, params)?;
+    let env = environment.transformed(&problem.world_from_base.inverse());
+    let ce = evaluate(&system, &env, x, 1.0);
+    Ok(step(&system, &ce.state, &ce, 1.0).ok().map(|(_, m)| m))
 }

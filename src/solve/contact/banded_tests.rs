@@ -247,7 +247,9 @@ fn the_banded_matrix_matches_central_differences_of_the_residual() {
         }
         let residual = (&fd * &dq - &r).amax();
         let bound = 1e-5 * r.amax();
-        println!("{model}: |∂τ̃/∂θ δθ − r| = {residual:.1e} (bound {bound:.1e})");
-        assert!(residual <= bound, "{model}: {residual:.1e} > {bound:.1e}");
+        assert!(
+            residual <= bound,
+            "{model}: |∂τ̃/∂θ δθ − r| = {residual:.1e} > {bound:.1e}"
+        );
     }
 }

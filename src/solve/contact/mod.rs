@@ -35,7 +35,7 @@ mod step;
 mod tests;
 
 #[doc(hidden)]
-pub use banded::{set_contact_linear_solver, ContactLinearSolver};
+pub use banded::{contact_newton_step, set_contact_linear_solver, ContactLinearSolver};
 pub use eval::ContactState;
 
 use eval::pair_force;
