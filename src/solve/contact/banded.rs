@@ -50,8 +50,9 @@ pub fn set_contact_linear_solver(choice: ContactLinearSolver) {
 /// 1 + 3|S| sweeps of O(N) and an O((4|S|)³) dense solve, the banded one an LU of one block
 /// of 10–19 + ~8|S|/n unknowns per element (docs/solver.md §5.3.1): the crossover is in |S|
 /// alone to first order. On the heavy rod on a floor (`cargo bench --bench contact_floor`)
-/// the two cost the same at n = 50 with ~26 contacts (~50 pairs carried, node and curve)
-/// and the banded step is 2.2 times faster at n = 100: from 16 pairs on, the banded one.
+/// the two steps cost about the same at n = 50 with ~26 contacts (~50 pairs carried, node
+/// and curve) and the banded one is several times faster from n = 100: from 16 pairs on,
+/// the banded one.
 const BANDED_FROM: usize = 16;
 
 /// Whether a step with `carried` pairs takes the banded system.
