@@ -1,6 +1,6 @@
 //! The joint-coordinate Newton step with point rows (contacts) and a held tip's rows as one
 //! block-tridiagonal system over the elements, augmented with the node twists and the
-//! internal wrenches \[design §11; docs/solver.md §5.3.1\].
+//! internal wrenches \[docs/solver.md §5.3.1\].
 //!
 //! The step of a problem with rows on material points solves
 //!
@@ -31,8 +31,8 @@
 //! and, after the last element, s_n's recurrence and the tip's rows L s_n + C δF = −e, make
 //! a block-tridiagonal matrix with one block per element: an exact rewriting of the same
 //! linear system (the same step to rounding), factored by [`BlockLu`] in O(n·m³), m the
-//! element block's size (10 planar, 19 spatial with one extensible block, plus 4–8 per
-//! point), independent of how many elements carry points. A planar chain uses only the
+//! element block's size (10 planar, 18–27 spatial, plus 3–10 per point), independent of
+//! how many elements carry points. A planar chain uses only the
 //! in-plane twist and wrench components (ω_y, v_x, v_z).
 
 use nalgebra::{DMatrix, DVector, Dim, Matrix, Storage};
