@@ -10,16 +10,20 @@
 
 use std::cell::Cell;
 
-use nalgebra::{DMatrix, Matrix3x6, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3x6, Vector3};
 
 use super::super::error::SolveError;
 use super::super::loads::point_velocity_map;
 use super::super::params::SolveParams;
 use super::super::problem::Problem;
 use super::super::setup::system_of;
-use super::eval::{evaluate, ContactState};
+use super::super::structured::SingularMatrix;
+use super::super::system::kkt::{point_torques, solve_point_step, PointRows, TipRows};
+use super::super::system::System;
+use super::super::tangent::Tangent;
+use super::eval::{evaluate, pair_force, ContactEval, ContactState};
 use super::pairs::Pair;
-use super::step::step;
+use super::step::{step, PairPieces, Solved, TipBorder};
 use crate::contact::Environment;
 use crate::rod::chain::Kinematics;
 
@@ -137,4 +141,69 @@ pub fn contact_newton_step(
     let env = environment.transformed(&problem.world_from_base.inverse());
     let ce = evaluate(&system, &env, x, 1.0);
     Ok(step(&system, &ce.state, &ce, 1.0).ok().map(|(_, m)| m))
+}
+
+/// The same step by the block-tridiagonal system over the elements (`system::kkt`), in
+/// O(N) whatever the number of pairs; `None` where a pair's rows are not local.
+pub(super) fn solve(
+    system: &System,
+    x: &ContactState,
+    ce: &ContactEval,
+    tangent: &Tangent,
+    carried: &[usize],
+    pieces: &[PairPieces],
+    (l, e, c): TipBorder,
+) -> Result<Option<Solved>, SingularMatrix> {
+    let ev = &ce.ev;
+    let dofs = system.model.dofs();
+    let mut points = Vec::with_capacity(carried.len());
+    let mut inactive = Vec::new();
+    for (i, &k) in carried.iter().enumerate() {
+        let Some((q, twist, local)) =
+            local_rows(&ev.kin, &ce.pairs[k], dofs, ce.friction_at(k).is_some())
+        else {
+            return Ok(None);
+        };
+        let pc = &pieces[i];
+        if pc.n.ncols() == 0 {
+            inactive.push((i, pair_force(x, &ce.pairs[k])));
+        }
+        points.push(PointRows {
+            element: q,
+            twist,
+            local,
+            curvature: pc.d.clone(),
+            forces: pc.n.clone(),
+            row_z: pc.row_z.clone(),
+            row_force: pc.row_l.clone(),
+            rhs: pc.rhs.clone(),
+        });
+    }
+    let loads: Vec<_> = inactive
+        .iter()
+        .map(|&(i, f)| (points[i].element, &points[i].twist, &points[i].local, f))
+        .collect();
+    let r = -&ev.tau - point_torques(&ev.kin, dofs, &loads);
+    let tip = TipRows {
+        map: l.clone(),
+        spring: c.clone(),
+        residual: e.clone(),
+    };
+    let step = solve_point_step(
+        tangent,
+        &ev.kin,
+        dofs,
+        system.model.is_planar(),
+        &r,
+        &points,
+        &tip,
+    )?;
+    let m: usize = pieces.iter().map(|p| p.n.ncols()).sum();
+    let mut dl = DVector::zeros(m);
+    let mut col = 0;
+    for f in &step.forces {
+        dl.rows_mut(col, f.len()).copy_from(f);
+        col += f.len();
+    }
+    Ok(Some((step.dq, dl, step.reaction)))
 }

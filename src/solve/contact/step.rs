@@ -30,7 +30,6 @@ use nalgebra::{DMatrix, DVector, Matrix3x6, Vector2, Vector3, Vector6};
 use super::super::loads::point_velocity_map;
 use super::super::report::State;
 use super::super::structured::SingularMatrix;
-use super::super::system::kkt::{point_torques, solve_point_step, PointRows, TipRows};
 use super::super::system::{active_components, Kind, System};
 use super::super::tangent::Tangent;
 use super::banded;
@@ -135,12 +134,12 @@ pub(crate) fn step(
 /// One carried pair's part of the step: its D block (rows × rows), N (rows × m_c, the
 /// directions of its force unknowns: none for an inactive pair) and its m_c contact rows
 /// A_z z + A_λ δλ = c.
-struct PairPieces {
-    d: DMatrix<f64>,
-    n: DMatrix<f64>,
-    row_z: DMatrix<f64>,
-    row_l: DMatrix<f64>,
-    rhs: DVector<f64>,
+pub(super) struct PairPieces {
+    pub(super) d: DMatrix<f64>,
+    pub(super) n: DMatrix<f64>,
+    pub(super) row_z: DMatrix<f64>,
+    pub(super) row_l: DMatrix<f64>,
+    pub(super) rhs: DVector<f64>,
 }
 
 /// Pair `k`'s pieces with `rows` rows of V; `slipping` as in [`step_with`].
@@ -265,7 +264,7 @@ pub(super) fn step_with(
     let (l, e, c, slots) = tip_rows(system, ce, lambda);
     let tangent = Tangent::new(&ev.stiffness, &ev.kin, &ev.load_state);
     let solved = if banded::banded(carried.len()) {
-        banded_solve(system, x, ce, &tangent, &carried, &pieces, (&l, &e, &c))?
+        banded::solve(system, x, ce, &tangent, &carried, &pieces, (&l, &e, &c))?
     } else {
         None
     };
@@ -329,10 +328,10 @@ pub(super) fn step_with(
 }
 
 /// The tip's rows (L, e, C).
-type TipBorder<'a> = (&'a DMatrix<f64>, &'a DVector<f64>, &'a DVector<f64>);
+pub(super) type TipBorder<'a> = (&'a DMatrix<f64>, &'a DVector<f64>, &'a DVector<f64>);
 
 /// (δθ, δλ of the active pairs in order, δF).
-type Solved = (DVector<f64>, DVector<f64>, DVector<f64>);
+pub(super) type Solved = (DVector<f64>, DVector<f64>, DVector<f64>);
 
 /// (δθ, δλ of the active pairs in order, δF) by the bordered O(N) sweep.
 fn bordered_solve(
@@ -432,69 +431,4 @@ fn bordered_solve(
     let (z, dl, df) = (sol.rows(z0, rows), sol.rows(l0, m), sol.rows(f0, a));
     let dq = &y_r + &y_v * (&d * z + &nm * dl) + &y_b * df;
     Ok((dq, dl.into_owned(), df.into_owned()))
-}
-
-/// The same step by the block-tridiagonal system over the elements (`system::kkt`), in
-/// O(N) whatever the number of pairs; `None` where a pair's rows are not local.
-fn banded_solve(
-    system: &System,
-    x: &ContactState,
-    ce: &ContactEval,
-    tangent: &Tangent,
-    carried: &[usize],
-    pieces: &[PairPieces],
-    (l, e, c): TipBorder,
-) -> Result<Option<Solved>, SingularMatrix> {
-    let ev = &ce.ev;
-    let dofs = system.model.dofs();
-    let mut points = Vec::with_capacity(carried.len());
-    let mut inactive = Vec::new();
-    for (i, &k) in carried.iter().enumerate() {
-        let Some((q, twist, local)) =
-            banded::local_rows(&ev.kin, &ce.pairs[k], dofs, ce.friction_at(k).is_some())
-        else {
-            return Ok(None);
-        };
-        let pc = &pieces[i];
-        if pc.n.ncols() == 0 {
-            inactive.push((i, pair_force(x, &ce.pairs[k])));
-        }
-        points.push(PointRows {
-            element: q,
-            twist,
-            local,
-            curvature: pc.d.clone(),
-            forces: pc.n.clone(),
-            row_z: pc.row_z.clone(),
-            row_force: pc.row_l.clone(),
-            rhs: pc.rhs.clone(),
-        });
-    }
-    let loads: Vec<_> = inactive
-        .iter()
-        .map(|&(i, f)| (points[i].element, &points[i].twist, &points[i].local, f))
-        .collect();
-    let r = -&ev.tau - point_torques(&ev.kin, dofs, &loads);
-    let tip = TipRows {
-        map: l.clone(),
-        spring: c.clone(),
-        residual: e.clone(),
-    };
-    let step = solve_point_step(
-        tangent,
-        &ev.kin,
-        dofs,
-        system.model.is_planar(),
-        &r,
-        &points,
-        &tip,
-    )?;
-    let m: usize = pieces.iter().map(|p| p.n.ncols()).sum();
-    let mut dl = DVector::zeros(m);
-    let mut col = 0;
-    for f in &step.forces {
-        dl.rows_mut(col, f.len()).copy_from(f);
-        col += f.len();
-    }
-    Ok(Some((step.dq, dl, step.reaction)))
 }
