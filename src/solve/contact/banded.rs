@@ -52,12 +52,13 @@ pub fn set_contact_linear_solver(choice: ContactLinearSolver) {
 
 /// Pairs carried from which the banded step is taken under `Auto`. The bordered step costs
 /// 1 + 3|S| sweeps of O(N) and an O((4|S|)³) dense solve, the banded one an LU of one block
-/// of 10–19 + ~8|S|/n unknowns per element (docs/solver.md §5.3.1): the crossover is in |S|
-/// alone to first order. On the heavy rod on a floor (`cargo bench --bench contact_floor`)
-/// the two steps cost about the same at n = 50 with ~26 contacts (~50 pairs carried, node
-/// and curve) and the banded one is several times faster from n = 100: from 16 pairs on,
-/// the banded one.
-const BANDED_FROM: usize = 16;
+/// of 10–27 + ~8|S|/n unknowns per element (docs/solver.md §5.3.1): to first order the
+/// crossover is in |S| alone. On the heavy rod on a floor (`cargo bench --bench
+/// contact_floor`) the two steps cost about the same at n = 50 with ~26 contacts (~50 pairs
+/// carried, node and curve), and the banded one is several times faster from n = 100 (~100
+/// pairs); a bordered step with 16 supports at n = 200 takes ~1 ms (`cargo bench --bench
+/// contact`), a banded one there ~10 ms. So: the banded step from 48 pairs on.
+const BANDED_FROM: usize = 48;
 
 /// Whether a step with `carried` pairs takes the banded system.
 pub(super) fn banded(carried: usize) -> bool {
