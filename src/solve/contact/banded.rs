@@ -10,10 +10,21 @@
 
 use std::cell::Cell;
 
-use nalgebra::{DMatrix, Matrix3x6, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3x6, Vector3};
 
+use super::super::error::SolveError;
 use super::super::loads::point_velocity_map;
+use super::super::params::SolveParams;
+use super::super::problem::Problem;
+use super::super::setup::system_of;
+use super::super::structured::SingularMatrix;
+use super::super::system::kkt::{point_torques, solve_point_step, PointRows, TipRows};
+use super::super::system::System;
+use super::super::tangent::Tangent;
+use super::eval::{evaluate, pair_force, ContactEval, ContactState};
 use super::pairs::Pair;
+use super::step::{step, PairPieces, Solved, TipBorder};
+use crate::contact::Environment;
 use crate::rod::chain::Kinematics;
 
 /// Which linear algebra the contact step takes.
@@ -41,11 +52,13 @@ pub fn set_contact_linear_solver(choice: ContactLinearSolver) {
 
 /// Pairs carried from which the banded step is taken under `Auto`. The bordered step costs
 /// 1 + 3|S| sweeps of O(N) and an O((4|S|)³) dense solve, the banded one an LU of one block
-/// of 10–19 + ~8|S|/n unknowns per element (docs/solver.md §5.3.1): the crossover is in |S|
-/// alone to first order. On the heavy rod on a floor (`cargo bench --bench contact_floor`)
-/// the two cost the same at n = 50 with ~26 contacts (~50 pairs carried, node and curve)
-/// and the banded step is 2.2 times faster at n = 100: from 16 pairs on, the banded one.
-const BANDED_FROM: usize = 16;
+/// of 10–27 + ~8|S|/n unknowns per element (docs/solver.md §5.3.1): to first order the
+/// crossover is in |S| alone. On the heavy rod on a floor (`cargo bench --bench
+/// contact_floor`) the two steps cost about the same at n = 50 with ~26 contacts (~50 pairs
+/// carried, node and curve), and the banded one is several times faster from n = 100 (~100
+/// pairs); a bordered step with 16 supports at n = 200 takes ~1 ms (`cargo bench --bench
+/// contact`), a banded one there ~10 ms. So: the banded step from 48 pairs on.
+const BANDED_FROM: usize = 48;
 
 /// Whether a step with `carried` pairs takes the banded system.
 pub(super) fn banded(carried: usize) -> bool {
@@ -113,4 +126,85 @@ pub(super) fn local_rows(
         local.rows_mut(4, 3).copy_from(&l_u);
     }
     Some((q, twist, local))
+}
+
+/// The linear solves of one iteration of `solve_with_obstacles` (its Newton step, with the
+/// active-set passes of `contact::step`) at `x` under `problem` and `environment`: the
+/// active pairs, or `None` where the step is singular. For benches timing the two linear
+/// algebras on one step.
+pub fn contact_newton_step(
+    problem: &Problem,
+    environment: &Environment,
+    params: &SolveParams,
+    x: &ContactState,
+) -> Result<Option<usize>, SolveError> {
+    let system = system_of(problem, params)?;
+    let env = environment.transformed(&problem.world_from_base.inverse());
+    let ce = evaluate(&system, &env, x, 1.0);
+    Ok(step(&system, &ce.state, &ce, 1.0).ok().map(|(_, m)| m))
+}
+
+/// The same step by the block-tridiagonal system over the elements (`system::kkt`), in
+/// O(N) whatever the number of pairs; `None` where a pair's rows are not local.
+pub(super) fn solve(
+    system: &System,
+    x: &ContactState,
+    ce: &ContactEval,
+    tangent: &Tangent,
+    carried: &[usize],
+    pieces: &[PairPieces],
+    (l, e, c): TipBorder,
+) -> Result<Option<Solved>, SingularMatrix> {
+    let ev = &ce.ev;
+    let dofs = system.model.dofs();
+    let mut points = Vec::with_capacity(carried.len());
+    let mut inactive = Vec::new();
+    for (i, &k) in carried.iter().enumerate() {
+        let Some((q, twist, local)) =
+            local_rows(&ev.kin, &ce.pairs[k], dofs, ce.friction_at(k).is_some())
+        else {
+            return Ok(None);
+        };
+        let pc = &pieces[i];
+        if pc.n.ncols() == 0 {
+            inactive.push((i, pair_force(x, &ce.pairs[k])));
+        }
+        points.push(PointRows {
+            element: q,
+            twist,
+            local,
+            curvature: pc.d.clone(),
+            forces: pc.n.clone(),
+            row_z: pc.row_z.clone(),
+            row_force: pc.row_l.clone(),
+            rhs: pc.rhs.clone(),
+        });
+    }
+    let loads: Vec<_> = inactive
+        .iter()
+        .map(|&(i, f)| (points[i].element, &points[i].twist, &points[i].local, f))
+        .collect();
+    let r = -&ev.tau - point_torques(&ev.kin, dofs, &loads);
+    let tip = TipRows {
+        map: l.clone(),
+        spring: c.clone(),
+        residual: e.clone(),
+    };
+    let step = solve_point_step(
+        tangent,
+        &ev.kin,
+        dofs,
+        system.model.is_planar(),
+        &r,
+        &points,
+        &tip,
+    )?;
+    let m: usize = pieces.iter().map(|p| p.n.ncols()).sum();
+    let mut dl = DVector::zeros(m);
+    let mut col = 0;
+    for f in &step.forces {
+        dl.rows_mut(col, f.len()).copy_from(f);
+        col += f.len();
+    }
+    Ok(Some((step.dq, dl, step.reaction)))
 }

@@ -41,7 +41,7 @@ mod tests;
 mod touch;
 
 #[doc(hidden)]
-pub use banded::{set_contact_linear_solver, ContactLinearSolver};
+pub use banded::{contact_newton_step, set_contact_linear_solver, ContactLinearSolver};
 pub use eval::ContactState;
 
 use eval::pair_force;
