@@ -4,6 +4,9 @@
 
 mod common;
 
+#[path = "base/cables.rs"]
+mod cables;
+
 #[path = "base/pinned.rs"]
 mod pinned;
 

@@ -128,6 +128,51 @@ pub fn hanging_between_pins(
     })
 }
 
+/// A heavy rod clamped at the origin with its tangent at angle γ about y from the chord
+/// (`(sin γ, 0, cos γ)`) and pinned at `(0, 0, span)` (physical frame, gravity along −x;
+/// see the module): the branch the continuation from the straight rod reaches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClampedPinnedRod {
+    /// The force the clamp applies to the rod.
+    pub base_force: Vector3<f64>,
+    /// The moment the clamp applies to the rod (about the base point).
+    pub base_moment: Vector3<f64>,
+    /// The force the pin applies to the rod.
+    pub tip_force: Vector3<f64>,
+    /// The centreline at `points + 1` equally spaced arc lengths, base first.
+    pub centreline: Vec<Vector3<f64>>,
+}
+
+/// A rod `rod` (isotropic Kirchhoff, with an axial stiffness: [`Rod::with_strains`]) with
+/// weight `weight` \[N/m\] between a clamp at base angle `gamma` and a pin `span` away
+/// (0 < span < L): the multiple-shooting solve of [`hanging_between_pins`] at one γ, with
+/// no root-finding on γ. `points` is the centreline's resolution.
+pub fn clamped_and_pinned(
+    rod: &Rod,
+    weight: f64,
+    span: f64,
+    gamma: f64,
+    points: usize,
+    opts: &ShootOptions,
+) -> RefResult<ClampedPinnedRod> {
+    if !(span > 0.0 && span < rod.length && weight > 0.0 && gamma.is_finite()) {
+        return Err(ReferenceError::InvalidInput(
+            "need 0 < span < L, weight > 0 and a finite base angle",
+        ));
+    }
+    let (n0, m0, q) = clamp_pin(rod, weight, span, gamma, opts)?;
+    let r = rot(gamma);
+    let shape = centreline(rod, &q, &n0, &m0, points, opts.steps / points.max(1) + 2);
+    let total = Vector3::new(-weight * rod.length, 0.0, 0.0);
+    let base_force = r * -n0;
+    Ok(ClampedPinnedRod {
+        base_force,
+        base_moment: r * -m0,
+        tip_force: -total - base_force,
+        centreline: shape.iter().map(|p| r * p).collect(),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -141,6 +186,24 @@ mod tests {
         let pi2 = std::f64::consts::PI.powi(2);
         assert!((p / (pi2 * (1.0 + alpha * alpha / 8.0)) - 1.0).abs() < 1e-6);
         assert!((d - (1.0 - alpha * alpha / 4.0)).abs() < 1e-6);
+    }
+
+    /// At the hanging rod's own base angle the clamp carries no moment, and the clamp–pin
+    /// rod is the rod between pins (the same shooting at the root of m_y(0; γ) = 0).
+    #[test]
+    fn at_the_pins_base_angle_the_clamp_carries_no_moment() {
+        let rod = Rod::isotropic(1.0, 1.0, 1.0)
+            .unwrap()
+            .with_strains(1e5, f64::INFINITY, f64::INFINITY)
+            .unwrap();
+        let opts = ShootOptions::default();
+        let (w, span) = (20.0, 0.8);
+        let pins = hanging_between_pins(&rod, w, span, 8, &opts).unwrap();
+        let c = clamped_and_pinned(&rod, w, span, pins.base_angle, 8, &opts).unwrap();
+        assert!(c.base_moment.norm() < 1e-8, "{:?}", c.base_moment);
+        assert!((c.base_force - pins.base_force).norm() < 1e-8 * w);
+        let end = c.centreline.last().unwrap();
+        assert!((end - Vector3::new(0.0, 0.0, span)).norm() < 1e-9);
     }
 
     /// A light rod between pins (wL³/EI = 1e-3) is the weightless pinned–pinned elastica

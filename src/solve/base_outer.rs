@@ -37,7 +37,8 @@ enum Dof {
 #[derive(Clone)]
 struct Outer<'a> {
     problem: &'a Problem,
-    /// The clamped problems' parameters while iterating: no stability, no search.
+    /// The clamped problems' parameters while iterating: no stability assessment, no tip
+    /// stiffness.
     quiet: SolveParams,
     dofs: Vec<Dof>,
     /// EI/L: the scale of a moment (and of f·L).
@@ -254,9 +255,13 @@ pub(crate) fn solve_base(
     };
     let rod = &problem.rod;
     let scale = rod.bending_stiffness_x().max(rod.bending_stiffness_y()) / rod.length;
+    // the clamped solves are not assessed (so no stable-branch search follows them), but
+    // `seek_stable_branch` is kept: a cold clamped solve whose exact iteration fails from
+    // the spring's state restarts along its most unstable direction (`cold::penalised`),
+    // which a heavy cable's first solve at its start base needed (a pinned base with a
+    // clamped tip, wL³/EI = 3.9e3, n = 20: 400 iterations and `diverged` without it)
     let quiet = SolveParams {
         assess_stability: false,
-        seek_stable_branch: false,
         tip_stiffness: false,
         ..*params
     };

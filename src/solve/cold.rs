@@ -23,6 +23,12 @@ use super::stretch::{stretch, stretched_chord};
 use super::system::{advance, Kind, System};
 use super::turns::{self, turning_stages};
 
+/// How far (in L and rad, `System::tip_error`) the spring may leave a heavy rod's tip for
+/// the exact iteration to start there: measured on cables between a clamp and a pin
+/// (wL³/EI = 3.9e3 and 1.6e4, n = 20–800), Newton converged from 0.13 and 0.056 in 3–13
+/// iterations and failed from 0.38 at n = 20 and 100.
+const HEAVY_START: f64 = 0.1;
+
 /// The compliance scales c of the spring stages of a held tip (1: the spring as stiff as
 /// the rod; 1e-2: the tip within about 1 % of its target's reach).
 const SPRING_SCALES: [f64; 2] = [0.2, 2e-2];
@@ -223,16 +229,40 @@ fn penalised(
     let allowed = (0.1 * errors[0]).min(0.01);
     // (a guide's length is free in the exact iteration: its clamp stage need not buckle)
     let guide = matches!(system.kind, Kind::Guide { .. });
-    let stuck = |errors: &[f64]| {
-        let n = errors.len();
-        !guide && errors[n - 1] > allowed && errors[n - 1] > 0.5 * errors[n - 2]
+    // a heavy rod (a cable, wL³/EI in the thousands) is pulled off its target by its
+    // weight: the pin's share of it, at most wL, against the spring's W_p = 3EI/(cL³),
+    // leaves the tip up to c·(wL³/EI)/3·L away, which falls tenfold at every stiffening
+    // and may still leave the exact iteration too far to start from (a cable of
+    // wL³/EI = 1.6e4 between a clamp and a pin: 0.38·L after three extra stages, from
+    // which Newton fails at n = 20 and 100). Above c_w = 0.03·EI/(wL³), where the weight
+    // can pull the tip more than 1 % of L off, stiffen while it is more than
+    // `HEAVY_START` from the target
+    let heavy = {
+        let rod = &system.rod;
+        let w = system.loads.mass_per_length * system.loads.gravity.norm();
+        let ei = rod.bending_stiffness_x().max(rod.bending_stiffness_y());
+        0.03 * ei / (w * rod.length.powi(3)).max(f64::MIN_POSITIVE)
     };
-    while extra < 5 && stuck(&errors) {
+    let stuck = |errors: &[f64], c: f64| {
+        let n = errors.len();
+        !guide
+            && errors[n - 1] > allowed
+            && (errors[n - 1] > 0.5 * errors[n - 2] || (c > heavy && errors[n - 1] > HEAVY_START))
+    };
+    while extra < 5 && stuck(&errors, c) {
         c *= 0.1;
         extra += 1;
-        x = minimize_penalised(system, c, in_plane, x, params, budget)
-            .ok()?
-            .state;
+        // a stiffer spring from the last stage's state: more iterations than one stage (as
+        // in `settle`); one that still fails (the full model's shear under the stiffest
+        // spring) ends the stiffening, and the exact iteration starts from the last state
+        let patient = SolveParams {
+            max_iterations: 3 * params.max_iterations,
+            ..*params
+        };
+        let Ok(found) = minimize_penalised(system, c, in_plane, x.clone(), &patient, budget) else {
+            break;
+        };
+        x = found.state;
         errors.push(system.tip_error(&x));
     }
     // a rod stretched between its held ends (a tensioned beam: an S-bend between offset
