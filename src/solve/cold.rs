@@ -26,8 +26,10 @@ use super::turns::{self, turning_stages};
 /// How far (in L and rad, `System::tip_error`) the spring may leave a heavy rod's tip for
 /// the exact iteration to start there: measured on cables between a clamp and a pin
 /// (wL³/EI = 3.9e3 and 1.6e4, n = 20–800), Newton converged from 0.13 and 0.056 in 3–13
-/// iterations and failed from 0.38 at n = 20 and 100.
-const HEAVY_START: f64 = 0.1;
+/// iterations and failed from 0.38 at n = 20 and 100. At 0.1 instead, the pinned
+/// catenaries of `examples/catenary_pinned` (wL³/EI = 39–3900) took 5–9 more iterations
+/// for an extra stage their Newton iteration did not need.
+const HEAVY_START: f64 = 0.3;
 
 /// The compliance scales c of the spring stages of a held tip (1: the spring as stiff as
 /// the rod; 1e-2: the tip within about 1 % of its target's reach).
@@ -234,14 +236,13 @@ fn penalised(
     // leaves the tip up to c·(wL³/EI)/3·L away, which falls tenfold at every stiffening
     // and may still leave the exact iteration too far to start from (a cable of
     // wL³/EI = 1.6e4 between a clamp and a pin: 0.38·L after three extra stages, from
-    // which Newton fails at n = 20 and 100). Above c_w = 0.03·EI/(wL³), where the weight
-    // can pull the tip more than 1 % of L off, stiffen while it is more than
-    // `HEAVY_START` from the target
+    // which Newton fails at n = 20 and 100). While that bound exceeds `HEAVY_START`
+    // (c > c_w = 3·HEAVY_START·EI/(wL³)) and so does the tip's distance, stiffen
     let heavy = {
         let rod = &system.rod;
         let w = system.loads.mass_per_length * system.loads.gravity.norm();
         let ei = rod.bending_stiffness_x().max(rod.bending_stiffness_y());
-        0.03 * ei / (w * rod.length.powi(3)).max(f64::MIN_POSITIVE)
+        3.0 * HEAVY_START * ei / (w * rod.length.powi(3)).max(f64::MIN_POSITIVE)
     };
     let stuck = |errors: &[f64], c: f64| {
         let n = errors.len();

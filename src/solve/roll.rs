@@ -133,10 +133,21 @@ fn rolled(system: &System, angle: f64) -> System {
     out
 }
 
-/// The system at its canonical roll, when its section is isotropic, the problem defines a
-/// direction across the axis ([`transverse`]) and that direction is not already B's +x.
+/// The system at its canonical roll, when its section is isotropic, its target (if any) is
+/// not given with its turns, the problem defines a direction across the axis
+/// ([`transverse`]) and that direction is not already B's +x.
 pub(crate) fn canonical(system: &System) -> Option<Rolled> {
-    if !isotropic(system) {
+    // a target given with its turns keeps its own way (`solve::turns`, quarter turns about
+    // φ): rolled, the clamps twisted past Greenhill's load by 19.08 rad with a tilt of
+    // 1e-5 rad, whose way took 330 of the 400 iterations, ended `unstable`
+    let turned_target = matches!(
+        system.kind,
+        Kind::Pose(Target {
+            rotation_vector: Some(_),
+            ..
+        })
+    );
+    if !isotropic(system) || turned_target {
         return None;
     }
     let d = transverse(system)?;
