@@ -1,7 +1,7 @@
 //! Loads `urdf/cable_on_table.urdf` (a 1 m cable, n = 100, lying on a table) and drags and
 //! lifts it by its gripper, over and over, headless, with friction on the table.
 //!
-//! `cargo run --release --example cable_on_table [-- --steps N] [--friction MU] [--plot FILE.svg]`
+//! `cargo run --release --example cable_on_table [-- --steps N] [--friction MU] [--budget K] [--plot FILE.svg]`
 //! (default 1440 steps of 1/60 s, three cycles; issue 19 asks 10⁴ steps without a failed
 //! one: `-- --steps 10000`). One cycle of 8 s: the gripper lifts the cable's end by 0.2 m
 //! while it drags it 0.3 m along the cable (+x), lowers it, and drags it back, each motion
@@ -49,16 +49,18 @@ fn main() {
     let mut steps = 1440_usize;
     let mut plot = None;
     let mut friction = 0.3_f64;
+    let mut budget = 160_usize;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match (a.as_str(), args.next()) {
             ("--steps", Some(n)) if n.parse::<usize>().is_ok() => steps = n.parse().unwrap_or(0),
             ("--plot", Some(file)) => plot = Some(file),
+            ("--budget", Some(n)) if n.parse::<usize>().is_ok() => budget = n.parse().unwrap_or(30),
             ("--friction", Some(mu)) if mu.parse::<f64>().is_ok_and(|m| m >= 0.0) => {
                 friction = mu.parse().unwrap_or(0.0);
             }
             _ => {
-                eprintln!("usage: cable_on_table [--steps N] [--friction MU] [--plot FILE.svg]");
+                eprintln!("usage: cable_on_table [--steps N] [--friction MU] [--budget ITERATIONS] [--plot FILE.svg]");
                 std::process::exit(2);
             }
         }
@@ -66,7 +68,7 @@ fn main() {
     let (mut world, mut rods, scene) = load_shipped("cable_on_table.urdf", 4, 4);
     // a reversal of the drag turns every lying contact from slipping one way to sticking or
     // slipping the other: the warm solve may need more than the default 30 iterations
-    rods.iteration_budget = 200;
+    rods.iteration_budget = budget;
     let Some(link) = rods.handle("cable").and_then(|h| rods.get_mut(h)) else {
         eprintln!("cable_on_table: no rod `cable`");
         std::process::exit(2);

@@ -53,7 +53,7 @@ fn run(steps: usize) -> Run {
     world.integration_parameters.num_solver_iterations = 4;
     world.integration_parameters.num_internal_pgs_iterations = 4;
     let mut rods = Rods::new();
-    rods.iteration_budget = 200;
+    rods.iteration_budget = 160;
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf/cable_on_table.urdf");
     let scene = load(&path, &mut world, &mut rods, &UrdfLoadOptions::default())
         .expect("the shipped scene loads");
