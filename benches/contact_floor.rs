@@ -17,53 +17,22 @@
 #[path = "support/medians.rs"]
 mod medians;
 
+#[path = "../tests/contact_floor/setup.rs"]
+mod setup;
+
 use std::time::Duration;
 
 use criterion::{black_box, BenchmarkId, Criterion};
-use nalgebra::Vector3;
-use rodchain::contact::{Environment, Obstacle};
-use rodchain::math::Wrench;
-use rodchain::rod::{ElementModel, Material, Rod, Section};
+use rodchain::contact::Environment;
 use rodchain::solve::oracle::{
     contact_newton_step, set_contact_linear_solver, ContactLinearSolver,
 };
-use rodchain::solve::{
-    solve_with_obstacles, ContactState, LoadFrame, Problem, SolveParams, TipCondition,
-};
+use rodchain::solve::{solve_with_obstacles, ContactState, Problem, SolveParams};
+use setup::setup;
 
 const SIZES: [usize; 5] = [50, 100, 200, 400, 800];
 /// The bordered path is timed up to this n (at 800 one solve takes seconds).
 const BORDERED_UP_TO: usize = 400;
-const RADIUS: f64 = 0.005;
-/// q \[N/m\] and the lifted length a \[m\] of the linear theory.
-const WEIGHT: f64 = 50.0;
-const LIFTED: f64 = 0.5;
-
-fn setup(n: usize, weight_fraction: f64) -> (Problem, Environment) {
-    let rod = Rod {
-        length: 1.0,
-        section: Section::circle(RADIUS),
-        material: Material {
-            youngs_modulus: 70e9,
-            shear_modulus: 26e9,
-            density: 2700.0,
-        },
-    };
-    let tip = TipCondition::Load {
-        wrench: Wrench::new(Vector3::zeros(), Vector3::zeros()),
-        frame: LoadFrame::World,
-    };
-    let mut problem = Problem::new(rod, ElementModel::Planar, n, tip);
-    let g = WEIGHT / (rod.material.density * rod.section.area);
-    problem.gravity = Vector3::new(g * weight_fraction, 0.0, 0.0);
-    let ei = rod.material.youngs_modulus * rod.section.iyy;
-    let h = WEIGHT * LIFTED.powi(4) / (72.0 * ei);
-    let floor = Obstacle::Plane {
-        point: Vector3::new(h + RADIUS, 0.0, 0.0),
-        normal: Vector3::new(-1.0, 0.0, 0.0),
-    };
-    (problem, Environment::frictionless(vec![floor], RADIUS))
-}
 
 /// The warm start, and the iterations and contacts of the full solve from it.
 fn warm(n: usize) -> (Problem, Environment, ContactState, usize, usize) {

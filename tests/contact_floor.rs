@@ -17,52 +17,12 @@
 //! lifting-off beam). Small deflection: the slope is at most 4h/(3a)·… ≈ 1.5 h/a, so the
 //! linear theory's relative error is O((h/a)²) ≈ 6·10⁻⁶ at h/a = 2.5·10⁻³ here.
 
-use nalgebra::Vector3;
-use rodchain::contact::{Environment, Obstacle};
-use rodchain::math::Wrench;
-use rodchain::rod::{ElementModel, Material, Rod, Section};
+#[path = "contact_floor/setup.rs"]
+mod setup;
+
 use rodchain::solve::oracle::{set_contact_linear_solver, ContactLinearSolver};
-use rodchain::solve::{solve_with_obstacles, LoadFrame, Problem, SolveParams, TipCondition};
-
-const RADIUS: f64 = 0.005;
-const WEIGHT: f64 = 50.0;
-const LIFTED: f64 = 0.5;
-
-fn rod() -> Rod {
-    Rod {
-        length: 1.0,
-        section: Section::circle(RADIUS),
-        material: Material {
-            youngs_modulus: 70e9,
-            shear_modulus: 26e9,
-            density: 2700.0,
-        },
-    }
-}
-
-fn ei() -> f64 {
-    let r = rod();
-    r.material.youngs_modulus * r.section.iyy
-}
-
-/// The rod along +z, clamped level at the origin, its weight q·fraction along +x, the floor
-/// at x = h + r with h = q a⁴/72EI for a = LIFTED.
-fn setup(n: usize, fraction: f64) -> (Problem, Environment) {
-    let rod = rod();
-    let tip = TipCondition::Load {
-        wrench: Wrench::new(Vector3::zeros(), Vector3::zeros()),
-        frame: LoadFrame::World,
-    };
-    let mut problem = Problem::new(rod, ElementModel::Planar, n, tip);
-    let g = WEIGHT / (rod.material.density * rod.section.area);
-    problem.gravity = Vector3::new(g * fraction, 0.0, 0.0);
-    let h = WEIGHT * LIFTED.powi(4) / (72.0 * ei());
-    let floor = Obstacle::Plane {
-        point: Vector3::new(h + RADIUS, 0.0, 0.0),
-        normal: Vector3::new(-1.0, 0.0, 0.0),
-    };
-    (problem, Environment::frictionless(vec![floor], RADIUS))
-}
+use rodchain::solve::{solve_with_obstacles, SolveParams};
+use setup::{setup, LIFTED, WEIGHT};
 
 #[test]
 fn a_heavy_rod_on_a_floor_matches_the_lifting_off_beam() {

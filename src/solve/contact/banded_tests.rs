@@ -7,7 +7,7 @@ use super::banded::{local_rows, set_contact_linear_solver, ContactLinearSolver};
 use super::eval::{compliance, evaluate, force_scale, ContactState};
 use super::pairs::pair_rows;
 use super::step::step_with;
-use crate::contact::{Environment, Obstacle};
+use crate::contact::Environment;
 use crate::math::Wrench;
 use crate::rod::{ElementModel, Material, Rod, Section};
 use crate::solve::setup::system_of;
@@ -40,27 +40,9 @@ fn tips() -> Vec<TipCondition> {
     ]
 }
 
-/// A sphere, a capsule and a plane near the bent chain.
+/// `contact::tests`' sphere, capsule and plane near the bent chain, with friction μ.
 fn environment(friction: f64) -> Environment {
-    Environment::frictionless(
-        vec![
-            Obstacle::Sphere {
-                center: Vector3::new(0.3, 0.05, 0.5),
-                radius: 0.2,
-            },
-            Obstacle::Capsule {
-                a: Vector3::new(0.25, -1.0, 0.8),
-                b: Vector3::new(0.35, 1.0, 0.7),
-                radius: 0.15,
-            },
-            Obstacle::Plane {
-                point: Vector3::new(0.2, 0.0, 0.0),
-                normal: Vector3::new(-1.0, 0.1, 0.0).normalize(),
-            },
-        ],
-        0.005,
-    )
-    .with_friction(friction)
+    super::tests::environment().with_friction(friction)
 }
 
 /// A bent state with forces (normal, and tangential with friction) on some slots.

@@ -42,7 +42,8 @@ fn state(sys: &super::super::system::System, obstacles: usize) -> ContactState {
     x
 }
 
-fn environment() -> Environment {
+/// A sphere, a capsule and a plane near the bent chain (also `banded_tests`').
+pub(super) fn environment() -> Environment {
     Environment::frictionless(
         vec![
             Obstacle::Sphere {
