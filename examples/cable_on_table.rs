@@ -16,34 +16,17 @@
 #[path = "scenes/draw.rs"]
 mod draw;
 
+#[path = "scenes/cable_cycle.rs"]
+mod cable_cycle;
 #[path = "scenes/shipped.rs"]
 mod shipped;
 
 use std::time::Instant;
 
+use cable_cycle::targets;
 use nalgebra::Point3;
 use rodchain::rapier::convert::pose_to_na;
 use shipped::load_shipped;
-
-/// One cycle's gripper targets at time t: (drag along x, lift along z) \[m\].
-fn targets(t: f64) -> (f64, f64) {
-    let cycle = 8.0;
-    let phase = (t % cycle) / cycle;
-    let half = |u: f64| 0.5 * (1.0 - (std::f64::consts::PI * u.clamp(0.0, 1.0)).cos());
-    // lift over the first quarter, lower over the third; drag out over the first half, back
-    // over the second
-    let lift = if phase < 0.5 {
-        0.2 * half(phase * 4.0)
-    } else {
-        0.2 * (1.0 - half((phase - 0.5) * 4.0))
-    };
-    let drag = if phase < 0.5 {
-        0.3 * half(phase * 2.0)
-    } else {
-        0.3 * (1.0 - half((phase - 0.5) * 2.0))
-    };
-    (drag, lift)
-}
 
 fn main() {
     let mut steps = 1440_usize;

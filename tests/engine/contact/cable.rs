@@ -4,11 +4,16 @@
 //! the lying part rests on the table's top, and while the cable slides after the gripper the
 //! table's friction on it is μ times its push (Coulomb's law at the cone's edge).
 
+#[path = "../../../examples/scenes/cable_cycle.rs"]
+mod cable_cycle;
+
 use std::path::Path;
 
 use rapier3d::prelude::{PhysicsWorld, Vector};
 use rodchain::rapier::Rods;
 use rodchain::urdf::{load, UrdfLoadOptions};
+
+use cable_cycle::{targets, CYCLE};
 
 /// The cable's contact radius \[m\] (its `<collision>` cylinder) and its weight \[N\].
 const RADIUS: f64 = 0.004;
@@ -28,21 +33,6 @@ struct Run {
     depth: (f64, f64),
     /// Contacts at centreline points more than 1 cm above the table.
     lifted_contacts: usize,
-}
-
-/// The gripper's targets at time t (the example's cycle: lift 0.2 m over 2 s while dragging
-/// out 0.3 m over 4 s, then back).
-fn targets(t: f64) -> (f64, f64) {
-    let phase = (t % 8.0) / 8.0;
-    let half = |u: f64| 0.5 * (1.0 - (std::f64::consts::PI * u.clamp(0.0, 1.0)).cos());
-    if phase < 0.5 {
-        (0.3 * half(phase * 2.0), 0.2 * half(phase * 4.0))
-    } else {
-        (
-            0.3 * (1.0 - half((phase - 0.5) * 2.0)),
-            0.2 * (1.0 - half((phase - 0.5) * 4.0)),
-        )
-    }
 }
 
 fn run(steps: usize) -> Run {
@@ -93,7 +83,7 @@ fn run(steps: usize) -> Run {
         let up = s.base_wrench.force.z;
         out.imbalance = out.imbalance.max((up + table.z - weight).abs() / weight);
         // dragging out and already lifted: the lying part slides after the gripper
-        let phase = (t % 8.0) / 8.0;
+        let phase = (t % CYCLE) / CYCLE;
         if (0.3..0.45).contains(&phase) && table.z > 0.0 {
             out.sliding_ratio.push(table.x.abs() / table.z);
         }
