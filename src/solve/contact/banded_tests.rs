@@ -197,7 +197,6 @@ fn the_banded_matrix_matches_central_differences_of_the_residual() {
         let x = evaluate(&sys, &env, &state(&sys, 3, false), 1.0).state;
         let ce = evaluate(&sys, &env, &x, 1.0);
         let dofs = sys.model.dofs();
-        let n = ce.ev.tau.len();
         let active = vec![false; ce.pairs.len()];
         let slipping = vec![None; ce.pairs.len()];
         set_contact_linear_solver(ContactLinearSolver::Banded);
@@ -217,16 +216,7 @@ fn the_banded_matrix_matches_central_differences_of_the_residual() {
             }
         }
         assert!(carried >= 5, "{model}: only {carried} pairs carry a force");
-        let h = 1e-6;
-        let mut fd = nalgebra::DMatrix::zeros(n, n);
-        for c in 0..n {
-            let (mut xp, mut xm) = (x.clone(), x.clone());
-            xp.state.q[c] += h;
-            xm.state.q[c] -= h;
-            let tp = evaluate(&sys, &env, &xp, 1.0).ev.tau;
-            let tm = evaluate(&sys, &env, &xm, 1.0).ev.tau;
-            fd.set_column(c, &((tp - tm) / (2.0 * h)));
-        }
+        let fd = super::tests::tau_by_differences(&sys, &env, &x);
         let residual = (&fd * &dq - &r).amax();
         let bound = 1e-5 * r.amax();
         assert!(

@@ -42,6 +42,26 @@ fn state(sys: &super::super::system::System, obstacles: usize) -> ContactState {
     x
 }
 
+/// ∂τ̃/∂q at fixed forces by central differences (step 10⁻⁶): the Newton matrix's joint
+/// block that `contact::tests` and `banded_tests` check against.
+pub(super) fn tau_by_differences(
+    sys: &super::super::system::System,
+    env: &Environment,
+    x: &ContactState,
+) -> DMatrix<f64> {
+    let (h, n) = (1e-6, x.state.q.len());
+    let mut fd = DMatrix::zeros(n, n);
+    for c in 0..n {
+        let (mut xp, mut xm) = (x.clone(), x.clone());
+        xp.state.q[c] += h;
+        xm.state.q[c] -= h;
+        let tp = evaluate(sys, env, &xp, 1.0).ev.tau;
+        let tm = evaluate(sys, env, &xm, 1.0).ev.tau;
+        fd.set_column(c, &((tp - tm) / (2.0 * h)));
+    }
+    fd
+}
+
 /// A sphere, a capsule and a plane near the bent chain (also `banded_tests`').
 pub(super) fn environment() -> Environment {
     Environment::frictionless(
@@ -74,7 +94,6 @@ fn the_contact_newton_matrix_matches_central_differences_of_the_residual() {
         let env = environment();
         let x = state(&sys, env.obstacles.len());
         let ce = evaluate(&sys, &env, &x, 1.0);
-        let n = ce.ev.tau.len();
         let dofs = sys.model.dofs();
         let mut k = Tangent::new(&ce.ev.stiffness, &ce.ev.kin, &ce.ev.load_state).to_dense();
         let mut sliding = 0;
@@ -106,16 +125,7 @@ fn the_contact_newton_matrix_matches_central_differences_of_the_residual() {
             sliding > 0,
             "no contact slides along its curve: the w term is untested"
         );
-        let h = 1e-6;
-        let mut fd = DMatrix::zeros(n, n);
-        for c in 0..n {
-            let (mut xp, mut xm) = (x.clone(), x.clone());
-            xp.state.q[c] += h;
-            xm.state.q[c] -= h;
-            let tp = evaluate(&sys, &env, &xp, 1.0).ev.tau;
-            let tm = evaluate(&sys, &env, &xm, 1.0).ev.tau;
-            fd.set_column(c, &((tp - tm) / (2.0 * h)));
-        }
+        let fd = tau_by_differences(&sys, &env, &x);
         let err = (&fd - &k).amax() / k.amax();
         assert!(err < 1e-6, "{model}: relative error {err:.2e}");
     }
