@@ -14,7 +14,7 @@
 use std::path::Path;
 
 use nalgebra::{Point3, Vector3};
-use rapier3d::prelude::{PhysicsWorld, Vector};
+use rapier3d::prelude::PhysicsWorld;
 use rodchain::rapier::convert::vector_to_na;
 use rodchain::rapier::Rods;
 use rodchain::urdf::{load_str, UrdfLoadOptions, UrdfScene};
@@ -77,13 +77,7 @@ fn check(factor: f64, dt: f64, ramp: bool, seconds: f64) {
         "arms ×{factor}, dt {dt:.5}, {}",
         if ramp { "ramp" } else { "step" }
     );
-    let mut w = PhysicsWorld {
-        gravity: Vector::new(0.0, 0.0, -9.81),
-        ..PhysicsWorld::default()
-    };
-    w.integration_parameters.dt = dt as f32;
-    w.integration_parameters.num_solver_iterations = 32;
-    w.integration_parameters.num_internal_pgs_iterations = 8;
+    let mut w = crate::simulate_world(dt);
     let mut rods = Rods::new();
     let scene = load_str(
         &scene_text(factor),

@@ -7,19 +7,13 @@
 use std::path::Path;
 
 use crate::motion::scenes::joint_limit;
-use rapier3d::prelude::{PhysicsWorld, RigidBodyActivation, Vector};
+use rapier3d::prelude::{PhysicsWorld, RigidBodyActivation};
 use rodchain::rapier::Rods;
 use rodchain::urdf::{load, load_str, UrdfLoadOptions, UrdfScene};
 
 /// `urdf/NAME` in a world as `rodchain simulate` makes it (gravity −z, 32 × 8).
 fn shipped(name: &str, dt: f64) -> Result<(PhysicsWorld, Rods, UrdfScene), String> {
-    let mut world = PhysicsWorld {
-        gravity: Vector::new(0.0, 0.0, -9.81),
-        ..PhysicsWorld::default()
-    };
-    world.integration_parameters.dt = dt as f32;
-    world.integration_parameters.num_solver_iterations = 32;
-    world.integration_parameters.num_internal_pgs_iterations = 8;
+    let mut world = crate::simulate_world(dt);
     let mut rods = Rods::new();
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("urdf")

@@ -5,6 +5,20 @@
 //! `cargo test --release --test engine spatial_scenes`. The solver's own tests are the other
 //! binaries in `tests/`.
 
+use rapier3d::prelude::{PhysicsWorld, Vector};
+
+/// A world as `rodchain simulate` makes it: gravity −z, 32 substeps × 8 sweeps, time step dt.
+pub(crate) fn simulate_world(dt: f64) -> PhysicsWorld {
+    let mut world = PhysicsWorld {
+        gravity: Vector::new(0.0, 0.0, -9.81),
+        ..PhysicsWorld::default()
+    };
+    world.integration_parameters.dt = dt as f32;
+    world.integration_parameters.num_solver_iterations = 32;
+    world.integration_parameters.num_internal_pgs_iterations = 8;
+    world
+}
+
 /// A column pushed past its Euler load in a scene buckles onto the stable branch.
 mod columns;
 /// Rods colliding with the world: a ball on a rod, a finger pressed onto a table.

@@ -4,7 +4,6 @@
 //! shooting (`examples/scenes/tripod.rs`).
 
 use nalgebra::Isometry3;
-use rapier3d::prelude::{PhysicsWorld, Vector};
 
 use super::tripod::{Tripod, LIFTS};
 
@@ -12,17 +11,6 @@ use super::tripod::{Tripod, LIFTS};
 const MOVE: [f64; 3] = [0.03, -0.015, 0.0];
 /// The rods' length \[m\].
 const LENGTH: f64 = 0.4;
-
-fn world(dt: f64) -> PhysicsWorld {
-    let mut world = PhysicsWorld {
-        gravity: Vector::new(0.0, 0.0, -9.81),
-        ..PhysicsWorld::default()
-    };
-    world.integration_parameters.dt = dt as f32;
-    world.integration_parameters.num_solver_iterations = 32;
-    world.integration_parameters.num_internal_pgs_iterations = 8;
-    world
-}
 
 /// Runs `seconds` at `dt` with the move as a step (`ramp` 0) or a ramp of `ramp` seconds;
 /// returns the tripod, the failed rod steps, the most Newton iterations in a step and the
@@ -33,7 +21,7 @@ fn run(dt: f64, ramp: f64, seconds: f64) -> (Tripod, usize, usize, f64) {
     // carriages) the 1/240 s step target's whip took 68 Newton iterations in one step
     // (converged; settled 2.4e-6 L from the reference) against 26: issue 17's new coupling
     // is to be measured with it on
-    let mut t = Tripod::load_with(world(dt), false).expect("the tripod loads");
+    let mut t = Tripod::load_with(crate::simulate_world(dt), false).expect("the tripod loads");
     let start = t.platform().translation.vector;
     let (mut failed, mut most, mut excursion) = (0, 0, 0.0_f64);
     for step in 0..(seconds / dt).round() as usize {
