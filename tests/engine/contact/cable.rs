@@ -15,7 +15,7 @@ use rodchain::urdf::{load, UrdfLoadOptions};
 
 use cable_cycle::{targets, CYCLE};
 
-/// The cable's contact radius \[m\] (its `<collision>` cylinder) and its weight \[N\].
+/// The cable's contact radius \[m\] (its `<collision>` cylinder).
 const RADIUS: f64 = 0.004;
 
 /// μ of the cable, combined with the table's 0.5 by the rod's rule `Min`.
