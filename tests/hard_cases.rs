@@ -22,6 +22,8 @@ mod guides;
 mod held;
 #[path = "hard_cases/helices.rs"]
 mod helices;
+#[path = "hard_cases/helix_arrivals.rs"]
+mod helix_arrivals;
 #[path = "hard_cases/large_loads.rs"]
 mod large_loads;
 #[path = "hard_cases/neutral.rs"]

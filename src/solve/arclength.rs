@@ -187,15 +187,41 @@ impl Path {
     }
 }
 
-/// Pseudo-arclength continuation from the straight rod to λ = 1 (see the module
-/// documentation). Returns the equilibrium at λ = 1, the steps taken and the λ of every
-/// turning point passed, in order.
-pub(crate) fn follow(
+/// Where a walk along the path starts: the straight rod at λ = 0, or the last equilibrium
+/// that continuation in λ reached before it stopped (a point of the same path).
+pub(crate) type Start = Option<(State, f64)>;
+
+/// What a walk does at each point it accepts: given the last two points, the turning
+/// points passed and the budget, stop with a result (`Ok(Some)`), go on (`Ok(None)`) or
+/// fail.
+type Visit<'a, R> =
+    dyn FnMut(&PathPoint, &PathPoint, &[f64], &mut Budget) -> Result<Option<R>, Failure> + 'a;
+
+/// A point of the path as a visit sees it: the equilibrium x at λ and its unit tangent's
+/// λ-component t_λ.
+pub(crate) struct PathPoint {
+    /// The equilibrium.
+    pub(crate) x: State,
+    /// Its load parameter.
+    pub(crate) lambda: f64,
+    /// dλ/ds there.
+    pub(crate) rate: f64,
+}
+
+/// Walks the path from `start` (see the module documentation) until `visit` stops it.
+/// Returns its result, the steps taken and the λ of every turning point passed, in order.
+pub(crate) fn walk<R>(
     system: &System,
+    start: Start,
     params: &SolveParams,
     budget: &mut Budget,
-) -> Result<(Converged, usize, Vec<f64>), Stopped> {
-    let stopped = |failure: Failure, reached: f64| Stopped { failure, reached };
+    visit: &mut Visit<'_, R>,
+) -> Result<(R, usize, Vec<f64>), Stopped> {
+    let stopped = |failure: Failure, reached: f64| Stopped {
+        failure,
+        reached,
+        last: None,
+    };
     let path = Path {
         doubled: System {
             loads: system.loads.scaled(2.0),
@@ -203,31 +229,34 @@ pub(crate) fn follow(
         },
         weight: system.segments as f64,
     };
-    let x0 = system.cold_start();
+    let from_straight = start.is_none();
+    let (x0, l0) = start.unwrap_or_else(|| (system.cold_start(), 0.0));
     let singular = || Failure {
         residual: f64::MAX,
         reason: "the Newton matrix is singular on the load path".into(),
         budget: false,
     };
     let t0 = path
-        .tangent(&x0, 0.0, None)
-        .ok_or_else(|| stopped(singular(), 0.0))?;
-    // the first step: the linear response moved by half the allowed jump
+        .tangent(&x0, l0, None)
+        .ok_or_else(|| stopped(singular(), l0))?;
+    // the first step: the linear response moved by half the allowed jump (from the
+    // straight rod at most 0.25, a first step whose λ is under 1 %)
     let linear = system.configuration_distance(&advance(&x0, &t0.0, 1.0), &x0);
-    let mut step = (0.5 * params.max_continuation_jump / linear.max(f64::MIN_POSITIVE)).min(0.25);
+    let cap = if from_straight { 0.25 } else { 1.0 };
+    let mut step = (0.5 * params.max_continuation_jump / linear.max(f64::MIN_POSITIVE)).min(cap);
     let mut here = Point {
         x: x0,
-        lambda: 0.0,
+        lambda: l0,
         tangent: t0,
     };
+    // the tangent at the point before `here` and the step between them: the predictor's
+    // curvature
+    let mut previous: Option<(State, f64, f64)> = None;
     let mut turning = Vec::new();
     let mut steps = 0;
     let min_step = params.min_continuation_step;
     while steps < MAX_STEPS {
-        let predicted = (
-            advance(&here.x, &here.tangent.0, step),
-            here.lambda + step * here.tangent.1,
-        );
+        let predicted = predict(&here, previous.as_ref(), step);
         let corrected = path.corrector(predicted.clone(), &here.tangent, params, budget);
         let (x, lambda, iterations) = match corrected {
             Ok(found)
@@ -260,15 +289,6 @@ pub(crate) fn follow(
                 continue;
             }
         };
-        steps += 1;
-        if lambda >= 1.0 && here.lambda < 1.0 {
-            // land on λ = 1 from the secant between the last two points
-            let theta = (1.0 - here.lambda) / (lambda - here.lambda);
-            let guess = advance(&here.x, &advance(&x, &here.x, -1.0), theta);
-            let found = newton(system, 1.0, guess.clone(), params, budget)
-                .map_err(|failure| stopped(failure, here.lambda))?;
-            return Ok((found, steps, turning));
-        }
         if lambda < 0.0 {
             return Err(stopped(
                 Failure {
@@ -287,8 +307,24 @@ pub(crate) fn follow(
             // its extremum at s* = a h/(a − b), λ* = λ₀ + a s*/2
             let (a, b) = (here.tangent.1, tangent.1);
             let s_star = a * step / (a - b);
-            turning.push(here.lambda + 0.5 * a * s_star);
+            let extremum = here.lambda + 0.5 * a * s_star;
+            if (extremum - 1.0) * (here.lambda - 1.0) <= 0.0 && step > min_step {
+                // the path crossed the load, then turned back, within the step: the first
+                // equilibrium at the load lies before the fold, so the step is retaken
+                // shorter until a point lands between the crossing and the fold
+                step *= 0.5;
+                continue;
+            }
+            turning.push(extremum);
         }
+        steps += 1;
+        let next = Point { x, lambda, tangent };
+        let seen = visit(&here.seen(), &next.seen(), &turning, budget)
+            .map_err(|failure| stopped(failure, here.lambda))?;
+        if let Some(result) = seen {
+            return Ok((result, steps, turning));
+        }
+        previous = Some((here.tangent.0.clone(), here.tangent.1, step));
         // the corrector's error falls as the square of the step: grow where it was easy
         step *= match iterations {
             0..=2 => 2.0,
@@ -296,7 +332,7 @@ pub(crate) fn follow(
             4 => 1.0,
             _ => 0.7,
         };
-        here = Point { x, lambda, tangent };
+        here = next;
     }
     Err(stopped(
         Failure {
@@ -308,4 +344,59 @@ pub(crate) fn follow(
         },
         here.lambda,
     ))
+}
+
+/// The prediction a step s from `here`: Euler along the tangent, x + s t (Hermite, with
+/// the tangent t₀ of the point a step s₀ before, x + s t + s²/(2 s₀)(t − t₀), once
+/// there is one).
+fn predict(here: &Point, previous: Option<&(State, f64, f64)>, s: f64) -> (State, f64) {
+    let (t, tl) = &here.tangent;
+    let euler = (advance(&here.x, t, s), here.lambda + s * tl);
+    match previous {
+        Some((t0, tl0, s0)) => {
+            let c = s * s / (2.0 * s0);
+            let bend = advance(t, t0, -1.0);
+            (advance(&euler.0, &bend, c), euler.1 + c * (tl - tl0))
+        }
+        _ => euler,
+    }
+}
+
+impl Point {
+    fn seen(&self) -> PathPoint {
+        PathPoint {
+            x: self.x.clone(),
+            lambda: self.lambda,
+            rate: self.tangent.1,
+        }
+    }
+}
+
+/// Pseudo-arclength continuation from `start` to λ = 1 (see the module documentation).
+/// Returns the equilibrium at λ = 1, the steps taken and the λ of every turning point
+/// passed, in order.
+pub(crate) fn follow(
+    system: &System,
+    start: Start,
+    params: &SolveParams,
+    budget: &mut Budget,
+) -> Result<(Converged, usize, Vec<f64>), Stopped> {
+    walk(
+        system,
+        start,
+        params,
+        budget,
+        &mut |here, next, _, budget| {
+            if next.lambda < 1.0 || here.lambda >= 1.0 {
+                return Ok(None);
+            }
+            newton(system, 1.0, at_load(here, next), params, budget).map(Some)
+        },
+    )
+}
+
+/// The guess at λ = 1 on the secant between two points on either side of it.
+pub(crate) fn at_load(a: &PathPoint, b: &PathPoint) -> State {
+    let theta = (1.0 - a.lambda) / (b.lambda - a.lambda);
+    advance(&a.x, &advance(&b.x, &a.x, -1.0), theta)
 }

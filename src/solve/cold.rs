@@ -77,9 +77,14 @@ pub(crate) fn from_straight(
     match tried {
         Ok((c, steps)) => Ok((c, steps, Vec::new())),
         Err(stopped) if !budget.exhausted() => {
-            // the last way tried says why it stopped
-            let _ = stopped;
-            arclength::follow(system, params, budget)
+            // on from the last equilibrium continuation in λ reached (a point of the same
+            // path), its steps counted
+            let (start, before) = match stopped.last {
+                Some((x, steps)) => (Some((x, stopped.reached)), steps),
+                None => (None, 0),
+            };
+            arclength::follow(system, start, params, budget)
+                .map(|(c, steps, turning)| (c, steps + before, turning))
         }
         Err(stopped) => Err(stopped),
     }
@@ -364,6 +369,7 @@ fn follow_tangent(
                     return Err(Stopped {
                         failure,
                         reached: lambda,
+                        last: (steps > 0).then(|| (x.clone(), steps)),
                     });
                 }
             }
@@ -376,5 +382,6 @@ fn follow_tangent(
             budget: false,
         },
         reached: 0.0,
+        last: None,
     })
 }

@@ -21,6 +21,10 @@ pub(crate) struct Stopped {
     pub(crate) failure: Failure,
     /// How far λ got (0 to 1).
     pub(crate) reached: f64,
+    /// The last equilibrium found, at `reached`, and the steps taken to it (continuation
+    /// in λ from the straight rod: where the pseudo-arclength continuation takes over,
+    /// `solve::arclength`).
+    pub(crate) last: Option<(State, usize)>,
 }
 
 /// a − b (the boundary is a's).
@@ -83,6 +87,7 @@ fn follow<'a>(
                     return Err(Stopped {
                         failure,
                         reached: lambda,
+                        last: None,
                     });
                 }
             }
@@ -95,6 +100,7 @@ fn follow<'a>(
             budget: false,
         },
         reached: 0.0,
+        last: None,
     })
 }
 
@@ -116,6 +122,7 @@ pub(crate) fn from_warm(
             .map_err(|failure| Stopped {
                 failure,
                 reached: 0.0,
+                last: None,
             });
     };
     // turns between the two targets: steps of at most a quarter turn, so that the exact
@@ -151,6 +158,7 @@ pub(crate) fn from_warm(
                 budget: false,
             },
             reached: 0.0,
+            last: None,
         });
     }
     Ok(found)

@@ -18,6 +18,7 @@ mod boundary;
 mod cold;
 pub mod contact;
 mod continuation;
+mod crossings;
 pub(crate) mod dense;
 mod descent;
 mod driver;
@@ -71,6 +72,7 @@ pub use twist::Twisting;
 #[doc(hidden)]
 pub mod oracle {
     pub use super::contact::{contact_newton_step, set_contact_linear_solver, ContactLinearSolver};
+    pub use super::crossings::{load_crossings, Crossing};
     pub use super::dense::{dense_solve, dense_tangent};
     pub use super::energy::{body_derivatives, potential, retract};
     pub use super::loads::{point_velocity_map, LoadState, Loads};
