@@ -42,12 +42,57 @@ fn strip_shooting(rod: &Rod, force: Vector3<f64>, side: f64) -> Vector3<f64> {
     .map_or(Vector3::repeat(f64::NAN), |s| s.tip_position)
 }
 
+/// The tip of the Kirchhoff rod clamped along e₃ under the dead tip force f and couple m,
+/// by shooting on the base moment m(0) (the internal force is f all along) from
+/// m(0) = m + p × f, p a guess of the tip, until m(L) = m (as in
+/// tests/hard_cases/helix_arrivals.rs).
+fn shot(
+    ei: f64,
+    gj: f64,
+    f: Vector3<f64>,
+    m: Vector3<f64>,
+    tip: Vector3<f64>,
+) -> Option<Vector3<f64>> {
+    use reference::kirchhoff::{self, RodState};
+    let rod = kirchhoff::Rod::isotropic(1.0, ei, gj).ok()?;
+    let end = |m0: &Vector3<f64>| {
+        kirchhoff::integrate_segment_extrapolated(
+            &rod,
+            &Vector3::zeros(),
+            &RodState::clamp(f, *m0),
+            1.0,
+            1024,
+        )
+        .0
+    };
+    let residual = |m0: &Vector3<f64>| (end(m0).moment - m) / ei;
+    let mut m0 = m + tip.cross(&f);
+    for _ in 0..30 {
+        let r = residual(&m0);
+        if r.norm() < 1e-11 {
+            return Some(end(&m0).position);
+        }
+        let h = 1e-6 * ei;
+        let mut j = nalgebra::Matrix3::zeros();
+        for c in 0..3 {
+            let mut d = Vector3::zeros();
+            d[c] = h;
+            j.set_column(
+                c,
+                &((residual(&(m0 + d)) - residual(&(m0 - d))) / (2.0 * h)),
+            );
+        }
+        m0 -= j.lu().solve(&r)?;
+    }
+    None
+}
+
 /// Adds the rows of issue 22 (`rod` the glass-fibre rod, its EI and GJ).
 pub(super) fn push_rows(rows: &mut Vec<Row>, rod: Rod, ei: f64, gj: f64) {
     // Kirchhoff's helix of N turns about an axis tilted ϑ from the clamp's, held by the dead
     // force P = C·w·k and couple EI·w·k + C·e₃ (w = 2πN/L, α = PL²/EI;
     // tests/hard_cases/helices.rs): the proportional load path folds on the way
-    for (turns, tilt, alpha) in [(2.0, 30.0, 50.0), (3.0, 60.0, 70.0), (2.0, 60.0, 50.0)] {
+    for (turns, tilt, alpha) in [(2.0, 30.0, 50.0), (3.0, 60.0, 70.0)] {
         let theta = f64::to_radians(tilt);
         let k = Vector3::new(theta.sin(), 0.0, theta.cos());
         let w = 2.0 * PI * turns;
@@ -87,6 +132,35 @@ pub(super) fn push_rows(rows: &mut Vec<Row>, rod: Rod, ei: f64, gj: f64) {
                 )
             }),
             reference: "Kirchhoff's helix (closed form)",
+        });
+    }
+    // the 2-turn helix tilted 60° at α = 50: the load path reaches λ = 1 first on another
+    // equilibrium (the helix is its second arrival, past a turning point at λ ≈ 1.0006;
+    // tests/hard_cases/helix_arrivals.rs), checked against a shooting
+    {
+        let theta = f64::to_radians(60.0);
+        let k = Vector3::new(theta.sin(), 0.0, theta.cos());
+        let w = 2.0 * PI * 2.0;
+        let c = 50.0 * ei / w;
+        let (force, couple) = (k * (c * w), k * (ei * w) + Vector3::z() * c);
+        rows.push(Row {
+            case:
+                "2-turn helix tilted 60°: dead force α = 50 and couple (the path's first arrival)",
+            problem: Problem::new(rod, ElementModel::Thin, 50, dead(force, couple)),
+            check: Box::new(move |s| {
+                let tip = s.tip.translation.vector;
+                let off =
+                    shot(ei, gj, force, couple, tip).map_or(f64::INFINITY, |p| (p - tip).norm());
+                (
+                    format!(
+                        "tip off the shooting's / L ({} turning points)",
+                        s.report.turning_points.len()
+                    ),
+                    0.0,
+                    off,
+                )
+            }),
+            reference: "Kirchhoff shooting (from the solution's tip)",
         });
     }
     // slender steel strips (h = 1 mm, b = ratio·h) under a dead tip force along their stiff

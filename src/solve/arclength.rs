@@ -18,16 +18,25 @@
 //! smooth and its λ-component t_λ changes sign; that sign change is a turning point (a limit
 //! point of the load), reported in `Report::turning_points` at the extremum of λ(s) with
 //! dλ/ds = t_λ linear over the step (λ* = λ₀ + a s*/2, s* = a h/(a − b), a and b the two
-//! points' t_λ, h the step). Each step predicts
-//! (x, λ) + s·t and corrects on the hyperplane N = 0 by Keller's bordering [K77]: the
-//! Newton step of the bordered system [[K, r_λ], [t_xᵀ, t_λ]] is dx = a + δλ·b with
-//! δλ = −(N + ⟨t_x, a⟩)/(⟨t_x, b⟩ + t_λ), two solves with K's factor, regular through the
-//! fold where K alone is singular. The points on the way are corrected to a scaled residual of
-//! 1e-6 (the last, at λ = 1, to `SolveParams::tolerance`). The step s doubles after a
-//! corrector of at most two iterations (×1.5 after three, ×0.7 after five or more) and
-//! halves after a failure or a jump farther than
+//! points' t_λ, h the step).
+//!
+//! The walk starts where continuation in λ from the straight rod stopped (its last
+//! equilibrium is a point of the same path; from the straight rod if it took no step).
+//! Each step predicts by the Hermite curve through the last two tangents,
+//! (x, λ) + s·t + s²/(2s₀)·(t − t₀) (s₀ the step before; Euler, (x, λ) + s·t, at the
+//! first), and corrects on the hyperplane N = 0 through the prediction by Keller's
+//! bordering [K77]: the Newton step of the bordered system [[K, r_λ], [t_xᵀ, t_λ]] is
+//! dx = a + δλ·b with δλ = −(N + ⟨t_x, a⟩)/(⟨t_x, b⟩ + t_λ), two solves with K's factor,
+//! regular through the fold where K alone is singular. The points on the way are corrected
+//! to a scaled residual of 1e-6 (the last, at λ = 1, to `SolveParams::tolerance`). The step
+//! s doubles after a corrector of at most two iterations (×1.5 after three, ×0.7 after five
+//! or more) and halves after a failure or a jump farther than
 //! `SolveParams::max_continuation_jump` from the prediction. When λ passes 1 the equilibrium
-//! at λ = 1 is found by Newton from the secant between the last two points.
+//! at λ = 1 is found by Newton from the secant between the last two points. A step that
+//! passes a turning point on the far side of λ = 1 (λ rose through 1 and fell back within
+//! it, or fell through and rose) is halved and taken again: the first equilibrium at the
+//! load lies before that fold, and a secant across it would land on the one after it (the
+//! 2-turn helix tilted 60° at α = 50, whose path turns at λ = 1.0006).
 //!
 //! [K77]: H. B. Keller, "Numerical solution of bifurcation and nonlinear eigenvalue
 //! problems", in *Applications of Bifurcation Theory*, Academic Press, 1977, pp. 359–384.
@@ -38,9 +47,10 @@ use super::params::SolveParams;
 use super::report::State;
 use super::system::{advance, Kind, System};
 
-/// The iterations continuation in λ alone may spend before this path takes over
-/// (`cold::from_straight`): the shipped cases it solves take at most 19; a fold stops it
-/// only after 100 to 160 (measured on the helices of `tests/hard_cases/helices.rs`).
+/// The iterations continuation in λ alone may spend before this path takes over from its
+/// last equilibrium (`cold::from_straight`): the shipped cases it solves take at most 19;
+/// a fold stops it only after 100 to 160 (measured on the helices of
+/// `tests/hard_cases/helices.rs`).
 pub(crate) const HANDOVER: usize = 100;
 /// The most steps one continuation may take.
 const MAX_STEPS: usize = 2000;

@@ -79,7 +79,7 @@ pub(crate) fn from_straight(
         Err(stopped) if !budget.exhausted() => {
             // on from the last equilibrium continuation in λ reached (a point of the same
             // path), its steps counted
-            let (start, before) = match stopped.last {
+            let (start, before) = match stopped.last.map(|last| *last) {
                 Some((x, steps)) => (Some((x, stopped.reached)), steps),
                 None => (None, 0),
             };
@@ -369,7 +369,7 @@ fn follow_tangent(
                     return Err(Stopped {
                         failure,
                         reached: lambda,
-                        last: (steps > 0).then(|| (x.clone(), steps)),
+                        last: (steps > 0).then(|| Box::new((x.clone(), steps))),
                     });
                 }
             }

@@ -24,7 +24,7 @@ pub(crate) struct Stopped {
     /// The last equilibrium found, at `reached`, and the steps taken to it (continuation
     /// in λ from the straight rod: where the pseudo-arclength continuation takes over,
     /// `solve::arclength`).
-    pub(crate) last: Option<(State, usize)>,
+    pub(crate) last: Option<Box<(State, usize)>>,
 }
 
 /// a − b (the boundary is a's).

@@ -76,17 +76,17 @@ pub fn helix(
 }
 
 /// The 2- and 3-turn helices tilted 30° and 60° at α = 30–70, from the straight rod within
-/// the default budget of 400 iterations (thin, n = 50): the tip within 1e-3·L of the
-/// closed form (measured 2.9e-4 to 9.0e-4), but for the 3-turn helix tilted 60° at
+/// the default budget of 400 iterations (98 to 274 taken; thin, n = 50): the tip within
+/// 1e-3·L of the closed form (measured 2.9e-4 to 9.0e-4), but for the 3-turn helix tilted 60° at
 /// α = 40–60, whose chain of 50 elements is 1.2e-3 to 1.3e-3·L off, second order (3.0e-4
 /// to 3.4e-4 at n = 100): there within 1.5e-3 at n = 50 and 4e-4 at n = 100. The whole
 /// centreline is within 2e-3·L at n = 50 and 5e-4·L at n = 100 (the largest distance is
 /// mid-rod, up to 1.9e-3 and 4.7e-4). Where continuation in λ alone stops, the path's
 /// turning points are reported: an even number (the path leaves λ = 0 and reaches λ = 1
 /// rising), each inside (0, 1), and a pair wherever one is (λ's maximum, then its minimum).
-/// The 2-turn helix tilted 60° is reached up to α = 40; at α = 50 the load path from the
-/// straight rod ends on another equilibrium (4.7e-2·L off the helix, at every jump bound
-/// down to 0.03), and at 60–70 the path is longer than the budget (`docs/hard-cases.md`).
+/// The 2-turn helix tilted 60° is the path's first arrival up to α = 40; at α = 50–70 it is
+/// the second (`helix_arrivals.rs`). With `tolerance` 1e-3 the 3-turn helix tilted 60° at
+/// α = 40–60 is within 1e-4·L (`helix_arrivals.rs`).
 ///
 /// Prints the table of `docs/hard-cases.md` ("Helices past folds of the load path").
 #[test]
