@@ -199,3 +199,55 @@ fn the_three_turn_helix_tilted_60_degrees_meets_1e_3_with_a_tolerance() {
         );
     }
 }
+
+/// The turning points a solve reports are the path's, not its steps': at the jump bounds
+/// 0.3 (the default), 0.1 and 0.03, the same number, each within 5e-3 in λ of the default's
+/// (measured up to 2.6e-3, the estimate λ* from dλ/ds linear over a step being second order
+/// in the step) — for
+/// the narrow fold pair of the 2-turn helix tilted 30° at α = 30 (λ = 0.619, 0.618), the
+/// 2-turn 30° at α = 50, and none at all for the 3-turn helices tilted 30° at α = 40 and
+/// 60° at α = 30, whose continuation in λ spent its 100 iterations without a fold; and
+/// through the narrow pair the walk from the straight rod passes no branch point (det K,
+/// dense, at the default bound).
+#[test]
+fn the_turning_points_do_not_depend_on_the_step() {
+    let rod = paper_rod(1.0, 0.0);
+    let ei = rod.bending_stiffness_y();
+    for (turns, tilt, alpha, count) in [
+        (2.0, 30.0, 30.0, 2),
+        (2.0, 30.0, 50.0, 2),
+        (3.0, 30.0, 40.0, 0),
+        (3.0, 60.0, 30.0, 0),
+    ] {
+        let (force, couple, _) = helix_load(ei, 1.0, turns, f64::to_radians(tilt), alpha);
+        let problem = Problem::new(rod, ElementModel::Thin, 50, dead(force, couple));
+        let mut first: Option<Vec<f64>> = None;
+        for jump in [0.3, 0.1, 0.03] {
+            let what = format!("{turns} turns, {tilt}°, α = {alpha}, jump {jump}");
+            let params = SolveParams {
+                max_continuation_jump: jump,
+                ..SolveParams::default()
+            };
+            let s = solve(&problem, &params, None).unwrap_or_else(|e| panic!("{what}: {e}"));
+            let turning = s.report.turning_points;
+            assert_eq!(turning.len(), count, "{what}: {turning:?}");
+            let reference = first.get_or_insert_with(|| turning.clone());
+            assert!(
+                turning
+                    .iter()
+                    .zip(reference.iter())
+                    .all(|(a, b)| (a - b).abs() < 5e-3),
+                "{what}: {turning:?} against {reference:?}"
+            );
+        }
+        if alpha != 30.0 || turns != 2.0 {
+            continue;
+        }
+        let walk = load_crossings(&problem, &SolveParams::default(), 1, 1.0, 2000, true)
+            .unwrap_or_else(|e| panic!("{turns} turns, {tilt}°, α = {alpha}: {e}"));
+        assert!(
+            walk[0].turning_points.len() == count && !walk[0].branch_point_passed,
+            "{turns} turns, {tilt}°, α = {alpha}: the walk's {walk:?}"
+        );
+    }
+}
