@@ -65,8 +65,8 @@ pub(crate) fn from_straight(
         }
     }
     // continuation in λ; where it stops (a fold of the load path), pseudo-arclength
-    // continuation from the straight rod with what is left of the budget, continuation in λ
-    // then having had at most `arclength::HANDOVER` iterations of it
+    // continuation from the last equilibrium it reached with what is left of the budget,
+    // continuation in λ then having had at most `arclength::HANDOVER` iterations of it
     if !arclength::applies(system) {
         return follow_tangent(system, params, budget).map(|(c, steps)| (c, steps, Vec::new()));
     }
