@@ -9,7 +9,7 @@
 //! and what the equilibrium is:
 //! - along a regular path, with t_λ the λ-component of the unit tangent oriented along the
 //!   path, sign(det K)·sign(t_λ) is constant: the determinant of the bordered matrix
-//!   \[\[K, r_λ\], \[t_xᵀ, t_λ\]\] is det K·(t_λ − t_xᵀK⁻¹r_λ) = det K·(1 + n‖b‖²)/‖(b, 1)‖·sign(t_λ)
+//!   \[\[K, r_λ\], \[t_xᵀ, t_λ\]\] is det K·(t_λ + ⟨t_x, b⟩) = det K·(1 + n‖b‖²)/‖(b, 1)‖·sign(t_λ)
 //!   (t = ±(b, 1)/‖(b, 1)‖, b = −K⁻¹r_λ), and it changes sign only at a simple branch point
 //!   [K77]; so det K changing sign where t_λ does not is a branch point passed;
 //! - det K < 0 at an equilibrium is an odd number of real negative eigenvalues of K, and
