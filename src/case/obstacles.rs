@@ -88,6 +88,7 @@ pub fn environment(
         friction,
         obstacle_friction: Vec::new(),
         radius,
+        self_contact: false,
     })
 }
 

@@ -19,6 +19,10 @@ pub struct Environment {
     /// r \[m\], the tube's radius about the centreline (the section's outer radius, or a
     /// contact radius).
     pub radius: f64,
+    /// Whether the rod also touches itself: capsules of `radius` about non-adjacent stretches
+    /// of its centreline kept apart (`solve::solve_with_obstacles`, docs/contact.md
+    /// "Self-contact"). Off by default.
+    pub self_contact: bool,
 }
 
 impl Environment {
@@ -34,6 +38,7 @@ impl Environment {
             friction: 0.0,
             obstacle_friction: Vec::new(),
             radius,
+            self_contact: false,
         }
     }
 
@@ -59,9 +64,15 @@ impl Environment {
         (0..self.obstacles.len()).any(|o| self.friction_of(o) != 0.0)
     }
 
-    /// Whether there is nothing to touch.
+    /// The same environment with the rod's contact with itself on or off.
+    pub fn with_self_contact(mut self, on: bool) -> Self {
+        self.self_contact = on;
+        self
+    }
+
+    /// Whether there is nothing to touch: no obstacle, and no contact with itself.
     pub fn is_empty(&self) -> bool {
-        self.obstacles.is_empty()
+        self.obstacles.is_empty() && !self.self_contact
     }
 
     /// The same environment seen from another frame (`other_from_this`).

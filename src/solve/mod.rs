@@ -47,7 +47,9 @@ mod turns;
 pub mod twist;
 
 pub use base::BaseCondition;
-pub use contact::{solve_with_obstacles, ContactForce, ContactSolution, ContactState};
+pub use contact::{
+    solve_with_obstacles, ContactForce, ContactSolution, ContactState, SelfPartner, SELF_CONTACT,
+};
 pub use driver::solve;
 pub use error::SolveError;
 pub use estimate::{Estimates, ToleranceOn};

@@ -15,6 +15,7 @@ use super::super::system::{rows_converged, Eval, System};
 use super::super::tangent::joint_residual;
 use super::friction::{basis, coulomb, Coulomb};
 use super::pairs::{add_point_forces, pairs, point_forces, slot, Pair, Spot};
+use super::self_pairs::{self_pairs, self_slots, NO_OBSTACLE};
 use crate::contact::Environment;
 
 /// The unknowns of a contact problem: the chain's state and the forces of the candidates,
@@ -24,7 +25,9 @@ use crate::contact::Environment;
 pub struct ContactState {
     /// The chain's joint coordinates, tip reaction and length.
     pub state: State,
-    /// λ_c \[N\], the normal force of each candidate (zero where apart), 2 n m of them.
+    /// λ_c \[N\], the normal force of each candidate (zero where apart), 2 n m of them,
+    /// then, with self-contact, two per element for the rod against itself
+    /// (`docs/contact.md` "Self-contact").
     pub normal_forces: Vec<f64>,
     /// λ_t \[N\], the tangential (friction) force of each candidate in B, normal to the
     /// obstacle's normal there (empty: all zero).
@@ -48,13 +51,21 @@ impl ContactState {
         }
     }
 
-    /// Whether this state fits a system of `segments` elements, `obstacles` obstacles and
-    /// `coordinates` joint coordinates (a warm start must).
-    pub(crate) fn fits(&self, segments: usize, obstacles: usize, coordinates: usize) -> bool {
+    /// Whether this state fits a system of `segments` elements, `obstacles` obstacles,
+    /// `own` self-contact slots (`self_pairs::self_slots`) and `coordinates` joint
+    /// coordinates (a warm start must; a state without the self slots is padded with them).
+    pub(crate) fn fits(
+        &self,
+        segments: usize,
+        obstacles: usize,
+        own: usize,
+        coordinates: usize,
+    ) -> bool {
         let slots = 2 * segments * obstacles;
-        self.normal_forces.len() == slots
+        let stored = self.normal_forces.len();
+        (stored == 0 || stored == slots || stored == slots + own)
             && self.state.q.len() == coordinates
-            && (self.friction_forces.is_empty() || self.friction_forces.len() == slots)
+            && (self.friction_forces.is_empty() || self.friction_forces.len() == stored)
             && (self.anchors.is_empty() || self.anchors.len() == 2 * segments + 1)
     }
 
@@ -73,6 +84,21 @@ impl ContactState {
         }
         self
     }
+}
+
+/// `x` with `slots` normal forces (and friction forces, when it stores them): a state of
+/// the obstacles alone (`ContactState::straight`, a warm state from a solve without
+/// self-contact) padded with the rod's own slots at zero force.
+fn with_self_slots(x: &ContactState, slots: usize) -> std::borrow::Cow<'_, ContactState> {
+    if x.normal_forces.len() >= slots {
+        return std::borrow::Cow::Borrowed(x);
+    }
+    let mut out = x.clone();
+    out.normal_forces.resize(slots, 0.0);
+    if !out.friction_forces.is_empty() {
+        out.friction_forces.resize(slots, Vector3::zeros());
+    }
+    std::borrow::Cow::Owned(out)
 }
 
 /// The anchor chain of a configuration: its nodes and joint centres, p₀, c₀, p₁, c₁, …, p_n
@@ -98,6 +124,8 @@ pub(crate) fn anchor_of(anchors: &[Vector3<f64>], p: &Pair) -> Vector3<f64> {
             Some(a) => a[0] * (1.0 - u).powi(2) + a[1] * (2.0 * u * (1.0 - u)) + a[2] * (u * u),
             None => p.point,
         },
+        // (frictionless: no slip is measured)
+        Spot::Between { .. } => p.point,
     }
 }
 
@@ -217,7 +245,8 @@ fn settled(x: &ContactState, pairs: &[Pair], m: usize, elements: usize) -> Conta
         }
     }
     let mut out = x.clone();
-    for (i, lam) in x.normal_forces.iter().enumerate() {
+    // (a self slot without its pair keeps its force: its row λ/(κL) takes it to zero)
+    for (i, lam) in x.normal_forces.iter().enumerate().take(2 * m * elements) {
         if *lam == 0.0 || by_slot[i].is_some() {
             continue;
         }
@@ -251,8 +280,11 @@ pub(crate) fn evaluate(
     // (element, obstacle) carrying a force at its node or curve slot, or next to one
     let m = env.obstacles.len();
     let elements = system.segments;
+    // the obstacle slots, then the rod's own (`self_pairs`)
+    let obstacle_slots = 2 * elements * m;
+    let x = &with_self_slots(x, obstacle_slots + self_slots(elements, env));
     let mut loaded = vec![false; elements * m];
-    for (k, lam) in x.normal_forces.iter().enumerate() {
+    for (k, lam) in x.normal_forces.iter().enumerate().take(obstacle_slots) {
         if *lam != 0.0 || x.friction(k) != Vector3::zeros() {
             loaded[(k / (2 * m)) * m + k % m] = true;
         }
@@ -260,7 +292,11 @@ pub(crate) fn evaluate(
     let held = |e: usize, o: usize| {
         (e.saturating_sub(1)..=(e + 1).min(elements - 1)).any(|f| loaded[f * m + o])
     };
-    let pairs = pairs(&ev.kin, &env.obstacles, env.radius, system.rod.length, held);
+    let mut pairs = pairs(&ev.kin, &env.obstacles, env.radius, system.rod.length, held);
+    if env.self_contact {
+        let loaded = |k: usize| x.normal_forces[k] != 0.0;
+        pairs.extend(self_pairs(&ev.kin, env.radius, obstacle_slots, loaded));
+    }
     let x = &settled(x, &pairs, m, elements);
     let forces: Vec<(usize, Vector3<f64>, Vector3<f64>)> = pairs
         .iter()
@@ -324,6 +360,10 @@ pub(crate) fn evaluate(
     }
     let mut friction = vec![None; if env.has_friction() { pairs.len() } else { 0 }];
     for (index, p) in pairs.iter().enumerate().take(friction.len()) {
+        // the rod against itself is frictionless
+        if p.obstacle == NO_OBSTACLE {
+            continue;
+        }
         let mu = env.friction_of(p.obstacle);
         if !p.kept || mu == 0.0 {
             continue;

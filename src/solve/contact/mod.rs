@@ -34,6 +34,10 @@ mod inside;
 mod newton;
 mod pairs;
 mod path;
+mod self_pairs;
+mod self_path;
+#[cfg(test)]
+mod self_tests;
 mod stable;
 mod step;
 #[cfg(test)]
@@ -82,6 +86,22 @@ pub struct ContactForce {
     /// The force the obstacle applies to the rod \[N\]: normal λ_n n plus, with friction,
     /// tangential λ_t.
     pub force: Vector3<f64>,
+    /// For a contact of the rod with itself (`obstacle` is then [`SELF_CONTACT`]): the
+    /// stretch it touches. Each such contact is listed twice, once from each side, the two
+    /// forces equal and opposite on one line (their sum and moment vanish).
+    pub partner: Option<SelfPartner>,
+}
+
+/// [`ContactForce::obstacle`] of a contact of the rod with itself.
+pub const SELF_CONTACT: usize = usize::MAX;
+
+/// The other side of a contact of the rod with itself.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SelfPartner {
+    /// The element (0-based) touched.
+    pub element: usize,
+    /// s \[m\], the arc length of the touched point (its `rod_point` is that entry's).
+    pub arc_length: f64,
 }
 
 /// A converged equilibrium with obstacles.
@@ -140,21 +160,25 @@ pub fn solve_with_obstacles(
     let mut budget = Budget::new(params.max_total_iterations);
     let m = env.obstacles.len();
     let coordinates = system.chain(system.rod.length).num_coordinates();
-    let warm = warm.filter(|w| w.fits(system.segments, m, coordinates));
+    let own = self_pairs::self_slots(system.segments, &env);
+    let warm = warm.filter(|w| w.fits(system.segments, m, own, coordinates));
     inside::refuse_start(&system, &env, false)?;
     let mut reached = None;
     let mut steps = 1;
     if let Some(w) = warm {
         reached = newton(&system, &env, 1.0, w.clone(), params, &mut budget)
             .ok()
-            .filter(|r| inside::left_inside(&r.eval.ev.kin, &env, system.rod.length).is_none());
+            .filter(|r| inside::left_inside(&r.eval.ev.kin, &env, system.rod.length).is_none())
+            .filter(|r| self_path::left_through(&r.eval.ev.kin, &env, system.rod.length).is_none());
     }
     let reached = match reached {
         Some(r) => r,
         None => {
             inside::refuse_start(&system, &env, true)?;
             let (r, s) = follow(&system, &env, params, &mut budget)?;
-            if let Some(reason) = inside::left_inside(&r.eval.ev.kin, &env, system.rod.length) {
+            let left = inside::left_inside(&r.eval.ev.kin, &env, system.rod.length)
+                .or_else(|| self_path::left_through(&r.eval.ev.kin, &env, system.rod.length));
+            if let Some(reason) = left {
                 return Err(SolveError::Diverged {
                     iterations: budget.used,
                     residual: r.eval.norm,
@@ -351,11 +375,21 @@ fn finish(
             continue;
         }
         let f_b = pair_force(&reached.state, pair);
-        total_b += stack(&pair.point.cross(&f_b), &f_b);
         let (element, at) = match pair.spot {
             Spot::Node(e) => (e - 1, 1.0),
             Spot::Curve(e, u) => (e, u),
+            Spot::Between { .. } => {
+                // both sides, equal and opposite on one line: they cancel in Σ
+                for c in self_pairs::reported(pair, lam, delta, &wb) {
+                    let x = wb.inverse() * Point3::from(c.rod_point);
+                    let f = wb.inverse().rotation * c.force;
+                    total_b += stack(&x.coords.cross(&f), &f);
+                    contacts.push(c);
+                }
+                continue;
+            }
         };
+        total_b += stack(&pair.point.cross(&f_b), &f_b);
         contacts.push(ContactForce {
             obstacle: pair.obstacle,
             element,
@@ -364,6 +398,7 @@ fn finish(
             rod_point: (wb * Point3::from(pair.point)).coords,
             normal: wb.rotation * pair.proximity.normal,
             force: wb.rotation * f_b,
+            partner: None,
         });
     }
     // base = −(tip + weight + Σ contacts), the contacts about B's origin = the base point

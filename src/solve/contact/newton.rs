@@ -7,7 +7,8 @@
 //! halvings). A pair whose node crosses into an obstacle during a trial raises its
 //! complementarity row, and a trial that carries a control point of the centreline through
 //! an obstacle (`path::crossing`, a swept test between the two configurations) is not taken,
-//! so that no step passes through an obstacle; pairs that come and go between iterations
+//! so that no step passes through an obstacle, nor, with self-contact, one element through
+//! another (`self_path`); pairs that come and go between iterations
 //! change the active set, not the unknowns.
 
 use super::super::newton::{Budget, Failure};
@@ -16,6 +17,7 @@ use super::super::report::State;
 use super::super::system::{advance, System};
 use super::eval::{anchor_points, evaluate, ContactEval, ContactState};
 use super::path::crossing;
+use super::self_path::{self_crossing, SelfCrossing};
 use super::step::step;
 use crate::contact::Environment;
 
@@ -54,6 +56,19 @@ fn advance_contact(x: &ContactState, dx: &ContactState, alpha: f64) -> ContactSt
         },
         anchors: x.anchors.clone(),
     }
+}
+
+/// With self-contact, the pair of elements the move from `ce` to `te` carries through each
+/// other (`self_path`).
+fn through_itself(
+    system: &System,
+    env: &Environment,
+    ce: &ContactEval,
+    te: &ContactEval,
+) -> Option<SelfCrossing> {
+    env.self_contact
+        .then(|| self_crossing(&ce.ev.kin, &te.ev.kin, env.radius, system.rod.length))
+        .flatten()
 }
 
 /// `x` anchored at its own configuration (`eval::anchor_points`), the start of the next
@@ -133,6 +148,7 @@ pub(crate) fn newton(
             if te.norm.is_finite()
                 && te.merit() <= (1.0 - 1e-4 * alpha) * merit
                 && crossing(&ce.ev.kin, &te.ev.kin, env, system.rod.length, true).is_none()
+                && through_itself(system, env, &ce, &te).is_none()
             {
                 accepted = Some((trial, te));
                 break;
@@ -184,6 +200,13 @@ pub(crate) fn newton(
                     let reason = format!(
                         "every step the line search tried carried the rod through obstacle {} ({:.2e} m deep)",
                         c.obstacle, c.depth
+                    );
+                    return Err(fail(&ce, reason, false));
+                }
+                if let Some(c) = through_itself(system, env, &ce, &te) {
+                    let reason = format!(
+                        "every step the line search tried carried the rod through itself (elements {} and {}, {:.2e} m apart on the way)",
+                        c.elements.0, c.elements.1, c.distance
                     );
                     return Err(fail(&ce, reason, false));
                 }

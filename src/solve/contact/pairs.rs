@@ -32,6 +32,14 @@ pub(crate) enum Spot {
     Node(usize),
     /// Inside element e's curve, at parameter u (0 < u < 1).
     Curve(usize, f64),
+    /// A contact of the rod with itself (`self_pairs`): element `a`'s chord at parameter s
+    /// against element `b`'s (b > a) at t, the force +λn on a's point, −λn on b's.
+    Between {
+        /// (element a, s ∈ \[0, 1\]).
+        a: (usize, f64),
+        /// (element b, t ∈ \[0, 1\]).
+        b: (usize, f64),
+    },
 }
 
 /// A material point of the chain with the number of elements proximal to it (whose
@@ -60,8 +68,9 @@ pub(crate) struct Pair {
     pub(crate) obstacle: usize,
     /// x \[m\], the candidate point.
     pub(crate) point: Vector3<f64>,
-    /// The material points x is made of (one for a node, three on a curve).
-    pub(crate) points: [Option<Weighted>; 3],
+    /// The material points x is made of (one for a node, three on a curve, four for a
+    /// contact with itself: x is then x_a − x_b, weights −(1 − t), −t on b's nodes).
+    pub(crate) points: [Option<Weighted>; 4],
     /// F_uu when the contact slides along its curve, else `None`.
     pub(crate) sliding: Option<f64>,
     /// g = φ(x) − r \[m\].
@@ -75,10 +84,13 @@ pub(crate) struct Pair {
 
 /// The place of a candidate's normal force among the unknowns: 2m per element e, node
 /// e + 1's pairs with the m obstacles then element e's curve pairs.
+/// (A contact with itself has its own slot after these, `self_pairs::self_slot`.)
 pub(crate) fn slot(spot: Spot, obstacle: usize, obstacles: usize) -> usize {
     match spot {
         Spot::Node(e) => (e - 1) * 2 * obstacles + obstacle,
-        Spot::Curve(e, _) => e * 2 * obstacles + obstacles + obstacle,
+        Spot::Curve(e, _) | Spot::Between { a: (e, _), .. } => {
+            e * 2 * obstacles + obstacles + obstacle
+        }
     }
 }
 
@@ -222,6 +234,7 @@ pub(crate) fn pairs(
                     }),
                     None,
                     None,
+                    None,
                 ],
                 sliding: None,
                 gap: proximity.distance - radius,
@@ -241,7 +254,7 @@ pub(crate) fn pairs(
             let w = [(1.0 - u).powi(2), 2.0 * u * (1.0 - u), u * u];
             let wu = [-2.0 * (1.0 - u), 2.0 - 4.0 * u, 2.0 * u];
             let point = curve(&c, u).0;
-            let mut points = [None; 3];
+            let mut points = [None; 4];
             for i in 0..3 {
                 points[i] = Some(Weighted {
                     proximal: c[i].0,

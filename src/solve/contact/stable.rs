@@ -39,6 +39,7 @@ use super::inside::left_inside;
 use super::newton::{newton, Reached};
 use super::pairs::pair_rows;
 use super::path::crossing;
+use super::self_path::{left_through, self_crossing};
 use super::step::tip_rows;
 use crate::contact::Environment;
 
@@ -145,7 +146,11 @@ pub(crate) fn seek_stable(
         assess_stability: true,
         ..*params
     };
-    if let Ok(free) = super::super::driver::solve(problem, &quiet, None) {
+    // (with self-contact the free answer may have passed through itself: no start)
+    let free = (!env.self_contact)
+        .then(|| super::super::driver::solve(problem, &quiet, None))
+        .and_then(Result::ok);
+    if let Some(free) = free {
         if free.report.stability.is_stable_or_neutral()
             && free.state.q.len() == reached.state.state.q.len()
         {
@@ -169,7 +174,12 @@ pub(crate) fn seek_stable(
             start.state.q += direction * (sign * amplitude / scale);
             start.anchors.clear();
             let moved = system.eval(&start.state, 1.0).kin;
-            if crossing(&reached.eval.ev.kin, &moved, env, system.rod.length, false).is_none() {
+            let through = env.self_contact
+                && self_crossing(&reached.eval.ev.kin, &moved, env.radius, system.rod.length)
+                    .is_some();
+            if !through
+                && crossing(&reached.eval.ev.kin, &moved, env, system.rod.length, false).is_none()
+            {
                 starts.push(start);
             }
         }
@@ -182,7 +192,9 @@ pub(crate) fn seek_stable(
         let Ok(r) = newton(system, env, 1.0, start, params, &mut budget) else {
             continue;
         };
-        if left_inside(&r.eval.ev.kin, env, system.rod.length).is_some() {
+        if left_inside(&r.eval.ev.kin, env, system.rod.length).is_some()
+            || left_through(&r.eval.ev.kin, env, system.rod.length).is_some()
+        {
             continue;
         }
         let verdict = assess(system, &r.eval, &quiet);

@@ -45,12 +45,23 @@ pub(crate) fn touched_cells(
     touching: f64,
 ) -> Vec<bool> {
     let mut own = vec![false; elements * m];
-    for (k, lam) in ce.state.normal_forces.iter().enumerate() {
+    // (the obstacle slots only: the rod against itself is frictionless)
+    for (k, lam) in ce
+        .state
+        .normal_forces
+        .iter()
+        .enumerate()
+        .take(2 * elements * m)
+    {
         if *lam > 0.0 {
             own[(k / (2 * m)) * m + k % m] = true;
         }
     }
-    for p in ce.pairs.iter().filter(|p| p.kept && p.gap <= touching) {
+    for p in ce
+        .pairs
+        .iter()
+        .filter(|p| p.kept && p.gap <= touching && p.obstacle < m)
+    {
         own[(p.slot / (2 * m)) * m + p.slot % m] = true;
     }
     let mut out = vec![false; elements * m];
@@ -70,6 +81,7 @@ pub(crate) fn new_contacts(start: &[bool], reached: &ContactState, m: usize) -> 
         .normal_forces
         .iter()
         .enumerate()
+        .take(2 * start.len())
         .filter(|(_, lam)| **lam > 0.0)
         .map(|(k, _)| (k / (2 * m)) * m + k % m)
         .filter(|&cell| !start[cell])
@@ -83,7 +95,7 @@ pub(crate) fn new_contacts(start: &[bool], reached: &ContactState, m: usize) -> 
 pub(crate) fn gap_near(ce: &ContactEval, cells: &[usize], m: usize) -> Option<f64> {
     ce.pairs
         .iter()
-        .filter(|p| p.kept)
+        .filter(|p| p.kept && p.obstacle < m)
         .filter(|p| {
             let (e, o) = (p.slot / (2 * m), p.slot % m);
             cells
