@@ -73,6 +73,9 @@ pub(crate) struct Pair {
     pub(crate) points: [Option<Weighted>; 4],
     /// F_uu when the contact slides along its curve, else `None`.
     pub(crate) sliding: Option<f64>,
+    /// A self pair's second sliding direction (both closest points inside their chords,
+    /// `self_pairs`): ∂wᵢ/∂σ on its four points and F_σσ; its row follows w's.
+    pub(crate) second_slide: Option<([f64; 4], f64)>,
     /// g = φ(x) − r \[m\].
     pub(crate) gap: f64,
     /// φ, n, H at x.
@@ -237,6 +240,7 @@ pub(crate) fn pairs(
                     None,
                 ],
                 sliding: None,
+                second_slide: None,
                 gap: proximity.distance - radius,
                 proximity,
                 kept: true,
@@ -270,6 +274,7 @@ pub(crate) fn pairs(
                 point,
                 points,
                 sliding: Some(fuu),
+                second_slide: None,
                 gap: proximity.distance - radius,
                 proximity,
                 kept: true,
@@ -311,11 +316,14 @@ pub(crate) fn pair_rows(
     slide_rows: bool,
 ) -> DMatrix<f64> {
     let n = kin.columns.len();
-    let rows = match (pair.sliding.is_some(), slide_rows) {
+    let slides = match (pair.sliding.is_some(), slide_rows) {
         (false, _) => 3,
         (true, false) => 4,
         (true, true) => 7,
     };
+    // a self pair's second sliding row (never with friction) last
+    let second = pair.second_slide.filter(|_| slides == 4);
+    let rows = slides + usize::from(second.is_some());
     let mut j = DMatrix::zeros(rows, n);
     let mut ju = DMatrix::zeros(3, n);
     let mut xu = Vector3::zeros();
@@ -334,6 +342,23 @@ pub(crate) fn pair_rows(
         let hxu = pair.proximity.hessian * xu;
         let w = hxu.transpose() * j.rows(0, 3) + pair.proximity.normal.transpose() * &ju;
         j.row_mut(3).copy_from(&w);
+    }
+    if let Some((weights, _)) = second {
+        // w₂ = (H y_σ)ᵀ J_y + nᵀ J_σ over the second direction's weights
+        let mut j2 = DMatrix::zeros(3, n);
+        let mut x2 = Vector3::zeros();
+        for (wp, w) in pair.points.iter().zip(weights) {
+            let Some(wp) = wp else { continue };
+            let lam: Matrix3x6<f64> = point_velocity_map(&wp.point);
+            x2 += wp.point * w;
+            for c in 0..(wp.proximal * dofs).min(n) {
+                let mut col = j2.fixed_view_mut::<3, 1>(0, c);
+                col += lam * kin.columns[c] * w;
+            }
+        }
+        let hx2 = pair.proximity.hessian * x2;
+        let w2 = hx2.transpose() * j.rows(0, 3) + pair.proximity.normal.transpose() * &j2;
+        j.row_mut(rows - 1).copy_from(&w2);
     }
     if rows == 7 {
         j.rows_mut(4, 3).copy_from(&ju);

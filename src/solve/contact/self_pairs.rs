@@ -5,7 +5,7 @@
 //! |---|---|
 //! | (s*, t*) = argmin |x_a(s) − x_b(t)|, x_a(s) = (1−s) p_a + s p_{a+1} | [`closest`] |
 //! | g = d − 2r, d = |y|, y = x_a − x_b, n = y/d | [`Pair::gap`], [`Pair::proximity`] |
-//! | H = (I − nnᵀ − Σ eₖeₖᵀ)/d, eₖ the free tangents ⟂ n | [`Pair::proximity`]`.hessian` |
+//! | H = (I − nnᵀ)/d; w_σ = (H y_σ)ᵀ J_y + nᵀ J_σ, F_σσ = y_σᵀ H y_σ per free parameter | [`Pair::proximity`]`.hessian`, [`Pair::sliding`], `Pair::second_slide` |
 //! | b − a ≥ k = max(2, 1 + ⌈πr/δ⌉), the separation rule | [`separation`] |
 //! | the grid broad phase, O(n) for a bounded density | [`candidates`] |
 //!
@@ -15,11 +15,12 @@
 //! force λn acts on a at x_a and −λn on b at x_b (`pairs::point_forces`: equal and opposite,
 //! and on one line, so their sum and moment vanish), and the gap's gradient is
 //! ∂g/∂θ = nᵀ J_y (the closest points are stationary: the envelope theorem). Its curvature
-//! H is that of the distance with the two chords translated, the closest points free to
-//! slide where they are interior: a point against a point, (I − nnᵀ)/d; against a chord's
-//! interior, the chord's direction removed; two interiors, H = 0 (the distance between two
-//! lines does not curve as they translate). The turning of the chords is left out of it (a
-//! term λ·O(d/δ²) beside λ/d: it slows the Newton iteration's last steps, not its answer).
+//! is that of the distance d(θ) = min_{s,t} |y(θ, s, t)|: with φ = |y|, H = ∇²_y φ =
+//! (I − nnᵀ)/d at fixed (s, t), and each closest point free inside its chord sliding as θ
+//! moves, ∇²d = φ_θθ − φ_θσ Φ⁻¹ φ_σθ (the implicit function theorem on φ_σ = 0), where
+//! φ_θσ = w_σ = (H y_σ)ᵀ J_y + nᵀ ∂J_y/∂σ and Φ = φ_σσ = [y_σᵀ H y_σ'] (y_σσ' = 0: y is
+//! bilinear in s and t), y_s = p_{a+1} − p_a, y_t = p_b − p_{b+1}: the obstacle curve's
+//! sliding row (`pairs::pair_rows`) once per eigenvector of Φ.
 //!
 //! **The separation rule.** Two points of a centreline whose curvature never exceeds 1/R are,
 //! at arc length s ≤ πR apart, at least the circle's chord 2R sin(s/2R) apart (Schur's
@@ -213,32 +214,33 @@ pub(crate) fn pair_of(kin: &Kinematics, a: usize, b: usize, radius: f64, slot: u
             ua.cross(&e).normalize()
         }
     };
-    // H = (I − nnᵀ − Σ eₖeₖᵀ)/d over the free (interior) parameters' tangents ⟂ n
-    let interior = |u: f64| u > 1e-12 && u < 1.0 - 1e-12;
-    let mut projector = Matrix3::identity() - normal * normal.transpose();
-    for (free, dir) in [(interior(s), ua), (interior(t), ub)] {
-        if !free {
-            continue;
-        }
-        let e = projector * dir;
-        if e.norm() > 1e-9 * dir.norm() {
-            let e = e.normalize();
-            projector -= e * e.transpose();
-        }
-    }
+    // H = (I − nnᵀ)/d, the distance's curvature at fixed (s, t); each free (interior)
+    // parameter σ slides the closest points: Φ_σσ' = y_σᵀ H y_σ' (y is bilinear in (s, t),
+    // y_ss = y_tt = y_st = 0), reduced by the sliding rows (`pairs::pair_rows`)
     let hessian = if d > 1e-300 {
-        projector / d
+        (Matrix3::identity() - normal * normal.transpose()) / d
     } else {
         Matrix3::zeros()
     };
-    let weighted = |proximal: usize, weight: f64| {
+    let interior = |u: f64| u > 1e-12 && u < 1.0 - 1e-12;
+    // ∂wᵢ/∂s, ∂wᵢ/∂t on (p_a, p_{a+1}, p_b, p_{b+1}) and y_s = u_a, y_t = −u_b
+    let mut free: Vec<([f64; 4], Vector3<f64>)> = Vec::new();
+    if interior(s) {
+        free.push(([-1.0, 1.0, 0.0, 0.0], ua));
+    }
+    if interior(t) {
+        free.push(([0.0, 0.0, 1.0, -1.0], -ub));
+    }
+    let slides = sliding_directions(&free, &hessian, d);
+    let weighted = |proximal: usize, weight: f64, weight_u: f64| {
         Some(Weighted {
             proximal,
             point: p[proximal],
             weight,
-            weight_u: 0.0,
+            weight_u,
         })
     };
+    let first_u = slides.first().map_or([0.0; 4], |x| x.0);
     Pair {
         slot,
         spot: Spot::Between {
@@ -248,12 +250,13 @@ pub(crate) fn pair_of(kin: &Kinematics, a: usize, b: usize, radius: f64, slot: u
         obstacle: NO_OBSTACLE,
         point: xa,
         points: [
-            weighted(a, 1.0 - s),
-            weighted(a + 1, s),
-            weighted(b, -(1.0 - t)),
-            weighted(b + 1, -t),
+            weighted(a, 1.0 - s, first_u[0]),
+            weighted(a + 1, s, first_u[1]),
+            weighted(b, -(1.0 - t), first_u[2]),
+            weighted(b + 1, -t, first_u[3]),
         ],
-        sliding: None,
+        sliding: slides.first().map(|x| x.1),
+        second_slide: slides.get(1).copied(),
         gap: d - 2.0 * radius,
         proximity: Proximity {
             distance: d,
@@ -263,6 +266,53 @@ pub(crate) fn pair_of(kin: &Kinematics, a: usize, b: usize, radius: f64, slot: u
         },
         kept: true,
     }
+}
+
+/// The sliding directions of a pair's free parameters (their weights ∂wᵢ/∂σ and y_σ): the
+/// eigenvectors eₖ of Φ = [y_σᵀ H y_σ'] with their eigenvalues F_k = eₖᵀΦeₖ, so that
+/// ∇²d = J_yᵀ H J_y − Σₖ wₖwₖᵀ/F_k (+ the points' own second derivatives). A direction with
+/// F_k ≤ 10⁻³|y_σ|²/d (chords all but parallel where they overlap: the closest points are
+/// then anywhere along them) is left out, its parameter held.
+fn sliding_directions(
+    free: &[([f64; 4], Vector3<f64>)],
+    hessian: &Matrix3<f64>,
+    d: f64,
+) -> Vec<([f64; 4], f64)> {
+    let combine = |e: [f64; 2]| {
+        let mut w = [0.0; 4];
+        let mut y = Vector3::zeros();
+        for (k, (dw, dy)) in free.iter().enumerate() {
+            for i in 0..4 {
+                w[i] += e[k] * dw[i];
+            }
+            y += dy * e[k];
+        }
+        (w, y)
+    };
+    let directions: Vec<[f64; 2]> = match free.len() {
+        1 => vec![[1.0, 0.0]],
+        2 => {
+            // the symmetric 2 × 2 Φ's eigenvectors (Jacobi's rotation by ½ atan2(2b, a − c))
+            let (y0, y1) = (free[0].1, free[1].1);
+            let (a, b, c) = (
+                y0.dot(&(hessian * y0)),
+                y0.dot(&(hessian * y1)),
+                y1.dot(&(hessian * y1)),
+            );
+            let angle = 0.5 * (2.0 * b).atan2(a - c);
+            let (sn, cs) = angle.sin_cos();
+            vec![[cs, sn], [-sn, cs]]
+        }
+        _ => Vec::new(),
+    };
+    directions
+        .into_iter()
+        .map(combine)
+        .filter_map(|(w, y)| {
+            let f = y.dot(&(hessian * y));
+            (d > 1e-300 && f > 1e-3 * y.norm_squared() / d).then_some((w, f))
+        })
+        .collect()
 }
 
 /// The self pairs of a configuration (slots from `first`, [`PER_ELEMENT`] per element a):

@@ -256,3 +256,58 @@ fn a_move_that_carries_the_coil_through_itself_is_refused() {
         }
     }
 }
+
+#[test]
+fn the_newton_matrix_of_self_forces_matches_central_differences_of_the_residual() {
+    // τ̃(θ) with the self pairs' forces λ fixed: ∂τ̃/∂θ = K(the forces as dead point loads at
+    // their closest points) − λ(J_yᵀ H J_y − Σₖ wₖwₖᵀ/F_k) per pair (the closest points
+    // sliding along their chords), as the step and the stability judgement take it.
+    // Central differences with h = 1e-6: truncation h²|τ‴| ~ 1e-10, rounding ε|τ|/h ~ 1e-9
+    // of the largest entry
+    use super::eval::evaluate;
+    use super::tests::tau_by_differences;
+    use crate::contact::Environment;
+    use crate::solve::tangent::Tangent;
+    let sys = system(24);
+    let env = Environment::frictionless(Vec::new(), 0.01).with_self_contact(true);
+    let mut x = super::eval::ContactState::unloaded(lifted_coil(&sys));
+    let probe = evaluate(&sys, &env, &x, 1.0);
+    x = probe.state.clone();
+    let (mut two, mut one) = (0, 0);
+    for p in &probe.pairs {
+        if let Spot::Between { a, b } = p.spot {
+            if b.0 >= a.0 + 6 {
+                x.normal_forces[p.slot] = 0.5;
+                two += usize::from(p.second_slide.is_some());
+                one += usize::from(p.sliding.is_some() && p.second_slide.is_none());
+            }
+        }
+    }
+    assert!(
+        two > 0 && one > 0,
+        "{two} pairs sliding on both chords, {one} on one"
+    );
+    let ce = evaluate(&sys, &env, &x, 1.0);
+    let dofs = sys.model.dofs();
+    let mut k = Tangent::new(&ce.ev.stiffness, &ce.ev.kin, &ce.ev.load_state).to_dense();
+    for p in &ce.pairs {
+        let lam = ce.state.normal_forces[p.slot];
+        if lam == 0.0 {
+            continue;
+        }
+        let v = pair_rows(&ce.ev.kin, p, dofs, false);
+        let j = v.rows(0, 3);
+        k -= j.transpose() * p.proximity.hessian * j * lam;
+        if let Some(f) = p.sliding {
+            k += v.row(3).transpose() * v.row(3) * (lam / f);
+        }
+        if let Some((_, f)) = p.second_slide {
+            k += v.row(4).transpose() * v.row(4) * (lam / f);
+        }
+    }
+    let (lagrangian, _) = super::stable::lagrangian_hessian(&sys, &ce).expect("frictionless");
+    assert!((&lagrangian - &k).amax() <= 1e-12 * k.amax());
+    let fd = tau_by_differences(&sys, &env, &ce.state);
+    let err = (&fd - &k).amax() / k.amax();
+    assert!(err < 1e-6, "relative error {err:.2e}");
+}

@@ -82,6 +82,10 @@ pub(super) fn lagrangian_hessian(
             let w = v.row(3);
             h += w.transpose() * w * (lam / fuu);
         }
+        if let (Some((_, f2)), 5) = (p.second_slide, v.nrows()) {
+            let w = v.row(4);
+            h += w.transpose() * w * (lam / f2);
+        }
     }
     let a = DMatrix::from_fn(rows.len(), n, |i, j| rows[i][j]);
     Ok((h, a))

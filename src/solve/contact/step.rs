@@ -170,6 +170,10 @@ fn pair_pieces(
             d.view_mut((4, 3), (3, 1)).copy_from(&(f_t * (-1.0 / fss)));
         }
     }
+    // a self pair sliding along both chords: −λ/F_σσ on its second row too
+    if let (Some((_, f2)), 5) = (p.second_slide, rows) {
+        d[(4, 4)] = -lam / f2;
+    }
     let friction = ce.friction_at(k);
     let m = match (active, friction.is_some()) {
         (false, _) => 0,
@@ -235,7 +239,7 @@ fn pair_pieces(
 fn pair_row_count(ce: &ContactEval, k: usize) -> usize {
     match (ce.pairs[k].sliding.is_some(), ce.friction_at(k).is_some()) {
         (false, _) => 3,
-        (true, false) => 4,
+        (true, false) => 4 + usize::from(ce.pairs[k].second_slide.is_some()),
         (true, true) => 7,
     }
 }
