@@ -15,6 +15,8 @@ mod friction;
 mod inside;
 #[path = "contact/post.rs"]
 mod post;
+#[path = "contact/self_contact.rs"]
+mod self_contact;
 #[path = "contact/shapes.rs"]
 mod shapes;
 #[path = "contact/stick.rs"]

@@ -167,7 +167,6 @@ pub fn solve_with_obstacles(
     let mut steps = 1;
     if let Some(w) = warm {
         reached = newton(&system, &env, 1.0, w.clone(), params, &mut budget)
-            .map_err(|e| eprintln!("DEBUG warm: {} {}", e.reason, e.residual))
             .ok()
             .filter(|r| inside::left_inside(&r.eval.ev.kin, &env, system.rod.length).is_none())
             .filter(|r| self_path::left_through(&r.eval.ev.kin, &env, system.rod.length).is_none());

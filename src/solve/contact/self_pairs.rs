@@ -32,12 +32,13 @@
 //! along the arc, so pairs with b − a − 1 < πr/δ are never candidates, and adjacent
 //! elements (they share a node) never.
 //!
-//! **Slots.** Each element a has [`PER_ELEMENT`] slots of force: its nearest partner b > a
-//! and its nearest partner at least the separation away from that one (a rod crossing two
-//! stretches of itself, as in a plectoneme's end loop), ordered by b so that a slot keeps its
-//! partner's side as the partners move. A partner that changes between iterations (the
-//! contact sliding along b) changes the pair, not the force, as a contact sliding past a
-//! node does with an obstacle.
+//! **Slots.** Each element a has [`PER_ELEMENT`] slots of force: its nearest partner b > a,
+//! then its nearest partner at least the separation away from that one (a rod crossing two
+//! stretches of itself, as in a plectoneme's end loop). The nearest keeps the first slot
+//! however far the second comes and goes (ordering them by b moved the one contact between
+//! slots as a far second partner appeared, and the Newton iteration stalled). A partner
+//! that changes between iterations (the contact sliding along b) changes the pair, not the
+//! force, as a contact sliding past a node does with an obstacle.
 
 use std::collections::HashMap;
 
@@ -217,7 +218,7 @@ pub(crate) fn pair_of(kin: &Kinematics, a: usize, b: usize, radius: f64, slot: u
     // H = (I − nnᵀ)/d, the distance's curvature at fixed (s, t); each free (interior)
     // parameter σ slides the closest points: Φ_σσ' = y_σᵀ H y_σ' (y is bilinear in (s, t),
     // y_ss = y_tt = y_st = 0), reduced by the sliding rows (`pairs::pair_rows`)
-    let hessian = if d > 1e-300 {
+    let point_hessian = if d > 1e-300 {
         (Matrix3::identity() - normal * normal.transpose()) / d
     } else {
         Matrix3::zeros()
@@ -231,7 +232,7 @@ pub(crate) fn pair_of(kin: &Kinematics, a: usize, b: usize, radius: f64, slot: u
     if interior(t) {
         free.push(([0.0, 0.0, 1.0, -1.0], -ub));
     }
-    let slides = sliding_directions(&free, &hessian, d);
+    let (slides, hessian) = sliding_directions(&free, point_hessian, d);
     let weighted = |proximal: usize, weight: f64, weight_u: f64| {
         Some(Weighted {
             proximal,
@@ -271,13 +272,15 @@ pub(crate) fn pair_of(kin: &Kinematics, a: usize, b: usize, radius: f64, slot: u
 /// The sliding directions of a pair's free parameters (their weights ∂wᵢ/∂σ and y_σ): the
 /// eigenvectors eₖ of Φ = [y_σᵀ H y_σ'] with their eigenvalues F_k = eₖᵀΦeₖ, so that
 /// ∇²d = J_yᵀ H J_y − Σₖ wₖwₖᵀ/F_k (+ the points' own second derivatives). A direction with
-/// F_k ≤ 10⁻³|y_σ|²/d (chords all but parallel where they overlap: the closest points are
-/// then anywhere along them) is left out, its parameter held.
+/// F_k ≤ [`FLAT_SLIDE`]·|y_σ|²/d (chords near parallel where they overlap: the closest points
+/// move fast along them, the Newton model holds only very near) is left out, and H taken as
+/// the line's there, H − (Hy_σ)(Hy_σ)ᵀ/F_k (the chords' turning then omitted): returned with
+/// the sliding directions kept.
 fn sliding_directions(
     free: &[([f64; 4], Vector3<f64>)],
-    hessian: &Matrix3<f64>,
+    hessian: Matrix3<f64>,
     d: f64,
-) -> Vec<([f64; 4], f64)> {
+) -> (Vec<([f64; 4], f64)>, Matrix3<f64>) {
     let combine = |e: [f64; 2]| {
         let mut w = [0.0; 4];
         let mut y = Vector3::zeros();
@@ -305,15 +308,24 @@ fn sliding_directions(
         }
         _ => Vec::new(),
     };
-    directions
-        .into_iter()
-        .map(combine)
-        .filter_map(|(w, y)| {
-            let f = y.dot(&(hessian * y));
-            (d > 1e-300 && f > 1e-3 * y.norm_squared() / d).then_some((w, f))
-        })
-        .collect()
+    let mut kept = Vec::new();
+    let mut h = hessian;
+    for (w, y) in directions.into_iter().map(combine) {
+        let f = y.dot(&(hessian * y));
+        if d > 1e-300 && f > FLAT_SLIDE * y.norm_squared() / d {
+            kept.push((w, f));
+        } else if f > 0.0 {
+            // the line model along it: H less its curvature there
+            let hy = hessian * y;
+            h -= hy * hy.transpose() / f;
+        }
+    }
+    (kept, h)
 }
+
+/// F_σσ d/|y_σ|² below which a sliding direction is left out (`sliding_directions`): the
+/// chords within ~18° of parallel where they overlap.
+const FLAT_SLIDE: f64 = 0.1;
 
 /// The self pairs of a configuration (slots from `first`, [`PER_ELEMENT`] per element a):
 /// each element's nearest partners b > a within the separation rule whose gap is below
@@ -357,9 +369,8 @@ pub(crate) fn self_pairs(
                 .iter()
                 .filter(|(b, _)| b.abs_diff(first_partner.0) >= least),
         );
-        let mut chosen: Vec<(usize, f64)> = std::iter::once(first_partner).chain(second).collect();
-        chosen.sort_by_key(|c| c.0);
-        for (k, (b, gap)) in chosen.into_iter().enumerate() {
+        let chosen = std::iter::once(first_partner).chain(second);
+        for (k, (b, gap)) in chosen.enumerate() {
             let slot = first + PER_ELEMENT * a + k;
             if gap < margin || loaded(slot) {
                 out.push(pair_of(kin, a, b, radius, slot));

@@ -23,7 +23,7 @@ fn system(n: usize) -> System {
         frame: LoadFrame::World,
     };
     system_of(
-        &Problem::new(rod, ElementModel::Thin, n, tip),
+        &Problem::new(rod, ElementModel::ThinExtensible, n, tip),
         &SolveParams::default(),
     )
     .expect("system")
