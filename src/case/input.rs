@@ -50,6 +50,11 @@ pub struct Case {
     /// μ ≥ 0, Coulomb's friction coefficient between the rod and every obstacle. Default:
     /// frictionless.
     pub friction: Option<f64>,
+    /// Whether the rod also touches itself (`docs/case-format.md`, Self-contact): tubes of
+    /// `rod.contact_radius` (default: the section's outer radius) about non-adjacent
+    /// stretches of the centreline kept apart, frictionless. Default: false.
+    #[serde(default)]
+    pub self_contact: bool,
 }
 
 /// `rod`: length, section and material.

@@ -9,6 +9,7 @@
 //! | `obstacles[i].cuboid` {center, rotation, half_extents} | [`Obstacle::Cuboid`] |
 //! | `friction` | [`Environment::friction`] |
 //! | `rod.contact_radius` (default: the circle's radius) | [`Environment::radius`] |
+//! | `self_contact` | [`Environment::self_contact`] |
 
 use nalgebra::{Isometry3, Translation3};
 
@@ -18,7 +19,7 @@ use super::input::{Case, ObstacleInput, SectionInput};
 use crate::contact::{allowed_depth, Environment, Obstacle};
 
 /// The environment of `case`, whose base frame is `world_from_base`: empty without
-/// `obstacles`. Rejects `friction` without obstacles, a negative or non-finite μ or radius,
+/// `obstacles` and `self_contact`. Rejects `friction` without obstacles, a negative or non-finite μ or radius,
 /// degenerate shapes, a general section without `contact_radius`, and a base inside an
 /// obstacle by more than [`allowed_depth`] (the clamped end could never leave it).
 pub fn environment(
@@ -35,7 +36,13 @@ pub fn environment(
             ))
         }
     };
-    if case.obstacles.is_empty() {
+    if case.obstacles.is_empty() && case.friction.is_some() {
+        return Err(CaseError::invalid(
+            "friction",
+            "there are no `obstacles` for the rod to rub against; remove `friction` or add obstacles (the rod against itself is frictionless)",
+        ));
+    }
+    if case.obstacles.is_empty() && !case.self_contact {
         if case.friction.is_some() {
             return Err(CaseError::invalid(
                 "friction",
@@ -60,6 +67,12 @@ pub fn environment(
             ))
         }
     };
+    if case.self_contact && radius <= 0.0 {
+        return Err(CaseError::invalid(
+            "rod.contact_radius",
+            "`self_contact` needs a tube to keep apart: give a contact radius > 0 [m]",
+        ));
+    }
     let obstacles = case
         .obstacles
         .iter()
@@ -88,7 +101,7 @@ pub fn environment(
         friction,
         obstacle_friction: Vec::new(),
         radius,
-        self_contact: false,
+        self_contact: case.self_contact,
     })
 }
 

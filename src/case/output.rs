@@ -168,11 +168,16 @@ pub struct WrenchOutput {
 }
 
 /// One contact: what obstacle `obstacle` (its index in the case's `obstacles`) applies to
-/// the rod, in W.
+/// the rod, in W; or, with `self_contact`, what the stretch `touches` applies to it.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct ContactOutput {
-    /// The obstacle's index in `obstacles`.
-    pub obstacle: usize,
+    /// The obstacle's index in `obstacles`; null for a contact of the rod with itself.
+    pub obstacle: Option<usize>,
+    /// For a contact of the rod with itself: the element touched and its arc length (the
+    /// same contact is listed again from that side, with the opposite force). Absent
+    /// otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub touches: Option<TouchOutput>,
     /// s \[m\], the contact's arc length from the base.
     pub arc_length: f64,
     /// The touching point on the obstacle's surface \[m\] (the normal force's line passes
@@ -186,6 +191,15 @@ pub struct ContactOutput {
     /// f \[N\], the force the obstacle applies to the rod: normal, plus the friction force
     /// when `friction` > 0.
     pub force: [f64; 3],
+}
+
+/// The other side of a contact of the rod with itself.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct TouchOutput {
+    /// The element (0-based) touched.
+    pub element: usize,
+    /// s \[m\], the arc length of the point touched.
+    pub arc_length: f64,
 }
 
 /// Whether the equilibrium is stable (the smallest eigenvalue of the reduced energy Hessian).
@@ -242,7 +256,11 @@ impl CaseOutput {
                     contacts: contacts.as_ref().map(|cs| {
                         cs.iter()
                             .map(|c| ContactOutput {
-                                obstacle: c.obstacle,
+                                obstacle: c.partner.is_none().then_some(c.obstacle),
+                                touches: c.partner.map(|p| TouchOutput {
+                                    element: p.element,
+                                    arc_length: p.arc_length,
+                                }),
                                 arc_length: c.arc_length,
                                 position: c.position.into(),
                                 rod_point: c.rod_point.into(),

@@ -151,7 +151,7 @@ pub fn warnings(problem: &Problem, solved: &Solved) -> Vec<String> {
 /// A target given with its turns (`tip.pose.rotation_vector` φ) whose equilibrium's linking
 /// (twist + writhe, [`crate::solve::Twisting`]) differs by π or more from φ·e_z (φ's
 /// component along the base axis, the linking of clamps turned about their common axis):
-/// the rod passed through itself (self-contact is not modelled) or the turns were lost.
+/// the rod passed through itself (without `self_contact`) or the turns were lost.
 pub fn turns_warning(problem: &Problem, solution: &Solution) -> Option<String> {
     let TipCondition::TurnedPose {
         rotation_vector, ..
@@ -166,7 +166,7 @@ pub fn turns_warning(problem: &Problem, solution: &Solution) -> Option<String> {
     let found = solution.twisting();
     ((found.linking - asked).abs() >= std::f64::consts::PI).then(|| {
         format!(
-            "the equilibrium's linking (twist {:.4} + writhe {:.4} = {:.4} rad) differs from the turns asked about the base axis ({asked:.4} rad, tip.pose.rotation_vector) by {:.2} rad: turns were lost (the rod passed through itself, which is not modelled, or the way from the straight rod did not keep them)",
+            "the equilibrium's linking (twist {:.4} + writhe {:.4} = {:.4} rad) differs from the turns asked about the base axis ({asked:.4} rad, tip.pose.rotation_vector) by {:.2} rad: turns were lost (the rod passed through itself, which `self_contact` prevents, or the way from the straight rod did not keep them)",
             found.twist,
             found.writhe,
             found.linking,
