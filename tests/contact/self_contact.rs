@@ -240,3 +240,30 @@ fn without_self_contact_the_same_loop_passes_through_itself_and_unwinds() {
         "the twist kept its turns without self-contact"
     );
 }
+
+#[test]
+fn the_case_field_turns_self_contact_on_and_names_bad_input() {
+    use rodchain::case::{parse, solve_case, validate, CaseOutput};
+    let case = |extra: &str| {
+        format!(
+            r#"{{
+            "rod": {{ "length": 1.0, "section": {{ "circle": {{ "radius": 0.01 }} }},
+                     "youngs_modulus": 1.0e7, "shear_modulus": 3.3333333333333333e6 {extra} }},
+            "segments": 20, "model": "thin-extensible", "self_contact": true,
+            "tip": {{ "load": {{ "force": [0.001, 0, 0] }} }}
+        }}"#
+        )
+    };
+    // a rod that does not come near itself: converged, no contacts listed
+    let valid = validate(&parse(&case(""), "self").unwrap()).unwrap();
+    assert!(valid.environment.self_contact && valid.environment.obstacles.is_empty());
+    assert_eq!(valid.environment.radius, 0.01);
+    let output = CaseOutput::of(&solve_case(&valid, &SolveParams::default()));
+    assert_eq!(output.status, "converged", "{:?}", output.message);
+    assert_eq!(output.contacts.as_deref().map(<[_]>::len), Some(0));
+    // no tube to keep apart: refused, naming the field
+    let err = validate(&parse(&case(r#", "contact_radius": 0.0"#), "self").unwrap())
+        .err()
+        .expect("refused");
+    assert!(err.to_string().contains("rod.contact_radius"), "{err}");
+}

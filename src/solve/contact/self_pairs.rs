@@ -329,7 +329,7 @@ const FLAT_SLIDE: f64 = 0.1;
 
 /// The self pairs of a configuration (slots from `first`, [`PER_ELEMENT`] per element a):
 /// each element's nearest partners b > a within the separation rule whose gap is below
-/// max(2r, δ), or below 4 max(2r, δ) where its slot carries a force (`loaded(slot)`).
+/// max(2r, δ), or below 2 max(2r, δ) where its slot carries a force (`loaded(slot)`).
 pub(crate) fn self_pairs(
     kin: &Kinematics,
     radius: f64,
@@ -342,8 +342,8 @@ pub(crate) fn self_pairs(
         .fold(0.0, f64::max);
     let least = separation(radius, delta);
     let margin = (2.0 * radius).max(delta);
-    let wide = 4.0 * margin;
-    // boxes grown by r + 4·margin/2 meet wherever the capsules come within the wide margin
+    let wide = 2.0 * margin;
+    // boxes grown by r + wide/2 meet wherever the capsules come within the wide margin
     let near = candidates(&kin.shape, radius + 0.5 * wide, least);
     // per element a: its partners (b, gap)
     let mut partners: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
