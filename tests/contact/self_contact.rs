@@ -262,8 +262,8 @@ fn the_case_field_turns_self_contact_on_and_names_bad_input() {
     assert_eq!(output.status, "converged", "{:?}", output.message);
     assert_eq!(output.contacts.as_deref().map(<[_]>::len), Some(0));
     // no tube to keep apart: refused, naming the field
-    let err = validate(&parse(&case(r#", "contact_radius": 0.0"#), "self").unwrap())
-        .err()
-        .expect("refused");
+    let Err(err) = validate(&parse(&case(r#", "contact_radius": 0.0"#), "self").unwrap()) else {
+        panic!("a zero contact radius with self_contact was accepted");
+    };
     assert!(err.to_string().contains("rod.contact_radius"), "{err}");
 }

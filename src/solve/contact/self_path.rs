@@ -73,7 +73,7 @@ pub(crate) fn self_crossing(
     } else {
         8
     };
-    let mut at = vec![Vector3::zeros(); 4];
+    let mut at = [Vector3::zeros(); 4];
     for (a, b) in overlapping(&boxes, least) {
         let (y0, y1) = (separation_of(p, a, b), separation_of(q, a, b));
         if y0.dot(&y1) >= 0.0 {

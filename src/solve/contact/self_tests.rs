@@ -211,10 +211,6 @@ fn a_self_pairs_gap_gradient_is_the_normal_through_its_relative_jacobian() {
         }
         assert!(worst < 1e-7, "pair ({a}, {b}): {worst:.2e}");
     }
-    println!(
-        "{} pairs: {interior} between chord interiors, {ends} at a chord's end",
-        pairs.len()
-    );
     assert!(
         interior > 0 && ends > 0,
         "{interior} interior, {ends} end pairs"
