@@ -17,6 +17,8 @@ mod inside;
 mod post;
 #[path = "contact/self_contact.rs"]
 mod self_contact;
+#[path = "contact/self_loop.rs"]
+mod self_loop;
 #[path = "contact/shapes.rs"]
 mod shapes;
 #[path = "contact/stick.rs"]
