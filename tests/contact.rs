@@ -15,6 +15,10 @@ mod friction;
 mod inside;
 #[path = "contact/post.rs"]
 mod post;
+#[path = "contact/self_contact.rs"]
+mod self_contact;
+#[path = "contact/self_loop.rs"]
+mod self_loop;
 #[path = "contact/shapes.rs"]
 mod shapes;
 #[path = "contact/stick.rs"]

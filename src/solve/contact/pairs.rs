@@ -32,6 +32,14 @@ pub(crate) enum Spot {
     Node(usize),
     /// Inside element e's curve, at parameter u (0 < u < 1).
     Curve(usize, f64),
+    /// A contact of the rod with itself (`self_pairs`): element `a`'s chord at parameter s
+    /// against element `b`'s (b > a) at t, the force +λn on a's point, −λn on b's.
+    Between {
+        /// (element a, s ∈ \[0, 1\]).
+        a: (usize, f64),
+        /// (element b, t ∈ \[0, 1\]).
+        b: (usize, f64),
+    },
 }
 
 /// A material point of the chain with the number of elements proximal to it (whose
@@ -60,10 +68,14 @@ pub(crate) struct Pair {
     pub(crate) obstacle: usize,
     /// x \[m\], the candidate point.
     pub(crate) point: Vector3<f64>,
-    /// The material points x is made of (one for a node, three on a curve).
-    pub(crate) points: [Option<Weighted>; 3],
+    /// The material points x is made of (one for a node, three on a curve, four for a
+    /// contact with itself: x is then x_a − x_b, weights −(1 − t), −t on b's nodes).
+    pub(crate) points: [Option<Weighted>; 4],
     /// F_uu when the contact slides along its curve, else `None`.
     pub(crate) sliding: Option<f64>,
+    /// A self pair's second sliding direction (both closest points inside their chords,
+    /// `self_pairs`): ∂wᵢ/∂σ on its four points and F_σσ; its row follows w's.
+    pub(crate) second_slide: Option<([f64; 4], f64)>,
     /// g = φ(x) − r \[m\].
     pub(crate) gap: f64,
     /// φ, n, H at x.
@@ -75,10 +87,13 @@ pub(crate) struct Pair {
 
 /// The place of a candidate's normal force among the unknowns: 2m per element e, node
 /// e + 1's pairs with the m obstacles then element e's curve pairs.
+/// (A contact with itself has its own slot after these, `self_pairs::self_slot`.)
 pub(crate) fn slot(spot: Spot, obstacle: usize, obstacles: usize) -> usize {
     match spot {
         Spot::Node(e) => (e - 1) * 2 * obstacles + obstacle,
-        Spot::Curve(e, _) => e * 2 * obstacles + obstacles + obstacle,
+        Spot::Curve(e, _) | Spot::Between { a: (e, _), .. } => {
+            e * 2 * obstacles + obstacles + obstacle
+        }
     }
 }
 
@@ -222,8 +237,10 @@ pub(crate) fn pairs(
                     }),
                     None,
                     None,
+                    None,
                 ],
                 sliding: None,
+                second_slide: None,
                 gap: proximity.distance - radius,
                 proximity,
                 kept: true,
@@ -241,7 +258,7 @@ pub(crate) fn pairs(
             let w = [(1.0 - u).powi(2), 2.0 * u * (1.0 - u), u * u];
             let wu = [-2.0 * (1.0 - u), 2.0 - 4.0 * u, 2.0 * u];
             let point = curve(&c, u).0;
-            let mut points = [None; 3];
+            let mut points = [None; 4];
             for i in 0..3 {
                 points[i] = Some(Weighted {
                     proximal: c[i].0,
@@ -257,6 +274,7 @@ pub(crate) fn pairs(
                 point,
                 points,
                 sliding: Some(fuu),
+                second_slide: None,
                 gap: proximity.distance - radius,
                 proximity,
                 kept: true,
@@ -298,11 +316,14 @@ pub(crate) fn pair_rows(
     slide_rows: bool,
 ) -> DMatrix<f64> {
     let n = kin.columns.len();
-    let rows = match (pair.sliding.is_some(), slide_rows) {
+    let slides = match (pair.sliding.is_some(), slide_rows) {
         (false, _) => 3,
         (true, false) => 4,
         (true, true) => 7,
     };
+    // a self pair's second sliding row (never with friction) last
+    let second = pair.second_slide.filter(|_| slides == 4);
+    let rows = slides + usize::from(second.is_some());
     let mut j = DMatrix::zeros(rows, n);
     let mut ju = DMatrix::zeros(3, n);
     let mut xu = Vector3::zeros();
@@ -321,6 +342,23 @@ pub(crate) fn pair_rows(
         let hxu = pair.proximity.hessian * xu;
         let w = hxu.transpose() * j.rows(0, 3) + pair.proximity.normal.transpose() * &ju;
         j.row_mut(3).copy_from(&w);
+    }
+    if let Some((weights, _)) = second {
+        // w₂ = (H y_σ)ᵀ J_y + nᵀ J_σ over the second direction's weights
+        let mut j2 = DMatrix::zeros(3, n);
+        let mut x2 = Vector3::zeros();
+        for (wp, w) in pair.points.iter().zip(weights) {
+            let Some(wp) = wp else { continue };
+            let lam: Matrix3x6<f64> = point_velocity_map(&wp.point);
+            x2 += wp.point * w;
+            for c in 0..(wp.proximal * dofs).min(n) {
+                let mut col = j2.fixed_view_mut::<3, 1>(0, c);
+                col += lam * kin.columns[c] * w;
+            }
+        }
+        let hx2 = pair.proximity.hessian * x2;
+        let w2 = hx2.transpose() * j.rows(0, 3) + pair.proximity.normal.transpose() * &j2;
+        j.row_mut(rows - 1).copy_from(&w2);
     }
     if rows == 7 {
         j.rows_mut(4, 3).copy_from(&ju);
