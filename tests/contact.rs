@@ -15,6 +15,8 @@ mod friction;
 mod inside;
 #[path = "contact/post.rs"]
 mod post;
+#[path = "contact/rollers.rs"]
+mod rollers;
 #[path = "contact/shapes.rs"]
 mod shapes;
 #[path = "contact/stick.rs"]

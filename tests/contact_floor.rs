@@ -83,13 +83,18 @@ fn a_heavy_rod_on_a_floor_matches_the_lifting_off_beam() {
     // of margin, and the first three falling by at least 2.5 per doubling of n (1/n would
     // be 2). The point force is summed over a window whose two ends may each cut half an
     // element's weight qδ/2: (qδ)/(qa/3) = 3δ/a = 6/n at most (measured 3/n), so that one
-    // is asserted as err·n ≤ 6.
-    let limits = [4.0, 15.0, 4.0, 6.0, 4.0];
+    // is asserted as err·n ≤ 6. The flat part on a rigid floor (the local compliance of
+    // contact.md §2) may carry its weight on every other node (2qδ each: the chain between
+    // two joints is straight, its node's force shared with its neighbours' as it comes), so
+    // the window [0.7, 0.95] may gain or lose one such force at an end:
+    // 2qδ/(0.25 q) = 8/n at most (measured 2.6/n at n = 100, 3e-3/n at 200): err·n ≤ 8.
+    let limits = [4.0, 15.0, 4.0, 6.0, 8.0];
     let parts = |e: &(f64, f64, f64, f64, f64)| [e.0, e.1, e.2, e.3, e.4];
     for (n, e) in &errors {
         let nf = *n as f64;
         let mut scaled = parts(e).map(|v| v.abs() * nf * nf);
         scaled[3] /= nf;
+        scaled[4] /= nf;
         for (i, (s, l)) in scaled.iter().zip(limits).enumerate() {
             assert!(s <= &l, "n = {n}: quantity {i}: err·n² = {s:.2}");
         }
@@ -147,9 +152,14 @@ fn from_a_warm_start_the_banded_step_converges_quadratically() {
         assert!(dq < 1e-9, "n = {n}: the two answers differ by {dq:.1e} rad");
         // the steps in between move the touch-down by a contact at a time (the active set
         // changes: linear decrease); once it is the solution's the step is Newton's, the
-        // last residual ≤ 10·(the one before)²
-        let k = h.len();
-        assert!(k >= 2, "n = {n}: {h:?}");
+        // last residual ≤ 10·(the one before)². The iteration converges with the soft
+        // contacts first, then with the local compliance (contact.md §2) from there: the
+        // residual jumps where the compliance changes (a rise), and the claim is of the
+        // first stage, which holds the steps of the active set's search
+        let k = (1..h.len())
+            .find(|&i| h[i] > 1e3 * h[i - 1])
+            .unwrap_or(h.len());
+        assert!(k >= 2 && h.len() - k <= 3, "n = {n}: {h:?}");
         assert!(
             h[k - 1] <= 10.0 * h[k - 2] * h[k - 2],
             "n = {n}: {:.1e} → {:.1e} is not quadratic",

@@ -10,4 +10,5 @@ fn contact_table() {
     super::stick::rows();
     super::post::rows();
     super::tunnel::rows();
+    super::rollers::rows();
 }

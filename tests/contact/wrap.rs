@@ -34,7 +34,21 @@ fn a_rod_pulled_onto_a_drum_wraps_with_the_drums_curvature() {
         &cantilever(Vector3::new(10.0 * ei, 0.0, 0.0), n),
         vec![drum],
     );
-    assert!(s.contacts.len() >= 10, "{} contacts", s.contacts.len());
+    // the wrapped stretch has constant curvature, so no force inside it but at its ends
+    // (m = EI/ρ constant: no shear): which of its nodes carry the rest of the chain's
+    // discrete force is not a claim, that every node from the clamp to the wrap's last
+    // contact lies on the drum is
+    let last_node = s.contacts.iter().map(|c| c.element).max().unwrap_or(0);
+    let worst = s.solution.shape[..=last_node]
+        .iter()
+        .map(|p| ((p.coords - Vector3::new(rho, p.y, 0.0)).norm() - rho).abs())
+        .fold(0.0, f64::max);
+    // measured 5.6e-7 m (the soft compliance 10⁻⁶/κ had held 10 or more contacts pressed
+    // into the drum by ελ; the local one leaves 9 at n = 100 from s = 0.01 to 0.14 m)
+    assert!(
+        last_node >= 10 && worst < 2e-6,
+        "the nodes up to {last_node} are {worst:e} m off the drum"
+    );
     // on the drum the rod has its curvature: each element wrapped turns by δ/ρ (to
     // O(δ²/ρ²)); away from the wrap's ends
     let delta = 1.0 / n as f64;

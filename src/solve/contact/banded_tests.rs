@@ -4,7 +4,9 @@
 use nalgebra::{DVector, Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use super::banded::{local_rows, set_contact_linear_solver, ContactLinearSolver};
-use super::eval::{compliance, evaluate, force_scale, ContactState};
+use super::eval::{
+    compliance, evaluate, evaluate_with, force_scale, path_compliance, ContactState,
+};
 use super::pairs::pair_rows;
 use super::step::step_with;
 use crate::contact::Environment;
@@ -115,7 +117,9 @@ fn local_rows_are_the_pair_rows() {
 fn the_banded_step_is_the_bordered_step() {
     // the same linear system, two eliminations: the steps agree to the rounding of the
     // worse-conditioned one (the bordered system's Schur complements, cond ~1e6 here with
-    // the ε = 1e-6/κ compliance of the contact rows): 1e-8 of the step
+    // the soft ε = 1e-6/κ compliance of the contact rows): 1e-8 of the step; with the local
+    // compliance ε = 1e-6/κ_e, n³ = 1728 times smaller, the conditioning (of a node and its
+    // neighbouring curve's end, 2s/ε) n³ times worse: 1e-8·n³
     let models = [
         ElementModel::Planar,
         ElementModel::PlanarExtensible,
@@ -129,49 +133,53 @@ fn the_banded_step_is_the_bordered_step() {
             for friction in [0.0, 0.3] {
                 let sys = system(model, tip);
                 let env = environment(friction);
-                let x = state(&sys, 3, friction > 0.0);
-                let ce = evaluate(&sys, &env, &x, 1.0);
-                let x = &ce.state;
-                let (kappa, eps) = (force_scale(&sys), compliance(&sys));
-                let active: Vec<bool> = ce
-                    .pairs
-                    .iter()
-                    .map(|p| {
-                        let l = x.normal_forces[p.slot];
-                        p.kept && l - kappa * (p.gap + eps * l) > 0.0
-                    })
-                    .collect();
-                let slipping = vec![None; ce.pairs.len()];
-                set_contact_linear_solver(ContactLinearSolver::Bordered);
-                let dense = step_with(&sys, x, &ce, 1.0, &active, &slipping);
-                set_contact_linear_solver(ContactLinearSolver::Banded);
-                let banded = step_with(&sys, x, &ce, 1.0, &active, &slipping);
-                set_contact_linear_solver(ContactLinearSolver::Auto);
-                let ((dense, m), (banded, mb)) =
-                    (dense.expect("bordered"), banded.expect("banded"));
-                assert_eq!(m, mb);
-                let dq = (&dense.state.q - &banded.state.q).amax() / dense.state.q.amax();
-                let dl = dense
-                    .normal_forces
-                    .iter()
-                    .zip(&banded.normal_forces)
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max)
-                    / dense
+                for eps in [path_compliance(&sys), compliance(&sys)] {
+                    let tol = 1e-8 * path_compliance(&sys) / eps;
+                    let x = state(&sys, 3, friction > 0.0);
+                    let ce = evaluate_with(&sys, &env, &x, 1.0, eps);
+                    let x = &ce.state;
+                    let kappa = force_scale(&sys);
+                    let active: Vec<bool> = ce
+                        .pairs
+                        .iter()
+                        .map(|p| {
+                            let l = x.normal_forces[p.slot];
+                            p.kept && l - kappa * (p.gap + eps * l) > 0.0
+                        })
+                        .collect();
+                    let slipping = vec![None; ce.pairs.len()];
+                    set_contact_linear_solver(ContactLinearSolver::Bordered);
+                    let dense = step_with(&sys, x, &ce, 1.0, &active, &slipping);
+                    set_contact_linear_solver(ContactLinearSolver::Banded);
+                    let banded = step_with(&sys, x, &ce, 1.0, &active, &slipping);
+                    set_contact_linear_solver(ContactLinearSolver::Auto);
+                    let ((dense, m), (banded, mb)) =
+                        (dense.expect("bordered"), banded.expect("banded"));
+                    assert_eq!(m, mb);
+                    let dq = (&dense.state.q - &banded.state.q).amax() / dense.state.q.amax();
+                    let dl = dense
                         .normal_forces
                         .iter()
-                        .map(|a| a.abs())
-                        .fold(1e-300, f64::max);
-                let df = (dense.state.reaction - banded.state.reaction).amax()
-                    / dense.state.reaction.amax().max(1e-300);
-                let label = format!("{model}, {tip:?}, μ = {friction}, {m} active");
-                assert!(dq < 1e-8, "{label}: δθ differs by {dq:.1e}");
-                assert!(dl < 1e-8, "{label}: δλ differs by {dl:.1e}");
-                assert!(
-                    dense.state.reaction.amax() == 0.0 || df < 1e-8,
-                    "{label}: δF differs by {df:.1e}"
-                );
-                compared += usize::from(m > 0);
+                        .zip(&banded.normal_forces)
+                        .map(|(a, b)| (a - b).abs())
+                        .fold(0.0, f64::max)
+                        / dense
+                            .normal_forces
+                            .iter()
+                            .map(|a| a.abs())
+                            .fold(1e-300, f64::max);
+                    let df = (dense.state.reaction - banded.state.reaction).amax()
+                        / dense.state.reaction.amax().max(1e-300);
+                    let label = format!("{model}, {tip:?}, μ = {friction}, {m} active");
+                    let label = format!("{label}, ε = {eps:.1e}");
+                    assert!(dq < tol, "{label}: δθ differs by {dq:.1e}");
+                    assert!(dl < tol, "{label}: δλ differs by {dl:.1e}");
+                    assert!(
+                        dense.state.reaction.amax() == 0.0 || df < tol,
+                        "{label}: δF differs by {df:.1e}"
+                    );
+                    compared += usize::from(m > 0);
+                }
             }
         }
     }

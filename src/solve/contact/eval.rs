@@ -5,7 +5,7 @@
 //! | symbol | identifier |
 //! |---|---|
 //! | τ̃ = τ − Σ_c J_cᵀ λ_c n_c | `ContactEval::ev.tau` |
-//! | C_c = min(λ_c/(κL), (g_c + ελ_c)/L), κ = 3EI/L³, ε = 10⁻⁶/κ | `ContactEval::scaled` (after the tip rows), [`compliance`] |
+//! | C_c = min(λ_c/(κL), (g_c + ελ_c)/L), κ = 3EI/L³, ε = 10⁻⁶/κ_e, κ_e = 3EI/ℓ³ | `ContactEval::scaled` (after the tip rows), [`compliance`] |
 //! | F_t/(κL), F_t = λ_t − proj_{μλ_n⁺}(λ_t − κ(s + ελ_t)), two per slot | `ContactEval::scaled` (last rows), [`ContactEval::friction`] |
 
 use nalgebra::{DVector, Matrix3x2, Vector2, Vector3};
@@ -112,11 +112,33 @@ pub(crate) fn force_scale(system: &System) -> f64 {
     3.0 * ei / (l * l * l)
 }
 
-/// ε = 10⁻⁶/κ \[m/N\]: each contact is given this compliance, g + ελ ≥ 0 in place of g ≥ 0,
-/// so that two pairs at one point (neighbouring edges meeting at a vertex) share its force
-/// instead of making the Newton system singular. The gap it leaves is 10⁻⁶ λ/κ, below
-/// 10⁻⁶ of the deflection the force would cause at the tip.
+/// ε = 10⁻⁶/κ_e \[m/N\], κ_e = 3EI/ℓ³ the tip stiffness of one element (ℓ = L/n) as a
+/// cantilever: each contact is given this compliance, g + ελ ≥ 0 in place of g ≥ 0, so that
+/// two pairs at one point (a node and the end of a neighbouring curve) share its force
+/// instead of making the Newton system singular (their Schur block
+/// \[\[s, s\], \[s, s\]\] + εI has the eigenvalue ε, s the compliance at the point).
+///
+/// Scaled by the element, not the rod: the stiffest the rod is against a point force is
+/// over the shortest span between two neighbouring contacts, one element (κ_e = n³κ), so a
+/// contact is 10⁶ times stiffer than any stretch of rod between contacts and the reactions
+/// are the rigid-support ones to ~10⁻⁶. (10⁻⁶/κ of the whole rod made 50 rollers at n = 100
+/// 16× softer than one span: 27 % of a roller's load off, `tests/contact/rollers.rs`.) The
+/// gap it leaves is 10⁻⁶ λ/κ_e = 10⁻⁶ λ ℓ³/(3EI); the pair at one point is then
+/// conditioned 2s/ε ≤ 2·10⁶ n³ (s ≤ L³/(3EI)), 2·10¹² at n = 100, and only the split of
+/// its force between the two, which nothing reads, is lost to it.
 pub(crate) fn compliance(system: &System) -> f64 {
+    let n = system.segments as f64;
+    1e-6 / (force_scale(system) * n * n * n)
+}
+
+/// The compliance of the way to an equilibrium, 10⁻⁶/κ of the whole rod \[m/N\]: each
+/// Newton iteration converges with it first, then with the local [`compliance`] from there
+/// (`newton`). The soft contacts keep the big early steps of a cold solve from trading a
+/// node pushed deep into an obstacle for the joints' residual: with the local compliance a
+/// node that a step carried past a cylinder's axis is pushed out on its far side at once
+/// (`tests/contact/tunnel.rs`). From the soft equilibrium the stiff one is 10⁻⁶ of the
+/// deflections away, a few iterations.
+pub(crate) fn path_compliance(system: &System) -> f64 {
     1e-6 / force_scale(system)
 }
 
@@ -159,6 +181,9 @@ pub(crate) struct ContactEval {
     pub(crate) floor: DVector<f64>,
     /// ‖scaled‖∞ (∞ when not finite).
     pub(crate) norm: f64,
+    /// ε, the contact compliance of its rows \[m/N\] ([`compliance`], or on the way there
+    /// [`path_compliance`]).
+    pub(crate) eps: f64,
 }
 
 impl ContactEval {
@@ -238,14 +263,26 @@ fn settled(x: &ContactState, pairs: &[Pair], m: usize, elements: usize) -> Conta
     out
 }
 
-/// Evaluates the contact problem `system` with `env` (in B) at `x` and continuation λ. The
-/// evaluation is of [`ContactEval::state`]: `x` with the forces of vanished candidates
-/// moved to their neighbours.
+/// Evaluates the contact problem `system` with `env` (in B) at `x` and continuation λ, with
+/// the local compliance ([`evaluate_with`]).
 pub(crate) fn evaluate(
     system: &System,
     env: &Environment,
     x: &ContactState,
     lambda: f64,
+) -> ContactEval {
+    evaluate_with(system, env, x, lambda, compliance(system))
+}
+
+/// Evaluates the contact problem `system` with `env` (in B) at `x` and continuation λ, the
+/// contacts' compliance `eps`. The evaluation is of [`ContactEval::state`]: `x` with the
+/// forces of vanished candidates moved to their neighbours.
+pub(crate) fn evaluate_with(
+    system: &System,
+    env: &Environment,
+    x: &ContactState,
+    lambda: f64,
+    eps: f64,
 ) -> ContactEval {
     let mut ev = system.eval(&x.state, lambda);
     // (element, obstacle) carrying a force at its node or curve slot, or next to one
@@ -299,7 +336,6 @@ pub(crate) fn evaluate(
         floor[n + i] = ev.floor[n + i];
     }
     let (kappa, l) = (force_scale(system), system.rod.length);
-    let eps = compliance(system);
     // a slot without a candidate, or whose pair is implied by another, carries no force:
     // its row is λ alone
     for (k, lam) in x.normal_forces.iter().enumerate() {
@@ -374,5 +410,6 @@ pub(crate) fn evaluate(
         scaled,
         floor,
         norm,
+        eps,
     }
 }

@@ -1,6 +1,10 @@
 //! The semismooth Newton iteration of a contact problem at one continuation parameter λ,
 //! with a merit-function line search \[contact.md §3\].
 //!
+//! In two stages: to the equilibrium with soft contacts (`eval::path_compliance`, 10⁻⁶/κ of
+//! the whole rod), then from there to the one with the local compliance (`eval::compliance`,
+//! 10⁻⁶/κ_e of one element) that is the answer.
+//!
 //! Each iteration: the active set from min(λ_c, κ g_c), the bordered step of
 //! [`super::step`], capped like the plain Newton step (no rotation coordinate moves more than
 //! `SolveParams::max_joint_step`), then halved until ½‖r‖² decreases (Armijo, at most 16
@@ -14,7 +18,9 @@ use super::super::newton::{Budget, Failure};
 use super::super::params::SolveParams;
 use super::super::report::State;
 use super::super::system::{advance, System};
-use super::eval::{anchor_points, evaluate, ContactEval, ContactState};
+use super::eval::{
+    anchor_points, compliance, evaluate_with, path_compliance, ContactEval, ContactState,
+};
 use super::path::crossing;
 use super::step::step;
 use crate::contact::Environment;
@@ -84,7 +90,16 @@ pub(crate) fn newton(
     } else {
         start.anchors = Vec::new();
     }
-    let mut ce = evaluate(system, env, &start, lambda);
+    // the way there with the soft contacts of `path_compliance`, then from that equilibrium
+    // with the local `compliance` (ε of contact.md §2)
+    // (a start already in equilibrium with the local one, a settled warm start, is taken)
+    let stiff = compliance(system);
+    let mut ce = evaluate_with(system, env, &start, lambda, stiff);
+    let mut eps = stiff;
+    if !ce.converged(params.tolerance) {
+        eps = path_compliance(system);
+        ce = evaluate_with(system, env, &start, lambda, eps);
+    }
     let mut x = ce.state.clone();
     let mut history = vec![ce.norm];
     let mut most_active = 0;
@@ -101,6 +116,13 @@ pub(crate) fn newton(
     // the watchdog: the state to beat, its merit, and the full steps left to beat it
     let mut watchdog: Option<((ContactState, f64), usize)> = None;
     for iteration in 0..=max_iterations {
+        if ce.converged(params.tolerance) && eps != stiff {
+            eps = stiff;
+            ce = evaluate_with(system, env, &x, lambda, eps);
+            x = ce.state.clone();
+            watchdog = None;
+            history.push(ce.norm);
+        }
         if ce.converged(params.tolerance) {
             return Ok(Reached {
                 state: reanchored(x, &ce),
@@ -129,7 +151,7 @@ pub(crate) fn newton(
         let mut accepted = None;
         for _ in 0..16 {
             let trial = advance_contact(&x, &dx, alpha);
-            let te = evaluate(system, env, &trial, lambda);
+            let te = evaluate_with(system, env, &trial, lambda, eps);
             if te.norm.is_finite()
                 && te.merit() <= (1.0 - 1e-4 * alpha) * merit
                 && crossing(&ce.ev.kin, &te.ev.kin, env, system.rod.length, true).is_none()
@@ -145,6 +167,15 @@ pub(crate) fn newton(
                 found
             }
             None => {
+                if ce.norm <= params.stall_tolerance && eps != stiff {
+                    // stalled on the way: on to the local compliance from here
+                    eps = stiff;
+                    ce = evaluate_with(system, env, &x, lambda, eps);
+                    x = ce.state.clone();
+                    watchdog = None;
+                    history.push(ce.norm);
+                    continue;
+                }
                 if ce.norm <= params.stall_tolerance {
                     return Ok(Reached {
                         state: reanchored(x, &ce),
@@ -172,7 +203,7 @@ pub(crate) fn newton(
                     &dx,
                     system.step_cap(&x.state, &dx.state, params.max_joint_step),
                 );
-                let te = evaluate(system, env, &full, lambda);
+                let te = evaluate_with(system, env, &full, lambda, eps);
                 if !te.norm.is_finite() {
                     return Err(fail(
                         &ce,

@@ -33,7 +33,7 @@ use super::super::structured::SingularMatrix;
 use super::super::system::{active_components, Kind, System};
 use super::super::tangent::Tangent;
 use super::banded;
-use super::eval::{compliance, force_scale, pair_force, ContactEval, ContactState};
+use super::eval::{force_scale, pair_force, ContactEval, ContactState};
 use super::pairs::pair_rows;
 
 /// The tip's constraint rows as L (a × 6, on the tip twist: B = L J), their residual e and
@@ -91,7 +91,7 @@ pub(crate) fn step(
     ce: &ContactEval,
     lambda: f64,
 ) -> Result<(ContactState, usize), SingularMatrix> {
-    let (kappa, eps) = (force_scale(system), compliance(system));
+    let (kappa, eps) = (force_scale(system), ce.eps);
     let force = |k: usize| x.normal_forces[ce.pairs[k].slot];
     let gap = |k: usize| ce.pairs[k].gap + eps * force(k);
     let mut active: Vec<bool> = (0..ce.pairs.len())
@@ -144,7 +144,6 @@ pub(super) struct PairPieces {
 
 /// Pair `k`'s pieces with `rows` rows of V; `slipping` as in [`step_with`].
 fn pair_pieces(
-    system: &System,
     x: &ContactState,
     ce: &ContactEval,
     k: usize,
@@ -152,7 +151,7 @@ fn pair_pieces(
     active: bool,
     slipping: Option<Vector2<f64>>,
 ) -> PairPieces {
-    let eps = compliance(system);
+    let eps = ce.eps;
     let p = &ce.pairs[k];
     let lam = x.normal_forces[p.slot];
     let mut d = DMatrix::zeros(rows, rows);
@@ -258,7 +257,7 @@ pub(super) fn step_with(
         .iter()
         .map(|&k| {
             let rows = pair_row_count(ce, k);
-            pair_pieces(system, x, ce, k, rows, active[k], slipping[k])
+            pair_pieces(x, ce, k, rows, active[k], slipping[k])
         })
         .collect();
     let (l, e, c, slots) = tip_rows(system, ce, lambda);

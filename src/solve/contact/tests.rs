@@ -213,51 +213,58 @@ fn the_bordered_step_with_friction_is_the_newton_step_of_the_residual() {
             x.friction_forces[k] = t * nalgebra::Vector2::new(0.2, -0.1);
             x.anchors[2 * e] = kin.shape[e] - t * nalgebra::Vector2::new(slip, 0.5 * slip);
         }
-        let ce = evaluate(&sys, &env, &x, 1.0);
-        assert!(ce.pairs.iter().all(
-            |p| matches!(p.spot, super::pairs::Spot::Node(_)) || x.normal_forces[p.slot] == 0.0
-        ));
-        let regimes: Vec<bool> = ce
-            .friction
-            .iter()
-            .zip(&ce.pairs)
-            .filter(|(_, p)| x.normal_forces[p.slot] != 0.0)
-            .filter_map(|(f, _)| f.map(|f| f.law.sticks))
-            .collect();
-        assert!(
-            regimes.contains(&true) && regimes.contains(&false),
-            "want both stick and slip: {regimes:?}"
-        );
-        // the active set of the generalised Jacobian, {λ − κĝ > 0}
-        let (kappa, eps) = (
-            super::eval::force_scale(&sys),
-            super::eval::compliance(&sys),
-        );
-        let set: Vec<bool> = ce
-            .pairs
-            .iter()
-            .map(|p| {
-                let lam = ce.state.normal_forces[p.slot];
-                p.kept && lam - kappa * (p.gap + eps * lam) > 0.0
-            })
-            .collect();
-        let (dx, active) =
-            super::step::step_with(&sys, &ce.state, &ce, 1.0, &set, &vec![None; set.len()])
-                .expect("step");
-        assert!(active >= 2, "{active} active pairs");
-        let h = 1e-6;
-        let along = |a: f64| {
-            let mut y = ce.state.clone();
-            y.state.q += &dx.state.q * a;
-            for k in 0..y.normal_forces.len() {
-                y.normal_forces[k] += a * dx.normal_forces[k];
-                y.friction_forces[k] += dx.friction(k) * a;
-            }
-            evaluate(&sys, &env, &y, 1.0).scaled
-        };
-        let fd = (along(h) - along(-h)) / (2.0 * h);
-        let err = (&fd + &ce.scaled).amax() / ce.scaled.amax();
-        assert!(err < 1e-5, "{model}: relative error {err:.2e}");
+        // with the soft compliance of the way there and the local one of the answer
+        // (contact.md §2): the step h along δx scaled with ε, the forces' steps ~ g/ε
+        let soft = super::eval::path_compliance(&sys);
+        for eps in [soft, super::eval::compliance(&sys)] {
+            let ce = super::eval::evaluate_with(&sys, &env, &x, 1.0, eps);
+            assert!(ce
+                .pairs
+                .iter()
+                .all(|p| matches!(p.spot, super::pairs::Spot::Node(_))
+                    || x.normal_forces[p.slot] == 0.0));
+            let regimes: Vec<bool> = ce
+                .friction
+                .iter()
+                .zip(&ce.pairs)
+                .filter(|(_, p)| x.normal_forces[p.slot] != 0.0)
+                .filter_map(|(f, _)| f.map(|f| f.law.sticks))
+                .collect();
+            assert!(
+                regimes.contains(&true) && regimes.contains(&false),
+                "want both stick and slip: {regimes:?}"
+            );
+            // the active set of the generalised Jacobian, {λ − κĝ > 0}
+            let kappa = super::eval::force_scale(&sys);
+            let set: Vec<bool> = ce
+                .pairs
+                .iter()
+                .map(|p| {
+                    let lam = ce.state.normal_forces[p.slot];
+                    p.kept && lam - kappa * (p.gap + eps * lam) > 0.0
+                })
+                .collect();
+            let (dx, active) =
+                super::step::step_with(&sys, &ce.state, &ce, 1.0, &set, &vec![None; set.len()])
+                    .expect("step");
+            assert!(active >= 2, "{active} active pairs");
+            let h = 1e-6 * eps / soft;
+            let along = |a: f64| {
+                let mut y = ce.state.clone();
+                y.state.q += &dx.state.q * a;
+                for k in 0..y.normal_forces.len() {
+                    y.normal_forces[k] += a * dx.normal_forces[k];
+                    y.friction_forces[k] += dx.friction(k) * a;
+                }
+                super::eval::evaluate_with(&sys, &env, &y, 1.0, eps).scaled
+            };
+            let fd = (along(h) - along(-h)) / (2.0 * h);
+            let err = (&fd + &ce.scaled).amax() / ce.scaled.amax();
+            assert!(
+                err < 1e-5,
+                "{model}, ε = {eps:.1e}: relative error {err:.2e}"
+            );
+        }
     }
 }
 
