@@ -11,6 +11,8 @@ mod cylinder;
 mod floor;
 #[path = "contact/friction.rs"]
 mod friction;
+#[path = "contact/guidewire.rs"]
+mod guidewire;
 #[path = "contact/inside.rs"]
 mod inside;
 #[path = "contact/post.rs"]

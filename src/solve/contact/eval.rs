@@ -58,6 +58,56 @@ impl ContactState {
             && (self.anchors.is_empty() || self.anchors.len() == 2 * segments + 1)
     }
 
+    /// The state fed forward through its own shape by `elements` (≥ 0, any fraction) of a
+    /// chain of `segments`: element e takes the joint coordinates of the place e − k
+    /// (linear between the two elements about it) and the forces of the nearest element,
+    /// the first k are straight and free (q = 0, no force), and the anchors are dropped
+    /// (the next solve measures slip from where it starts). The warm start of a rod pushed
+    /// along itself by k·ℓ, as a wire inserted through a channel by its base: each material
+    /// point goes to where the point k·ℓ behind it was (follow the leader) instead of the
+    /// whole shape being carried along the base's axis into the walls. A state that does
+    /// not fit `segments`, or a k that is not finite, is returned as it is.
+    pub fn fed(&self, elements: f64, segments: usize) -> Self {
+        let (q, slots) = (self.state.q.len(), self.normal_forces.len());
+        if segments == 0
+            || q % segments != 0
+            || slots % (2 * segments) != 0
+            || !elements.is_finite()
+        {
+            return self.clone();
+        }
+        let (dofs, per) = (q / segments, slots / segments);
+        let k = elements.clamp(0.0, segments as f64);
+        let mut out = self.clone();
+        out.state.q.fill(0.0);
+        out.normal_forces.fill(0.0);
+        let stored = !self.friction_forces.is_empty();
+        if stored {
+            out.friction_forces.fill(Vector3::zeros());
+        }
+        for e in 0..segments {
+            let at = e as f64 - k;
+            if at < 0.0 {
+                continue;
+            }
+            let (lo, f) = (at.floor() as usize, at - at.floor());
+            let hi = (lo + 1).min(segments - 1);
+            for d in 0..dofs {
+                out.state.q[e * dofs + d] =
+                    (1.0 - f) * self.state.q[lo * dofs + d] + f * self.state.q[hi * dofs + d];
+            }
+            let near = if f < 0.5 { lo } else { hi };
+            for j in 0..per {
+                out.normal_forces[e * per + j] = self.normal_forces[near * per + j];
+                if stored {
+                    out.friction_forces[e * per + j] = self.friction_forces[near * per + j];
+                }
+            }
+        }
+        out.anchors.clear();
+        out
+    }
+
     /// λ_t of slot k (zero when not stored).
     pub(crate) fn friction(&self, k: usize) -> Vector3<f64> {
         self.friction_forces
