@@ -142,12 +142,12 @@ pub struct Step {
     pub seconds: f64,
 }
 
-/// The insertion at n elements, from [`START`] to [`END`]: the base advanced by one element
-/// ℓ a step, each solve warm-started from the last equilibrium fed forward by the step; a
-/// step whose solve fails is halved (down to ℓ/64) and tried again, as a hand feeding a
-/// wire slows where it meets resistance. Every step's solve, or the first failure with its
-/// base z. (`until`: the last base z, at most [`END`].)
-pub fn insert(walls: Walls, n: usize, until: f64) -> Result<Vec<Step>, (f64, SolveError)> {
+/// The insertion at n elements, from [`START`] to `until` (at most [`END`]): the base
+/// advanced by one element ℓ a step, each solve warm-started from the last equilibrium fed
+/// forward by the step; a step whose solve fails is halved (down to ℓ/64) and tried again,
+/// as a hand feeding a wire slows where it meets resistance. Every converged step's solve,
+/// and `Ok` or the failure that stopped it with its base z.
+pub fn insert(walls: Walls, n: usize, until: f64) -> (Vec<Step>, Result<(), (f64, SolveError)>) {
     let until = until.min(END);
     let env = Environment::frictionless(channel(walls), RADIUS);
     let params = SolveParams::default();
@@ -174,12 +174,12 @@ pub fn insert(walls: Walls, n: usize, until: f64) -> Result<Vec<Step>, (f64, Sol
                 z = at;
                 step = (2.0 * step).min(delta);
                 if z >= until {
-                    return Ok(out);
+                    return (out, Ok(()));
                 }
             }
             Err(e) => {
                 if warm.is_none() || step < delta / 64.0 {
-                    return Err((at, e));
+                    return (out, Err((at, e)));
                 }
                 step *= 0.5;
             }

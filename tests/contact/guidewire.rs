@@ -17,7 +17,8 @@ fn a_state_fed_along_itself_takes_its_proximal_neighbours_coordinates() {
     // element: element e takes e − 1's coordinates (and forces), or the mean of e − 1's
     // and the one before's; the first element straight and free
     let n = 50;
-    let steps = insert(Walls::Capsules, n, START + 0.5 * LENGTH / n as f64).expect("inserts");
+    let (steps, outcome) = insert(Walls::Capsules, n, START + 0.5 * LENGTH / n as f64);
+    assert!(outcome.is_ok(), "the first steps");
     let x = &steps.last().expect("a step").solution.state;
     let mut bent = x.clone();
     for (j, q) in bent.state.q.iter_mut().enumerate() {
@@ -55,7 +56,10 @@ fn the_wire_is_inserted_to_the_bends_first_contacts_outside_the_walls_and_balanc
     // balances them: base + Σ f_c = 0
     let n = 50;
     let until = BEND_AT + 0.0125 - LENGTH;
-    let steps = insert(Walls::Capsules, n, until).unwrap_or_else(|(z, e)| panic!("at {z}: {e}"));
+    let (steps, outcome) = insert(Walls::Capsules, n, until);
+    if let Err((z, e)) = outcome {
+        panic!("at base z = {z}: {e}");
+    }
     let walls = channel(Walls::Capsules);
     let mut touched = 0;
     for s in &steps {
