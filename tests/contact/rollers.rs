@@ -249,13 +249,13 @@ pub(crate) fn rows() {
     for n in [100, 200] {
         let m = measured(n);
         println!(
-            "| heavy rod on {N} equally spaced rollers (R = 1 cm), clamped, tip on the last | its weight | {n} | the chain on rigid supports (flexibility method); the three-moment equation | every roller carrying | reaction {:.1e} of its own (roller {}); {:.1e} off the continuous beam (roller {}) |",
+            "| heavy rod on {N} equally spaced rollers (R = 1 cm), clamped, tip on the last | its weight | {n} | the chain on rigid supports (flexibility method); the three-moment equation | every roller carrying | each reaction {:.1e} off the rigid chain's (roller {}); {:.1e} off the continuous beam's (roller {}: the chain's O(ℓ²)) |",
             m.chain.0, m.chain.1, m.beam.0, m.beam.1
         );
     }
     let (e, at) = extrapolated(100);
     println!(
-        "| the same, Richardson of n = 100 and 200 | its weight | 100, 200 | three-moment equation (rigid supports) | every roller carrying | reaction {e:.1e} of its own (roller {at}) |"
+        "| the same, Richardson of n = 100 and 200 | its weight | 100, 200 | three-moment equation (rigid supports) | every roller carrying | each reaction {e:.1e} off the continuous beam's (roller {at}) |"
     );
 }
 
