@@ -32,9 +32,11 @@ const CASES: [(&str, usize); 19] = [
     // then each finer n warm from the last one prolonged
     ("tests/data/tolerance-alpha-10-extrapolated.json", 11),
     ("tests/data/tolerance-chooses-segments.json", 18),
-    // with obstacles (the contact iteration's count)
-    ("tests/data/contact-tip-on-wall.json", 5),
-    ("tests/data/contact-heavy-rod-on-floor.json", 6),
+    // with obstacles (the contact iteration's count: both stages of docs/contact.md §2, the
+    // soft contacts' 5 and 6, then the local compliance's; on the floor the second stage
+    // moves the lying part's forces between neighbouring nodes a few at a time)
+    ("tests/data/contact-tip-on-wall.json", 6),
+    ("tests/data/contact-heavy-rod-on-floor.json", 16),
     // rejected before any solve (unreachable): no iteration
     ("tests/data/pin-unreachable-1.5-length.json", 0),
 ];
