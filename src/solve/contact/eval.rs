@@ -6,7 +6,7 @@
 //! |---|---|
 //! | τ̃ = τ − Σ_c J_cᵀ λ_c n_c | `ContactEval::ev.tau` |
 //! | C_c = min(λ_c/(κL), (g_c + ελ_c)/L), κ = 3EI/L³, ε = 10⁻⁶/κ_e, κ_e = 3EI/ℓ³ | `ContactEval::scaled` (after the tip rows), [`compliance`] |
-//! | F_t/(κL), F_t = λ_t − proj_{μλ_n⁺}(λ_t − κ(s + ελ_t)), two per slot | `ContactEval::scaled` (last rows), [`ContactEval::friction`] |
+//! | F_t/(κL), F_t = λ_t − proj_{μλ_n⁺}(λ_t − κ(s + ε₀λ_t)), ε₀ = 10⁻⁶/κ, two per slot | `ContactEval::scaled` (last rows), [`ContactEval::friction`] |
 
 use nalgebra::{DVector, Matrix3x2, Vector2, Vector3};
 
@@ -418,7 +418,16 @@ pub(crate) fn evaluate_with(
         let anchor = anchor_of(&x.anchors, p);
         let slip: Vector2<f64> = basis.transpose() * (p.point - anchor);
         let lambda_t: Vector2<f64> = basis.transpose() * x.friction(p.slot);
-        let law = coulomb(x.normal_forces[p.slot], &lambda_t, &slip, mu, kappa, eps);
+        // the tangential compliance stays the whole rod's (`path_compliance`): a sticking
+        // contact on a rod stiff along its axis is otherwise held by an enormous force
+        let law = coulomb(
+            x.normal_forces[p.slot],
+            &lambda_t,
+            &slip,
+            mu,
+            kappa,
+            path_compliance(system),
+        );
         for i in 0..2 {
             scaled[t0 + 2 * p.slot + i] = law.residual[i] / (kappa * l);
             floor[t0 + 2 * p.slot + i] = factor * (1.0 + p.point.norm() / l);
