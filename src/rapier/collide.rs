@@ -86,12 +86,15 @@ pub(crate) fn solve(link: &mut RodLink, pending: &Pending) -> Option<Result<usiz
         }
     };
     let warm = warm_for(link, near, &pending.problem.world_from_base);
-    let found = solve_with_obstacles(
-        &pending.problem,
-        &near.environment,
-        &pending.params,
-        warm.as_ref(),
-    );
+    // the whole rod's contact compliance (docs/contact.md §5)
+    let found = crate::solve::contact::with_whole_rod_compliance(|| {
+        solve_with_obstacles(
+            &pending.problem,
+            &near.environment,
+            &pending.params,
+            warm.as_ref(),
+        )
+    });
     Some(found.map(|c| {
         link.contacts = c
             .contacts
