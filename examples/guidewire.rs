@@ -42,9 +42,14 @@ fn main() {
             let outcome = match outcome {
                 Ok(()) => "inserted".to_string(),
                 Err((z, e)) => {
+                    // the warm solve's failure, which the cold path's refusal reports after it
                     let e = e.to_string();
-                    let short: String = e.chars().take(90).collect();
-                    format!("failed at base z = {z:.5}: {short}…")
+                    let marker = "the warm start's solve failed first: ";
+                    let why = e
+                        .find(marker)
+                        .map_or(e.as_str(), |i| &e[i + marker.len()..]);
+                    let short: String = why.chars().take(100).collect();
+                    format!("failed at base z = {z:.5}: {}", short.trim_end_matches(')'))
                 }
             };
             println!(

@@ -145,15 +145,27 @@ pub fn solve_with_obstacles(
     inside::refuse_start(&system, &env, false)?;
     let mut reached = None;
     let mut steps = 1;
+    // why the warm start failed, told with the cold path's refusal if that follows
+    let mut warm_failed = None;
     if let Some(w) = warm {
-        reached = newton(&system, &env, 1.0, w.clone(), params, &mut budget)
-            .ok()
-            .filter(|r| inside::left_inside(&r.eval.ev.kin, &env, system.rod.length).is_none());
+        match newton(&system, &env, 1.0, w.clone(), params, &mut budget) {
+            Ok(r) => match inside::left_inside(&r.eval.ev.kin, &env, system.rod.length) {
+                None => reached = Some(r),
+                Some(reason) => warm_failed = Some(format!("it ended inside: {reason}")),
+            },
+            Err(f) => warm_failed = Some(f.reason),
+        }
     }
     let reached = match reached {
         Some(r) => r,
         None => {
-            inside::refuse_start(&system, &env, true)?;
+            inside::refuse_start(&system, &env, true).map_err(|e| match (e, &warm_failed) {
+                (SolveError::Invalid { field, message }, Some(w)) => SolveError::Invalid {
+                    field,
+                    message: format!("{message} (the warm start's solve failed first: {w})"),
+                },
+                (e, _) => e,
+            })?;
             let (r, s) = follow(&system, &env, params, &mut budget)?;
             if let Some(reason) = inside::left_inside(&r.eval.ev.kin, &env, system.rod.length) {
                 return Err(SolveError::Diverged {
