@@ -35,6 +35,7 @@ mod newton;
 mod pairs;
 mod path;
 mod stable;
+mod state;
 mod step;
 #[cfg(test)]
 mod tests;
