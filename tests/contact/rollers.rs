@@ -223,7 +223,7 @@ fn the_closed_form_is_the_three_moment_equations_solution() {
 #[test]
 fn fifty_rollers_carry_the_rigid_support_reactions() {
     // the contact's own error: against the chain on rigid supports (ε → 0) at the same n,
-    // measured 1e-6 at n = 100 (ε = 10⁻⁶/κ_e leaves a gap of 1e-6 of one element's
+    // measured 5.7e-7 at n = 100 (ε = 10⁻⁶/κ_e leaves a gap of 1e-6 of one element's
     // deflection under the force); the compliance scaled by the whole rod was 27 % off
     let m = measured(100);
     assert!(
