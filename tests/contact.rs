@@ -11,10 +11,14 @@ mod cylinder;
 mod floor;
 #[path = "contact/friction.rs"]
 mod friction;
+#[path = "contact/guidewire.rs"]
+mod guidewire;
 #[path = "contact/inside.rs"]
 mod inside;
 #[path = "contact/post.rs"]
 mod post;
+#[path = "contact/rollers.rs"]
+mod rollers;
 #[path = "contact/self_contact.rs"]
 mod self_contact;
 #[path = "contact/self_loop.rs"]

@@ -5,12 +5,13 @@
 //! | symbol | identifier |
 //! |---|---|
 //! | τ̃ = τ − Σ_c J_cᵀ λ_c n_c | `ContactEval::ev.tau` |
-//! | C_c = min(λ_c/(κL), (g_c + ελ_c)/L), κ = 3EI/L³, ε = 10⁻⁶/κ | `ContactEval::scaled` (after the tip rows), [`compliance`] |
-//! | F_t/(κL), F_t = λ_t − proj_{μλ_n⁺}(λ_t − κ(s + ελ_t)), two per slot | `ContactEval::scaled` (last rows), [`ContactEval::friction`] |
+//! | C_c = min(λ_c/(κL), (g_c + ελ_c)/L), κ = 3EI/L³, ε = 10⁻⁶/κ_e, κ_e = 3EI/ℓ³ | `ContactEval::scaled` (after the tip rows), [`compliance`] |
+//! | F_t/(κL), F_t = λ_t − proj_{μλ_n⁺}(λ_t − κ(s + ε₀λ_t)), ε₀ = 10⁻⁶/κ, two per slot | `ContactEval::scaled` (last rows), [`ContactEval::friction`] |
+
+use std::cell::Cell;
 
 use nalgebra::{DVector, Matrix3x2, Vector2, Vector3};
 
-use super::super::report::State;
 use super::super::system::{rows_converged, Eval, System};
 use super::super::tangent::joint_residual;
 use super::friction::{basis, coulomb, Coulomb};
@@ -18,73 +19,7 @@ use super::pairs::{add_point_forces, pairs, point_forces, slot, Pair, Spot};
 use super::self_pairs::{self_pairs, self_slots, NO_OBSTACLE};
 use crate::contact::Environment;
 
-/// The unknowns of a contact problem: the chain's state and the forces of the candidates,
-/// two per element and obstacle (the element's distal node, and the closest point on its
-/// curve when that lies inside it), with the anchors friction measures slip from.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ContactState {
-    /// The chain's joint coordinates, tip reaction and length.
-    pub state: State,
-    /// λ_c \[N\], the normal force of each candidate (zero where apart), 2 n m of them,
-    /// then, with self-contact, two per element for the rod against itself
-    /// (`docs/contact.md` "Self-contact").
-    pub normal_forces: Vec<f64>,
-    /// λ_t \[N\], the tangential (friction) force of each candidate in B, normal to the
-    /// obstacle's normal there (empty: all zero).
-    pub friction_forces: Vec<Vector3<f64>>,
-    /// The anchor chain in B \[m\]: the nodes and joint centres p₀, c₀, p₁, …, p_n of the
-    /// configuration at the end of the last solve (empty: `state`'s own at the start of the
-    /// solve). Friction measures the slip of the material point in contact,
-    /// s = Tᵀ(x_c − a_c), from where that point was in it (the same curve weights on the
-    /// anchor chain's control points, `docs/contact.md` §2a).
-    pub anchors: Vec<Vector3<f64>>,
-}
-
-impl ContactState {
-    /// The straight, unloaded rod touching nothing.
-    pub(crate) fn straight(system: &System, obstacles: usize) -> Self {
-        Self {
-            state: system.cold_start(),
-            normal_forces: vec![0.0; 2 * system.segments * obstacles],
-            friction_forces: Vec::new(),
-            anchors: Vec::new(),
-        }
-    }
-
-    /// Whether this state fits a system of `segments` elements, `obstacles` obstacles,
-    /// `own` self-contact slots (`self_pairs::self_slots`) and `coordinates` joint
-    /// coordinates (a warm start must; a state without the self slots is padded with them).
-    pub(crate) fn fits(
-        &self,
-        segments: usize,
-        obstacles: usize,
-        own: usize,
-        coordinates: usize,
-    ) -> bool {
-        let slots = 2 * segments * obstacles;
-        let stored = self.normal_forces.len();
-        (stored == 0 || stored == slots || stored == slots + own)
-            && self.state.q.len() == coordinates
-            && (self.friction_forces.is_empty() || self.friction_forces.len() == stored)
-            && (self.anchors.is_empty() || self.anchors.len() == 2 * segments + 1)
-    }
-
-    /// λ_t of slot k (zero when not stored).
-    pub(crate) fn friction(&self, k: usize) -> Vector3<f64> {
-        self.friction_forces
-            .get(k)
-            .copied()
-            .unwrap_or_else(Vector3::zeros)
-    }
-
-    /// The state with every friction force stored (zeros where there were none).
-    pub(crate) fn with_friction_stored(mut self) -> Self {
-        if self.friction_forces.len() != self.normal_forces.len() {
-            self.friction_forces = vec![Vector3::zeros(); self.normal_forces.len()];
-        }
-        self
-    }
-}
+pub use super::state::ContactState;
 
 /// `x` with `slots` normal forces (and friction forces, when it stores them): a state of
 /// the obstacles alone (`ContactState::straight`, a warm state from a solve without
@@ -140,11 +75,55 @@ pub(crate) fn force_scale(system: &System) -> f64 {
     3.0 * ei / (l * l * l)
 }
 
-/// ε = 10⁻⁶/κ \[m/N\]: each contact is given this compliance, g + ελ ≥ 0 in place of g ≥ 0,
-/// so that two pairs at one point (neighbouring edges meeting at a vertex) share its force
-/// instead of making the Newton system singular. The gap it leaves is 10⁻⁶ λ/κ, below
-/// 10⁻⁶ of the deflection the force would cause at the tip.
+/// ε = 10⁻⁶/κ_e \[m/N\], κ_e = 3EI/ℓ³ the tip stiffness of one element (ℓ = L/n) as a
+/// cantilever: each contact is given this compliance, g + ελ ≥ 0 in place of g ≥ 0, so that
+/// two pairs at one point (a node and the end of a neighbouring curve) share its force
+/// instead of making the Newton system singular (their Schur block
+/// \[\[s, s\], \[s, s\]\] + εI has the eigenvalue ε, s the compliance at the point).
+///
+/// Scaled by the element, not the rod: the stiffest the rod is against a point force is
+/// over the shortest span between two neighbouring contacts, one element (κ_e = n³κ), so a
+/// contact is 10⁶ times stiffer than any stretch of rod between contacts and the reactions
+/// are the rigid-support ones to ~10⁻⁶. (10⁻⁶/κ of the whole rod made 50 rollers at n = 100
+/// 16× softer than one span: 27 % of a roller's load off, `tests/contact/rollers.rs`.) The
+/// gap it leaves is 10⁻⁶ λ/κ_e = 10⁻⁶ λ ℓ³/(3EI); the pair at one point is then
+/// conditioned 2s/ε ≤ 2·10⁶ n³ (s ≤ L³/(3EI)), 2·10¹² at n = 100, and only the split of
+/// its force between the two, which nothing reads, is lost to it.
 pub(crate) fn compliance(system: &System) -> f64 {
+    if WHOLE_ROD.with(Cell::get) {
+        return path_compliance(system);
+    }
+    let n = system.segments as f64;
+    1e-6 / (force_scale(system) * n * n * n)
+}
+
+thread_local! {
+    static WHOLE_ROD: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Runs `f` with the whole rod's compliance 10⁻⁶/κ in place of the local one on this thread
+/// (the rapier coupling's solves, `rapier::collide`: with the local compliance its scenes
+/// with friction failed steps, docs/contact.md §5). The setting before is restored after,
+/// also when `f` panics.
+pub(crate) fn with_whole_rod_compliance<R>(f: impl FnOnce() -> R) -> R {
+    struct Restore(bool);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            WHOLE_ROD.with(|c| c.set(self.0));
+        }
+    }
+    let _restore = Restore(WHOLE_ROD.with(|c| c.replace(true)));
+    f()
+}
+
+/// The compliance of the way to an equilibrium, 10⁻⁶/κ of the whole rod \[m/N\]: each
+/// Newton iteration converges with it first, then with the local [`compliance`] from there
+/// (`newton`). The soft contacts keep the big early steps of a cold solve from trading a
+/// node pushed deep into an obstacle for the joints' residual: with the local compliance a
+/// node that a step carried past a cylinder's axis is pushed out on its far side at once
+/// (`tests/contact/tunnel.rs`). From the soft equilibrium the stiff one is 10⁻⁶ of the
+/// deflections away, a few iterations.
+pub(crate) fn path_compliance(system: &System) -> f64 {
     1e-6 / force_scale(system)
 }
 
@@ -187,6 +166,9 @@ pub(crate) struct ContactEval {
     pub(crate) floor: DVector<f64>,
     /// ‖scaled‖∞ (∞ when not finite).
     pub(crate) norm: f64,
+    /// ε, the contact compliance of its rows \[m/N\] ([`compliance`], or on the way there
+    /// [`path_compliance`]).
+    pub(crate) eps: f64,
 }
 
 impl ContactEval {
@@ -267,14 +249,26 @@ fn settled(x: &ContactState, pairs: &[Pair], m: usize, elements: usize) -> Conta
     out
 }
 
-/// Evaluates the contact problem `system` with `env` (in B) at `x` and continuation λ. The
-/// evaluation is of [`ContactEval::state`]: `x` with the forces of vanished candidates
-/// moved to their neighbours.
+/// Evaluates the contact problem `system` with `env` (in B) at `x` and continuation λ, with
+/// the local compliance ([`evaluate_with`]).
 pub(crate) fn evaluate(
     system: &System,
     env: &Environment,
     x: &ContactState,
     lambda: f64,
+) -> ContactEval {
+    evaluate_with(system, env, x, lambda, compliance(system))
+}
+
+/// Evaluates the contact problem `system` with `env` (in B) at `x` and continuation λ, the
+/// contacts' compliance `eps`. The evaluation is of [`ContactEval::state`]: `x` with the
+/// forces of vanished candidates moved to their neighbours.
+pub(crate) fn evaluate_with(
+    system: &System,
+    env: &Environment,
+    x: &ContactState,
+    lambda: f64,
+    eps: f64,
 ) -> ContactEval {
     let mut ev = system.eval(&x.state, lambda);
     // (element, obstacle) carrying a force at its node or curve slot, or next to one
@@ -335,7 +329,6 @@ pub(crate) fn evaluate(
         floor[n + i] = ev.floor[n + i];
     }
     let (kappa, l) = (force_scale(system), system.rod.length);
-    let eps = compliance(system);
     // a slot without a candidate, or whose pair is implied by another, carries no force:
     // its row is λ alone
     for (k, lam) in x.normal_forces.iter().enumerate() {
@@ -372,7 +365,16 @@ pub(crate) fn evaluate(
         let anchor = anchor_of(&x.anchors, p);
         let slip: Vector2<f64> = basis.transpose() * (p.point - anchor);
         let lambda_t: Vector2<f64> = basis.transpose() * x.friction(p.slot);
-        let law = coulomb(x.normal_forces[p.slot], &lambda_t, &slip, mu, kappa, eps);
+        // the tangential compliance stays the whole rod's (`path_compliance`): a sticking
+        // contact on a rod stiff along its axis is otherwise held by an enormous force
+        let law = coulomb(
+            x.normal_forces[p.slot],
+            &lambda_t,
+            &slip,
+            mu,
+            kappa,
+            path_compliance(system),
+        );
         for i in 0..2 {
             scaled[t0 + 2 * p.slot + i] = law.residual[i] / (kappa * l);
             floor[t0 + 2 * p.slot + i] = factor * (1.0 + p.point.norm() / l);
@@ -414,5 +416,6 @@ pub(crate) fn evaluate(
         scaled,
         floor,
         norm,
+        eps,
     }
 }
