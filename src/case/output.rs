@@ -301,6 +301,10 @@ impl CaseOutput {
                         residual: Some(*residual).filter(|r| r.is_finite()),
                         ..Self::default()
                     },
+                    SolveError::NoEquilibrium { iterations, .. } => Self {
+                        iterations: Some(*iterations),
+                        ..Self::default()
+                    },
                     SolveError::Invalid { .. } | SolveError::Unreachable { .. } => Self::default(),
                 };
                 Self {

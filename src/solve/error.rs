@@ -37,6 +37,17 @@ pub enum SolveError {
         /// What stopped it.
         reason: String,
     },
+    /// No equilibrium exists from the start: a rod held by its contacts alone (a free base
+    /// among obstacles) that slides along them, every contact at its friction cone's edge
+    /// or the obstacles frictionless, or that touches nothing (a mechanism). The case
+    /// format's status `no_equilibrium`, exit code 6; nothing of the rod is reported.
+    #[error("no equilibrium: {reason} ({iterations} Newton iterations in all)")]
+    NoEquilibrium {
+        /// Newton iterations spent in all.
+        iterations: usize,
+        /// Why nothing holds the rod, with the load left unbalanced.
+        reason: String,
+    },
     /// An equilibrium was found, but it is unstable and no stable one was found near it.
     #[error("{}", unstable_message(*.min_eigenvalue, solution))]
     Unstable {
@@ -101,7 +112,7 @@ impl SolveError {
     /// Whether every number the error carries is finite (its solution's too, if any).
     pub fn is_finite(&self) -> bool {
         match self {
-            SolveError::Invalid { .. } => true,
+            SolveError::Invalid { .. } | SolveError::NoEquilibrium { .. } => true,
             SolveError::Unreachable { distance, reach } => {
                 distance.is_finite() && reach.is_finite()
             }
@@ -124,6 +135,7 @@ impl SolveError {
             SolveError::Unreachable { .. } => "unreachable",
             SolveError::Diverged { .. } => "diverged",
             SolveError::Unstable { .. } => "unstable",
+            SolveError::NoEquilibrium { .. } => "no_equilibrium",
         }
     }
 }

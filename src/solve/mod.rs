@@ -37,6 +37,7 @@ mod roll;
 pub mod sections;
 mod setup;
 mod solver;
+pub mod start;
 mod stability;
 mod stretch;
 pub(crate) mod structured;
@@ -47,7 +48,9 @@ mod turns;
 pub mod twist;
 
 pub use base::BaseCondition;
-pub use contact::{solve_with_obstacles, ContactForce, ContactSolution, ContactState};
+pub use contact::{
+    solve_free_with_obstacles, solve_with_obstacles, ContactForce, ContactSolution, ContactState,
+};
 pub use driver::solve;
 pub use error::SolveError;
 pub use estimate::{Estimates, ToleranceOn};
@@ -61,6 +64,7 @@ pub use resolution::{
 pub use richardson::{extrapolate, solve_richardson, Extrapolated};
 pub use sections::{peak_stress, SectionWrench};
 pub use solver::Solver;
+pub use start::planar_start;
 pub use structured::SingularMatrix;
 pub use twist::Twisting;
 

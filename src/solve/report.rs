@@ -55,6 +55,11 @@ pub enum Stability {
 }
 
 impl Stability {
+    /// Whether the verdict was reached (anything but [`Stability::NotAssessed`]).
+    pub fn is_assessed(&self) -> bool {
+        !matches!(self, Stability::NotAssessed(_))
+    }
+
     /// Whether no eigenvalue is below the rounding of zero: stable, or neutral.
     pub fn is_stable_or_neutral(&self) -> bool {
         matches!(self, Stability::Stable { .. } | Stability::Neutral { .. })

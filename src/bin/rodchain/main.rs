@@ -38,6 +38,7 @@ fn exit_code(failure: Option<&Failure>) -> u8 {
         Some(Failure::Solve(SolveError::Unreachable { .. })) => 3,
         Some(Failure::Solve(SolveError::Diverged { .. })) => 4,
         Some(Failure::Solve(SolveError::Unstable { .. })) => 5,
+        Some(Failure::Solve(SolveError::NoEquilibrium { .. })) => 6,
     }
 }
 

@@ -101,15 +101,20 @@ pub(crate) fn anchor_of(anchors: &[Vector3<f64>], p: &Pair) -> Vector3<f64> {
     }
 }
 
-/// κ = 3EI/L³ \[N/m\], the cantilever's tip stiffness: the scale between a force and a gap
-/// in the complementarity rows.
+/// κ = max(3EI/L³, q/100) \[N/m\]: the scale between a force and a gap in the
+/// complementarity rows. 3EI/L³ is the cantilever's tip stiffness; q = ρA|g| the weight per
+/// length, the sideways stiffness T/L of a rope hanging by its own weight's tension T ~ qL.
+/// A hundredth of it takes over only for a rope (qL³/EI > 300: cosseratbench's capstan rope
+/// has 4·10⁴, where 3EI/L³ alone made the compliance ε λ below half the rope's radius),
+/// so that every rod of qL³/EI ≤ 300 keeps κ = 3EI/L³.
 pub(crate) fn force_scale(system: &System) -> f64 {
     let l = system.rod.length;
     let ei = system
         .rod
         .bending_stiffness_x()
         .min(system.rod.bending_stiffness_y());
-    3.0 * ei / (l * l * l)
+    let q = system.loads.mass_per_length * system.loads.gravity.norm();
+    (3.0 * ei / (l * l * l)).max(q / 100.0)
 }
 
 /// ε = 10⁻⁶/κ \[m/N\]: each contact is given this compliance, g + ελ ≥ 0 in place of g ≥ 0,

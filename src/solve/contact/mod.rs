@@ -29,8 +29,10 @@ mod banded;
 #[cfg(test)]
 mod banded_tests;
 mod eval;
+mod free;
 mod friction;
 mod inside;
+mod laid;
 mod newton;
 mod pairs;
 mod path;
@@ -43,6 +45,7 @@ mod touch;
 #[doc(hidden)]
 pub use banded::{contact_newton_step, set_contact_linear_solver, ContactLinearSolver};
 pub use eval::ContactState;
+pub use free::solve_free_with_obstacles;
 
 use eval::pair_force;
 
