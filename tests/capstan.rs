@@ -70,8 +70,8 @@ fn rope(length: f64) -> Rod {
         length,
         Section::circle(RADIUS),
         Material {
-            youngs_modulus: std::env::var("E").map(|v| v.parse().unwrap()).unwrap_or(3e5),
-            shear_modulus: std::env::var("E").map(|v| v.parse::<f64>().unwrap() / 3.0).unwrap_or(1e5),
+            youngs_modulus: 3e5,
+            shear_modulus: 1e5,
             density: 1000.0,
         },
     )
@@ -132,31 +132,6 @@ fn solve(mu: f64, h1: f64, h2: f64, n: usize) -> Result<ContactSolution, SolveEr
     solve_free_with_obstacles(&problem, &env, &SolveParams::default(), Some((&base, &state)))
 }
 
-#[test]
-fn explore() {
-    let cases: Vec<(f64, f64)> = std::env::var("CASES").map(|v| v.split(',').map(|p| { let mut it = p.split(':').map(|x| x.parse::<f64>().unwrap()); (it.next().unwrap(), it.next().unwrap()) }).collect()).unwrap_or(vec![(0.3, 0.9), (0.3, 1.1)]);
-    for (mu, frac) in cases {
-        let h2 = if mu == 0.0 { frac * SHORT } else { frac * holding_overhang(mu, SHORT) };
-        let t = std::time::Instant::now();
-        match solve(mu, SHORT, h2, 100) {
-            Ok(s) => {
-                let w = s.solution.weight.force;
-                let c = s.total_contact_wrench();
-                println!(
-                    "mu {mu} frac {frac}: converged, {} contacts, iterations {}, balance {:.3e} of weight {:.3e}, stability {:?}, {:?}",
-                    s.contacts.len(),
-                    s.solution.report.iterations,
-                    (w + c.force).norm() / w.norm(),
-                    w.norm(),
-                    s.solution.report.stability,
-                    t.elapsed()
-                );
-            }
-            Err(e) => println!("mu {mu} frac {frac}: {e} {:?}", t.elapsed()),
-        }
-    }
-}
-
 /// A straight rod lying along the line of steepest descent of a plane tilted by α, its base
 /// free: `(problem, environment)`.
 fn incline(mu: f64, alpha: f64, n: usize) -> (Problem, Environment) {
@@ -195,27 +170,143 @@ fn incline(mu: f64, alpha: f64, n: usize) -> (Problem, Environment) {
     (problem, Environment::frictionless(vec![plane], radius).with_friction(mu))
 }
 
-#[test]
-fn explore_incline() {
-    for (mu, frac) in [(0.3, 0.9), (0.3, 1.1), (0.0, 0.0)] {
-        let alpha = (frac * mu as f64).atan();
-        let (problem, env) = incline(mu, alpha, 50);
-        let t = std::time::Instant::now();
-        match solve_free_with_obstacles(&problem, &env, &SolveParams::default(), None) {
-            Ok(s) => {
-                let w = s.solution.weight.force;
-                let c = s.total_contact_wrench();
-                println!(
-                    "incline mu {mu} frac {frac}: converged, {} contacts, iterations {}, balance {:.3e} of weight {:.3e}, stability {:?}, {:?}",
-                    s.contacts.len(),
-                    s.solution.report.iterations,
-                    (w + c.force).norm() / w.norm(),
-                    w.norm(),
-                    s.solution.report.stability,
-                    t.elapsed()
-                );
-            }
-            Err(e) => println!("incline mu {mu} frac {frac}: {e} {:?}", t.elapsed()),
+
+/// Every contact inside its cone, ‖f_t‖ ≤ μ f_n (to rounding), and the rod balanced by its
+/// contacts alone: Σ f_c + W = 0 to 1e-6 of the weight W (the free base carries nothing).
+fn check_held(s: &ContactSolution, mu: f64, what: &str) {
+    assert!(!s.contacts.is_empty(), "{what}: held by no contact");
+    for c in &s.contacts {
+        let normal = c.force.dot(&c.normal);
+        let tangential = (c.force - c.normal * normal).norm();
+        assert!(normal >= 0.0, "{what}: a pulling contact at s = {}", c.arc_length);
+        assert!(
+            tangential <= mu * normal * (1.0 + 1e-9) + 1e-15,
+            "{what}: contact at s = {} outside its cone: {tangential:e} > {mu} × {normal:e}",
+            c.arc_length
+        );
+    }
+    let weight = s.solution.weight.force;
+    let off = (weight + s.total_contact_wrench().force).norm() / weight.norm();
+    assert!(off < 1e-6, "{what}: contacts + weight = {off:e} of the weight");
+    let base = s.solution.base_wrench.force.norm() / weight.norm();
+    assert!(base < 1e-6, "{what}: the free base carries {base:e} of the weight");
+}
+
+fn slides(result: Result<ContactSolution, SolveError>, what: &str) {
+    match result {
+        Err(SolveError::NoEquilibrium { reason, .. }) => {
+            assert!(reason.contains("slides"), "{what}: {reason}")
         }
+        Err(e) => panic!("{what}: failed otherwise: {e}"),
+        Ok(s) => panic!(
+            "{what}: held, with {} contacts ({:?})",
+            s.contacts.len(),
+            s.solution.report.stability
+        ),
+    }
+}
+
+/// A rod lying on a plane tilted by α, held by friction alone. Whatever its stiffness, the
+/// plane's normal forces sum to W cos α (the whole rod's balance across the plane) and its
+/// friction must sum to W sin α along it; a slide of the rod along the plane brings every
+/// contact to its cone's edge together only when the whole μ W cos α is needed. So it holds
+/// for tan α < μ and slides past it: at tan α = 0.9 μ and 1.1 μ for μ = 0.1, 0.3, 0.5.
+#[test]
+fn a_rod_on_an_incline_holds_inside_the_friction_angle_and_slides_past_it() {
+    let params = SolveParams::default();
+    for mu in [0.1, 0.3, 0.5] {
+        let (problem, env) = incline(mu, (0.9 * mu).atan(), 50);
+        let what = format!("μ = {mu}, tan α = 0.9 μ");
+        let held = solve_free_with_obstacles(&problem, &env, &params, None)
+            .unwrap_or_else(|e| panic!("{what}: {e}"));
+        check_held(&held, mu, &what);
+        let (problem, env) = incline(mu, (1.1 * mu).atan(), 50);
+        slides(
+            solve_free_with_obstacles(&problem, &env, &params, None),
+            &format!("μ = {mu}, tan α = 1.1 μ"),
+        );
+    }
+}
+
+/// Frictionless contacts hold only the normal: a rod on a level frictionless floor rests,
+/// neutral along it (it may slide and turn in the floor's plane at no cost), and on a
+/// frictionless incline it slides.
+#[test]
+fn frictionless_contacts_hold_only_the_normal() {
+    let params = SolveParams::default();
+    let (problem, env) = incline(0.0, 0.0, 50);
+    let s = solve_free_with_obstacles(&problem, &env, &params, None).expect("on the floor");
+    check_held(&s, 0.0, "level floor");
+    assert!(
+        matches!(s.solution.report.stability, Stability::Neutral { .. }),
+        "{:?}",
+        s.solution.report.stability
+    );
+    let (problem, env) = incline(0.0, 0.05, 50);
+    slides(
+        solve_free_with_obstacles(&problem, &env, &params, None),
+        "frictionless incline",
+    );
+}
+
+/// The rope over the cylinder at μ = 0.1, n = 400: at 0.9 h₂* it holds (every contact in its
+/// cone, balanced by its contacts alone), at 1.1 h₂* it slides. (n = 400: at the suite's
+/// n = 100 the light side's tension T₁ gives T₁δ²/EI ≈ 1 per element and the contact
+/// iteration from the laid rope does not converge; `docs/contact.md`.)
+#[test]
+fn a_rope_over_a_cylinder_holds_below_the_capstan_limit_and_slides_above_it() {
+    capstan_case(0.1);
+}
+
+/// μ = 0.3 the same way (about a minute: the slide is found after ~2000 iterations).
+#[test]
+#[ignore]
+fn a_rope_over_a_cylinder_at_mu_0_3() {
+    capstan_case(0.3);
+}
+
+fn capstan_case(mu: f64) {
+    let limit = holding_overhang(mu, SHORT);
+    let what = format!("μ = {mu}, h₂ = 0.9 h₂*");
+    let held = solve(mu, SHORT, 0.9 * limit, 400).unwrap_or_else(|e| panic!("{what}: {e}"));
+    check_held(&held, mu, &what);
+    slides(
+        solve(mu, SHORT, 1.1 * limit, 400),
+        &format!("μ = {mu}, h₂ = 1.1 h₂*"),
+    );
+}
+
+/// A rope over a frictionless cylinder with unequal sides slides.
+#[test]
+fn a_rope_over_a_frictionless_cylinder_with_unequal_sides_slides() {
+    slides(solve(0.0, SHORT, 1.5 * SHORT, 400), "frictionless, h₂ = 1.5 h₁");
+}
+
+/// The holding limit found by bisection on the overhang between 0.9 and 1.1 h₂* (5 halvings:
+/// to 0.6 %), against the closed form, at μ = 0.1 and 0.3: within a few % (the rope's
+/// bending, EI/(T₁ρ²) ≈ 0.02, and the polygon's lumped normal forces). Prints it.
+#[test]
+#[ignore]
+fn the_holding_limit_against_the_heavy_rope_capstan() {
+    for mu in [0.1, 0.3] {
+        let limit = holding_overhang(mu, SHORT);
+        let (mut lo, mut hi) = (0.9, 1.1);
+        for _ in 0..5 {
+            let mid = 0.5 * (lo + hi);
+            match solve(mu, SHORT, mid * limit, 400) {
+                Ok(_) => lo = mid,
+                Err(SolveError::NoEquilibrium { .. }) => hi = mid,
+                Err(e) => panic!("μ = {mu} at {mid}: {e}"),
+            }
+        }
+        let found = 0.5 * (lo + hi);
+        println!(
+            "| {mu} | {:.4} | {:.4} | {:.3} | {:+.1} % |",
+            limit,
+            found * limit,
+            (found * limit) / SHORT,
+            (found - 1.0) * 100.0
+        );
+        assert!((found - 1.0).abs() < 0.05, "μ = {mu}: the limit at {found} h₂*");
     }
 }

@@ -50,6 +50,19 @@ pub struct Case {
     /// μ ≥ 0, Coulomb's friction coefficient between the rod and every obstacle. Default:
     /// frictionless.
     pub friction: Option<f64>,
+    /// Where the rod lies at the start (only for a `free` base among `obstacles`): default
+    /// the straight rod at `base`.
+    pub start: Option<StartInput>,
+}
+
+/// `start`: the rod laid along a centreline at the start of the solve.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StartInput {
+    /// The centreline's points in W \[m\], base first (a polyline; at least two). The
+    /// planar chain is laid along it (`solve::start`); the base frame starts at its first
+    /// point, along it.
+    pub shape: Vec<Vec3>,
 }
 
 /// `rod`: length, section and material.

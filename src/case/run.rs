@@ -7,9 +7,11 @@ use super::validate::{Discretisation, ValidCase};
 use crate::contact::Environment;
 use crate::rod::ElementModel;
 use crate::solve::{
-    solve, solve_to_tolerance_on, solve_with_obstacles, ContactForce, Extrapolation, Problem,
-    Resolution, Solution, SolveError, SolveParams, Stability, TipCondition, ToleranceOn,
+    planar_start, solve, solve_free_with_obstacles, solve_to_tolerance_on, solve_with_obstacles,
+    BaseCondition, ContactForce, Extrapolation, Problem, Resolution, Solution, SolveError,
+    SolveParams, Stability, State, TipCondition, ToleranceOn,
 };
+use nalgebra::Isometry3;
 
 /// A converged case.
 #[derive(Clone, Debug)]
@@ -47,16 +49,28 @@ pub struct Outcome {
 /// output's `model` says which model answered.
 pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
     let start = Instant::now();
-    let mut result = solve_with(
-        &case.problem,
-        case.discretisation,
-        case.tolerance_on,
-        &case.environment,
-        params,
-    );
-    if let (true, true, Err(SolveError::Unstable { solution, .. })) =
-        (case.auto_model, case.problem.model.is_planar(), &result)
-    {
+    // a free rod among obstacles laid along `start.shape`: its base pose and state
+    let laid = case
+        .start_shape
+        .as_ref()
+        .map(|shape| planar_start(&case.problem, shape))
+        .transpose();
+    let mut result = laid.and_then(|laid| {
+        solve_with(
+            &case.problem,
+            case.discretisation,
+            case.tolerance_on,
+            &case.environment,
+            params,
+            laid.as_ref(),
+        )
+    });
+    if let (true, true, None, Err(SolveError::Unstable { solution, .. })) = (
+        case.auto_model,
+        case.problem.model.is_planar(),
+        &case.start_shape,
+        &result,
+    ) {
         let planar_iterations = solution.report.iterations;
         let spatial = Problem {
             model: ElementModel::least(false, case.problem.model.is_extensible()),
@@ -71,6 +85,7 @@ pub fn solve_case(case: &ValidCase, params: &SolveParams) -> Outcome {
             case.tolerance_on,
             &case.environment,
             params,
+            None,
         ) {
             Ok(mut solved) => {
                 solved.solution.report.iterations += planar_iterations;
@@ -210,12 +225,18 @@ fn solve_with(
     on: ToleranceOn,
     environment: &Environment,
     params: &SolveParams,
+    laid: Option<&(Isometry3<f64>, State)>,
 ) -> Result<Solved, SolveError> {
     match discretisation {
         Discretisation::Segments(_) if !environment.is_empty() => {
             // an unstable equilibrium among the obstacles (no stable one found) is reported
-            // as the plain solve reports one: `unstable`, exit 5
-            let c = solve_with_obstacles(problem, environment, params, None)?;
+            // as the plain solve reports one: `unstable`, exit 5; a free base is held by the
+            // contacts alone, or has no equilibrium (`no_equilibrium`, exit 6)
+            let c = if problem.base == BaseCondition::Free {
+                solve_free_with_obstacles(problem, environment, params, laid.map(|(b, s)| (b, s)))?
+            } else {
+                solve_with_obstacles(problem, environment, params, None)?
+            };
             if let Stability::Unstable { min_eigenvalue, .. } = c.solution.report.stability {
                 return Err(SolveError::Unstable {
                     min_eigenvalue,

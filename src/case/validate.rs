@@ -63,6 +63,8 @@ pub struct ValidCase {
     pub stress: Option<StressModel>,
     /// What the tolerance bounds (`tolerance_on`; the position by default).
     pub tolerance_on: ToleranceOn,
+    /// `start.shape` in W: where a free rod among obstacles lies at the start.
+    pub start_shape: Option<Vec<Vector3<f64>>>,
 }
 
 /// Checks `case` and builds its problem. The model is resolved here (`auto` →
@@ -110,12 +112,29 @@ pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
             Some(base) => base_condition(base)?,
         },
     };
-    if problem.base != BaseCondition::Clamp && !environment.is_empty() {
+    if !matches!(problem.base, BaseCondition::Clamp | BaseCondition::Free) && !environment.is_empty() {
         return Err(CaseError::invalid(
             "base.hold",
-            "a base other than a clamp is not solved with `obstacles` yet: clamp the base, or leave out the obstacles",
+            "a pinned or guided base is not solved with `obstacles` yet: clamp the base, leave it free (held by its contacts alone), or leave out the obstacles",
         ));
     }
+    let start_shape = match &case.start {
+        None => None,
+        Some(_) if problem.base != BaseCondition::Free || environment.is_empty() => {
+            return Err(CaseError::invalid(
+                "start",
+                "is for a rod held by its contacts alone: a `free` base (`base.hold`) among `obstacles`",
+            ))
+        }
+        Some(start) => Some(
+            start
+                .shape
+                .iter()
+                .enumerate()
+                .map(|(i, p)| vector(&format!("start.shape[{i}]"), p))
+                .collect::<Result<Vec<_>, _>>()?,
+        ),
+    };
     problem.model = model(case.model, &problem)?;
     Ok(ValidCase {
         problem,
@@ -124,6 +143,7 @@ pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
         auto_model: matches!(case.model, ModelChoice::Auto),
         stress: shape.map(|shape| StressModel::new(shape, allowable_stress)),
         tolerance_on: tolerance_on(case, discretisation)?,
+        start_shape,
     })
 }
 

@@ -276,18 +276,10 @@ impl Free<'_> {
                 step *= MAX_STEP / longest;
             }
             let mut accepted = None;
-            let debug = std::env::var("RODCHAIN_FREE").is_ok();
-            if debug {
-                eprintln!("outer r {:?} h {} step {:?}", at.r.as_slice(), h, step.as_slice());
-            }
             for _ in 0..12 {
                 let b = self.moved(&at.base, &step);
                 let x = self.warm(&at, &b);
-                let tried = self.solve_at(b, x, false);
-                if debug {
-                    eprintln!("  trial: {:?}", tried.as_ref().map(|t| t.r.as_slice().to_vec()).map_err(|e| e.to_string()));
-                }
-                if let Ok(next) = tried {
+                if let Ok(next) = self.solve_at(b, x, false) {
                     if next.r.norm() < at.r.norm() {
                         accepted = Some(next);
                         break;

@@ -63,11 +63,6 @@ pub(super) fn with_laid_forces(system: &System, env: &Environment, x: ContactSta
     let Ok(z) = a.clone().svd(true, true).solve(&(-&r0), 1e-12 * a.amax()) else {
         return x;
     };
-    if std::env::var("RODCHAIN_DEBUG").is_ok() {
-        let after = &r0 + &a * &z;
-        eprintln!("laid z: {:?}", z.iter().map(|v| format!("{:.2e}", v * unit)).collect::<Vec<_>>());
-        eprintln!("laid: {} touching of {} pairs, gaps {:?}, r0 {:.3e}, after {:.3e}", touching.len(), base.pairs.len(), base.pairs.iter().map(|p| (p.slot, p.gap)).collect::<Vec<_>>(), r0.amax(), after.amax());
-    }
     let mut out = x;
     for (j, p) in touching.iter().enumerate() {
         let normal = z[per * j].max(0.0);
@@ -81,11 +76,6 @@ pub(super) fn with_laid_forces(system: &System, env: &Environment, x: ContactSta
             }
             out.friction_forces[p.slot] = tangential;
         }
-    }
-    if std::env::var("RODCHAIN_DEBUG").is_ok() {
-        let e = evaluate(system, env, &out, 1.0);
-        let i = e.scaled.iamax();
-        eprintln!("laid after clip: {:.3e} at row {i} of {} ({} joint rows), value {}", e.norm, e.scaled.len(), rows, e.scaled[i]);
     }
     out
 }

@@ -130,9 +130,6 @@ pub(crate) fn newton(
         for _ in 0..16 {
             let trial = advance_contact(&x, &dx, alpha);
             let te = evaluate(system, env, &trial, lambda);
-            if std::env::var("RODCHAIN_DEBUG2").is_ok() {
-                eprintln!("   trial alpha {alpha:.2e}: merit {:.4e} vs {:.4e}, crossing {:?}", te.merit(), merit, crossing(&ce.ev.kin, &te.ev.kin, env, system.rod.length, true).map(|c| c.depth));
-            }
             if te.norm.is_finite()
                 && te.merit() <= (1.0 - 1e-4 * alpha) * merit
                 && crossing(&ce.ev.kin, &te.ev.kin, env, system.rod.length, true).is_none()
@@ -203,9 +200,6 @@ pub(crate) fn newton(
             }
         }
         history.push(ce.norm);
-        if std::env::var("RODCHAIN_DEBUG").is_ok() {
-            eprintln!("contact newton {iteration}: {:.3e} alpha {alpha:.2e} active {active}", ce.norm);
-        }
     }
     let reason =
         format!("no convergence in {max_iterations} Newton iterations of one contact step");
