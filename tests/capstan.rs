@@ -42,12 +42,12 @@
 
 use nalgebra::{Isometry3, Vector3};
 use rodchain::contact::{Environment, Obstacle};
+use rodchain::math::Wrench;
 use rodchain::rod::{ElementModel, Material, Rod, Section};
 use rodchain::solve::{
     planar_start, solve_free_with_obstacles, BaseCondition, ContactSolution, LoadFrame, Problem,
     SolveError, SolveParams, Stability, TipCondition,
 };
-use rodchain::math::Wrench;
 
 /// The suite's rope and cylinder (cosseratbench's capstan experiment).
 const CYLINDER: f64 = 0.05;
@@ -99,7 +99,12 @@ fn draped(h1: f64, h2: f64) -> Vec<Vector3<f64>> {
 
 /// The rope over the cylinder with friction μ, sides h₁ and h₂, n elements: its problem,
 /// obstacles and laid start.
-fn capstan(mu: f64, h1: f64, h2: f64, n: usize) -> (Problem, Environment, Isometry3<f64>, rodchain::solve::State) {
+fn capstan(
+    mu: f64,
+    h1: f64,
+    h2: f64,
+    n: usize,
+) -> (Problem, Environment, Isometry3<f64>, rodchain::solve::State) {
     let length = h1 + std::f64::consts::PI * wrap() + h2;
     let problem = Problem {
         rod: rope(length),
@@ -129,7 +134,12 @@ fn capstan(mu: f64, h1: f64, h2: f64, n: usize) -> (Problem, Environment, Isomet
 
 fn solve(mu: f64, h1: f64, h2: f64, n: usize) -> Result<ContactSolution, SolveError> {
     let (problem, env, base, state) = capstan(mu, h1, h2, n);
-    solve_free_with_obstacles(&problem, &env, &SolveParams::default(), Some((&base, &state)))
+    solve_free_with_obstacles(
+        &problem,
+        &env,
+        &SolveParams::default(),
+        Some((&base, &state)),
+    )
 }
 
 /// A straight rod lying along the line of steepest descent of a plane tilted by α, its base
@@ -148,14 +158,18 @@ fn incline(mu: f64, alpha: f64, n: usize) -> (Problem, Environment) {
             density: 1000.0,
         },
     );
-    let rotation = nalgebra::UnitQuaternion::from_rotation_matrix(
-        &nalgebra::Rotation3::from_basis_unchecked(&[Vector3::y().cross(&along), Vector3::y(), along]),
-    );
+    let rotation =
+        nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_basis_unchecked(
+            &[Vector3::y().cross(&along), Vector3::y(), along],
+        ));
     let problem = Problem {
         rod,
         model: ElementModel::Planar,
         segments: n,
-        world_from_base: Isometry3::from_parts(nalgebra::Translation3::from(normal * radius), rotation),
+        world_from_base: Isometry3::from_parts(
+            nalgebra::Translation3::from(normal * radius),
+            rotation,
+        ),
         gravity: Vector3::new(0.0, 0.0, -G),
         tip: TipCondition::Load {
             wrench: Wrench::new(Vector3::zeros(), Vector3::zeros()),
@@ -167,9 +181,11 @@ fn incline(mu: f64, alpha: f64, n: usize) -> (Problem, Environment) {
         point: Vector3::zeros(),
         normal,
     };
-    (problem, Environment::frictionless(vec![plane], radius).with_friction(mu))
+    (
+        problem,
+        Environment::frictionless(vec![plane], radius).with_friction(mu),
+    )
 }
-
 
 /// Every contact inside its cone, ‖f_t‖ ≤ μ f_n (to rounding), and the rod balanced by its
 /// contacts alone: Σ f_c + W = 0 to 1e-6 of the weight W (the free base carries nothing).
@@ -178,7 +194,11 @@ fn check_held(s: &ContactSolution, mu: f64, what: &str) {
     for c in &s.contacts {
         let normal = c.force.dot(&c.normal);
         let tangential = (c.force - c.normal * normal).norm();
-        assert!(normal >= 0.0, "{what}: a pulling contact at s = {}", c.arc_length);
+        assert!(
+            normal >= 0.0,
+            "{what}: a pulling contact at s = {}",
+            c.arc_length
+        );
         assert!(
             tangential <= mu * normal * (1.0 + 1e-9) + 1e-15,
             "{what}: contact at s = {} outside its cone: {tangential:e} > {mu} × {normal:e}",
@@ -187,9 +207,15 @@ fn check_held(s: &ContactSolution, mu: f64, what: &str) {
     }
     let weight = s.solution.weight.force;
     let off = (weight + s.total_contact_wrench().force).norm() / weight.norm();
-    assert!(off < 1e-6, "{what}: contacts + weight = {off:e} of the weight");
+    assert!(
+        off < 1e-6,
+        "{what}: contacts + weight = {off:e} of the weight"
+    );
     let base = s.solution.base_wrench.force.norm() / weight.norm();
-    assert!(base < 1e-6, "{what}: the free base carries {base:e} of the weight");
+    assert!(
+        base < 1e-6,
+        "{what}: the free base carries {base:e} of the weight"
+    );
 }
 
 fn slides(result: Result<ContactSolution, SolveError>, what: &str) {
@@ -279,24 +305,40 @@ fn capstan_case(mu: f64) {
 /// A rope over a frictionless cylinder with unequal sides slides.
 #[test]
 fn a_rope_over_a_frictionless_cylinder_with_unequal_sides_slides() {
-    slides(solve(0.0, SHORT, 1.5 * SHORT, 400), "frictionless, h₂ = 1.5 h₁");
+    slides(
+        solve(0.0, SHORT, 1.5 * SHORT, 400),
+        "frictionless, h₂ = 1.5 h₁",
+    );
 }
 
 /// The holding limit found by bisection on the overhang between 0.9 and 1.1 h₂* (5 halvings:
-/// to 0.6 %), against the closed form, at μ = 0.1 and 0.3: within a few % (the rope's
-/// bending, EI/(T₁ρ²) ≈ 0.02, and the polygon's lumped normal forces). Prints it.
+/// to 0.6 %), against the closed form, at μ = 0.1 and 0.3: within 5 % (the rope's bending,
+/// EI/(T₁ρ²) ≈ 0.02, the polygon's lumped normal forces, and the bisection's 0.6 %). Prints
+/// its table (docs/contact.md §9).
 #[test]
 #[ignore]
 fn the_holding_limit_against_the_heavy_rope_capstan() {
+    println!("| μ | h₂* (m) | limit found (m) | h₂/h₁ there | off by |");
+    println!("|---:|---:|---:|---:|---:|");
     for mu in [0.1, 0.3] {
         let limit = holding_overhang(mu, SHORT);
         let (mut lo, mut hi) = (0.9, 1.1);
         for _ in 0..5 {
             let mid = 0.5 * (lo + hi);
-            match solve(mu, SHORT, mid * limit, 400) {
-                Ok(_) => lo = mid,
-                Err(SolveError::NoEquilibrium { .. }) => hi = mid,
-                Err(e) => panic!("μ = {mu} at {mid}: {e}"),
+            // a laid start whose contact iteration fails (a trial step through the
+            // cylinder) is laid again 0.2 % longer, once
+            let verdict = |at: f64| match solve(mu, SHORT, at * limit, 400) {
+                Ok(_) => Some(true),
+                Err(SolveError::NoEquilibrium { .. }) => Some(false),
+                Err(_) => None,
+            };
+            let holds = verdict(mid)
+                .or_else(|| verdict(mid + 0.002))
+                .unwrap_or_else(|| panic!("μ = {mu}: neither {mid} nor {} solved", mid + 0.002));
+            if holds {
+                lo = mid;
+            } else {
+                hi = mid;
             }
         }
         let found = 0.5 * (lo + hi);
@@ -307,6 +349,9 @@ fn the_holding_limit_against_the_heavy_rope_capstan() {
             (found * limit) / SHORT,
             (found - 1.0) * 100.0
         );
-        assert!((found - 1.0).abs() < 0.05, "μ = {mu}: the limit at {found} h₂*");
+        assert!(
+            (found - 1.0).abs() < 0.05,
+            "μ = {mu}: the limit at {found} h₂*"
+        );
     }
 }

@@ -112,7 +112,9 @@ pub fn validate(case: &Case) -> Result<ValidCase, CaseError> {
             Some(base) => base_condition(base)?,
         },
     };
-    if !matches!(problem.base, BaseCondition::Clamp | BaseCondition::Free) && !environment.is_empty() {
+    if !matches!(problem.base, BaseCondition::Clamp | BaseCondition::Free)
+        && !environment.is_empty()
+    {
         return Err(CaseError::invalid(
             "base.hold",
             "a pinned or guided base is not solved with `obstacles` yet: clamp the base, leave it free (held by its contacts alone), or leave out the obstacles",

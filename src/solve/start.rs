@@ -115,9 +115,8 @@ pub fn planar_start(
     let aim = target(delta / 2.0) - p0;
     let z = (aim - normal * aim.dot(&normal)).normalize();
     let x = normal.cross(&z).normalize();
-    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_basis_unchecked(&[
-        x, normal, z,
-    ]));
+    let rotation =
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_basis_unchecked(&[x, normal, z]));
     let base = Isometry3::from_parts(Translation3::from(p0), rotation);
     let to_b = base.inverse();
     // the angle of a direction in B's x–z plane, about y (z → (sin ψ, 0, cos ψ))

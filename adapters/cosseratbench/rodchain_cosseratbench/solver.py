@@ -26,6 +26,7 @@ from cosseratbench.trajectory import Trajectory
 from scipy.optimize import brentq
 
 from rodchain_cosseratbench import binary as cli
+from rodchain_cosseratbench import contact
 from rodchain_cosseratbench.case import Mapped, map_rod, section_stiffness
 
 # Exit codes of `rodchain solve` (docs/case-format.md).
@@ -71,9 +72,11 @@ class RodchainSolver:
     """
 
     name = "rodchain"
-    # Stretch and shear: the extensible and `full` models. Contact with a cylinder or a
-    # plane is declared so that a scenario with one reaches ``run``, which says why it
-    # is not mapped (a rod held by friction alone), rather than "no contact".
+    # Stretch and shear: the extensible and `full` models. Contact with a cylinder: a
+    # rope held by friction alone on one (the capstan experiment, ``contact``), answered
+    # as an equilibrium or "no equilibrium: it slides", never as how far it moved in time.
+    # A plane is declared so that a scenario with one reaches ``run``, which says why it
+    # is not mapped, rather than "no contact".
     capabilities = frozenset(
         {
             Capability.STRETCH,
@@ -93,10 +96,11 @@ class RodchainSolver:
         self.last_reports: list[dict] = []
 
     def settings(self, scenario: Scenario, *, n_elements: int, n_frames: int) -> dict:
+        held = contact.held_by_contact_alone(scenario)
         return {
             "method": "quasi-static equilibrium (rodchain solve)",
-            "model": self.model,
-            "segments": n_elements,
+            "model": "planar" if held else self.model,
+            "segments": contact.SEGMENTS if held else n_elements,
             "pinned_base": "base.hold=pin"
             if pinned_base_supported(self.binary)
             else "clamp angle searched for zero base moment",
@@ -109,6 +113,8 @@ class RodchainSolver:
             )
         if any(len(rod.centerline) < 2 for rod in scenario.rods):
             raise NotImplementedError("a rod needs at least two centerline points")
+        if contact.held_by_contact_alone(scenario):
+            return self._run_held(scenario, n_elements, n_frames)
         if scenario.obstacles:
             for rod in scenario.rods:
                 map_rod(scenario, rod, n_elements, self.model, False)  # says if no end is held
@@ -142,6 +148,36 @@ class RodchainSolver:
                 f"{len(failures)} of {len(scenario.rods)} rods came back straight with whole "
                 f"turns of twist dropped ({failures[0]})"
             )
+        return Trajectory(times, tuple(positions), tuple(directors))
+
+    def _run_held(self, scenario: Scenario, n_elements: int, n_frames: int) -> Trajectory:
+        """Rods held by their contacts alone (``contact``): the equilibrium in every frame
+        after the start, or :class:`contact.Slides` when there is none."""
+        times = np.linspace(0.0, scenario.duration, n_frames)
+        positions, directors = [], []
+        self.last_reports = []
+        for index, rod in enumerate(scenario.rods):
+            case = contact.rope_case(scenario, rod)
+            code, result = cli.solve(self.binary, case)
+            report = _report(code, result)
+            report.update(rod=index, segments=case["segments"], contacts=len(result.get("contacts", [])))
+            self.last_reports.append(report)
+            if code == contact.NO_EQUILIBRIUM:
+                raise contact.Slides(
+                    f"rodchain: rod {index} has no equilibrium ({result.get('message', '')}); "
+                    "a quasi-static solver has no answer for how far a sliding rope moves"
+                )
+            _check(code, result)
+            shape = contact.resampled(np.asarray(result["shape"], float), n_elements)
+            start = rod.nodes(n_elements)
+            positions.append(np.concatenate([start[None], np.repeat(shape[None], n_frames - 1, 0)]))
+            d1 = rod.directors(n_elements)
+            turned = directors_of(
+                {"shape": shape.tolist(), "sections": result["sections"]},
+                d1[0],
+                section_stiffness(rod)[2],
+            )
+            directors.append(np.concatenate([d1[None], np.repeat(turned[None], n_frames - 1, 0)]))
         return Trajectory(times, tuple(positions), tuple(directors))
 
     def _solve(self, mapped: Mapped) -> tuple[dict, np.ndarray, dict]:

@@ -24,7 +24,11 @@ use crate::contact::Environment;
 const TOUCHING: f64 = 0.05;
 
 /// `x` with the least-squares contact forces of its touching candidates (see the module).
-pub(super) fn with_laid_forces(system: &System, env: &Environment, x: ContactState) -> ContactState {
+pub(super) fn with_laid_forces(
+    system: &System,
+    env: &Environment,
+    x: ContactState,
+) -> ContactState {
     let x = if env.has_friction() {
         x.with_friction_stored()
     } else {
