@@ -11,7 +11,8 @@
 //! δ from c_e beyond the last one aimed at (so that the joint centres walk along the offset
 //! curve; aimed at s = (e + ½)δ they fell behind it, and inside the curve),
 //! C the polyline at arc length s and κ its curvature vector (towards the centre of
-//! curvature, from the circle through C(s ∓ δ/2) and C(s)). On a circle of radius ρ the
+//! curvature, from the circle through C(s ∓ h) and C(s), h = δ/2 or twice the polyline's
+//! longest segment if more). On a circle of radius ρ the
 //! joint centres then lie on the circumscribed polygon, ρ/cos(Δφ/2) ≈ ρ + δ²/8ρ, whose side
 //! midpoints, the nodes, touch the circle, so the chain's centreline curve (each element's
 //! quadratic Bézier p_e, c_e, p_{e+1}, `docs/contact.md` §1) lies on or just outside the
@@ -101,12 +102,19 @@ pub fn planar_start(
     }
     let n = problem.segments;
     let delta = length / n as f64;
+    // the curvature's stencil: δ/2, or twice the longest segment of a coarser polyline
+    // (three points on one chord read no curvature, and one at a vertex a spike)
+    let longest = cumulative
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(0.0_f64, f64::max);
+    let stencil = (delta / 2.0).max(2.0 * longest);
     let target = |s: f64| {
         let b = at(shape, &cumulative, s);
         let k = curvature(
-            at(shape, &cumulative, s - delta / 2.0),
+            at(shape, &cumulative, s - stencil),
             b,
-            at(shape, &cumulative, s + delta / 2.0),
+            at(shape, &cumulative, s + stencil),
         );
         b - k * (delta * delta / 8.0)
     };

@@ -60,6 +60,43 @@ def capsule(obstacle) -> dict:
                         "radius": obstacle.radius}}
 
 
+def laid_shape(rod: Rod, cylinder: Cylinder, gravity: np.ndarray, per_metre: int = 4000) -> np.ndarray:
+    """The suite's draped start, unstretched, as a fine polyline: the light side hanging
+    along gravity up to the cylinder's side, the wrap over the top on the wrap radius
+    ρ = R + r (half a turn), and the heavy side hanging along gravity for the rest of the
+    rope's rest length. The light side's length is the suite's rest arc length to its
+    first point on the wrap (within 1e-3 ρ of the axis). The suite's points are stretched
+    as the rope hangs (by up to 1.3 %) and its wrap points bulge out by the sagitta of
+    their 2.5 mm chords; rodchain's inextensible chain is laid along the curve it is given,
+    its nodes on it, and a start a little off the hanging rope (its sides tilted by the
+    suite's 1e-5) is far from balanced for a rope with wL³/EI ≈ 4·10⁴."""
+    points = np.asarray(rod.centerline, float)
+    rest = rod._arc()  # the suite's unstretched arc length of each point
+    centre, axis = np.asarray(cylinder.center, float), cylinder.unit_axis
+    rho = cylinder.radius + rod.radius
+    offset = points - centre
+    radial = offset - np.outer(offset @ axis, axis)
+    distance = np.linalg.norm(radial, axis=1)
+    on = np.flatnonzero(np.abs(distance - rho) < 1e-3 * rho)
+    if len(on) < 2:
+        raise NotImplementedError("the rope does not lie on the cylinder at its start")
+    down = gravity / np.linalg.norm(gravity)
+    side = np.cross(axis, down)
+    side /= np.linalg.norm(side)
+    if radial[0] @ side < 0:
+        side = -side
+    middle = centre + axis * (offset[on[0]] @ axis)
+    light = rest[on[0]]
+    wrapped = np.pi * rho
+    heavy = rod.length - light - wrapped
+    top = middle + rho * side
+    left = top + down * light * np.linspace(1.0, 0.0, max(int(light * per_metre), 2), endpoint=False)[:, None]
+    phi = np.linspace(0.0, np.pi, max(int(wrapped * per_metre), 2), endpoint=False)
+    arc = middle + rho * (np.outer(np.cos(phi), side) - np.outer(np.sin(phi), down))
+    right = middle - rho * side + down * heavy * np.linspace(0.0, 1.0, max(int(heavy * per_metre), 2) + 1)[:, None]
+    return np.concatenate([left, arc, right])
+
+
 def rope_case(scenario: Scenario, rod: Rod) -> dict:
     """The case of ``rod`` held by ``scenario``'s one cylinder alone."""
     if len(scenario.obstacles) != 1:
@@ -71,6 +108,7 @@ def rope_case(scenario: Scenario, rod: Rod) -> dict:
     z = z - (z @ y) * y
     z /= np.linalg.norm(z)
     rotation = np.column_stack([np.cross(y, z), y, z])
+    shape = laid_shape(rod, cylinder, np.asarray(scenario.gravity, float))
     m = rod.material
     return {
         "name": "cosseratbench: held by friction alone",
@@ -84,11 +122,11 @@ def rope_case(scenario: Scenario, rod: Rod) -> dict:
         "segments": SEGMENTS,
         "model": "planar",
         "gravity": list(map(float, scenario.gravity)),
-        "base": {"position": points[0].tolist(), "rotation": rotation.tolist(), "hold": "free"},
+        "base": {"position": shape[0].tolist(), "rotation": rotation.tolist(), "hold": "free"},
         "tip": {"load": {"force": [0.0, 0.0, 0.0], "frame": "world"}},
         "obstacles": [capsule(cylinder)],
         "friction": float(cylinder.friction),
-        "start": {"shape": points.tolist()},
+        "start": {"shape": shape.tolist()},
     }
 
 

@@ -344,7 +344,7 @@ pub fn solve_free_with_obstacles(
     x.anchors = free.anchors_in(&base);
     let x = laid::with_laid_forces(&system, &environment.transformed(&base.inverse()), x);
     let first = free.solve_at(base, x, false)?;
-    let at = free.iterate(first).map_err(|(_, e)| e)?;
+    let at = free.iterate(first)?;
     // the answer: polished at its base with its verdict, and H's inertia added to it
     free.params = SolveParams {
         seek_stable_branch: false,

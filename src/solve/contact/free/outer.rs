@@ -6,22 +6,24 @@ use nalgebra::DVector;
 use super::super::super::error::SolveError;
 use super::{At, Free, EDGE, MAX_OUTER, MAX_STEP, TOLERANCE};
 
+/// The rod slides when the friction its sticking contacts still have in reserve is below
+/// this fraction of the force its base would have to carry: at its normal forces, no
+/// redistribution of the friction could hold it.
+const RESERVE: f64 = 1.0;
+
 impl Free<'_> {
     /// Newton on r(u) = 0 from `at`: for frictionless obstacles (r = ∇E*/S, H symmetric)
     /// the step −Σ vᵢ(vᵢᵀr)/|λᵢ| on H's eigenvectors, downhill in E* (so that an unstable
     /// direction is not climbed: a rope over a frictionless cylinder with unequal sides is
     /// not carried to the equal-sided maximum of its energy); with friction Newton's step
     /// by H's pseudo-inverse. At most [`MAX_STEP`] long, halved until |r| decreases.
-    pub(super) fn iterate(&mut self, mut at: At) -> Result<At, (At, SolveError)> {
+    pub(super) fn iterate(&mut self, mut at: At) -> Result<At, SolveError> {
         let energy = !self.environment.has_friction();
         for _ in 0..MAX_OUTER {
             if at.r.amax() <= TOLERANCE {
                 return Ok(at);
             }
-            let h = match self.jacobian(&at) {
-                Ok(h) => h,
-                Err(e) => return Err((at, e)),
-            };
+            let h = self.jacobian(&at)?;
             let mut step = if energy {
                 let eig = ((&h + h.transpose()) * 0.5).symmetric_eigen();
                 // a neutral direction (|λ| within the differences' error of zero: a rod on
@@ -44,7 +46,7 @@ impl Free<'_> {
                     Ok(step) => step,
                     Err(e) => {
                         let error = self.failed(&at, format!("the base's Newton step: {e}"));
-                        return Err((at, error));
+                        return Err(error);
                     }
                 }
             };
@@ -68,7 +70,7 @@ impl Free<'_> {
                 Some(next) => at = next,
                 None => {
                     let error = self.no_step(&at);
-                    return Err((at, error));
+                    return Err(error);
                 }
             }
         }
@@ -76,7 +78,7 @@ impl Free<'_> {
             &at,
             format!("the free base's condition was not met in {MAX_OUTER} outer iterations"),
         );
-        Err((at, error))
+        Err(error)
     }
 
     fn failed(&self, at: &At, reason: String) -> SolveError {
@@ -99,20 +101,31 @@ impl Free<'_> {
                 reason: format!("the rod touches no obstacle and nothing holds it: a mechanism, with zero stiffness in every rigid motion (it falls as a whole); {carried}. Lay it on an obstacle (`start`) or hold an end"),
             };
         }
-        let at_edge = contacts
-            .iter()
-            .filter(|c| {
-                let mu = self.environment.friction_of(c.obstacle);
-                let normal = c.force.dot(&c.normal);
-                let tangential = (c.force - c.normal * normal).norm();
-                mu == 0.0 || tangential >= (1.0 - EDGE) * mu * normal
-            })
-            .count();
-        if at_edge == contacts.len() {
-            let how = if self.environment.has_friction() {
-                "every one of its contacts is at its friction cone's edge (‖f_t‖ = μ f_n)"
+        // the friction still in reserve, Σ (μ f_n − ‖f_t‖), against the force left
+        // unbalanced: a few lightly pressed contacts at the wrap's ends that have not
+        // reached their cones' edges cannot hold what the rest let go
+        let (mut at_edge, mut reserve) = (0, 0.0);
+        for c in contacts {
+            let mu = self.environment.friction_of(c.obstacle);
+            let normal = c.force.dot(&c.normal);
+            let tangential = (c.force - c.normal * normal).norm();
+            if mu == 0.0 || tangential >= (1.0 - EDGE) * mu * normal {
+                at_edge += 1;
             } else {
-                "the obstacles are frictionless and push only along their normals"
+                reserve += mu * normal - tangential;
+            }
+        }
+        let unbalanced = w.force.norm();
+        if at_edge == contacts.len() || reserve <= RESERVE * unbalanced {
+            let how = if !self.environment.has_friction() {
+                "the obstacles are frictionless and push only along their normals".to_string()
+            } else if at_edge == contacts.len() {
+                "every one of its contacts is at its friction cone's edge (‖f_t‖ = μ f_n)"
+                    .to_string()
+            } else {
+                format!(
+                    "{at_edge} of its contacts are at their friction cone's edge (‖f_t‖ = μ f_n) and the rest could hold back {reserve:.3e} N more at most, less than the force left"
+                )
             };
             return SolveError::NoEquilibrium {
                 iterations: self.iterations,
@@ -125,7 +138,7 @@ impl Free<'_> {
         self.failed(
             at,
             format!(
-                "the free base found no step that lowers its residual ({} of {} contacts at their friction cone's edge)",
+                "the free base found no step that lowers its residual ({} of {} contacts at their friction cone's edge, {reserve:.3e} N of friction in reserve against {unbalanced:.3e} N left)",
                 at_edge,
                 contacts.len()
             ),
