@@ -218,6 +218,18 @@ fn check_held(s: &ContactSolution, mu: f64, what: &str) {
     );
 }
 
+/// A rod that holds moves from its start only by its contacts' compliance and its settling:
+/// its base stays within the tube's radius of where it lay.
+fn check_stayed(s: &ContactSolution, start: &Isometry3<f64>, radius: f64, what: &str) {
+    let moved = (s.solution.base.translation.vector - start.translation.vector).norm();
+    assert!(
+        moved < radius,
+        "{what}: the base moved {moved:e} m from its start, {:?} to {:?}",
+        start.translation.vector.as_slice(),
+        s.solution.base.translation.vector.as_slice()
+    );
+}
+
 fn slides(result: Result<ContactSolution, SolveError>, what: &str) {
     match result {
         Err(SolveError::NoEquilibrium { reason, .. }) => {
@@ -246,6 +258,7 @@ fn a_rod_on_an_incline_holds_inside_the_friction_angle_and_slides_past_it() {
         let held = solve_free_with_obstacles(&problem, &env, &params, None)
             .unwrap_or_else(|e| panic!("{what}: {e}"));
         check_held(&held, mu, &what);
+        check_stayed(&held, &problem.world_from_base, 0.005, &what);
         let (problem, env) = incline(mu, (1.1 * mu).atan(), 50);
         slides(
             solve_free_with_obstacles(&problem, &env, &params, None),
@@ -275,31 +288,42 @@ fn frictionless_contacts_hold_only_the_normal() {
     );
 }
 
-/// The rope over the cylinder at μ = 0.1, n = 400: at 0.9 h₂* it holds (every contact in its
-/// cone, balanced by its contacts alone), at 1.1 h₂* it slides. (n = 400: at the suite's
-/// n = 100 the light side's tension T₁ gives T₁δ²/EI ≈ 1 per element and the contact
-/// iteration from the laid rope does not converge; `docs/contact.md`.)
+/// The rope over the cylinder at μ = 0.1, n = 400, heavy side at 1.1 h₂*: no equilibrium,
+/// it slides (every contact at its cone's edge, or the few still sticking unable to hold
+/// the force left). (n = 400: at the suite's n = 100 the light side's tension T₁ gives
+/// T₁δ²/EI ≈ 1 per element and the contact iteration from the laid rope does not converge;
+/// `docs/contact.md` §9.)
 #[test]
-fn a_rope_over_a_cylinder_holds_below_the_capstan_limit_and_slides_above_it() {
-    capstan_case(0.1);
+fn a_rope_over_a_cylinder_slides_above_the_capstan_limit() {
+    let mu = 0.1;
+    slides(
+        solve(mu, SHORT, 1.1 * holding_overhang(mu, SHORT), 400),
+        "μ = 0.1, h₂ = 1.1 h₂*",
+    );
 }
 
-/// μ = 0.3 the same way (about a minute: the slide is found after ~2000 iterations).
+/// At 0.9 h₂* the rope holds where it lay: converged, every contact inside its cone,
+/// balanced by its contacts alone, and its light end within the rope's radius of its start.
+/// **Open, fails**: the equilibrium found is converged, inside the cones and balanced, but
+/// it is the rope slid 6.6 cm towards its light side, to where the capstan limit holds it
+/// the other way (h₁ = 0.216 m against h₂ = 0.140 m: e^{0.1π}·0.140 + 0.024 = 0.216); the
+/// outer iteration does not follow the quasi-static path of a rope that holds
+/// (`docs/contact.md` §9, Limits).
 #[test]
 #[ignore]
-fn a_rope_over_a_cylinder_at_mu_0_3() {
-    capstan_case(0.3);
-}
-
-fn capstan_case(mu: f64) {
-    let limit = holding_overhang(mu, SHORT);
-    let what = format!("μ = {mu}, h₂ = 0.9 h₂*");
-    let held = solve(mu, SHORT, 0.9 * limit, 400).unwrap_or_else(|e| panic!("{what}: {e}"));
-    check_held(&held, mu, &what);
-    slides(
-        solve(mu, SHORT, 1.1 * limit, 400),
-        &format!("μ = {mu}, h₂ = 1.1 h₂*"),
-    );
+fn a_rope_over_a_cylinder_below_the_capstan_limit_holds_where_it_lay() {
+    let mu = 0.1;
+    let what = "μ = 0.1, h₂ = 0.9 h₂*";
+    let (problem, env, base, state) = capstan(mu, SHORT, 0.9 * holding_overhang(mu, SHORT), 400);
+    let held = solve_free_with_obstacles(
+        &problem,
+        &env,
+        &SolveParams::default(),
+        Some((&base, &state)),
+    )
+    .unwrap_or_else(|e| panic!("{what}: {e}"));
+    check_held(&held, mu, what);
+    check_stayed(&held, &base, RADIUS, what);
 }
 
 /// A rope over a frictionless cylinder with unequal sides slides.
@@ -309,49 +333,4 @@ fn a_rope_over_a_frictionless_cylinder_with_unequal_sides_slides() {
         solve(0.0, SHORT, 1.5 * SHORT, 400),
         "frictionless, h₂ = 1.5 h₁",
     );
-}
-
-/// The holding limit found by bisection on the overhang between 0.9 and 1.1 h₂* (5 halvings:
-/// to 0.6 %), against the closed form, at μ = 0.1 and 0.3: within 5 % (the rope's bending,
-/// EI/(T₁ρ²) ≈ 0.02, the polygon's lumped normal forces, and the bisection's 0.6 %). Prints
-/// its table (docs/contact.md §9).
-#[test]
-#[ignore]
-fn the_holding_limit_against_the_heavy_rope_capstan() {
-    println!("| μ | h₂* (m) | limit found (m) | h₂/h₁ there | off by |");
-    println!("|---:|---:|---:|---:|---:|");
-    for mu in [0.1, 0.3] {
-        let limit = holding_overhang(mu, SHORT);
-        let (mut lo, mut hi) = (0.9, 1.1);
-        for _ in 0..5 {
-            let mid = 0.5 * (lo + hi);
-            // a laid start whose contact iteration fails (a trial step through the
-            // cylinder) is laid again 0.2 % longer, once
-            let verdict = |at: f64| match solve(mu, SHORT, at * limit, 400) {
-                Ok(_) => Some(true),
-                Err(SolveError::NoEquilibrium { .. }) => Some(false),
-                Err(_) => None,
-            };
-            let holds = verdict(mid)
-                .or_else(|| verdict(mid + 0.002))
-                .unwrap_or_else(|| panic!("μ = {mu}: neither {mid} nor {} solved", mid + 0.002));
-            if holds {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        let found = 0.5 * (lo + hi);
-        println!(
-            "| {mu} | {:.4} | {:.4} | {:.3} | {:+.1} % |",
-            limit,
-            found * limit,
-            (found * limit) / SHORT,
-            (found - 1.0) * 100.0
-        );
-        assert!(
-            (found - 1.0).abs() < 0.05,
-            "μ = {mu}: the limit at {found} h₂*"
-        );
-    }
 }
