@@ -15,7 +15,10 @@
 //! along itself only as a whole, so the outer iteration's slide of the base is the rope's
 //! slide along the cylinder, resisted by every sticking contact's compliance ε until their
 //! cones are full: the rope holds when the friction of every contact at its cone's edge can
-//! balance the difference of its sides, which is the capstan condition.
+//! balance the difference of its sides, which is the capstan condition. (Open: over a
+//! cylinder the equilibrium found for a rope that holds is not yet the one where it lay,
+//! but one slid to the capstan limit the other way; on a plane it is. `docs/contact.md`
+//! §9, Limits.)
 //!
 //! **When there is no equilibrium** the outer iteration finds no step that lowers r. If
 //! every contact is then at its cone's edge (or the obstacles are frictionless) nothing
