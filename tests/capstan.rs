@@ -334,3 +334,44 @@ fn a_rope_over_a_frictionless_cylinder_with_unequal_sides_slides() {
         "frictionless, h₂ = 1.5 h₁",
     );
 }
+
+/// The case format: `start` only for a free base among obstacles, a pinned base among
+/// obstacles still refused (naming their fields), and a free rod that touches nothing
+/// answered `no_equilibrium` (a mechanism), with no rod in the answer.
+#[test]
+fn the_case_format_says_when_a_free_rod_is_held_by_nothing() {
+    use rodchain::case::{parse, solve_case, validate};
+    let case = |extra: serde_json::Value| {
+        let mut c = serde_json::json!({
+            "rod": { "length": 1.0, "section": { "circle": { "radius": 0.005 } },
+                     "youngs_modulus": 1e8, "shear_modulus": 4e7, "density": 1000.0 },
+            "segments": 20, "gravity": [0.0, 0.0, -9.81], "tip": { "load": {} }
+        });
+        for (k, v) in extra.as_object().expect("fields") {
+            c[k] = v.clone();
+        }
+        validate(&parse(&c.to_string(), "<test>").expect("parses"))
+    };
+    let plane = serde_json::json!([{ "plane": { "point": [0, 0, 0], "normal": [0, 0, 1] } }]);
+    let err = case(serde_json::json!({ "start": { "shape": [[0, 0, 0], [1, 0, 0]] } }))
+        .expect_err("start without a free base");
+    assert!(err.to_string().contains("start"), "{err}");
+    let err = case(serde_json::json!({
+        "base": { "hold": "pin", "position": [0, 0, 1] }, "obstacles": plane
+    }))
+    .expect_err("a pinned base among obstacles");
+    assert!(err.to_string().contains("base.hold"), "{err}");
+    // standing straight up from z = 1 m above the floor: it touches nothing
+    let valid = case(serde_json::json!({
+        "base": { "hold": "free", "position": [0, 0, 1] }, "obstacles": plane, "friction": 0.3
+    }))
+    .expect("valid");
+    let outcome = solve_case(&valid, &SolveParams::default());
+    match outcome.result {
+        Err(e @ SolveError::NoEquilibrium { .. }) => {
+            assert_eq!(e.status(), "no_equilibrium");
+            assert!(e.to_string().contains("touches no obstacle"), "{e}");
+        }
+        other => panic!("not a mechanism: {other:?}"),
+    }
+}
