@@ -39,6 +39,7 @@ pub mod sections;
 mod setup;
 mod solver;
 mod stability;
+pub mod start;
 mod stretch;
 pub(crate) mod structured;
 mod system;
@@ -49,7 +50,8 @@ pub mod twist;
 
 pub use base::BaseCondition;
 pub use contact::{
-    solve_with_obstacles, ContactForce, ContactSolution, ContactState, SelfPartner, SELF_CONTACT,
+    solve_free_with_obstacles, solve_with_obstacles, ContactForce, ContactSolution, ContactState,
+    SelfPartner, SELF_CONTACT,
 };
 pub use driver::solve;
 pub use error::SolveError;
@@ -64,6 +66,7 @@ pub use resolution::{
 pub use richardson::{extrapolate, solve_richardson, Extrapolated};
 pub use sections::{peak_stress, SectionWrench};
 pub use solver::Solver;
+pub use start::planar_start;
 pub use structured::SingularMatrix;
 pub use twist::Twisting;
 

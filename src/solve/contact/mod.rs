@@ -29,8 +29,10 @@ mod banded;
 #[cfg(test)]
 mod banded_tests;
 mod eval;
+mod free;
 mod friction;
 mod inside;
+mod laid;
 mod newton;
 mod pairs;
 mod path;
@@ -49,6 +51,7 @@ mod touch;
 pub use banded::{contact_newton_step, set_contact_linear_solver, ContactLinearSolver};
 pub(crate) use eval::with_whole_rod_compliance;
 pub use eval::ContactState;
+pub use free::solve_free_with_obstacles;
 
 use eval::pair_force;
 

@@ -43,7 +43,7 @@ pub(crate) struct Reached {
 const WATCHDOG: usize = 3;
 
 /// x + α δx for a contact state (the anchors are x's).
-fn advance_contact(x: &ContactState, dx: &ContactState, alpha: f64) -> ContactState {
+pub(super) fn advance_contact(x: &ContactState, dx: &ContactState, alpha: f64) -> ContactState {
     let state: State = advance(&x.state, &dx.state, alpha);
     ContactState {
         state,
