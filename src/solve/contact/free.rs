@@ -272,6 +272,19 @@ pub fn solve_free_with_obstacles(
             message: format!("Coulomb's coefficient must be finite and ≥ 0, got {mu}"),
         });
     }
+    // The whole rod's compliance (`eval::path_compliance`): the outer iteration on the base's
+    // motion was measured with it; with the element's (§2) the incline and the ropes did not
+    // converge (open, docs/contact.md §10).
+    super::with_whole_rod_compliance(|| free_solve(problem, environment, params, start))
+}
+
+/// [`solve_free_with_obstacles`] past its checks.
+fn free_solve(
+    problem: &Problem,
+    environment: &Environment,
+    params: &SolveParams,
+    start: Option<(&Isometry3<f64>, &State)>,
+) -> Result<ContactSolution, SolveError> {
     let (base, state) = match start {
         Some((b, s)) => (*b, s.clone()),
         None => {
