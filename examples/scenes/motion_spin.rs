@@ -90,6 +90,10 @@ pub fn spinner(
         scene
             .set_joint_target(&mut w, "spin", target * s)
             .map_err(|e| e.to_string())?;
+        // the payload where the step's solve sees it: the rod's force is solved at the
+        // poses a step starts from and acts over it (the pair turns by ω·dt in the step)
+        let b = &w.bodies[payload];
+        let (p, v) = (vector_to_na(b.center_of_mass()), vector_to_na(b.linvel()));
         let start = Instant::now();
         let r = rods.step(&mut w);
         wall += start.elapsed().as_secs_f64();
@@ -97,13 +101,10 @@ pub fn spinner(
         if step + window <= steps {
             continue;
         }
-        let b = &w.bodies[payload];
-        let p = vector_to_na(b.center_of_mass());
         let radius = p.xy().norm();
         let radial_out = Vector3::new(p.x, p.y, 0.0) / radius;
         let along = Vector3::z().cross(&radial_out);
         // the payload's orbital rate about the axis, (r × v)_z / r², not its own spin
-        let v = vector_to_na(b.linvel());
         let omega = (p.x * v.y - p.y * v.x) / (radius * radius);
         let force = rods
             .by_name("arm")

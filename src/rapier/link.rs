@@ -169,6 +169,8 @@ pub struct RodLink {
     pub(crate) lumps: Vec<Lump>,
     /// The ends' relative velocity and angular velocity at the last update (W axes).
     pub(crate) last_velocity: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// The tip body condensed into the base body (`rider`), if it is a rider.
+    pub(crate) rider: Option<super::rider::Rider>,
 }
 
 /// A problem posed from the world, waiting to be solved (apart from the world, so that the
@@ -186,6 +188,13 @@ pub(crate) struct Pending {
 }
 
 impl RodLink {
+    /// Whether the link's tip body is a rider condensed into its base body
+    /// ([`Riders::Condensed`](super::Riders::Condensed)): joined to it by a fixed joint at the
+    /// rod's deflected tip, the rod solved with its tip free under the rider's weight and
+    /// d'Alembert inertia.
+    pub fn condensed(&self) -> bool {
+        self.rider.is_some()
+    }
     /// The last converged solution (shape, end wrenches, effective length, report); a failed
     /// solve keeps the one before it.
     pub fn solution(&self) -> Option<&Solution> {

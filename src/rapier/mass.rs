@@ -114,7 +114,7 @@ pub(crate) fn lumps(desc: &RodLinkDesc) -> Vec<Lump> {
 }
 
 /// The lumps as rapier mass properties (f32), summed.
-fn mass_properties<'a>(lumps: impl Iterator<Item = &'a Lump>) -> MassProperties {
+pub(crate) fn mass_properties<'a>(lumps: impl Iterator<Item = &'a Lump>) -> MassProperties {
     lumps
         .map(|p| {
             let m = &p.inertia;

@@ -16,6 +16,7 @@
 //! | `rods` | [`Rods`]: insert, get, remove |
 //! | `update` | one step: read poses, solve, apply, springs, substeps |
 //! | `split`, `spring`, `explicit`, `substeps` | the coupling |
+//! | `rider` | [`Riders`]: a body one rod holds from another dynamic body, condensed into it by a fixed joint |
 //! | `awake` | the bodies a motor drives kept awake through a step |
 //! | `mass` | the rod's mass lumped into its end bodies; [`QuasiStatic`], whether the quasi-static rod holds |
 //! | `shape` | [`RodShape`], the deformed rod with its material frames |
@@ -36,6 +37,7 @@ mod link;
 mod mass;
 mod parallel;
 mod problem;
+mod rider;
 mod rods;
 mod shape;
 pub mod split;
@@ -50,11 +52,13 @@ pub use link::{
     Attachment, Coupling, LinkTip, RodContact, RodLink, RodLinkDesc, RodResolution, WorldContact,
 };
 pub use mass::QuasiStatic;
+pub use rider::Riders;
 pub use rods::{Rods, StepReport};
 pub use shape::RodShape;
 
-/// Whether an impulse joint is one of the springs [`Rods`] inserts to carry a rod's
-/// stiffness (not a joint of the mechanism).
+/// Whether an impulse joint is one of those [`Rods`] inserts (not a joint of the
+/// mechanism): a spring that carries a rod's stiffness, or the fixed joint of a condensed
+/// rider ([`Riders::Condensed`]).
 pub fn is_rod_spring(joint: &rapier3d::prelude::ImpulseJoint) -> bool {
-    joint.data.user_data == spring::SPRING_TAG
+    spring::is_rods_joint(joint.data.user_data)
 }

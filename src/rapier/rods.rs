@@ -14,6 +14,7 @@ use super::handle::{Arena, RodHandle};
 use super::link::{Coupling, LinkTip, RodLink, RodLinkDesc, RodResolution};
 use super::mass;
 use super::problem::bodies_of;
+use super::rider::Riders;
 use crate::rod::ElementModel;
 use crate::solve::{solve_to_tolerance_with, Extrapolation, Problem, SolveParams, Solver};
 
@@ -105,6 +106,15 @@ pub struct Rods {
     /// body that only rods hold from fixed or kinematic bodies is stepped without springs
     /// and feels only the rods' declared damping (`RodLinkDesc::damping`).
     pub damping_ratio: f64,
+    /// How a rider is coupled: a dynamic body that no joint holds and that one rod holds,
+    /// clamped at both ends, from another dynamic body, its holder (an arm's payload on its
+    /// last link, a payload spun on a motor's hub, the second of two rods in series).
+    /// Default [`Riders::Condensed`]: joined to its holder by a fixed joint at the rod's
+    /// deflected tip, the rod solved under the rider's weight and d'Alembert inertia (it does
+    /// not vibrate on its rod); [`Riders::Springs`]: the implicit springs of a rod between
+    /// jointed bodies (it vibrates, damped, its loads a step late). Read at every update
+    /// (`docs/coupling.md`, "Riders condensed into their holders").
+    pub riders: Riders,
     /// Newton iterations a rod may spend in one step (warm from its last state, along the
     /// way from the last poses to the new ones), per `max_step_motion` its ends moved since
     /// the last solve (a step that moved them 3 × `max_step_motion` gets 3 × the budget,
@@ -149,6 +159,7 @@ impl Default for Rods {
                 ..SolveParams::default()
             },
             damping_ratio: 0.1,
+            riders: Riders::Condensed,
             iteration_budget: 30,
             recovery_budget: 400,
             max_step_motion: 0.05,
@@ -305,6 +316,7 @@ impl Rods {
             quasi_static: mass::QuasiStatic::default(),
             lumps,
             last_velocity: None,
+            rider: None,
         });
         // the rod's mass into its end bodies (a rod with weight: see `mass`)
         let lumped: Vec<RigidBodyHandle> = self
@@ -338,6 +350,9 @@ impl Rods {
         self.names.remove(&link.desc.name);
         for joint in &link.spring {
             world.impulse_joints.remove(*joint, true);
+        }
+        if let Some(r) = &link.rider {
+            world.impulse_joints.remove(r.joint, true);
         }
         let lumped: Vec<RigidBodyHandle> = link.lumps.iter().map(|p| p.body).collect();
         mass::refresh(world, self.links.values(), &mut self.mass_origins, &lumped);

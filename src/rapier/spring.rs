@@ -53,19 +53,25 @@ use crate::math::so3::hat;
 /// that hold a body.
 pub(crate) const SPRING_TAG: u128 = 0x726f_6463_6861_696e_5f73_7072_696e_6700;
 
+/// Whether a joint's `user_data` marks it as one the rods inserted (a spring, a rider's
+/// fixed joint).
+pub(crate) fn is_rods_joint(user_data: u128) -> bool {
+    user_data == SPRING_TAG || user_data == super::rider::RIDER_TAG
+}
+
 /// A translational stiffness this many times the next one is the rod's axial direction.
 const AXIAL_DOMINANCE: f64 = 10.0;
 
 const ANGULAR: [JointAxis; 3] = [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ];
 const LINEAR: [JointAxis; 3] = [JointAxis::LinX, JointAxis::LinY, JointAxis::LinZ];
 
-/// Whether joints other than the rods' springs hold a body (an impulse joint, or a place in
-/// a multibody).
+/// Whether joints other than the rods' own (their springs, a condensed rider's fixed joint)
+/// hold a body (an impulse joint, or a place in a multibody).
 pub(crate) fn held_by_joints(world: &PhysicsWorld, handle: RigidBodyHandle) -> bool {
     world
         .impulse_joints
         .attached_joints(handle)
-        .any(|(_, _, _, j)| j.data.user_data != SPRING_TAG)
+        .any(|(_, _, _, j)| !is_rods_joint(j.data.user_data))
         || world.multibody_joints.rigid_body_link(handle).is_some()
 }
 

@@ -15,10 +15,12 @@ use super::link::{Attachment, Coupling, LinkTip, Pending};
 use super::mass;
 use super::parallel;
 use super::problem::{bodies_of, problem_of};
+use super::rider;
 use super::rods::{Rods, StepReport};
 use super::spring;
 use super::substeps;
 use crate::math::Wrench;
+use crate::solve::{LoadFrame, TipCondition};
 
 impl Rods {
     /// Solves every rod at the bodies' current poses and applies the results, without
@@ -41,6 +43,8 @@ impl Rods {
             self.max_step_motion,
             self.params,
         );
+        // 0. riders condensed into their holders by a fixed joint, or not (`rider`)
+        rider::classify(world, &mut self.links, self.riders);
         // 1. read poses and pose each link's problem (the world is read here only)
         for link in self.links_mut() {
             link.pending = None;
@@ -48,7 +52,18 @@ impl Rods {
             let relative = substeps::relative_pose(world, link);
             link.last_relative = relative.map(|g| (g, dt));
             let gone = bodies_of(&link.desc).find(|(h, _)| world.bodies.get(*h).is_none());
-            let problem = problem_of(world, &link.desc, link.model, link.segments);
+            let mut problem = problem_of(world, &link.desc, link.model, link.segments);
+            // a condensed rider's rod: its tip free under the rider's load
+            if link.rider.is_some() {
+                let load = rider::load(world, link, dt);
+                problem = problem.zip(load).map(|(mut p, wrench)| {
+                    p.tip = TipCondition::Load {
+                        wrench,
+                        frame: LoadFrame::World,
+                    };
+                    p
+                });
+            }
             let (Some(problem), None) = (problem, gone) else {
                 link.failures += 1;
                 link.total_failures += 1;
@@ -77,8 +92,9 @@ impl Rods {
             } else {
                 recovery_budget.max(budget)
             };
-            params.tip_stiffness =
-                link.desc.coupling == Coupling::Implicit && link.desc.tip.body().is_some();
+            params.tip_stiffness = link.desc.coupling == Coupling::Implicit
+                && link.desc.tip.body().is_some()
+                && link.rider.is_none();
             // a rod pushed beyond the least Euler load may stand on an unstable branch (a
             // perfect column stays straight under any warm Newton step): judge it, and take
             // the stable branch when it is not (`SolveParams::seek_stable_branch`), with the
@@ -101,6 +117,10 @@ impl Rods {
         report.failed += solved.failed;
         report.max_iterations = report.max_iterations.max(solved.max_iterations);
         report.solve_seconds += solved.seconds;
+        // a condensed rider goes where its rod's tip now is
+        for link in self.links() {
+            rider::place(world, link);
+        }
         // 3. reset every touched body once, then add every rod's reactions
         for link in self.links() {
             for h in [Some(link.desc.base.body), link.desc.tip.body()]
@@ -128,6 +148,11 @@ impl Rods {
             report.quasi_static_ratio = report.quasi_static_ratio.max(link.quasi_static.ratio());
             let Some(s) = link.solution() else { continue };
             mass::cancel_weight(world, link);
+            // a condensed rider's rod: both reactions on the holder (the joint carries the
+            // rider)
+            if rider::apply(world, link) {
+                continue;
+            }
             // each wrench acts at its attachment point where the body is now (an explicit
             // link was solved at predicted poses: its moments are about the material points,
             // which are here now)
@@ -167,6 +192,9 @@ impl Rods {
             links, integration, ..
         } = self;
         for (link, &stepped) in links.values_mut().zip(&integration.flags) {
+            if link.rider.is_some() {
+                continue;
+            }
             if stepped {
                 spring::release(world, link);
             } else if link.desc.coupling == Coupling::Implicit && link.last_error.is_none() {

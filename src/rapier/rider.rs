@@ -1,0 +1,288 @@
+//! Riders condensed into their holders (`docs/coupling.md`, "Riders condensed into their
+//! holders").
+//!
+//! A *rider* is a dynamic body that no joint holds and that exactly one rod touches, the rod
+//! clamped to it at its tip and clamped at its base on one other dynamic body, the rider's
+//! *holder*, which rapier steps (the shipped arm's payload on its elbow link, the spinner's
+//! payload on its hub, the second of two rods in series). The rod is massless and
+//! quasi-static, so the rider moves with its holder as one rigid body, offset by the rod's
+//! deflection: [`Riders::Condensed`] (the default) joins the two by a fixed impulse joint and
+//! lets rapier's rigid solver carry the rider's mass and inertia; each update then
+//!
+//! 1. poses the rod with its base on the holder and its **tip free under a dead load**, the
+//!    rider's weight and its d'Alembert inertia in the holder's rigid motion,
+//!    F = m(g − a_c), M_c = −(J α + ω × J ω), moved to the tip point p:
+//!    M_p = M_c + (c − p) × F, with the acceleration of the rider's centre of mass c on the
+//!    holder's rigid field (the holder's centre of mass c_H, r = c − c_H),
+//!    a_c = a_H + α × r + ω × (ω × r) (Euler's rigid-body kinematics): ω the holder's angular
+//!    velocity now (no lag in a steady rotation), a_H and α its velocity changes over the
+//!    last world step divided by that step (rapier keeps no accelerations; a one-step lag in
+//!    the holder's own accelerations only, zero at rest and in steady rotation). m, J and c
+//!    are the rider's own, without the rod's lump (the rod's inertia stays out of its
+//!    quasi-static solve, as for every rod). The user forces on the rider are reset by every
+//!    update and rapier's contacts act after it, so neither is in the load: a rapier contact
+//!    on the rider reaches its holder through the joint, not the rod;
+//! 2. after a successful solve, sets the joint's frames to the solved tip pose (relative to
+//!    the holder) and puts the rider there, with the holder's rigid velocity field at its
+//!    new centre of mass, so that rapier's joint has no error to correct. A failed solve
+//!    leaves the joint and the rider as they were (the last good state);
+//! 3. applies both of the rod's end reactions to the holder, summed in f64 about its centre
+//!    of mass (the rider's, −load, at the rider's attachment): the rod is in equilibrium, so
+//!    their sum is the rod's own weight as its solve distributes it (zero for a weightless
+//!    rod), and the rider's weight and inertia reach the holder through the joint alone, as
+//!    in the rigid twin. (Applied to the rider, its reaction would be a force fixed in W over
+//!    a step in which the pair turns by ωh: in a steady spin it leads the rider's inward
+//!    direction by ωh/2 on average, and drove the spinner's hub at 1 rev/s with 0.23 N·m,
+//!    measured.) The lumps' weight is cancelled as for every rod (`mass`).
+//!
+//! What it gives up: a condensed rider does not vibrate on its rod (the rod's modes with the
+//! rider's mass are not simulated; [`Riders::Springs`], the implicit springs of `spring`,
+//! keep them, damped and lagging).
+
+use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
+use rapier3d::prelude::{
+    FixedJointBuilder, GenericJoint, ImpulseJointHandle, PhysicsWorld, RigidBodyHandle,
+};
+
+use super::convert::{na_to_pose, na_to_vector, pose_to_na, vector_to_na};
+use super::handle::Arena;
+use super::link::{Coupling, LinkTip, RodLink};
+use super::mass;
+use super::problem::bodies_of;
+use super::spring::held_by_joints;
+use crate::math::Wrench;
+use crate::solve::BaseCondition;
+
+/// The `user_data` of a rider's fixed joint, so that it is not taken for a joint of the
+/// mechanism.
+pub(crate) const RIDER_TAG: u128 = 0x726f_6463_6861_696e_5f72_6964_6572_0000;
+
+/// How [`Rods`](super::Rods) couples a rider (a dynamic body no joint holds whose one rod
+/// is clamped at both ends, its base on another dynamic body, the rider's holder).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Riders {
+    /// The rider is joined to its holder by a fixed joint at the rod's deflected tip pose,
+    /// and the rod is solved with its tip free under the rider's weight and d'Alembert
+    /// inertia in the holder's rigid motion (`docs/coupling.md`, "Riders condensed into
+    /// their holders"): centripetal and inertial loads without lag, rapier's rigid cost, the
+    /// tip's reported wrench the load itself. The rider does not vibrate on its rod.
+    #[default]
+    Condensed,
+    /// The rod's stiffness carried by implicit springs between rider and holder, as for a
+    /// rod between jointed bodies: the rider vibrates on its rod, damped by the springs'
+    /// D ⪰ K inflation and [`Rods::damping_ratio`](super::Rods::damping_ratio), its loads
+    /// lagging the motion by a step.
+    Springs,
+}
+
+/// A link's condensed rider: the two bodies, their joint, and the holder's last velocities.
+#[derive(Clone, Debug)]
+pub(crate) struct Rider {
+    pub(crate) body: RigidBodyHandle,
+    pub(crate) holder: RigidBodyHandle,
+    pub(crate) joint: ImpulseJointHandle,
+    /// The holder's angular and linear velocity (at its centre of mass, W) at the last
+    /// update, and the world step that followed it \[s\].
+    last: Option<(Vector3<f64>, Vector3<f64>, f64)>,
+}
+
+/// The (rider, holder) a link would condense, if it has one (see the module docs).
+fn candidate(
+    world: &PhysicsWorld,
+    links: &Arena<RodLink>,
+    link: &RodLink,
+) -> Option<(RigidBodyHandle, RigidBodyHandle)> {
+    let desc = &link.desc;
+    let LinkTip::Clamp(a) = &desc.tip else {
+        return None;
+    };
+    if desc.coupling != Coupling::Implicit
+        || desc.base_hold != BaseCondition::Clamp
+        || desc.contact.is_some()
+    {
+        return None;
+    }
+    let (rider, holder) = (a.body, desc.base.body);
+    let dynamic = |h: RigidBodyHandle| world.bodies.get(h).is_some_and(|b| b.is_dynamic());
+    if rider == holder || !dynamic(rider) || !dynamic(holder) || held_by_joints(world, rider) {
+        return None;
+    }
+    let touching = links
+        .values()
+        .filter(|l| bodies_of(&l.desc).any(|(b, _)| b == rider))
+        .count();
+    (touching == 1).then_some((rider, holder))
+}
+
+/// Makes every link's rider state match the world: a fixed joint for each link that now
+/// condenses a rider (its springs removed), none for the others. Run at the start of every
+/// update.
+pub(crate) fn classify(world: &mut PhysicsWorld, links: &mut Arena<RodLink>, mode: Riders) {
+    let wanted: Vec<Option<(RigidBodyHandle, RigidBodyHandle)>> = links
+        .values()
+        .map(|l| match mode {
+            Riders::Condensed => candidate(world, links, l),
+            Riders::Springs => None,
+        })
+        .collect();
+    for (link, want) in links.values_mut().zip(wanted) {
+        let kept = match (&link.rider, want) {
+            (Some(r), Some((body, holder))) => {
+                r.body == body && r.holder == holder && world.impulse_joints.get(r.joint).is_some()
+            }
+            (None, None) => true,
+            _ => false,
+        };
+        if kept {
+            continue;
+        }
+        if let Some(r) = link.rider.take() {
+            world.impulse_joints.remove(r.joint, true);
+        }
+        let (Some((body, holder)), LinkTip::Clamp(a)) = (want, link.desc.tip) else {
+            continue;
+        };
+        let (Some(x_h), Some(x_r)) = (
+            world.bodies.get(holder).map(|b| pose_to_na(b.position())),
+            world.bodies.get(body).map(|b| pose_to_na(b.position())),
+        ) else {
+            continue;
+        };
+        for h in link.spring.drain(..) {
+            world.impulse_joints.remove(h, true);
+        }
+        link.held_spring_rate = 0.0;
+        let frame1 = x_h.inverse() * x_r * a.body_from_frame;
+        let mut joint: GenericJoint = FixedJointBuilder::new()
+            .local_frame1(na_to_pose(&frame1))
+            .local_frame2(na_to_pose(&a.body_from_frame))
+            .contacts_enabled(false)
+            .build()
+            .into();
+        joint.user_data = RIDER_TAG;
+        let joint = world.impulse_joints.insert(holder, body, joint, true);
+        link.rider = Some(Rider {
+            body,
+            holder,
+            joint,
+            last: None,
+        });
+    }
+}
+
+/// A rapier 3×3 matrix in f64.
+fn matrix_to_na(m: rapier3d::math::Matrix) -> Matrix3<f64> {
+    Matrix3::from_column_slice(&m.to_cols_array().map(f64::from))
+}
+
+/// The dead load on the rod's tip (W components, moment about the tip point) for a
+/// condensed rider at the world's state now (module docs, point 1); records the holder's
+/// velocities for the next update's accelerations, `dt` the world step that follows.
+pub(crate) fn load(world: &PhysicsWorld, link: &mut RodLink, dt: f64) -> Option<Wrench> {
+    let LinkTip::Clamp(a) = link.desc.tip else {
+        return None;
+    };
+    let lumps = &link.lumps;
+    let r = link.rider.as_mut()?;
+    let (rb, hb) = (world.bodies.get(r.body)?, world.bodies.get(r.holder)?);
+    let (w_h, v_h) = (vector_to_na(hb.angvel()), vector_to_na(hb.linvel()));
+    let c_h = vector_to_na(hb.center_of_mass());
+    let (alpha, a_h) = match r.last {
+        Some((w0, v0, dt0)) if dt0 > 0.0 => ((w_h - w0) / dt0, (v_h - v0) / dt0),
+        _ => (Vector3::zeros(), Vector3::zeros()),
+    };
+    r.last = Some((w_h, v_h, dt));
+    // the rider's own mass properties: rapier's less the rod's lump in it
+    let own = rb.mass_properties().local_mprops
+        - mass::mass_properties(lumps.iter().filter(|p| p.body == r.body));
+    let m = f64::from(own.mass());
+    if !(m.is_finite() && m >= 0.0) {
+        return None;
+    }
+    let pose = pose_to_na(rb.position());
+    let c = pose * Point3::from(vector_to_na(own.local_com));
+    let turn = pose.rotation.to_rotation_matrix().into_inner();
+    let j = turn * matrix_to_na(own.reconstruct_inertia_matrix()) * turn.transpose();
+    // a_c = a_H + α × r + ω × (ω × r)
+    let arm = c.coords - c_h;
+    let a_c = a_h + alpha.cross(&arm) + w_h.cross(&w_h.cross(&arm));
+    let g = vector_to_na(world.gravity) * f64::from(rb.gravity_scale());
+    let force = (g - a_c) * m;
+    let moment_c = -(j * alpha + w_h.cross(&(j * w_h)));
+    let p = (pose * a.body_from_frame).translation.vector;
+    let moment = moment_c + (c.coords - p).cross(&force);
+    let all = force.iter().chain(moment.iter()).all(|v| v.is_finite());
+    all.then(|| Wrench::new(moment, force))
+}
+
+/// Puts a condensed rider at its rod's solved tip (module docs, point 2): the joint's frames
+/// and the rider's pose and velocity. Nothing after a failed solve.
+pub(crate) fn place(world: &mut PhysicsWorld, link: &RodLink) {
+    let (Some(r), LinkTip::Clamp(a), None) = (&link.rider, &link.desc.tip, &link.last_error) else {
+        return;
+    };
+    let Some(s) = link.solution() else { return };
+    let Some(hb) = world.bodies.get(r.holder) else {
+        return;
+    };
+    let x_h = pose_to_na(hb.position());
+    let (w_h, v_h) = (vector_to_na(hb.angvel()), vector_to_na(hb.linvel()));
+    let c_h = vector_to_na(hb.center_of_mass());
+    let frame1: Isometry3<f64> = x_h.inverse() * s.tip;
+    let Some(joint) = world.impulse_joints.get_mut(r.joint, false) else {
+        return;
+    };
+    joint.data.set_local_frame1(na_to_pose(&frame1));
+    joint.data.set_local_frame2(na_to_pose(&a.body_from_frame));
+    let Some(rb) = world.bodies.get_mut(r.body) else {
+        return;
+    };
+    let pose = s.tip * a.body_from_frame.inverse();
+    if !pose.translation.vector.iter().all(|v| v.is_finite()) {
+        return;
+    }
+    rb.set_position(na_to_pose(&pose), false);
+    // the holder's rigid field at the rider's new centre of mass
+    let c = vector_to_na(rb.center_of_mass());
+    rb.set_linvel(na_to_vector(&(v_h + w_h.cross(&(c - c_h)))), false);
+    rb.set_angvel(na_to_vector(&w_h), false);
+}
+
+/// Applies a condensed rider's rod reactions, both on the holder (module docs, point 3):
+/// −W_base at the base's attachment point plus −W_tip at the rider's, about the holder's
+/// centre of mass, summed in f64 and added once. Whether the link is condensed (else
+/// nothing is done).
+pub(crate) fn apply(world: &mut PhysicsWorld, link: &RodLink) -> bool {
+    let (Some(r), LinkTip::Clamp(a)) = (&link.rider, &link.desc.tip) else {
+        return false;
+    };
+    let Some(s) = link.solution() else {
+        return true;
+    };
+    let frame = |h: RigidBodyHandle, f: &Isometry3<f64>| {
+        world
+            .bodies
+            .get(h)
+            .map(|b| (pose_to_na(b.position()) * f).translation.vector)
+    };
+    let (Some(base), Some(tip)) = (
+        frame(r.holder, &link.desc.base.body_from_frame),
+        frame(r.body, &a.body_from_frame),
+    ) else {
+        return true;
+    };
+    let Some(hb) = world.bodies.get_mut(r.holder) else {
+        return true;
+    };
+    let c = vector_to_na(hb.center_of_mass());
+    let force = -(s.base_wrench.force + s.tip_wrench.force);
+    let torque = -(s.base_wrench.moment
+        + (base - c).cross(&s.base_wrench.force)
+        + s.tip_wrench.moment
+        + (tip - c).cross(&s.tip_wrench.force));
+    if force.iter().chain(torque.iter()).all(|v| v.is_finite()) {
+        hb.add_force(na_to_vector(&force), true);
+        hb.add_torque(na_to_vector(&torque), true);
+    }
+    true
+}
