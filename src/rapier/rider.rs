@@ -39,7 +39,7 @@
 //! rider's mass are not simulated; [`Riders::Springs`], the implicit springs of `spring`,
 //! keep them, damped and lagging).
 
-use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Point3, UnitQuaternion, Vector3};
 use rapier3d::prelude::{
     FixedJointBuilder, GenericJoint, ImpulseJointHandle, PhysicsWorld, RigidBodyHandle,
 };
@@ -81,9 +81,11 @@ pub(crate) struct Rider {
     pub(crate) body: RigidBodyHandle,
     pub(crate) holder: RigidBodyHandle,
     pub(crate) joint: ImpulseJointHandle,
-    /// The holder's angular and linear velocity (at its centre of mass, W) at the last
-    /// update, and the world step that followed it \[s\].
-    last: Option<(Vector3<f64>, Vector3<f64>, f64)>,
+    /// The holder's rotation and centre of mass (W) at the last update, and the world step
+    /// that followed it \[s\].
+    last: Option<(UnitQuaternion<f64>, Vector3<f64>, f64)>,
+    /// The holder's mean angular and linear velocity over the last world step.
+    velocity: Option<(Vector3<f64>, Vector3<f64>)>,
 }
 
 /// The (rider, holder) a link would condense, if it has one (see the module docs).
@@ -166,6 +168,7 @@ pub(crate) fn classify(world: &mut PhysicsWorld, links: &mut Arena<RodLink>, mod
             holder,
             joint,
             last: None,
+            velocity: None,
         });
     }
 }
@@ -185,13 +188,24 @@ pub(crate) fn load(world: &PhysicsWorld, link: &mut RodLink, dt: f64) -> Option<
     let lumps = &link.lumps;
     let r = link.rider.as_mut()?;
     let (rb, hb) = (world.bodies.get(r.body)?, world.bodies.get(r.holder)?);
-    let (w_h, v_h) = (vector_to_na(hb.angvel()), vector_to_na(hb.linvel()));
+    let x_h = pose_to_na(hb.position());
     let c_h = vector_to_na(hb.center_of_mass());
-    let (alpha, a_h) = match r.last {
-        Some((w0, v0, dt0)) if dt0 > 0.0 => ((w_h - w0) / dt0, (v_h - v0) / dt0),
-        _ => (Vector3::zeros(), Vector3::zeros()),
+    // the holder's motion from the poses rapier integrated: its velocities now are the
+    // means over the last step, its accelerations their change since the step before
+    let mean = r.last.filter(|l| l.2 > 0.0).map(|(q0, c0, dt0)| {
+        (
+            (x_h.rotation * q0.inverse()).scaled_axis() / dt0,
+            (c_h - c0) / dt0,
+            dt0,
+        )
+    });
+    let (w_h, alpha, a_h) = match (mean, r.velocity) {
+        (Some((w, v, dt0)), Some((w0, v0))) => (w, (w - w0) / dt0, (v - v0) / dt0),
+        (Some((w, _, _)), None) => (w, Vector3::zeros(), Vector3::zeros()),
+        _ => (Vector3::zeros(), Vector3::zeros(), Vector3::zeros()),
     };
-    r.last = Some((w_h, v_h, dt));
+    r.velocity = mean.map(|(w, v, _)| (w, v));
+    r.last = Some((x_h.rotation, c_h, dt));
     // the rider's own mass properties: rapier's less the rod's lump in it
     let own = rb.mass_properties().local_mprops
         - mass::mass_properties(lumps.iter().filter(|p| p.body == r.body));
@@ -199,7 +213,10 @@ pub(crate) fn load(world: &PhysicsWorld, link: &mut RodLink, dt: f64) -> Option<
     if !(m.is_finite() && m >= 0.0) {
         return None;
     }
-    let pose = pose_to_na(rb.position());
+    // the rider as the rod holds it: rigidly at the last solved tip, carried by the holder
+    // (the joint's frame on it), not where rapier's joint tolerance left it
+    let tip = x_h * pose_to_na(&world.impulse_joints.get(r.joint)?.data.local_frame1);
+    let pose = tip * a.body_from_frame.inverse();
     let c = pose * Point3::from(vector_to_na(own.local_com));
     let turn = pose.rotation.to_rotation_matrix().into_inner();
     let j = turn * matrix_to_na(own.reconstruct_inertia_matrix()) * turn.transpose();
@@ -209,16 +226,17 @@ pub(crate) fn load(world: &PhysicsWorld, link: &mut RodLink, dt: f64) -> Option<
     let g = vector_to_na(world.gravity) * f64::from(rb.gravity_scale());
     let force = (g - a_c) * m;
     let moment_c = -(j * alpha + w_h.cross(&(j * w_h)));
-    let p = (pose * a.body_from_frame).translation.vector;
-    let moment = moment_c + (c.coords - p).cross(&force);
+    let moment = moment_c + (c.coords - tip.translation.vector).cross(&force);
     let all = force.iter().chain(moment.iter()).all(|v| v.is_finite());
-    all.then(|| Wrench::new(moment, force))
+    // components in that tip frame (a follower load; see the module docs)
+    let back = tip.rotation.inverse();
+    all.then(|| Wrench::new(back * moment, back * force))
 }
 
-/// Puts a condensed rider at its rod's solved tip (module docs, point 2): the joint's frames
-/// and the rider's pose and velocity. Nothing after a failed solve.
+/// Moves a condensed rider's joint frame to its rod's solved tip, and the rider with it
+/// (module docs, point 2). Nothing after a failed solve.
 pub(crate) fn place(world: &mut PhysicsWorld, link: &RodLink) {
-    let (Some(r), LinkTip::Clamp(a), None) = (&link.rider, &link.desc.tip, &link.last_error) else {
+    let (Some(r), None) = (&link.rider, &link.last_error) else {
         return;
     };
     let Some(s) = link.solution() else { return };
@@ -226,26 +244,24 @@ pub(crate) fn place(world: &mut PhysicsWorld, link: &RodLink) {
         return;
     };
     let x_h = pose_to_na(hb.position());
-    let (w_h, v_h) = (vector_to_na(hb.angvel()), vector_to_na(hb.linvel()));
-    let c_h = vector_to_na(hb.center_of_mass());
-    let frame1: Isometry3<f64> = x_h.inverse() * s.tip;
+    let frame1 = na_to_pose(&(x_h.inverse() * s.tip));
     let Some(joint) = world.impulse_joints.get_mut(r.joint, false) else {
         return;
     };
-    joint.data.set_local_frame1(na_to_pose(&frame1));
-    joint.data.set_local_frame2(na_to_pose(&a.body_from_frame));
+    let before = pose_to_na(&joint.data.local_frame1);
+    if joint.data.local_frame1 == frame1 {
+        return;
+    }
+    joint.data.set_local_frame1(frame1);
+    // the frame's motion in W, x_h·f₁·f₁⁻¹(before)·x_h⁻¹, applied to the rider
+    let moved = x_h * pose_to_na(&frame1) * before.inverse() * x_h.inverse();
     let Some(rb) = world.bodies.get_mut(r.body) else {
         return;
     };
-    let pose = s.tip * a.body_from_frame.inverse();
-    if !pose.translation.vector.iter().all(|v| v.is_finite()) {
-        return;
+    let pose = moved * pose_to_na(rb.position());
+    if pose.translation.vector.iter().all(|v| v.is_finite()) {
+        rb.set_position(na_to_pose(&pose), false);
     }
-    rb.set_position(na_to_pose(&pose), false);
-    // the holder's rigid field at the rider's new centre of mass
-    let c = vector_to_na(rb.center_of_mass());
-    rb.set_linvel(na_to_vector(&(v_h + w_h.cross(&(c - c_h)))), false);
-    rb.set_angvel(na_to_vector(&w_h), false);
 }
 
 /// Applies a condensed rider's rod reactions, both on the holder (module docs, point 3):

@@ -59,7 +59,7 @@ impl Rods {
                 problem = problem.zip(load).map(|(mut p, wrench)| {
                     p.tip = TipCondition::Load {
                         wrench,
-                        frame: LoadFrame::World,
+                        frame: LoadFrame::Tip,
                     };
                     p
                 });
