@@ -159,8 +159,14 @@ fn shot_error(
     let g = vector_to_na(world.gravity);
     let (mass, com) = rods.own_mass(world, body)?;
     let weight = g * mass;
-    // the centre of mass in the rod's tip frame, as the scene has it now
-    let offset = solution.tip.inverse() * com;
+    // the centre of mass in the rod's tip frame, as the body holds it (its attachment
+    // frame): where rapier's joints leave a condensed rider off its rod's tip (a fixed
+    // joint's tolerance, `docs/coupling.md`) is not the rod's load
+    let LinkTip::Clamp(a) = &link.desc.tip else {
+        return None;
+    };
+    let local = pose_to_na(world.bodies.get(body)?.position()).inverse() * com;
+    let offset = a.body_from_frame.inverse() * local;
     let per_length = if link.desc.weight {
         g * rod.mass_per_length()
     } else {

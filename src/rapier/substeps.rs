@@ -99,7 +99,10 @@ pub(crate) fn substeps_needed<'a>(
     } else {
         0.0
     };
+    // a condensed rider moves rigidly with its holder in rapier (`rider`): its rod's ends
+    // move relative to each other only by the change of its deflection
     let (delta, a) = links
+        .filter(|l| l.rider.is_none())
         .map(|l| (link_motion(world, l, dt), l.held_spring_rate * h * h))
         .fold((0.0, 0.0), |(d, a), (dl, al)| {
             (f64::max(d, dl), f64::max(a, al))

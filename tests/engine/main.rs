@@ -42,6 +42,9 @@ mod paper_mechanism;
 mod rapier_coupling;
 /// A body released from a bent rod: it rings, a free pair keeps its momentum.
 mod release;
+/// Riders condensed into their holders: the spinner, the shipped arm at 4 × 1, Newton's
+/// law on a free holder and its rider, a failed solve.
+mod riders;
 /// The per-scene coupling table's claims: dt = 0.1 s settles on statics; the rigid twin.
 mod scene_table;
 /// The paper's glass-fibre rig and the tripod against shooting and virtual work.

@@ -113,10 +113,10 @@ fn a_payload_on_a_cantilever_rings_at_the_massless_rod_frequency() {
 /// payload is m ω² r inwards and m g upwards within 2 %, its tangential part and the motor's
 /// torque (as a force at the payload, τ/r) within 2 % of the radial force. The reference is
 /// Newton's law for the payload's measured orbit (ω and r averaged over the last second;
-/// the payload's residual swing on the rod averages out over it to far below 2 %). Today's
-/// coupling at 1/60: radial +1100 % and −65 %, tangential 67 % and 31 %.
+/// the payload's residual swing on the rod averages out over it to far below 2 %). The
+/// springs' coupling (`Riders::Springs`) read radial +1100 % and −65 %, tangential 67 % and
+/// 31 % there; the condensed rider 6e-5 and below (`tests/engine/riders.rs` at 4 × 1).
 #[test]
-#[ignore = "needs the new coupling (issue 17)"]
 fn a_spun_payload_feels_its_centripetal_force_and_weight() {
     for target in [TAU, 20.0] {
         let s = spinner(1.0 / 60.0, 32, 8, target, 2.0, 6.0).expect("the scene loads");
