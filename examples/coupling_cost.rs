@@ -6,7 +6,9 @@
 //! `num_internal_pgs_iterations` sweeps). Settled: the payload's position against the
 //! equilibrium of a Reissner rod by shooting (the `rodchain-reference` crate, no solver code)
 //! at the run's own elbow pose, under the payload's weight and the rod's own; the rod's tip
-//! force against the payload's weight; each motor's torque against the static torque of what
+//! force against the payload's weight; how far rapier's joints leave the payload's
+//! attachment from the rod's tip (a condensed rider's fixed joint, `Riders::Condensed`, is
+//! rapier's, with its tolerance); each motor's torque against the static torque of what
 //! it carries. The same arm with the forearm a rigid link (the `rodchain:flexible` element
 //! removed) gives the rigid scene's motor error and cost at the same settings.
 
@@ -20,7 +22,7 @@ use std::time::Instant;
 use nalgebra::{DVector, Vector3};
 use rapier3d::prelude::{PhysicsWorld, Vector};
 use rodchain::rapier::convert::{pose_to_na, vector_to_na};
-use rodchain::rapier::Rods;
+use rodchain::rapier::{LinkTip, Rods};
 use rodchain::urdf::{load_str, UrdfLoadOptions, UrdfScene};
 use rodchain_reference::kirchhoff;
 use shooting::{newton, ShotRod, FINE_STEPS};
@@ -33,6 +35,8 @@ struct Settled {
     failed: usize,
     tip_error: Option<f64>,
     force_error: Option<f64>,
+    /// How far rapier's fixed joint leaves the payload's attachment from the rod's tip (m).
+    joint_gap: Option<f64>,
     motor_error: f64,
     micros: f64,
 }
@@ -141,6 +145,14 @@ fn run(
             .map_or(f64::NAN, |m| m.0);
     let solution = rods.by_name("forearm").and_then(|l| l.solution());
     let tip = solution.map(|s| s.tip.translation.vector);
+    let joint_gap = rods.by_name("forearm").and_then(|l| match l.desc.tip {
+        LinkTip::Clamp(a) => {
+            let at = pose_to_na(world.bodies[a.body].position()) * a.body_from_frame;
+            l.solution()
+                .map(|s| (at.translation.vector - s.tip.translation.vector).norm())
+        }
+        _ => None,
+    });
     let (tip_error, force_error) = if flexible {
         let reference = shot_tip(&world, &rods, &scene);
         (
@@ -158,6 +170,7 @@ fn run(
         failed,
         tip_error,
         force_error,
+        joint_gap,
         motor_error: shipped::motor_error_after(&world, &rods, &scene, last_dt),
         micros: seconds / steps as f64 * 1e6,
     })
@@ -196,8 +209,8 @@ fn main() {
             std::process::exit(2);
         }
     };
-    println!("| dt (s) | substeps × sweeps | flexible: bounded, failed rod steps | tip error vs shooting (m) | tip force vs payload weight | motors vs statics | µs per step | rigid forearm: motors vs statics | µs per step | flexible / rigid cost |");
-    println!("|---|---|---|---:|---:|---:|---:|---:|---:|---:|");
+    println!("| dt (s) | substeps × sweeps | flexible: bounded, failed rod steps | tip error vs shooting (m) | tip force vs payload weight | payload's attachment off the rod's tip (m) | motors vs statics | µs per step | rigid forearm: motors vs statics | µs per step | flexible / rigid cost |");
+    println!("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     for (label, dt) in [("1/60", 1.0 / 60.0), ("1/240", 1.0 / 240.0)] {
         for (substeps, sweeps) in [(4, 1), (8, 1), (4, 4), (32, 8)] {
             let (f, r) = match (
@@ -211,11 +224,12 @@ fn main() {
                 }
             };
             println!(
-                "| {label} | {substeps} × {sweeps} | {}, {} | {} | {} | {:.1e} | {:.0} | {:.1e} | {:.0} | {:.2} |",
+                "| {label} | {substeps} × {sweeps} | {}, {} | {} | {} | {} | {:.1e} | {:.0} | {:.1e} | {:.0} | {:.2} |",
                 if f.bounded { "yes" } else { "no" },
                 f.failed,
                 cell(f.tip_error),
                 cell(f.force_error),
+                cell(f.joint_gap),
                 f.motor_error,
                 f.micros,
                 r.motor_error,

@@ -26,20 +26,21 @@
 //!    the holder) and puts the rider there, with the holder's rigid velocity field at its
 //!    new centre of mass, so that rapier's joint has no error to correct. A failed solve
 //!    leaves the joint and the rider as they were (the last good state);
-//! 3. applies both of the rod's end reactions to the holder, summed in f64 about its centre
-//!    of mass (the rider's, −load, at the rider's attachment): the rod is in equilibrium, so
-//!    their sum is the rod's own weight as its solve distributes it (zero for a weightless
-//!    rod), and the rider's weight and inertia reach the holder through the joint alone, as
-//!    in the rigid twin. (Applied to the rider, its reaction would be a force fixed in W over
-//!    a step in which the pair turns by ωh: in a steady spin it leads the rider's inward
-//!    direction by ωh/2 on average, and drove the spinner's hub at 1 rev/s with 0.23 N·m,
-//!    measured.) The lumps' weight is cancelled as for every rod (`mass`).
+//! 3. applies to the holder only the rod's own weight, m_rod·g at the solved rod's centre
+//!    of mass (zero for a weightless rod): the rider's weight and inertia reach the holder
+//!    through the joint alone, as in the rigid twin, and the rod's inertia is its lumps'
+//!    (`mass`, whose weight is cancelled as for every rod). The rod itself is solved under
+//!    g − a_H, its weight and its d'Alembert load in the holder's translation: a pair
+//!    falling freely does not bend it. (The rider's reaction applied to the rider would be
+//!    a force fixed in W over a step in which the pair turns by ωh: in a steady spin it leads
+//!    the rider's inward direction by ωh/2 on average, and drove the spinner's hub at
+//!    1 rev/s with 0.23 N·m, measured.)
 //!
 //! What it gives up: a condensed rider does not vibrate on its rod (the rod's modes with the
 //! rider's mass are not simulated; [`Riders::Springs`], the implicit springs of `spring`,
 //! keep them, damped and lagging).
 
-use nalgebra::{Isometry3, Matrix3, Point3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Point3, UnitQuaternion, Vector3};
 use rapier3d::prelude::{
     FixedJointBuilder, GenericJoint, ImpulseJointHandle, PhysicsWorld, RigidBodyHandle,
 };
@@ -86,6 +87,8 @@ pub(crate) struct Rider {
     last: Option<(UnitQuaternion<f64>, Vector3<f64>, f64)>,
     /// The holder's mean angular and linear velocity over the last world step.
     velocity: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// Whether this update's load knew the holder's accelerations (from its third update).
+    accelerations: bool,
 }
 
 /// The (rider, holder) a link would condense, if it has one (see the module docs).
@@ -169,6 +172,7 @@ pub(crate) fn classify(world: &mut PhysicsWorld, links: &mut Arena<RodLink>, mod
             joint,
             last: None,
             velocity: None,
+            accelerations: false,
         });
     }
 }
@@ -181,7 +185,11 @@ fn matrix_to_na(m: rapier3d::math::Matrix) -> Matrix3<f64> {
 /// The dead load on the rod's tip (W components, moment about the tip point) for a
 /// condensed rider at the world's state now (module docs, point 1); records the holder's
 /// velocities for the next update's accelerations, `dt` the world step that follows.
-pub(crate) fn load(world: &PhysicsWorld, link: &mut RodLink, dt: f64) -> Option<Wrench> {
+pub(crate) fn load(
+    world: &PhysicsWorld,
+    link: &mut RodLink,
+    dt: f64,
+) -> Option<(Wrench, Vector3<f64>)> {
     let LinkTip::Clamp(a) = link.desc.tip else {
         return None;
     };
@@ -204,6 +212,7 @@ pub(crate) fn load(world: &PhysicsWorld, link: &mut RodLink, dt: f64) -> Option<
         (Some((w, _, _)), None) => (w, Vector3::zeros(), Vector3::zeros()),
         _ => (Vector3::zeros(), Vector3::zeros(), Vector3::zeros()),
     };
+    r.accelerations = mean.is_some() && r.velocity.is_some();
     r.velocity = mean.map(|(w, v, _)| (w, v));
     r.last = Some((x_h.rotation, c_h, dt));
     // the rider's own mass properties: rapier's less the rod's lump in it
@@ -230,15 +239,22 @@ pub(crate) fn load(world: &PhysicsWorld, link: &mut RodLink, dt: f64) -> Option<
     let all = force.iter().chain(moment.iter()).all(|v| v.is_finite());
     // components in that tip frame (a follower load; see the module docs)
     let back = tip.rotation.inverse();
-    all.then(|| Wrench::new(back * moment, back * force))
+    all.then(|| (Wrench::new(back * moment, back * force), a_h))
 }
 
 /// Moves a condensed rider's joint frame to its rod's solved tip, and the rider with it
-/// (module docs, point 2). Nothing after a failed solve.
+/// (module docs, point 2). Nothing after a failed solve, nor in the first two updates of a
+/// rider (its holder's accelerations unknown; a falling pair's rider turned by the rod's
+/// whole sag slope, 3e-3 rad, where the lumping leaves 1.3e-4).
 pub(crate) fn place(world: &mut PhysicsWorld, link: &RodLink) {
     let (Some(r), None) = (&link.rider, &link.last_error) else {
         return;
     };
+    // the holder's accelerations take two steps of its poses: until then the load does not
+    // know them (a pair released into free fall would be bent by its weight for a step)
+    if !r.accelerations {
+        return;
+    }
     let Some(s) = link.solution() else { return };
     let Some(hb) = world.bodies.get(r.holder) else {
         return;
@@ -264,38 +280,31 @@ pub(crate) fn place(world: &mut PhysicsWorld, link: &RodLink) {
     }
 }
 
-/// Applies a condensed rider's rod reactions, both on the holder (module docs, point 3):
-/// −W_base at the base's attachment point plus −W_tip at the rider's, about the holder's
-/// centre of mass, summed in f64 and added once. Whether the link is condensed (else
-/// nothing is done).
+/// Applies a condensed rider's rod to its holder (module docs, point 3): the rod's weight
+/// m_rod·g at the solved rod's centre of mass (its nodes' trapezoidal mean), about the
+/// holder's centre of mass. Whether the link is condensed (else nothing is done).
 pub(crate) fn apply(world: &mut PhysicsWorld, link: &RodLink) -> bool {
-    let (Some(r), LinkTip::Clamp(a)) = (&link.rider, &link.desc.tip) else {
+    let Some(r) = &link.rider else {
         return false;
     };
     let Some(s) = link.solution() else {
         return true;
     };
-    let frame = |h: RigidBodyHandle, f: &Isometry3<f64>| {
-        world
-            .bodies
-            .get(h)
-            .map(|b| (pose_to_na(b.position()) * f).translation.vector)
-    };
-    let (Some(base), Some(tip)) = (
-        frame(r.holder, &link.desc.base.body_from_frame),
-        frame(r.body, &a.body_from_frame),
-    ) else {
+    let rod = &link.desc.rod;
+    let mass = rod.mass_per_length() * rod.length;
+    let n = s.shape.len();
+    if !link.desc.weight || !(mass > 0.0) || n < 2 {
         return true;
-    };
+    }
+    let sum: Vector3<f64> = s.shape.iter().map(|p| p.coords).sum();
+    let ends = (s.shape[0].coords + s.shape[n - 1].coords) * 0.5;
+    let centre = (sum - ends) / (n - 1) as f64;
+    let g = vector_to_na(world.gravity);
     let Some(hb) = world.bodies.get_mut(r.holder) else {
         return true;
     };
-    let c = vector_to_na(hb.center_of_mass());
-    let force = -(s.base_wrench.force + s.tip_wrench.force);
-    let torque = -(s.base_wrench.moment
-        + (base - c).cross(&s.base_wrench.force)
-        + s.tip_wrench.moment
-        + (tip - c).cross(&s.tip_wrench.force));
+    let force = g * mass;
+    let torque = (centre - vector_to_na(hb.center_of_mass())).cross(&force);
     if force.iter().chain(torque.iter()).all(|v| v.is_finite()) {
         hb.add_force(na_to_vector(&force), true);
         hb.add_torque(na_to_vector(&torque), true);

@@ -56,11 +56,16 @@ impl Rods {
             // a condensed rider's rod: its tip free under the rider's load
             if link.rider.is_some() {
                 let load = rider::load(world, link, dt);
-                problem = problem.zip(load).map(|(mut p, wrench)| {
+                let weight = link.desc.weight;
+                problem = problem.zip(load).map(|(mut p, (wrench, a_h))| {
                     p.tip = TipCondition::Load {
                         wrench,
                         frame: LoadFrame::Tip,
                     };
+                    // its weight and its d'Alembert load in the holder's translation
+                    if weight {
+                        p.gravity -= a_h;
+                    }
                     p
                 });
             }
@@ -148,7 +153,7 @@ impl Rods {
             report.quasi_static_ratio = report.quasi_static_ratio.max(link.quasi_static.ratio());
             let Some(s) = link.solution() else { continue };
             mass::cancel_weight(world, link);
-            // a condensed rider's rod: both reactions on the holder (the joint carries the
+            // a condensed rider's rod: its weight on the holder (the joint carries the
             // rider)
             if rider::apply(world, link) {
                 continue;
