@@ -52,7 +52,14 @@ use super::mass;
 use super::problem::bodies_of;
 use super::spring::held_by_joints;
 use crate::math::Wrench;
-use crate::solve::BaseCondition;
+use crate::solve::{BaseCondition, LoadFrame};
+
+/// The largest turn of a rod's tip from its base \[rad\] at which a condensed rider's load
+/// is posed as a follower load in the last tip frame. The fixed point between the load's
+/// frame and the tip's turn converges while the load turns the tip by less than it turns
+/// the load (a turn of about PL²/2EI): a 20 kg payload bending its rod by PL²/EI = 7 never
+/// settled on it (20 to 70 iterations a step), and is posed as a dead load instead.
+const FOLLOWER_TURN: f64 = 0.3;
 
 /// The `user_data` of a rider's fixed joint, so that it is not taken for a joint of the
 /// mechanism.
@@ -189,11 +196,11 @@ pub(crate) fn load(
     world: &PhysicsWorld,
     link: &mut RodLink,
     dt: f64,
-) -> Option<(Wrench, Vector3<f64>)> {
+) -> Option<(Wrench, LoadFrame, Vector3<f64>)> {
     let LinkTip::Clamp(a) = link.desc.tip else {
         return None;
     };
-    let lumps = &link.lumps;
+    let (lumps, base_frame) = (&link.lumps, link.desc.base.body_from_frame);
     let r = link.rider.as_mut()?;
     let (rb, hb) = (world.bodies.get(r.body)?, world.bodies.get(r.holder)?);
     let x_h = pose_to_na(hb.position());
@@ -237,9 +244,17 @@ pub(crate) fn load(
     let moment_c = -(j * alpha + w_h.cross(&(j * w_h)));
     let moment = moment_c + (c.coords - tip.translation.vector).cross(&force);
     let all = force.iter().chain(moment.iter()).all(|v| v.is_finite());
-    // components in that tip frame (a follower load; see the module docs)
-    let back = tip.rotation.inverse();
-    all.then(|| (Wrench::new(back * moment, back * force), a_h))
+    // components in that tip frame (a follower load; see the module docs) while the rod's
+    // tip turns little from its base, else in W (a dead load)
+    let base = x_h * base_frame;
+    let turn = (base.rotation.inverse() * tip.rotation).angle();
+    let (wrench, frame) = if turn <= FOLLOWER_TURN {
+        let back = tip.rotation.inverse();
+        (Wrench::new(back * moment, back * force), LoadFrame::Tip)
+    } else {
+        (Wrench::new(moment, force), LoadFrame::World)
+    };
+    all.then_some((wrench, frame, a_h))
 }
 
 /// Moves a condensed rider's joint frame to its rod's solved tip, and the rider with it

@@ -20,7 +20,7 @@ use super::rods::{Rods, StepReport};
 use super::spring;
 use super::substeps;
 use crate::math::Wrench;
-use crate::solve::{LoadFrame, TipCondition};
+use crate::solve::TipCondition;
 
 impl Rods {
     /// Solves every rod at the bodies' current poses and applies the results, without
@@ -57,11 +57,8 @@ impl Rods {
             if link.rider.is_some() {
                 let load = rider::load(world, link, dt);
                 let weight = link.desc.weight;
-                problem = problem.zip(load).map(|(mut p, (wrench, a_h))| {
-                    p.tip = TipCondition::Load {
-                        wrench,
-                        frame: LoadFrame::Tip,
-                    };
+                problem = problem.zip(load).map(|(mut p, (wrench, frame, a_h))| {
+                    p.tip = TipCondition::Load { wrench, frame };
                     // its weight and its d'Alembert load in the holder's translation
                     if weight {
                         p.gravity -= a_h;
@@ -89,7 +86,12 @@ impl Rods {
             } else {
                 1
             };
-            let budget = (iteration_budget * legs).min(recovery_budget.max(iteration_budget));
+            let mut budget = (iteration_budget * legs).min(recovery_budget.max(iteration_budget));
+            // a condensed rider's load follows its holder's accelerations, which a step target
+            // changes at once: its rod may take the recovery budget in any step
+            if link.rider.is_some() {
+                budget = recovery_budget.max(iteration_budget);
+            }
             let mut params = base_params;
             params.max_warm_iterations = budget;
             params.max_total_iterations = if link.failures == 0 {

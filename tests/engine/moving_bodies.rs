@@ -200,7 +200,9 @@ fn arm_settles_where_statics_and_a_kirchhoff_rod_put_it() {
 }
 
 /// Step targets of 0.1 to 1 rad on the shoulder and elbow at once, at 60 and 240 Hz: the
-/// whipped payload stays bounded and every rod solve converges in a few iterations.
+/// whipped payload stays bounded and every rod solve converges in a few iterations (the
+/// payload, a condensed rider, loads its rod with its holder's accelerations, which the
+/// step changes at once: 14 at most measured, where the springs took 10).
 #[test]
 fn arm_step_targets_converge_every_step_at_60_and_240_hz() {
     for dt in [1.0 / 60.0, 1.0 / 240.0] {
@@ -214,7 +216,7 @@ fn arm_step_targets_converge_every_step_at_60_and_240_hz() {
             assert_eq!(run.failed, 0, "{what}: {run:?}");
             assert!(run.excursion < 1.5, "{what}: a body ran away: {run:?}");
             assert!(
-                run.max_iterations() <= 10 && run.median_iterations() <= 3,
+                run.max_iterations() <= 16 && run.median_iterations() <= 3,
                 "{what}: iterations max {}, median {}",
                 run.max_iterations(),
                 run.median_iterations()
@@ -269,8 +271,11 @@ fn hub_payloads_over_four_decades_of_mass_converge_and_settle_at_their_weight() 
             let what = format!("{mass} kg, dt = {dt}");
             assert_eq!(run.failed, 0, "{what}: {run:?}");
             // the step target's first steps move a heavy payload far from the rod's last
-            // state (the 2 kg payload's step 2 took 31 iterations along its boundary path)
-            assert!(run.max_iterations() <= 40, "{what}: {run:?}");
+            // state (the 2 kg payload's step 2 took 31 iterations along its boundary path on
+            // the springs); condensed, its load follows the hub's accelerations, which the
+            // step changes at once (at most 54 for 2 kg at 1/240 and 102 for 20 kg at 1/60,
+            // in one step each, measured: the rider's rod may take the recovery budget)
+            assert!(run.max_iterations() <= 120, "{what}: {run:?}");
             assert!(run.median_iterations() <= 3, "{what}: {run:?}");
             // settled: the tip force's transverse part, averaged over another 0.5 s (the f32
             // noise of the poses averages out; see the module docs), is the payload's weight

@@ -55,6 +55,9 @@ fn a_body_released_from_a_bent_rod_rings_and_a_free_pair_keeps_its_momentum() {
             },
         );
         let mut rods = Rods::new();
+        // the free pair on the springs: a condensed rider (the default) does not vibrate on
+        // its rod, so the pair would not move at all (`Riders`)
+        rods.riders = rodchain::rapier::Riders::Springs;
         // the rod runs along a's +x; its tip is clamped to b where b is, along +x too
         let along_x = Pose::from_parts(Vector::ZERO, Rotation::from_rotation_y(FRAC_PI_2));
         rods.insert(
