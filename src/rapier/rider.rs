@@ -308,7 +308,8 @@ pub(crate) fn apply(world: &mut PhysicsWorld, link: &RodLink) -> bool {
     let rod = &link.desc.rod;
     let mass = rod.mass_per_length() * rod.length;
     let n = s.shape.len();
-    if !link.desc.weight || !(mass > 0.0) || n < 2 {
+    let heavy = mass > 0.0 && link.desc.weight; // false for NaN too
+    if !heavy || n < 2 {
         return true;
     }
     let sum: Vector3<f64> = s.shape.iter().map(|p| p.coords).sum();

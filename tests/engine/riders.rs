@@ -6,9 +6,6 @@
 //! rider under a force ramp; and a failed rod solve leaves the rider as it was.
 #![cfg(feature = "urdf")]
 
-#[path = "../../examples/scenes/settle.rs"]
-mod settle;
-
 use std::f64::consts::TAU;
 
 use nalgebra::Vector3;
@@ -20,6 +17,7 @@ use rodchain::rapier::{is_rod_spring, Riders, RodHandle, RodLinkBuilder, Rods};
 use rodchain::rod::{Material, Rod, Section};
 
 use super::motion::scenes::spinner;
+use super::scene_table::settle;
 
 /// The spinner's steady rotation (1 rev/s and 20 rad/s) at 1/60 and 1/240 s, at
 /// `rodchain simulate`'s 32 substeps × 8 sweeps: the rod's force on the payload is m ω² r

@@ -6,7 +6,7 @@
 #![cfg(feature = "urdf")]
 
 #[path = "../../examples/scenes/settle.rs"]
-mod settle;
+pub(crate) mod settle;
 
 use rapier3d::prelude::PhysicsWorld;
 use rodchain::rapier::Rods;
