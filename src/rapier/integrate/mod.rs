@@ -32,10 +32,11 @@
 //! rapier's n substeps of symplectic Euler with a held acceleration ā from a start twist ξ₀
 //! end at ξ₀ + hā and Δ = hξ₀ + c h²ā, c = (n + 1)/(2n): so ξ₀ = (Δ/h − cV)/(1 − c), and the
 //! body gets ξ₀ and the load M ā − m g for the step (n ≥ 2: with one substep the links keep
-//! their springs). A body whose rod ends on another dynamic body keeps its springs too: an
+//! their springs). A body whose rod ends on another dynamic body is not stepped here: an
 //! arm's link would feel the rod's stiffness explicitly (the shipped arm blew up), and two
 //! free bodies stepped together on a rod released bent blew up within three steps (a fault
-//! not found yet).
+//! not found yet). When it is a rider (one rod, clamped, from one other dynamic body) it is
+//! condensed into that body (`rider`); otherwise it keeps its springs.
 
 mod terms;
 
