@@ -4,8 +4,8 @@
 //! free bodies falling on a heavy rod (an elbow held at its limit beside a rod: `large_steps`);
 //! and the rod's own mass: its lumping into the end bodies and its first natural frequency.
 //!
-//! The tests the coupling of today does not meet are ignored with the reason "needs the new
-//! coupling (issue 17)": `cargo test --release --test engine motion -- --ignored` runs them.
+//! The spinner's payload is a condensed rider (`Riders::Condensed`; more of its claims in
+//! `riders.rs`).
 #![cfg(feature = "urdf")]
 
 #[path = "../../examples/scenes/motion.rs"]
