@@ -4,8 +4,8 @@
 //! free bodies falling on a heavy rod (an elbow held at its limit beside a rod: `large_steps`);
 //! and the rod's own mass: its lumping into the end bodies and its first natural frequency.
 //!
-//! The tests the coupling of today does not meet are ignored with the reason "needs the new
-//! coupling (issue 17)": `cargo test --release --test engine motion -- --ignored` runs them.
+//! The spinner's payload is a condensed rider (`Riders::Condensed`; more of its claims in
+//! `riders.rs`).
 #![cfg(feature = "urdf")]
 
 #[path = "../../examples/scenes/motion.rs"]
@@ -113,10 +113,10 @@ fn a_payload_on_a_cantilever_rings_at_the_massless_rod_frequency() {
 /// payload is m ω² r inwards and m g upwards within 2 %, its tangential part and the motor's
 /// torque (as a force at the payload, τ/r) within 2 % of the radial force. The reference is
 /// Newton's law for the payload's measured orbit (ω and r averaged over the last second;
-/// the payload's residual swing on the rod averages out over it to far below 2 %). Today's
-/// coupling at 1/60: radial +1100 % and −65 %, tangential 67 % and 31 %.
+/// the payload's residual swing on the rod averages out over it to far below 2 %). The
+/// springs' coupling (`Riders::Springs`) read radial +1100 % and −65 %, tangential 67 % and
+/// 31 % there; the condensed rider 6e-5 and below (`tests/engine/riders.rs` at 4 × 1).
 #[test]
-#[ignore = "needs the new coupling (issue 17)"]
 fn a_spun_payload_feels_its_centripetal_force_and_weight() {
     for target in [TAU, 20.0] {
         let s = spinner(1.0 / 60.0, 32, 8, target, 2.0, 6.0).expect("the scene loads");
