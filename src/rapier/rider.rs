@@ -129,15 +129,18 @@ fn candidate(
 /// Makes every link's rider state match the world: a fixed joint for each link that now
 /// condenses a rider (its springs removed), none for the others. Run at the start of every
 /// update.
-pub(crate) fn classify(world: &mut PhysicsWorld, links: &mut Arena<RodLink>, mode: Riders) {
-    let wanted: Vec<Option<(RigidBodyHandle, RigidBodyHandle)>> = links
-        .values()
-        .map(|l| match mode {
-            Riders::Condensed => candidate(world, links, l),
-            Riders::Springs => None,
-        })
-        .collect();
-    for (link, want) in links.values_mut().zip(wanted) {
+pub(crate) fn classify(
+    world: &mut PhysicsWorld,
+    links: &mut Arena<RodLink>,
+    mode: Riders,
+    wanted: &mut Vec<Option<(RigidBodyHandle, RigidBodyHandle)>>,
+) {
+    wanted.clear();
+    wanted.extend(links.values().map(|l| match mode {
+        Riders::Condensed => candidate(world, links, l),
+        Riders::Springs => None,
+    }));
+    for (link, want) in links.values_mut().zip(wanted.iter().copied()) {
         let kept = match (&link.rider, want) {
             (Some(r), Some((body, holder))) => {
                 r.body == body && r.holder == holder && world.impulse_joints.get(r.joint).is_some()

@@ -141,6 +141,9 @@ pub struct Rods {
     pub(crate) integration: super::integrate::Work,
     /// The motorised joints' targets as the last step saw them (`awake`).
     pub(crate) motor_targets: HashMap<rapier3d::prelude::ImpulseJointHandle, super::awake::Targets>,
+    /// Each link's rider and holder as the last update classified them (`rider::classify`'s
+    /// buffer, kept so that a warm update allocates nothing).
+    pub(crate) rider_candidates: Vec<Option<(RigidBodyHandle, RigidBodyHandle)>>,
 }
 
 impl Default for Rods {
@@ -166,6 +169,7 @@ impl Default for Rods {
             max_substeps: 16,
             held_sweeps: 32,
             integration: super::integrate::Work::default(),
+            rider_candidates: Vec::new(),
             motor_targets: HashMap::new(),
         }
     }

@@ -44,7 +44,12 @@ impl Rods {
             self.params,
         );
         // 0. riders condensed into their holders by a fixed joint, or not (`rider`)
-        rider::classify(world, &mut self.links, self.riders);
+        rider::classify(
+            world,
+            &mut self.links,
+            self.riders,
+            &mut self.rider_candidates,
+        );
         // 1. read poses and pose each link's problem (the world is read here only)
         for link in self.links_mut() {
             link.pending = None;
