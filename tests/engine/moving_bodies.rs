@@ -7,8 +7,7 @@
 //! f32: rapier stores poses in f32. An ulp of a coordinate near 0.7 m is 6e-8 m, and a rod's
 //! axial stiffness EA/L (4.9e6 N/m for the forearm) turns it into 0.3 N of noise in the
 //! axial component of the rod's end force (docs/coupling.md). The load-bearing (transverse)
-//! components and the motors' torques are compared at 1e-3; the axial component at 1e-3
-//! plus that f32 bound.
+//! components and the motors' torques at 1e-3; the axial component at 1e-3 plus that bound.
 #![cfg(feature = "urdf")]
 
 use rodchain_reference as reference;

@@ -13,17 +13,16 @@
 //!
 //! The path to an equilibrium: from a warm [`ContactState`], the iteration at the full
 //! load; otherwise (or when that fails) load continuation from the straight rod, the step
-//! in λ halved on failure and doubled on success. Friction's anchors (the chain slip is
-//! measured from) are the start's configuration: the warm state's, or each continuation
-//! step's predecessor, and every converged state is re-anchored at itself; a cold step that
-//! makes a new contact is cut back to its first touch (`touch`), so that the contact is
-//! anchored where it touched. No iterate carries the rod through an obstacle (`path`). A base or a
-//! cold start (the straight rod) inside an obstacle is refused, and a converged state with
-//! the rod inside one is reported failed (`inside`). A held tip is tied to its target by the
-//! continuation spring below λ = 1 as in the plain solve. Guides are not supported with
-//! obstacles. Stability is judged on the Hessian of the Lagrangian reduced to the contacts
-//! that carry a force and the held tip, and an unstable equilibrium starts the search for
-//! the stable branch among the obstacles (`stable`).
+//! in λ halved on failure and doubled on success. Friction's anchors are the start's
+//! configuration (the warm state's, or each continuation step's predecessor; every
+//! converged state is re-anchored at itself); a cold step that makes a new contact is cut
+//! back to its first touch (`touch`), anchored there. No iterate carries the rod through an
+//! obstacle (`path`). A base or a straight cold start inside an obstacle is refused, and a
+//! converged state inside one is reported failed (`inside`). A held tip is tied to its
+//! target by the continuation spring below λ = 1 as in the plain solve. Guides are not
+//! supported with obstacles. Stability is judged on the Hessian of the Lagrangian reduced
+//! to the contacts that carry a force and the held tip; an unstable equilibrium starts the
+//! search for the stable branch among the obstacles (`stable`).
 
 mod banded;
 #[cfg(test)]
@@ -54,7 +53,6 @@ pub use eval::ContactState;
 pub use free::solve_free_with_obstacles;
 
 use eval::pair_force;
-
 use nalgebra::{Point3, Vector3, Vector6};
 
 use super::error::SolveError;
