@@ -42,51 +42,6 @@ fn strip_shooting(rod: &Rod, force: Vector3<f64>, side: f64) -> Vector3<f64> {
     .map_or(Vector3::repeat(f64::NAN), |s| s.tip_position)
 }
 
-/// The tip of the Kirchhoff rod clamped along e₃ under the dead tip force f and couple m,
-/// by shooting on the base moment m(0) (the internal force is f all along) from
-/// m(0) = m + p × f, p a guess of the tip, until m(L) = m (as in
-/// tests/hard_cases/helix_arrivals.rs).
-fn shot(
-    ei: f64,
-    gj: f64,
-    f: Vector3<f64>,
-    m: Vector3<f64>,
-    tip: Vector3<f64>,
-) -> Option<Vector3<f64>> {
-    use reference::kirchhoff::{self, RodState};
-    let rod = kirchhoff::Rod::isotropic(1.0, ei, gj).ok()?;
-    let end = |m0: &Vector3<f64>| {
-        kirchhoff::integrate_segment_extrapolated(
-            &rod,
-            &Vector3::zeros(),
-            &RodState::clamp(f, *m0),
-            1.0,
-            1024,
-        )
-        .0
-    };
-    let residual = |m0: &Vector3<f64>| (end(m0).moment - m) / ei;
-    let mut m0 = m + tip.cross(&f);
-    for _ in 0..30 {
-        let r = residual(&m0);
-        if r.norm() < 1e-11 {
-            return Some(end(&m0).position);
-        }
-        let h = 1e-6 * ei;
-        let mut j = nalgebra::Matrix3::zeros();
-        for c in 0..3 {
-            let mut d = Vector3::zeros();
-            d[c] = h;
-            j.set_column(
-                c,
-                &((residual(&(m0 + d)) - residual(&(m0 - d))) / (2.0 * h)),
-            );
-        }
-        m0 -= j.lu().solve(&r)?;
-    }
-    None
-}
-
 /// Adds the rows of issue 22 (`rod` the glass-fibre rod, its EI and GJ).
 pub(super) fn push_rows(rows: &mut Vec<Row>, rod: Rod, ei: f64, gj: f64) {
     // Kirchhoff's helix of N turns about an axis tilted ϑ from the clamp's, held by the dead
@@ -149,8 +104,8 @@ pub(super) fn push_rows(rows: &mut Vec<Row>, rod: Rod, ei: f64, gj: f64) {
             problem: Problem::new(rod, ElementModel::Thin, 50, dead(force, couple)),
             check: Box::new(move |s| {
                 let tip = s.tip.translation.vector;
-                let off =
-                    shot(ei, gj, force, couple, tip).map_or(f64::INFINITY, |p| (p - tip).norm());
+                let off = reference::dead_tip::clamped_tip(ei, gj, force, couple, tip)
+                    .map_or(f64::INFINITY, |p| (p - tip).norm());
                 (
                     format!(
                         "tip off the shooting's / L ({} turning points)",

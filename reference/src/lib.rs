@@ -36,6 +36,8 @@
 //!   between two pins (clamp–pin shooting with the base angle found by Brent).
 //! * [`guide_shooting`] – a planar rod through a guide at any axis angle, by shooting.
 //! * [`helix`] – exact helical solution for a tip couple on an isotropic rod.
+//! * [`dead_tip`] – a clamped Kirchhoff rod under a dead tip force and couple, by shooting
+//!   on its base moment.
 //! * [`contact`] – planar rods against a wall (frictionless, and Coulomb stick/slip), a
 //!   cylinder (point contact at an unknown location) and a floor (a heavy rod's touchdown).
 //! * [`second_variation`] – the out-of-plane stability of a clamped circular arc from the
@@ -44,6 +46,7 @@
 #![warn(missing_docs)]
 
 pub mod contact;
+pub mod dead_tip;
 pub mod elastica;
 pub mod elliptic;
 pub mod guide_shooting;

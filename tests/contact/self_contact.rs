@@ -17,9 +17,11 @@ use rodchain::solve::{
     Stability, TipCondition, SELF_CONTACT,
 };
 
-const R: f64 = 0.01;
+/// The tube's radius \[m\] (the section's).
+pub(crate) const R: f64 = 0.01;
 
-fn rod() -> Rod {
+/// The rod of `tests/twist.rs` (module docs).
+pub(crate) fn rod() -> Rod {
     Rod {
         length: 1.0,
         section: Section::circle(R),

@@ -17,26 +17,14 @@
 
 use nalgebra::{DVector, Vector3};
 use rodchain::contact::Environment;
-use rodchain::rod::{ElementModel, Material, Rod, Section};
+use rodchain::rod::ElementModel;
 use rodchain::solve::{
     solve, solve_with_obstacles, ContactSolution, ContactState, Problem, SolveParams, TipCondition,
     SELF_CONTACT,
 };
 use rodchain_reference::contact::{integrate, newton, Planar, STEPS_PER_LENGTH};
 
-const R: f64 = 0.01;
-
-fn rod() -> Rod {
-    Rod {
-        length: 1.0,
-        section: Section::circle(R),
-        material: Material {
-            youngs_modulus: 1e7,
-            shear_modulus: 1e7 / 3.0,
-            density: 0.0,
-        },
-    }
-}
+use super::self_contact::{rod, R};
 
 fn clamps(h: f64, n: usize) -> Problem {
     let tip = TipCondition::Pose(nalgebra::Isometry3::new(

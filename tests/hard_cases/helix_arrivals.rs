@@ -7,7 +7,7 @@
 //! point below it, at a third C. det K is positive at A and C and negative at H, which is
 //! therefore divergence-unstable (`solve::oracle::load_crossings`); det K changes sign
 //! only where t_λ does, at the turning points: no branch point on the path. A is checked
-//! against a shooting of the continuous rod (the reference crate's integrator), H against
+//! against a shooting of the continuous rod (`reference::dead_tip`), H against
 //! the closed form.
 
 use nalgebra::Vector3;
@@ -17,52 +17,7 @@ use rodchain::solve::{solve, Problem, SolveParams};
 
 use super::common::{dead, paper_rod};
 use super::helices::helix_load;
-use super::reference::kirchhoff::{self, RodState};
-
-/// The Kirchhoff rod clamped at the origin along e₃ under the dead tip force f and couple
-/// m, by shooting with the reference crate's integrator: the internal force is f all along
-/// (no distributed load), so the base moment m(0) alone is unknown; Newton on it (its
-/// Jacobian by central differences) from m(0) = m + p × f, p a guess of the tip, until
-/// m(L) = m to 1e-11·EI/L. Returns the tip p(L), or `None` if Newton does not converge.
-fn shot(
-    ei: f64,
-    gj: f64,
-    f: Vector3<f64>,
-    m: Vector3<f64>,
-    tip: Vector3<f64>,
-) -> Option<Vector3<f64>> {
-    let rod = kirchhoff::Rod::isotropic(1.0, ei, gj).ok()?;
-    let end = |m0: &Vector3<f64>| {
-        kirchhoff::integrate_segment_extrapolated(
-            &rod,
-            &Vector3::zeros(),
-            &RodState::clamp(f, *m0),
-            1.0,
-            1024,
-        )
-        .0
-    };
-    let residual = |m0: &Vector3<f64>| (end(m0).moment - m) / ei;
-    let mut m0 = m + tip.cross(&f);
-    for _ in 0..30 {
-        let r = residual(&m0);
-        if r.norm() < 1e-11 {
-            return Some(end(&m0).position);
-        }
-        let h = 1e-6 * ei;
-        let mut j = nalgebra::Matrix3::zeros();
-        for c in 0..3 {
-            let mut d = Vector3::zeros();
-            d[c] = h;
-            j.set_column(
-                c,
-                &((residual(&(m0 + d)) - residual(&(m0 - d))) / (2.0 * h)),
-            );
-        }
-        m0 -= j.lu().solve(&r)?;
-    }
-    None
-}
+use super::reference;
 
 /// The 2-turn helix tilted 60° at α = 50, 60 and 70, from the straight rod with default
 /// parameters (thin): converged within the default 400 iterations; the first arrival A at
@@ -103,7 +58,8 @@ fn the_two_turn_helix_tilted_60_degrees_is_the_load_paths_second_arrival() {
             let s = solve(&problem(n), &params, None)
                 .unwrap_or_else(|e| panic!("α = {alpha}, n = {n}: {e}"));
             let tip = s.tip.translation.vector;
-            let shooting = shot(ei, gj, force, couple, tip).expect("the shooting converges");
+            let shooting = reference::dead_tip::clamped_tip(ei, gj, force, couple, tip)
+                .expect("the shooting converges");
             off_shooting.push((tip - shooting).norm());
             let crossings = load_crossings(&problem(n), &params, 3, 1.9, 4000, n == 50)
                 .unwrap_or_else(|e| panic!("α = {alpha}, n = {n}: {e}"));
