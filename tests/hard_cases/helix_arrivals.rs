@@ -10,7 +10,6 @@
 //! against a shooting of the continuous rod (`reference::dead_tip`), H against
 //! the closed form.
 
-use nalgebra::Vector3;
 use rodchain::rod::ElementModel;
 use rodchain::solve::oracle::load_crossings;
 use rodchain::solve::{solve, Problem, SolveParams};
