@@ -66,6 +66,18 @@ def _load_at(rod: Rod, end: End) -> np.ndarray:
     return sum((np.asarray(p.force, float) for p in rod.loads if p.at is end), np.zeros(3))
 
 
+def rod_json(rod: Rod) -> dict:
+    """The case's `rod` object for the suite's rod: a solid circle of its radius and material."""
+    m = rod.material
+    return {
+        "length": rod.length,
+        "section": {"circle": {"radius": rod.radius}},
+        "youngs_modulus": m.youngs_modulus,
+        "shear_modulus": m.shear_modulus,
+        "density": m.density,
+    }
+
+
 def section_stiffness(rod: Rod) -> tuple[float, float, float]:
     """EA, EI, GJ of the suite's round rod (J = 2I for a circle)."""
     m = rod.material
@@ -110,16 +122,9 @@ def map_rod(scenario: Scenario, rod: Rod, n_elements: int, model: str, pinned_ba
     )
     base_rotation = frame(tangent, across)
     d1 = rod.directors(n_elements)[-1 if reversed_ else 0]
-    m = rod.material
     case: dict = {
         "name": "cosseratbench",
-        "rod": {
-            "length": rod.length,
-            "section": {"circle": {"radius": rod.radius}},
-            "youngs_modulus": m.youngs_modulus,
-            "shear_modulus": m.shear_modulus,
-            "density": m.density,
-        },
+        "rod": rod_json(rod),
         "segments": int(n_elements),
         "model": model,
         "base": {"position": points[0].tolist(), "rotation": base_rotation.tolist()},

@@ -28,6 +28,8 @@ from __future__ import annotations
 import numpy as np
 from cosseratbench.scenario import Cylinder, EndCondition, Rod, Scenario
 
+from rodchain_cosseratbench.case import rod_json
+
 #: The elements rodchain lays the rope with (see the module).
 SEGMENTS = 400
 
@@ -109,16 +111,9 @@ def rope_case(scenario: Scenario, rod: Rod) -> dict:
     z /= np.linalg.norm(z)
     rotation = np.column_stack([np.cross(y, z), y, z])
     shape = laid_shape(rod, cylinder, np.asarray(scenario.gravity, float))
-    m = rod.material
     return {
         "name": "cosseratbench: held by friction alone",
-        "rod": {
-            "length": rod.length,
-            "section": {"circle": {"radius": rod.radius}},
-            "youngs_modulus": m.youngs_modulus,
-            "shear_modulus": m.shear_modulus,
-            "density": m.density,
-        },
+        "rod": rod_json(rod),
         "segments": SEGMENTS,
         "model": "planar",
         "gravity": list(map(float, scenario.gravity)),
