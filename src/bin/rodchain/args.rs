@@ -19,7 +19,8 @@ pub(crate) enum Command {
     /// Solve one JSON case and print one JSON result on stdout.
     ///
     /// Exit codes: 0 converged, 2 invalid input, 3 unreachable, 4 diverged, 5 unstable,
-    /// 1 internal error (for example stdout not writable).
+    /// 6 no equilibrium (a rod held by its contacts alone slides), 1 internal error (for
+    /// example stdout not writable).
     Solve(SolveArgs),
     /// Step a URDF robot with flexible links (the rodchain extension) in a rapier world,
     /// print one record per printed step and a summary of the run on stderr.
