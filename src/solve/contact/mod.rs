@@ -202,7 +202,7 @@ pub fn solve_with_obstacles(
                     iterations: budget.used,
                     residual: r.eval.norm,
                     load_fraction: 1.0,
-                    reason: format!("with obstacles: {reason}"),
+                    reason: format!("{}: {reason}", self_path::with_what(&env)),
                 });
             }
             steps = s;
@@ -355,7 +355,7 @@ fn follow(
         iterations: budget.used,
         residual: f.1,
         load_fraction: lambda,
-        reason: format!("with obstacles: {}", f.0),
+        reason: format!("{}: {}", self_path::with_what(env), f.0),
     })
 }
 

@@ -129,3 +129,12 @@ pub(crate) fn left_through(kin: &Kinematics, env: &Environment, length: f64) -> 
         env.radius
     ))
 }
+
+/// What a failure's message says the rod was solved with: obstacles, itself, or both.
+pub(crate) fn with_what(env: &Environment) -> &'static str {
+    match (env.obstacles.is_empty(), env.self_contact) {
+        (true, true) => "with self-contact",
+        (false, true) => "with obstacles and self-contact",
+        _ => "with obstacles",
+    }
+}
