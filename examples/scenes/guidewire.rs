@@ -73,38 +73,31 @@ pub fn channel(walls: Walls) -> Vec<Obstacle> {
     let mut out = Vec::new();
     let half = std::f64::consts::FRAC_PI_2;
     let exit = 0.12;
+    // the walls' capsules, 0.5 mm, on the bore's edge
+    let rw = 0.5e-3;
+    let capsule = |a: Vector3<f64>, b: Vector3<f64>| Obstacle::Capsule { a, b, radius: rw };
     for side in [-1.0, 1.0] {
+        let off = side * (BORE + rw);
+        // entry (and, below, the exit, in the order each channel has always listed them)
+        out.push(capsule(
+            Vector3::new(off, 0.0, -0.2),
+            Vector3::new(off, 0.0, BEND_AT),
+        ));
+        let end = bend_point(half, -off);
+        let exit_wall = capsule(end, end + Vector3::new(exit, 0.0, 0.0));
         match walls {
             Walls::Capsules => {
-                let rw = 0.5e-3;
-                let off = side * (BORE + rw);
-                let capsule =
-                    |a: Vector3<f64>, b: Vector3<f64>| Obstacle::Capsule { a, b, radius: rw };
-                // entry, bend, exit
-                out.push(capsule(
-                    Vector3::new(off, 0.0, -0.2),
-                    Vector3::new(off, 0.0, BEND_AT),
-                ));
                 let k = 16;
                 for i in 0..k {
                     let (t0, t1) = (half * i as f64 / k as f64, half * (i + 1) as f64 / k as f64);
                     out.push(capsule(bend_point(t0, -off), bend_point(t1, -off)));
                 }
-                let end = bend_point(half, -off);
-                out.push(capsule(end, end + Vector3::new(exit, 0.0, 0.0)));
+                out.push(exit_wall);
             }
             Walls::Spheres => {
-                let (rw, rs) = (0.5e-3, 1e-3);
-                let off = side * (BORE + rw);
-                let capsule =
-                    |a: Vector3<f64>, b: Vector3<f64>| Obstacle::Capsule { a, b, radius: rw };
-                out.push(capsule(
-                    Vector3::new(off, 0.0, -0.2),
-                    Vector3::new(off, 0.0, BEND_AT),
-                ));
-                let end = bend_point(half, -off);
-                out.push(capsule(end, end + Vector3::new(exit, 0.0, 0.0)));
+                out.push(exit_wall);
                 // beads along the bend, centres BORE + rs from the centreline, 1 mm apart
+                let rs = 1e-3;
                 let ring = -side * (BORE + rs);
                 let arc = (BEND + ring) * half;
                 let count = (arc / 1e-3).round().max(1.0) as usize;
