@@ -102,6 +102,7 @@ pub fn environment(
         obstacle_friction: Vec::new(),
         radius,
         self_contact: case.self_contact,
+        whole_rod_compliance: false,
     })
 }
 

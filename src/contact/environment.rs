@@ -23,6 +23,11 @@ pub struct Environment {
     /// of its centreline kept apart (`solve::solve_with_obstacles`, docs/contact.md
     /// "Self-contact"). Off by default.
     pub self_contact: bool,
+    /// Whether each contact keeps the whole rod's compliance ε = 10⁻⁶/κ, not one element's
+    /// (docs/contact.md §2). Off by default; the rapier coupling's solves and a rod held by
+    /// its contacts alone set it (with the element's, their scenes failed steps and their
+    /// outer iteration did not converge: docs/contact.md §5, §10).
+    pub whole_rod_compliance: bool,
 }
 
 impl Environment {
@@ -39,6 +44,7 @@ impl Environment {
             obstacle_friction: Vec::new(),
             radius,
             self_contact: false,
+            whole_rod_compliance: false,
         }
     }
 
@@ -62,6 +68,12 @@ impl Environment {
     /// Whether any obstacle has friction.
     pub fn has_friction(&self) -> bool {
         (0..self.obstacles.len()).any(|o| self.friction_of(o) != 0.0)
+    }
+
+    /// The same environment with the whole rod's contact compliance, or the element's.
+    pub fn with_whole_rod_compliance(mut self, on: bool) -> Self {
+        self.whole_rod_compliance = on;
+        self
     }
 
     /// The same environment with the rod's contact with itself on or off.

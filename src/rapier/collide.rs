@@ -43,7 +43,9 @@ pub(crate) fn surroundings(
         margin: contact.reach * length,
         exclude: bodies_of(&link.desc).map(|(h, _)| h).collect(),
     };
-    let mut env = Environment::frictionless(Vec::new(), contact.radius);
+    // the whole rod's contact compliance (docs/contact.md §5)
+    let mut env =
+        Environment::frictionless(Vec::new(), contact.radius).with_whole_rod_compliance(true);
     let mut colliders = Vec::new();
     for o in nearby(world, &tube, &query).obstacles {
         // a moving body's collider half a step ahead
@@ -86,15 +88,12 @@ pub(crate) fn solve(link: &mut RodLink, pending: &Pending) -> Option<Result<usiz
         }
     };
     let warm = warm_for(link, near, &pending.problem.world_from_base);
-    // the whole rod's contact compliance (docs/contact.md §5)
-    let found = crate::solve::contact::with_whole_rod_compliance(|| {
-        solve_with_obstacles(
-            &pending.problem,
-            &near.environment,
-            &pending.params,
-            warm.as_ref(),
-        )
-    });
+    let found = solve_with_obstacles(
+        &pending.problem,
+        &near.environment,
+        &pending.params,
+        warm.as_ref(),
+    );
     Some(found.map(|c| {
         link.contacts = c
             .contacts

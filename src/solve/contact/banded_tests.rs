@@ -133,7 +133,7 @@ fn the_banded_step_is_the_bordered_step() {
             for friction in [0.0, 0.3] {
                 let sys = system(model, tip);
                 let env = environment(friction);
-                for eps in [path_compliance(&sys), compliance(&sys)] {
+                for eps in [path_compliance(&sys), compliance(&sys, &env)] {
                     let tol = 1e-8 * path_compliance(&sys) / eps;
                     let x = state(&sys, 3, friction > 0.0);
                     let ce = evaluate_with(&sys, &env, &x, 1.0, eps);

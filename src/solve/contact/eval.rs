@@ -8,8 +8,6 @@
 //! | C_c = min(λ_c/(κL), (g_c + ελ_c)/L), κ = 3EI/L³, ε = 10⁻⁶/κ_e, κ_e = 3EI/ℓ³ | `ContactEval::scaled` (after the tip rows), [`compliance`] |
 //! | F_t/(κL), F_t = λ_t − proj_{μλ_n⁺}(λ_t − κ(s + ε₀λ_t)), ε₀ = 10⁻⁶/κ, two per slot | `ContactEval::scaled` (last rows), [`ContactEval::friction`] |
 
-use std::cell::Cell;
-
 use nalgebra::{DVector, Matrix3x2, Vector2, Vector3};
 
 use super::super::system::{rows_converged, Eval, System};
@@ -94,31 +92,13 @@ pub(crate) fn force_scale(system: &System) -> f64 {
 /// gap it leaves is 10⁻⁶ λ/κ_e = 10⁻⁶ λ ℓ³/(3EI); the pair at one point is then
 /// conditioned 2s/ε ≤ 2·10⁶ n³ (s ≤ L³/(3EI)), 2·10¹² at n = 100, and only the split of
 /// its force between the two, which nothing reads, is lost to it.
-pub(crate) fn compliance(system: &System) -> f64 {
-    if WHOLE_ROD.with(Cell::get) {
+/// With `Environment::whole_rod_compliance`, the whole rod's, [`path_compliance`].
+pub(crate) fn compliance(system: &System, env: &Environment) -> f64 {
+    if env.whole_rod_compliance {
         return path_compliance(system);
     }
     let n = system.segments as f64;
     1e-6 / (force_scale(system) * n * n * n)
-}
-
-thread_local! {
-    static WHOLE_ROD: Cell<bool> = const { Cell::new(false) };
-}
-
-/// Runs `f` with the whole rod's compliance 10⁻⁶/κ in place of the local one on this thread
-/// (the rapier coupling's solves, `rapier::collide`: with the local compliance its scenes
-/// with friction failed steps, docs/contact.md §5). The setting before is restored after,
-/// also when `f` panics.
-pub(crate) fn with_whole_rod_compliance<R>(f: impl FnOnce() -> R) -> R {
-    struct Restore(bool);
-    impl Drop for Restore {
-        fn drop(&mut self) {
-            WHOLE_ROD.with(|c| c.set(self.0));
-        }
-    }
-    let _restore = Restore(WHOLE_ROD.with(|c| c.replace(true)));
-    f()
 }
 
 /// The compliance of the way to an equilibrium, 10⁻⁶/κ of the whole rod \[m/N\]: each
@@ -262,7 +242,7 @@ pub(crate) fn evaluate(
     x: &ContactState,
     lambda: f64,
 ) -> ContactEval {
-    evaluate_with(system, env, x, lambda, compliance(system))
+    evaluate_with(system, env, x, lambda, compliance(system, env))
 }
 
 /// Evaluates the contact problem `system` with `env` (in B) at `x` and continuation λ, the

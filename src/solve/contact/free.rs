@@ -275,7 +275,8 @@ pub fn solve_free_with_obstacles(
     // The whole rod's compliance (`eval::path_compliance`): the outer iteration on the base's
     // motion was measured with it; with the element's (§2) the incline and the ropes did not
     // converge (open, docs/contact.md §10).
-    super::with_whole_rod_compliance(|| free_solve(problem, environment, params, start))
+    let environment = environment.clone().with_whole_rod_compliance(true);
+    free_solve(problem, &environment, params, start)
 }
 
 /// [`solve_free_with_obstacles`] past its checks.
@@ -352,7 +353,7 @@ fn free_solve(
         scale,
         length,
         anchors,
-        compliance: compliance(&system),
+        compliance: compliance(&system, environment),
         iterations: 0,
     };
     let mut x = ContactState::straight(&system, environment.obstacles.len());

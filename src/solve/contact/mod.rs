@@ -48,7 +48,6 @@ mod touch;
 
 #[doc(hidden)]
 pub use banded::{contact_newton_step, set_contact_linear_solver, ContactLinearSolver};
-pub(crate) use eval::with_whole_rod_compliance;
 pub use eval::ContactState;
 pub use free::solve_free_with_obstacles;
 

@@ -108,7 +108,7 @@ pub(crate) fn newton(
     // the way there with the soft contacts of `path_compliance`, then from that equilibrium
     // with the local `compliance` (ε of contact.md §2)
     // (a start already in equilibrium with the local one, a settled warm start, is taken)
-    let stiff = compliance(system);
+    let stiff = compliance(system, env);
     let mut ce = evaluate_with(system, env, &start, lambda, stiff);
     let mut eps = stiff;
     if !ce.converged(params.tolerance) {

@@ -216,7 +216,7 @@ fn the_bordered_step_with_friction_is_the_newton_step_of_the_residual() {
         // with the soft compliance of the way there and the local one of the answer
         // (contact.md §2): the step h along δx scaled with ε, the forces' steps ~ g/ε
         let soft = super::eval::path_compliance(&sys);
-        for eps in [soft, super::eval::compliance(&sys)] {
+        for eps in [soft, super::eval::compliance(&sys, &env)] {
             let ce = super::eval::evaluate_with(&sys, &env, &x, 1.0, eps);
             assert!(ce
                 .pairs
